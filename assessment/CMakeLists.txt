@@ -1,0 +1,1 @@
+# The assessment module arrives with its issue.

@@ -1,0 +1,8 @@
+sagat_add_module(common
+  SOURCES
+    atomic_file.cc
+    error.cc
+    mesh.cc
+    pose.cc
+    trajectory.cc
+  PUBLIC_DEPS Eigen3::Eigen)

@@ -1,0 +1,1 @@
+# The dmp module arrives with its issue.

@@ -1,0 +1,1 @@
+# The rendering module arrives with its issue.

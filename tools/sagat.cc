@@ -1,0 +1,36 @@
+// The `sagat` command: one binary, one subcommand per job.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "common/error.h"
+#include "tools/command.h"
+
+namespace sagat::tools {
+namespace {
+int g_exit_code = kExitOk;
+}  // namespace
+void SetExitCode(int code) { g_exit_code = code; }
+int GetExitCode() { return g_exit_code; }
+}  // namespace sagat::tools
+
+int main(int argc, char** argv) {
+  CLI::App app{"sagat: self-assessment of grasp affordance transfer, physically rolled out"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "sagat 0.1.0");
+  // subcommands, one line each
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : sagat::tools::kExitBadInput;
+  } catch (const sagat::InputError& e) {
+    std::fprintf(stderr, "sagat: error: %s\n", e.what());
+    return sagat::tools::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sagat: internal error: %s\n", e.what());
+    return sagat::tools::kExitFailure;
+  }
+  return sagat::tools::GetExitCode();
+}

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Prepares a Debian 12 machine for sagat and builds it: installs the Debian packages that are
+# missing (only those), configures CMake once and builds incrementally. Idempotent; quick when
+# everything is already there. Used by tools/run_default.sh and tools/run_tests.sh.
+#   SAGAT_BUILD_DIR   build folder (default: build)
+#   SAGAT_BUILD_TYPE  CMake build type (default: Release)
+set -euo pipefail
+
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build_dir=${SAGAT_BUILD_DIR:-$root/build}
+build_type=${SAGAT_BUILD_TYPE:-Release}
+
+packages=(
+  cmake ninja-build g++ pkg-config git
+  libeigen3-dev libbullet-dev libsundials-dev libosmesa6-dev libopencv-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libtbb-dev libspdlog-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin
+  libmujoco-samples
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$package")
+  fi
+done
+if ((${#missing[@]})); then
+  echo "sagat setup: installing ${missing[*]}" >&2
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo=sudo
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+if [ ! -f "$build_dir/CMakeCache.txt" ]; then
+  cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" >&2
+fi
+cmake --build "$build_dir" -j "$(nproc)" >&2
