@@ -1,1 +1,13 @@
-# The rendering module arrives with its issue.
+# The camera view: OSMesa rendering with an exact label buffer, segmentation, the action-region
+# state, pictures and videos.
+sagat_add_module(rendering
+  SOURCES
+    camera.cc
+    labels.cc
+    media.cc
+    renderer.cc
+    segmentation.cc
+    shapes.cc
+  PUBLIC_DEPS sagat::common
+  PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio PkgConfig::OSMESA
+               Threads::Threads)

@@ -4,3 +4,5 @@ target_link_libraries(sagat_test_main PUBLIC GTest::gtest spdlog::spdlog)
 target_compile_features(sagat_test_main PUBLIC cxx_std_17)
 
 add_subdirectory(common)
+add_subdirectory(dmp)
+add_subdirectory(rendering)

@@ -1,0 +1,166 @@
+#include "rendering/segmentation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+
+namespace sagat::rendering {
+namespace {
+
+cv::Mat WrapMask(const MaskImage& mask) {
+  return cv::Mat(mask.height, mask.width, CV_8UC1, const_cast<std::uint8_t*>(mask.data.data()));
+}
+
+}  // namespace
+
+void LabelSegmenter::Segment(const RenderedFrame& frame, MaskImage* mask) {
+  SAGAT_DEMAND(mask != nullptr);
+  if (frame.labels.empty()) ThrowInputError("", "frame.labels", "is empty: nothing to segment");
+  mask->Resize(frame.labels.width, frame.labels.height);
+  const std::uint32_t* labels = frame.labels.data.data();
+  std::uint8_t* out = mask->data.data();
+  const size_t n = frame.labels.num_pixels();
+  for (size_t i = 0; i < n; ++i) out[i] = labels[i] == label_ ? 255 : 0;
+}
+
+std::string LabelSegmenter::name() const { return "label(" + LabelName(label_) + ")"; }
+
+bool HsvRange::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& message) {
+    if (error != nullptr) *error = message;
+    return false;
+  };
+  auto in = [](int x, int lo, int hi) { return x >= lo && x <= hi; };
+  if (!in(hue_low, 0, 179) || !in(hue_high, 0, 179)) {
+    return fail("field 'hue': [" + std::to_string(hue_low) + ", " + std::to_string(hue_high) +
+                "] must lie in [0, 179]");
+  }
+  if (!in(saturation_low, 0, 255) || !in(saturation_high, 0, 255) ||
+      saturation_low > saturation_high) {
+    return fail("field 'saturation': [" + std::to_string(saturation_low) + ", " +
+                std::to_string(saturation_high) + "] must be an interval in [0, 255]");
+  }
+  if (!in(value_low, 0, 255) || !in(value_high, 0, 255) || value_low > value_high) {
+    return fail("field 'value': [" + std::to_string(value_low) + ", " + std::to_string(value_high) +
+                "] must be an interval in [0, 255]");
+  }
+  return true;
+}
+
+ColorSegmenter::ColorSegmenter(const HsvRange& range, bool open_mask)
+    : range_(range), open_mask_(open_mask) {
+  std::string error;
+  if (!range_.IsValid(&error)) throw InputError("colour segmenter: " + error);
+}
+
+HsvRange ColorSegmenter::RangeForColor(const Eigen::Vector3f& rgb, double hue_tolerance_deg,
+                                       double min_saturation, double min_value) {
+  SAGAT_THROW_UNLESS(rgb.allFinite() && rgb.minCoeff() >= 0 && rgb.maxCoeff() <= 1,
+                     rgb.transpose());
+  SAGAT_THROW_UNLESS(hue_tolerance_deg > 0 && hue_tolerance_deg < 90, hue_tolerance_deg);
+  SAGAT_THROW_UNLESS(min_saturation >= 0 && min_saturation <= 1, min_saturation);
+  SAGAT_THROW_UNLESS(min_value >= 0 && min_value <= 1, min_value);
+  // the hue of the albedo, through OpenCV's own conversion
+  cv::Mat pixel(1, 1, CV_32FC3, cv::Scalar(rgb.x(), rgb.y(), rgb.z()));
+  cv::Mat hsv;
+  cv::cvtColor(pixel, hsv, cv::COLOR_RGB2HSV);
+  const cv::Vec3f h = hsv.at<cv::Vec3f>(0, 0);  // hue in degrees, S and V in [0, 1]
+  if (h[1] < 0.05f) {
+    ThrowInputError(
+        "", "color",
+        "a grey albedo has no hue to segment by (saturation " + std::to_string(h[1]) + ")");
+  }
+  HsvRange range;
+  const int hue = static_cast<int>(std::lround(h[0] / 2)) % 180;
+  const int tolerance = std::max(1, static_cast<int>(std::lround(hue_tolerance_deg / 2)));
+  range.hue_low = (hue - tolerance + 180) % 180;
+  range.hue_high = (hue + tolerance) % 180;
+  range.saturation_low = static_cast<int>(std::lround(255 * min_saturation * h[1]));
+  range.value_low = static_cast<int>(std::lround(255 * min_value));
+  return range;
+}
+
+void ColorSegmenter::Segment(const RenderedFrame& frame, MaskImage* mask) {
+  SAGAT_DEMAND(mask != nullptr);
+  if (frame.rgb.empty()) ThrowInputError("", "frame.rgb", "is empty: nothing to segment");
+  const int w = frame.rgb.width, h = frame.rgb.height;
+  mask->Resize(w, h);
+  hsv_scratch_.resize(frame.rgb.data.size());
+  const cv::Mat rgb(h, w, CV_8UC3, const_cast<std::uint8_t*>(frame.rgb.data.data()));
+  cv::Mat hsv(h, w, CV_8UC3, hsv_scratch_.data());
+  cv::Mat out(h, w, CV_8UC1, mask->data.data());
+  cv::cvtColor(rgb, hsv, cv::COLOR_RGB2HSV);
+  const cv::Scalar low_sv(0, range_.saturation_low, range_.value_low);
+  const cv::Scalar high_sv(0, range_.saturation_high, range_.value_high);
+  if (range_.hue_low <= range_.hue_high) {
+    cv::inRange(hsv, cv::Scalar(range_.hue_low, low_sv[1], low_sv[2]),
+                cv::Scalar(range_.hue_high, high_sv[1], high_sv[2]), out);
+  } else {
+    // the hue range wraps through 0: [low, 179] ∪ [0, high]
+    cv::Mat upper;
+    cv::inRange(hsv, cv::Scalar(range_.hue_low, low_sv[1], low_sv[2]),
+                cv::Scalar(179, high_sv[1], high_sv[2]), out);
+    cv::inRange(hsv, cv::Scalar(0, low_sv[1], low_sv[2]),
+                cv::Scalar(range_.hue_high, high_sv[1], high_sv[2]), upper);
+    cv::bitwise_or(out, upper, out);
+  }
+  if (open_mask_) {
+    cv::morphologyEx(out, out, cv::MORPH_OPEN,
+                     cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  }
+  SAGAT_DEMAND(out.data == mask->data.data());
+}
+
+std::string ColorSegmenter::name() const {
+  return "color(h " + std::to_string(range_.hue_low) + "-" + std::to_string(range_.hue_high) +
+         ", s>=" + std::to_string(range_.saturation_low) +
+         ", v>=" + std::to_string(range_.value_low) + ")";
+}
+
+ActionRegionState CalcActionRegionState(const MaskImage& mask, double min_area_px) {
+  ActionRegionState state;
+  if (mask.empty()) return state;
+  const cv::Mat m = WrapMask(mask);
+  const cv::Moments moments = cv::moments(m, /*binaryImage=*/true);
+  state.area_px = moments.m00;
+  state.area_fraction = moments.m00 / static_cast<double>(mask.num_pixels());
+  if (moments.m00 <= 0 || moments.m00 < min_area_px) {
+    state.area_px = moments.m00;
+    return state;
+  }
+  state.visible = true;
+  state.centroid_px = Eigen::Vector2d(moments.m10 / moments.m00, moments.m01 / moments.m00);
+  const double a = moments.mu20 / moments.m00;
+  const double b = moments.mu11 / moments.m00;
+  const double c = moments.mu02 / moments.m00;
+  state.orientation_rad = 0.5 * std::atan2(2 * b, a - c);
+  if (state.orientation_rad <= -M_PI / 2) state.orientation_rad += M_PI;
+  const double mean = 0.5 * (a + c);
+  const double radius = std::sqrt(0.25 * (a - c) * (a - c) + b * b);
+  state.major_axis_px = 4 * std::sqrt(std::max(0.0, mean + radius));
+  state.minor_axis_px = 4 * std::sqrt(std::max(0.0, mean - radius));
+  const cv::Rect box = cv::boundingRect(m);
+  state.bounding_box = PixelBox{box.x, box.y, box.width, box.height};
+  return state;
+}
+
+double CalcMaskIou(const MaskImage& a, const MaskImage& b) {
+  if (a.width != b.width || a.height != b.height) {
+    ThrowInputError("", "mask",
+                    "sizes differ: " + std::to_string(a.width) + "x" + std::to_string(a.height) +
+                        " and " + std::to_string(b.width) + "x" + std::to_string(b.height));
+  }
+  size_t both = 0, either = 0;
+  for (size_t i = 0; i < a.data.size(); ++i) {
+    const bool x = a.data[i] != 0, y = b.data[i] != 0;
+    both += x && y;
+    either += x || y;
+  }
+  return either == 0 ? 1.0 : static_cast<double>(both) / static_cast<double>(either);
+}
+
+}  // namespace sagat::rendering
