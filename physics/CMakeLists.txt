@@ -1,1 +1,12 @@
-# physics
+sagat_add_module(physics
+  SOURCES
+    geometry.cc
+    internal/grasp_constraints.cc
+    liquid.cc
+    settings.cc
+    shapes.cc
+    world.cc
+  PUBLIC_DEPS sagat::common
+  PRIVATE_DEPS PkgConfig::BULLET)
+# Bullet's inline headers trip GCC's flow analysis (btVector4 in btConvexHull), not our code.
+target_compile_options(sagat_physics PRIVATE -Wno-maybe-uninitialized)

@@ -1,0 +1,55 @@
+#pragma once
+/// @file
+/// Liquid bookkeeping: where particles start and where each one is at every frame.
+
+#include <array>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/pose.h"
+#include "physics/geometry.h"
+
+namespace sagat::physics {
+
+/// Lattice points for `count` particles of `radius` inside a cavity, filled from the floor
+/// up, each at least radius + gap from the cavity's boundary; jittered by up to `jitter` (m)
+/// from `rng`. Positions are in the object frame.
+/// @throws InputError if the cavity is empty or cannot hold `count` particles below its rim.
+std::vector<Eigen::Vector3d> SpawnInCavity(const Cavity& cavity, int count, double radius,
+                                           double gap, double jitter, std::mt19937_64* rng);
+
+/// Where a particle is.
+enum class ParticleFate : uint8_t {
+  kInSource = 0,     ///< in the held container's cavity
+  kInTarget = 1,     ///< in the target receptacle's cavity
+  kSpilledTable = 2, ///< on the table (resting low, outside both)
+  kSpilledFloor = 3, ///< fell below the table top
+  kInFlight = 4,     ///< anywhere else: falling, or resting on the gripper or a rim
+};
+inline constexpr int kNumParticleFates = 5;
+const char* FateName(ParticleFate fate);
+
+using FateCounts = std::array<int, kNumParticleFates>;
+
+/// The scene regions that decide fates.
+struct FateRegions {
+  const Cavity* source = nullptr;  ///< in the source object's frame
+  Pose X_WSource = Pose::Identity();
+  const Cavity* target = nullptr;  ///< Nullable: no target
+  Pose X_WTarget = Pose::Identity();
+  double table_top_z = 0;          ///< world z of the table top (m)
+  Eigen::AlignedBox2d table_xy;    ///< the table's extent in world x, y
+  double resting_height = 0.012;   ///< above the table top, a particle counts as on it (m)
+  double rim_tolerance = 0.004;    ///< a particle up to this far above a rim is still inside (m)
+};
+
+/// Classifies each particle; @param[out] fates resized to p_W.size(). Returns the counts,
+/// which always sum to the number of particles.
+FateCounts ClassifyParticles(const std::vector<Eigen::Vector3d>& p_W, const FateRegions& regions,
+                             std::vector<ParticleFate>* fates);
+
+}  // namespace sagat::physics

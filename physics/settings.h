@@ -1,0 +1,41 @@
+#pragma once
+/// @file
+/// Physics settings that change outcomes: every record stores the ones it ran with.
+
+#include <string>
+
+namespace sagat::physics {
+
+/// Bullet settings for a rollout. Changing any of them changes pour outcomes, so they are
+/// pinned here and recorded with every result. Defaults are the measured ones of the README's
+/// physical model.
+struct PhysicsSettings {
+  double time_step = 1.0 / 240.0;        ///< fixed step h (s); 240 Hz keeps v·h below r
+  int solver_iterations = 10;            ///< sequential-impulse iterations per step
+  double gravity = 9.81;                 ///< m/s², along −z
+  double collision_margin = 1e-3;        ///< margin of every collision shape (m)
+  double contact_breaking_threshold = 2e-3;  ///< absolute, process-wide (m)
+  double broadphase_margin = 2e-3;       ///< DBVT margin, process-wide (m)
+  bool particle_ccd = true;              ///< continuous collision for liquid particles
+  double max_speed = 30.0;               ///< a body faster than this (m/s) is unstable
+  double world_half_extent = 3.0;        ///< broadphase bounds, ±(m) around the origin
+
+  /// @return false and an explanation if a value is out of range.
+  bool IsValid(std::string* error) const;
+};
+
+/// Sets Bullet's process-wide globals (contact breaking threshold, broadphase margin,
+/// deactivation time) to the values of `settings`, once per process, before any world exists.
+/// Thread-safe; later calls with other values are refused (SAGAT_DEMAND): the globals cannot
+/// differ between concurrent rollouts.
+void InitializeBulletGlobals(const PhysicsSettings& settings = {});
+
+/// The current values of Bullet's globals, for tests and records.
+struct BulletGlobals {
+  double contact_breaking_threshold;
+  double broadphase_margin;
+  double deactivation_time;
+};
+BulletGlobals ReadBulletGlobals();
+
+}  // namespace sagat::physics

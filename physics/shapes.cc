@@ -1,0 +1,88 @@
+#include "physics/shapes.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "common/error.h"
+
+namespace sagat::physics {
+
+bool CupParams::IsValid(std::string* error) const {
+  std::ostringstream s;
+  if (!(bottom_radius > 0) || !(top_radius > 0) || !(height > 0)) s << "radii and height must be positive";
+  else if (!(wall > 0) || !(base > 0)) s << "wall and base thickness must be positive";
+  else if (wall >= std::min(bottom_radius, top_radius)) s << "wall (" << wall << ") must be thinner than the radius";
+  else if (base >= height) s << "base (" << base << ") must be thinner than the height (" << height << ")";
+  else if (has_handle && !(handle.reach > 0 && handle.z_high > handle.z_low && handle.thickness > 0 && handle.width > 0)) s << "handle: need reach > 0, z_high > z_low, positive thickness and width";
+  else if (has_handle && handle.z_high > height) s << "handle: z_high (" << handle.z_high << ") above the rim (" << height << ")";
+  else if (has_stem && !(stem.height > 0 && stem.radius > 0 && stem.foot_radius > stem.radius && stem.foot_thickness > 0)) s << "stem: need positive height, radius < foot_radius, positive foot thickness";
+  else if (has_bar && !(bar_length > 0 && bar_width > 0 && bar_thickness > 0)) s << "bar: dimensions must be positive";
+  if (error) *error = s.str();
+  return s.str().empty();
+}
+
+ObjectGeometry BuildCup(const CupParams& p, const std::string& what, const RevolveOptions& options) {
+  std::string error;
+  if (!p.IsValid(&error)) ThrowInputError(what, "shape", error);
+  const double z0 = p.has_stem ? p.stem.height : 0.0;  // height of the cup's base
+  std::vector<WallSegment> walls;
+  std::vector<BoxPiece> boxes;
+  // wall mid-line; the slant widens the horizontal wall thickness by 1 / cos(α)
+  const double slant = std::atan2(p.top_radius - p.bottom_radius, p.height);
+  const double half_horizontal = 0.5 * p.wall / std::cos(slant);
+  // the wall stands on the base, so that only the base's few wedges touch the table
+  const Eigen::Vector2d wall_a(p.bottom_radius - half_horizontal - 0.5 * p.base * std::tan(slant),
+                               z0 + 0.5 * p.base);
+  const Eigen::Vector2d wall_b(p.top_radius - half_horizontal, z0 + p.height);
+  walls.push_back({wall_a, wall_b, p.wall});
+  // base disc, reaching under the wall
+  walls.push_back({Eigen::Vector2d(0, z0 + 0.5 * p.base),
+                   Eigen::Vector2d(p.bottom_radius - 0.5 * half_horizontal, z0 + 0.5 * p.base), p.base});
+  if (p.has_stem) {
+    walls.push_back({Eigen::Vector2d(0, 0.5 * p.stem.foot_thickness),
+                     Eigen::Vector2d(p.stem.foot_radius, 0.5 * p.stem.foot_thickness),
+                     p.stem.foot_thickness});
+    // the stem as a thin disc-stack is poor; a square bar of the same area is enough
+    BoxPiece stem;
+    const double half = 0.5 * std::sqrt(M_PI) * p.stem.radius;
+    stem.X_OB.translation() = Eigen::Vector3d(0, 0, 0.5 * (p.stem.height + p.stem.foot_thickness));
+    stem.half_extents = Eigen::Vector3d(half, half, 0.5 * (p.stem.height - p.stem.foot_thickness) + 0.001);
+    boxes.push_back(stem);
+  }
+  auto outer_radius_at = [&](double z) {
+    return p.bottom_radius + (p.top_radius - p.bottom_radius) * (z - z0) / p.height;
+  };
+  if (p.has_handle) {
+    const HandleParams& h = p.handle;
+    const double t = h.thickness;
+    for (const double z : {z0 + h.z_low, z0 + h.z_high}) {
+      // an arm from inside the wall to the grip
+      const double r_wall = outer_radius_at(z) - 0.5 * p.wall;
+      const double x_grip = outer_radius_at(z) + h.reach;
+      BoxPiece arm;
+      arm.X_OB.translation() = Eigen::Vector3d(0.5 * (r_wall + x_grip), 0, z);
+      arm.half_extents = Eigen::Vector3d(0.5 * (x_grip - r_wall), 0.5 * h.width, 0.5 * t);
+      boxes.push_back(arm);
+    }
+    const double x_grip = 0.5 * (outer_radius_at(z0 + h.z_low) + outer_radius_at(z0 + h.z_high)) + h.reach;
+    BoxPiece grip;
+    grip.X_OB.translation() = Eigen::Vector3d(x_grip, 0, z0 + 0.5 * (h.z_low + h.z_high));
+    grip.half_extents = Eigen::Vector3d(0.5 * t, 0.5 * h.width, 0.5 * (h.z_high - h.z_low + t));
+    boxes.push_back(grip);
+  }
+  if (p.has_bar) {
+    const double z = z0 + p.height - 0.5 * p.bar_thickness;
+    const double r = p.top_radius - 0.5 * p.wall;
+    BoxPiece bar;
+    bar.X_OB.translation() = Eigen::Vector3d(r + 0.5 * p.bar_length, 0, z);
+    bar.half_extents = Eigen::Vector3d(0.5 * p.bar_length, 0.5 * p.bar_width, 0.5 * p.bar_thickness);
+    boxes.push_back(bar);
+  }
+  // cavity: from the top of the base to the rim, inside the wall
+  std::vector<double> cavity_z = {z0 + p.base, z0 + p.height};
+  std::vector<double> cavity_r;
+  for (const double z : cavity_z) cavity_r.push_back(outer_radius_at(z) - 2 * half_horizontal);
+  return BuildRevolvedObject(walls, boxes, cavity_z, cavity_r, options);
+}
+
+}  // namespace sagat::physics

@@ -1,0 +1,144 @@
+#pragma once
+/// @file
+/// One Bullet world per rollout: table and floor, a target receptacle, one dynamic object, a
+/// friction-limited parallel-jaw gripper and liquid particles. Public types are Eigen and sagat
+/// only.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/pose.h"
+#include "physics/geometry.h"
+#include "physics/settings.h"
+
+namespace sagat::physics {
+
+/// A dynamic rigid object: boxes in its object frame O and its mass properties in O.
+struct RigidBodyDesc {
+  std::vector<BoxPiece> collision;
+  RigidMassProperties mass;
+  double friction = 0.8;      ///< Coulomb μ (Bullet multiplies the two bodies' values)
+  double restitution = 0.05;
+};
+
+/// The parallel-jaw gripper. Its frame E has its origin at the grasp centre between the pads,
+/// z the approach direction (from the palm towards the object), y the closing axis (pads at
+/// ±y) and x = y × z.
+///
+/// Grasp model (friction-limited, never welded). The palm is kinematic and follows X_WE(t).
+/// Each pad is a dynamic box on a slider along ±y, closed by a motor whose force saturates at
+/// the grip force F; a rack-and-pinion row keeps the pads symmetric about the centre. The pads
+/// are frictionless: they carry only the normal load. Friction lives in a palm–object joint
+/// without a normal row whose limits follow the pads' normal impulse N of the previous step
+/// (held over one-step dropouts by a ×0.85 decay):
+///   |f_t| ≤ μ N (two tangential rows),  |τ_y| ≤ μ N r_t (torsion),  |τ_x|, |τ_z| ≤ μ N s,
+/// with r_t the torsion radius and s half the current opening. Each row pulls back its error
+/// with ERP 0.2; errors beyond 0.3 mm or 0.005 rad drag the anchor, and that drag is the slip.
+/// With no contact N = 0 and the object falls.
+struct GripperParams {
+  double grip_force = 60.0;        ///< F, the motor force limit per pad (N)
+  double friction = 0.8;           ///< μ between pads and object
+  double max_opening = 0.09;       ///< largest distance between the pad faces (m)
+  double close_speed = 0.1;        ///< closing speed of each pad (m/s)
+  Eigen::Vector3d pad_size{0.02, 0.01, 0.02};  ///< pad box along x, y (thickness), z (m)
+  double pad_mass = 0.2;           ///< kg; lighter pads act like soft joints
+  double torsion_radius = 0.005;   ///< r_t (m)
+  double slip_distance = 0.3e-3;   ///< error beyond which the anchor is dragged (m)
+  double slip_angle = 0.005;       ///< rad
+  double erp = 0.2;                ///< error reduction per step of the friction rows
+
+  bool IsValid(std::string* error) const;
+};
+
+/// Liquid proxy particles: spheres with the density of water.
+struct LiquidParams {
+  double radius = 0.004;       ///< m
+  double density = 1000.0;     ///< kg/m³
+  double friction = 0.1;
+  double restitution = 0.05;
+  double linear_damping = 0.05;
+  double angular_damping = 0.1;
+  double rolling_friction = 0.0;
+
+  double particle_mass() const;
+  bool IsValid(std::string* error) const;
+};
+
+/// What the grasp is doing after the last step.
+struct GraspState {
+  double normal_force = 0;        ///< N1 + N2 of the last step (N)
+  double limit_force = 0;         ///< the held N the friction limits used (N)
+  double opening = 0;             ///< distance between the pad faces (m)
+  double slip_distance = 0;       ///< accumulated anchor drag (m)
+  double slip_angle = 0;          ///< accumulated anchor drag (rad)
+  bool in_contact = false;        ///< a pad touches the object
+};
+
+/// Poses and sizes of the gripper's boxes, for pictures.
+struct GripperGeometry {
+  Pose X_W_palm;
+  Eigen::Vector3d palm_half_extents;
+  Pose X_W_pad[2];
+  Eigen::Vector3d pad_half_extents;
+};
+
+/// A Bullet world for one rollout. Owns every Bullet object. Not thread-safe: one world per
+/// thread at a time; separate worlds may run concurrently (Bullet's globals are set once by
+/// InitializeBulletGlobals before the first world). Bodies must be added in a canonical order
+/// (static bodies, object, particles, gripper) for reproducible results: the same calls in the
+/// same order with the same seed give bit-identical states.
+class World {
+ public:
+  /// @throws InputError if the settings are invalid.
+  World(const PhysicsSettings& settings, uint64_t seed);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  /// A static box (the table, the floor), pose of its centre in the world.
+  void AddStaticBox(const BoxPiece& box_W, double friction);
+  /// A static body made of boxes in its own frame S placed at X_WS (the target receptacle).
+  void AddStaticBody(const std::vector<BoxPiece>& collision, const Pose& X_WS, double friction);
+  /// The dynamic object at X_WO. Only one object per world. @throws InputError on bad mass.
+  void AddObject(const RigidBodyDesc& object, const Pose& X_WO);
+  /// Liquid particles at the given world positions.
+  void AddParticles(const std::vector<Eigen::Vector3d>& p_W, const LiquidParams& liquid);
+  /// The gripper at X_WE with the pads `initial_opening` apart (m), closing from then on.
+  /// @throws InputError on invalid parameters.
+  void AddGripper(const GripperParams& gripper, const Pose& X_WE, double initial_opening);
+
+  /// Sets where the palm will be at the end of the next step (kinematic target).
+  void SetGripperTarget(const Pose& X_WE);
+  /// Advances one fixed step.
+  void Step();
+
+  double time() const;
+  int num_steps() const;
+  bool has_object() const;
+  bool has_gripper() const;
+
+  Pose object_pose() const;  ///< X_WO
+  Eigen::Vector3d object_linear_velocity() const;
+  Pose gripper_pose() const;  ///< X_WE
+  GripperGeometry gripper_geometry() const;
+  GraspState grasp_state() const;
+  int num_particles() const;
+  /// World positions of every particle, in insertion order. @param[out] p_W resized.
+  void GetParticlePositions(std::vector<Eigen::Vector3d>* p_W) const;
+
+  /// False with a reason if any body is non-finite or faster than settings.max_speed.
+  bool CheckStable(std::string* reason) const;
+
+  /// Number of overlapping broadphase pairs (a cost diagnostic).
+  int num_broadphase_pairs() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sagat::physics
