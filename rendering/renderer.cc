@@ -12,7 +12,6 @@
 #include <vector>
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/glext.h>
 #include <GL/osmesa.h>
 #include <opencv2/core.hpp>
 
