@@ -1,0 +1,100 @@
+#include "dmp/dmp_policy.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "common/error.h"
+#include "dmp/internal/basis.h"
+
+namespace sagat::dmp {
+namespace {
+
+void CheckGains(const DmpGains& gains) {
+  std::string error;
+  if (!gains.IsValid(&error)) ThrowInputError("", "parameters", error);
+}
+
+void CheckUnit(const Eigen::Quaterniond& q, const std::string& field) {
+  // throws InputError naming the field if not finite or not unit within the tolerance
+  CheckedUnitQuaternion(q, field);
+}
+
+}  // namespace
+
+const char* DmpKindName(DmpKind kind) {
+  return kind == DmpKind::kDiscrete ? "discrete" : "rhythmic";
+}
+
+bool DmpGains::IsValid(std::string* error) const {
+  std::ostringstream why;
+  auto positive = [&](double v, const char* name) {
+    if (!(std::isfinite(v) && v > 0)) why << name << " = " << v << " must be finite and > 0; ";
+  };
+  positive(alpha_z, "alpha_z");
+  positive(beta_z, "beta_z");
+  positive(alpha_g, "alpha_g");
+  positive(alpha_x, "alpha_x");
+  if (why.str().empty()) return true;
+  if (error != nullptr) *error = why.str().substr(0, why.str().size() - 2);
+  return false;
+}
+
+bool operator==(const DemoProvenance& a, const DemoProvenance& b) {
+  return a.path == b.path && a.checksum == b.checksum && a.num_samples == b.num_samples &&
+         a.duration == b.duration;
+}
+
+bool operator==(const DmpPolicySpec& a, const DmpPolicySpec& b) {
+  return a.kind == b.kind && a.gains.alpha_z == b.gains.alpha_z &&
+         a.gains.beta_z == b.gains.beta_z && a.gains.alpha_g == b.gains.alpha_g &&
+         a.gains.alpha_x == b.gains.alpha_x && a.tau == b.tau && a.basis_width == b.basis_width &&
+         a.p_start == b.p_start && a.q_start.coeffs() == b.q_start.coeffs() &&
+         a.p_goal == b.p_goal && a.q_goal.coeffs() == b.q_goal.coeffs() &&
+         a.amplitude == b.amplitude && a.weights.rows() == b.weights.rows() &&
+         a.weights.cols() == b.weights.cols() && a.weights == b.weights && a.demo == b.demo &&
+         a.ridge == b.ridge && a.smoothing_half_window == b.smoothing_half_window &&
+         a.smoothing_degree == b.smoothing_degree;
+}
+
+DmpPolicy::DmpPolicy(DmpPolicySpec spec) : spec_(std::move(spec)) {
+  CheckGains(spec_.gains);
+  SAGAT_THROW_UNLESS(std::isfinite(spec_.tau) && spec_.tau > 0, spec_.tau);
+  SAGAT_THROW_UNLESS(std::isfinite(spec_.basis_width) && spec_.basis_width > 0, spec_.basis_width);
+  SAGAT_THROW_UNLESS(spec_.weights.rows() == 6, spec_.weights.rows());
+  SAGAT_THROW_UNLESS(spec_.weights.cols() >= 2, spec_.weights.cols());
+  SAGAT_THROW_UNLESS(spec_.weights.allFinite(), "non-finite weights");
+  SAGAT_THROW_UNLESS(spec_.amplitude.allFinite() && (spec_.amplitude.array() > 0).all(),
+                     spec_.amplitude.transpose());
+  SAGAT_THROW_UNLESS(spec_.p_start.allFinite(), spec_.p_start.transpose());
+  SAGAT_THROW_UNLESS(spec_.p_goal.allFinite(), spec_.p_goal.transpose());
+  CheckUnit(spec_.q_start, "start orientation");
+  CheckUnit(spec_.q_goal, "goal orientation");
+}
+
+double DmpPolicy::demo_time_scale() const {
+  return spec_.kind == DmpKind::kDiscrete ? spec_.tau : 2.0 * M_PI * spec_.tau;
+}
+
+Eigen::Matrix<double, 6, 1> DmpPolicy::CalcForcing(double phase) const {
+  const Eigen::MatrixXd& w = spec_.weights;
+  Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero();
+  const double factor =
+      internal::VisitBasis(spec_.kind, num_basis(), spec_.basis_width, spec_.gains.alpha_x, phase,
+                           [&](int i, double psi) { sum += psi * w.col(i); });
+  return factor * spec_.amplitude.cwiseProduct(sum);
+}
+
+Pose DefaultGoal(const DmpPolicy& policy, const Pose& X_WE_start) {
+  const DmpPolicySpec& s = policy.spec();
+  const Eigen::Quaterniond q_start(X_WE_start.rotation());
+  const Eigen::Quaterniond q_rel = s.q_goal * s.q_start.conjugate();
+  return MakePose(X_WE_start.translation() + (s.p_goal - s.p_start), q_rel * q_start);
+}
+
+Pose ApplyOffset(const Pose& X_WG, const Pose& X_offset) {
+  const Eigen::Quaterniond q(X_WG.rotation());
+  const Eigen::Quaterniond dq(X_offset.rotation());
+  return MakePose(X_WG.translation() + X_offset.translation(), dq * q);
+}
+
+}  // namespace sagat::dmp

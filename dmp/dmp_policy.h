@@ -1,0 +1,141 @@
+#pragma once
+/// @file
+/// Task policies as dynamic movement primitives (DMPs) on the end-effector pose X_WE:
+/// 3-D position plus unit-quaternion orientation, with one shared canonical phase.
+
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "common/pose.h"
+
+namespace sagat::dmp {
+
+/// The two kinds of movement primitive.
+enum class DmpKind {
+  kDiscrete,  ///< point-to-point motion from a start to a goal (lift, tilt, pour, return)
+  kRhythmic,  ///< periodic motion about an anchor pose (shaking)
+};
+
+/// "discrete" or "rhythmic".
+const char* DmpKindName(DmpKind kind);
+
+/// Gains of the transformation, goal and canonical systems (dimensionless; time enters
+/// through τ). The defaults are critically damped; a goal displaced by 30 cm and 90° is
+/// reached within ~0.01 mm and ~0.005° at t = τ (the orientation part is not linear, and a
+/// stiffer spring than the usual α_z = 25 shrinks its cross-coupling residual 20-fold).
+struct DmpGains {
+  double alpha_z = 40.0;  ///< spring-damper gain α_z
+  double beta_z = 10.0;   ///< spring gain β_z (α_z / 4: critically damped)
+  double alpha_g = 12.5;  ///< goal (and amplitude) filter gain α_g
+  double alpha_x = 4.0;   ///< canonical decay α_x (discrete only): x(τ) = exp(−α_x) ≈ 0.018
+
+  /// True if every gain is finite and positive; otherwise says why in *error (nullable).
+  bool IsValid(std::string* error) const;
+};
+
+/// Where a policy's demonstration came from.
+struct DemoProvenance {
+  std::string path;      ///< demonstration file as given ("" if fitted from memory)
+  std::string checksum;  ///< "fnv1a64:<16 hex digits>" of the file's bytes ("" if none)
+  int num_samples = 0;   ///< rows used
+  double duration = 0;   ///< s, last minus first time stamp
+};
+
+/// Everything that defines a fitted policy; plain data, validated by DmpPolicy.
+struct DmpPolicySpec {
+  DmpKind kind = DmpKind::kDiscrete;
+  DmpGains gains;
+  /// Discrete: demonstration duration τ_d (s). Rhythmic: period / (2π) (s per radian).
+  double tau = 1.0;
+  /// Basis width: standard deviation of each Gaussian over the spacing of the centres.
+  double basis_width = 1.0;
+  /// Pose at the first demonstration sample, in the world frame W.
+  Eigen::Vector3d p_start = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_start = Eigen::Quaterniond::Identity();
+  /// Discrete: pose at the last sample (the goal). Rhythmic: the anchor (mean pose) of the
+  /// oscillation.
+  Eigen::Vector3d p_goal = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_goal = Eigen::Quaterniond::Identity();
+  /// Forcing amplitudes a (rows x y z in m, rx ry rz in rad): the demonstration's range per
+  /// dimension, floored at 1e-3. Fixed at fitting time; never recomputed from (g − y0).
+  Eigen::Matrix<double, 6, 1> amplitude = Eigen::Matrix<double, 6, 1>::Ones();
+  /// Dimensionless weights (6 × N): rows x y z rx ry rz, one column per basis function.
+  Eigen::MatrixXd weights;
+  DemoProvenance demo;
+  /// Fitting settings, recorded for provenance.
+  double ridge = 0;
+  int smoothing_half_window = 0;
+  int smoothing_degree = 0;
+};
+
+/// Exact (bitwise) equality of every field.
+bool operator==(const DemoProvenance& a, const DemoProvenance& b);
+bool operator==(const DmpPolicySpec& a, const DmpPolicySpec& b);
+
+/// A fitted pose DMP. Immutable value type (copyable and movable); it holds no scratch, so
+/// one policy may be shared read-only by any number of threads.
+///
+/// **Discrete transformation system** (positions y ∈ ℝ³ in W, orientation q a unit
+/// quaternion, world-frame angular velocity ω; τ the duration; z = τ ẏ, η = τ ω):
+///
+///     τ ż  = α_z (β_z (g − y) − z) + f_p(x)            τ ẏ = z
+///     τ η̇  = α_z (β_z Log(q_g ⊗ q̄) − η) + f_o(x)       τ q̇ = ½ η ⊗ q
+///     τ ẋ  = −α_x x,  x(0) = 1                            (canonical phase, shared)
+///     τ ġ  = α_g (g* − g),  g(0) = y0                     (delayed goal, position)
+///     τ ω_g = α_g Log(q_g* ⊗ q̄_g),  q_g(0) = q0           (delayed goal, orientation)
+///     f(x) = r · a ⊙ x Σ_i w_i ψ_i(u) / Σ_i ψ_i(u),  u = −ln(x)/α_x ∈ [0, 1] on [0, τ]
+///     ψ_i(u) = exp(−(u − c_i)² / (2σ²)),  c_i = i/(N−1),  σ = basis_width/(N−1)
+///
+/// The normalising sum Σ ψ_i also holds three zero-weight Gaussians continuing the centres
+/// past u = 1, so the forcing fades out within ~0.1 τ after τ and the motion settles at the
+/// goal instead of following the last weight.
+/// Log is the rotation vector of the shortest rotation (Ude et al. 2014 use 2 log q).
+/// The forcing term is scaled by the fixed amplitude a taken from the demonstration, not by
+/// (g − y0) as in Ijspeert et al. 2013: it stays finite when the goal equals the start, keeps
+/// the demonstrated shape there, and new goals are reached through the spring. The goal
+/// filter starts at the start pose, so a displaced goal pulls the motion smoothly from rest
+/// (no acceleration jump), and goals changed during execution are filtered the same way.
+/// r (amplitude scale, default 1) is constant for the discrete DMP.
+///
+/// **Rhythmic**: same transformation system about an anchor g (filtered the same way), with
+/// phase φ, τ φ̇ = 1 (τ = period/2π, divided by the frequency scale), no gating, von Mises
+/// basis ψ_i(φ) = exp(h (cos(φ − c_i) − 1)), c_i = 2π i/N, h = 1/(basis_width · 2π/N)², and
+/// the amplitude r filtered from 0 to the requested scale: τ ṙ = α_g (r* − r).
+///
+/// Orientation is integrated as a rotation vector φ with q = Exp(φ) ⊗ q_ref, τ φ̇ =
+/// J_l(φ)⁻¹ η, so q is unit by construction (the chart is re-anchored at q when |φ| > 3).
+class DmpPolicy {
+ public:
+  /// @throws InputError if the spec is inconsistent (sizes, non-finite values, gains, a
+  ///   non-unit quaternion beyond kQuaternionNormTolerance).
+  explicit DmpPolicy(DmpPolicySpec spec);
+
+  const DmpPolicySpec& spec() const { return spec_; }
+  DmpKind kind() const { return spec_.kind; }
+  int num_basis() const { return static_cast<int>(spec_.weights.cols()); }
+  /// Demonstration start pose X_WE(0).
+  Pose start_pose() const { return MakePose(spec_.p_start, spec_.q_start); }
+  /// Discrete: demonstration goal pose; rhythmic: anchor pose.
+  Pose goal_pose() const { return MakePose(spec_.p_goal, spec_.q_goal); }
+  /// Discrete: the demonstration's duration (s). Rhythmic: its period (s).
+  double demo_time_scale() const;
+
+  /// The forcing term f / r (rows: x y z in m, rx ry rz in rad) at canonical phase `phase`
+  /// (discrete: x ∈ (0, 1]; rhythmic: φ in rad).
+  Eigen::Matrix<double, 6, 1> CalcForcing(double phase) const;
+
+ private:
+  DmpPolicySpec spec_;
+};
+
+/// The default goal for a new start: the start moved by the demonstration's own start-to-goal
+/// motion (position added in W, rotation premultiplied in W). For the demonstration's start
+/// it is the demonstration's goal; for a rhythmic policy it is the anchor moved likewise.
+Pose DefaultGoal(const DmpPolicy& policy, const Pose& X_WE_start);
+
+/// Applies a goal offset: position added in W, rotation premultiplied in W.
+Pose ApplyOffset(const Pose& X_WG, const Pose& X_offset);
+
+}  // namespace sagat::dmp

@@ -1,0 +1,309 @@
+#include "dmp/generate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+#include "common/error.h"
+#include "dmp/internal/cvode_integrator.h"
+#include "dmp/internal/so3.h"
+
+namespace sagat::dmp {
+namespace {
+
+using internal::ExpRotation;
+using internal::InverseLeftJacobianTimes;
+using internal::LogRotation;
+using Vector20d = Eigen::Matrix<double, 20, 1>;
+
+// state layout
+constexpr int kPhase = 0;  // x (discrete) or φ (rhythmic)
+constexpr int kY = 1;      // position y (m)
+constexpr int kZ = 4;      // z = τ ẏ (m)
+constexpr int kG = 7;      // filtered position goal g (m)
+constexpr int kPhi = 10;   // rotation vector of q ⊗ q_ref⁻¹ (rad)
+constexpr int kEta = 13;   // η = τ ω (rad)
+constexpr int kPhiG = 16;  // rotation vector of q_g ⊗ q_ref⁻¹ (rad)
+constexpr int kR = 19;     // forcing amplitude scale r
+constexpr int kStateSize = 20;
+// re-anchor the orientation chart beyond this rotation-vector norm (rad; singular at 2π)
+constexpr double kChartLimit = 3.0;
+
+// The per-rollout part of the dynamics: the goal in force and the chart reference change
+// during one rollout; the policy is only read.
+struct Dynamics {
+  const DmpPolicy* policy = nullptr;
+  double tau = 1;
+  double amplitude_target = 1;
+  Eigen::Vector3d p_goal_target = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_goal_target = Eigen::Quaterniond::Identity();
+  Eigen::Quaterniond q_ref = Eigen::Quaterniond::Identity();
+
+  template <typename In, typename Out>
+  void Calc(const In& s, Out&& ds) const {
+    const DmpPolicySpec& spec = policy->spec();
+    const DmpGains& k = spec.gains;
+    const double inv_tau = 1.0 / tau;
+    const bool discrete = spec.kind == DmpKind::kDiscrete;
+    // canonical phase
+    ds[kPhase] = discrete ? -k.alpha_x * s[kPhase] * inv_tau : inv_tau;
+    const Eigen::Matrix<double, 6, 1> f = s[kR] * policy->CalcForcing(s[kPhase]);
+    // position: spring-damper towards the filtered goal, plus forcing
+    const Eigen::Vector3d y = s.template segment<3>(kY);
+    const Eigen::Vector3d z = s.template segment<3>(kZ);
+    const Eigen::Vector3d g = s.template segment<3>(kG);
+    ds.template segment<3>(kY) = z * inv_tau;
+    ds.template segment<3>(kZ) = (k.alpha_z * (k.beta_z * (g - y) - z) + f.head<3>()) * inv_tau;
+    ds.template segment<3>(kG) = k.alpha_g * (p_goal_target - g) * inv_tau;
+    // orientation in the chart q = Exp(φ) q_ref: unit by construction
+    const Eigen::Vector3d phi = s.template segment<3>(kPhi);
+    const Eigen::Vector3d eta = s.template segment<3>(kEta);
+    const Eigen::Vector3d phi_g = s.template segment<3>(kPhiG);
+    const Eigen::Quaterniond q = ExpRotation(phi) * q_ref;
+    const Eigen::Quaterniond q_g = ExpRotation(phi_g) * q_ref;
+    const Eigen::Vector3d e_o = LogRotation(q_g * q.conjugate());
+    ds.template segment<3>(kPhi) = InverseLeftJacobianTimes(phi, eta) * inv_tau;
+    ds.template segment<3>(kEta) = (k.alpha_z * (k.beta_z * e_o - eta) + f.tail<3>()) * inv_tau;
+    const Eigen::Vector3d w_g = k.alpha_g * LogRotation(q_goal_target * q_g.conjugate());
+    ds.template segment<3>(kPhiG) = InverseLeftJacobianTimes(phi_g, w_g) * inv_tau;
+    // amplitude filter (rhythmic); constant for discrete
+    ds[kR] = discrete ? 0.0 : k.alpha_g * (amplitude_target - s[kR]) * inv_tau;
+  }
+};
+
+// Fixed-step classical RK4 over [t0, t1] in n equal steps.
+void IntegrateRk4(const Dynamics& dynamics, double t0, double t1, double max_step, Vector20d* state,
+                  long* num_steps, long* num_rhs) {
+  const double span = t1 - t0;
+  const long n = std::max(1L, static_cast<long>(std::ceil(span / max_step - 1e-9)));
+  const double h = span / n;
+  Vector20d k1, k2, k3, k4;
+  Vector20d& s = *state;
+  for (long i = 0; i < n; ++i) {
+    dynamics.Calc(s, k1);
+    dynamics.Calc(Vector20d(s + 0.5 * h * k1), k2);
+    dynamics.Calc(Vector20d(s + 0.5 * h * k2), k3);
+    dynamics.Calc(Vector20d(s + h * k3), k4);
+    s += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  *num_steps += n;
+  *num_rhs += 4 * n;
+}
+
+std::string Why(const std::ostringstream& s) { return s.str(); }
+
+}  // namespace
+
+std::vector<double> OutputTimes(double duration, double rate) {
+  std::vector<double> times;
+  const long n = static_cast<long>(std::floor(duration * rate + 1e-9));
+  times.reserve(n + 2);
+  for (long k = 0; k <= n; ++k) times.push_back(k / rate);
+  // end exactly at the duration; merge a last grid point closer than 1e-9 s
+  if (duration - times.back() > 1e-9) {
+    times.push_back(duration);
+  } else {
+    times.back() = duration;
+  }
+  return times;
+}
+
+bool GenerateOptions::IsValid(std::string* error) const {
+  std::ostringstream why;
+  auto finite_positive = [&](double v, const char* name) {
+    if (!(std::isfinite(v) && v > 0)) why << name << " = " << v << " must be finite and > 0; ";
+  };
+  if (!(std::isfinite(duration) && duration >= 0)) {
+    why << "duration = " << duration << " must be finite and >= 0; ";
+  }
+  if (output_times.empty()) {
+    finite_positive(rate, "rate");
+    if (std::isfinite(rate) && std::isfinite(duration) && duration * rate > 1e7) {
+      why << "duration * rate = " << duration * rate << " exceeds 1e7 samples; ";
+    }
+  } else {
+    if (output_times.size() < 2) why << "output_times needs at least 2 times; ";
+    if (!(std::isfinite(output_times.front()) && output_times.front() >= 0)) {
+      why << "output_times[0] = " << output_times.front() << " must be >= 0; ";
+    }
+    for (size_t i = 1; i < output_times.size(); ++i) {
+      if (!(std::isfinite(output_times[i]) && output_times[i] > output_times[i - 1])) {
+        why << "output_times must increase strictly (index " << i << "); ";
+        break;
+      }
+    }
+  }
+  finite_positive(frequency_scale, "frequency_scale");
+  if (!(std::isfinite(amplitude_scale) && amplitude_scale >= 0)) {
+    why << "amplitude_scale = " << amplitude_scale << " must be finite and >= 0; ";
+  }
+  double previous = 0;
+  for (size_t i = 0; i < goal_changes.size(); ++i) {
+    const GoalChange& c = goal_changes[i];
+    if (!(std::isfinite(c.time) && c.time > previous)) {
+      why << "goal_changes[" << i << "].time = " << c.time
+          << " must be finite, > 0 and increasing; ";
+    }
+    if (!c.X_WG.matrix().allFinite()) why << "goal_changes[" << i << "] pose is not finite; ";
+    previous = c.time;
+  }
+  finite_positive(rtol, "rtol");
+  finite_positive(atol, "atol");
+  if (max_num_steps <= 0) why << "max_num_steps = " << max_num_steps << " must be > 0; ";
+  finite_positive(rk4_max_step, "rk4_max_step");
+  const std::string text = Why(why);
+  if (text.empty()) return true;
+  if (error != nullptr) *error = text.substr(0, text.size() - 2);
+  return false;
+}
+
+DmpRollout GenerateRollout(const DmpPolicy& policy, const Pose& X_WE_start, const Pose& X_WG,
+                           const GenerateOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) ThrowInputError("", "generate options", error);
+  SAGAT_THROW_UNLESS(X_WE_start.matrix().allFinite(), "start pose not finite");
+  SAGAT_THROW_UNLESS(X_WG.matrix().allFinite(), "goal pose not finite");
+  const DmpPolicySpec& spec = policy.spec();
+  const bool discrete = spec.kind == DmpKind::kDiscrete;
+  if (discrete && options.frequency_scale != 1.0) {
+    ThrowInputError("", "frequency_scale",
+                    "only rhythmic policies take a frequency scale; set the duration instead");
+  }
+
+  // resolve the duration, τ and the output times
+  DmpRollout out;
+  out.integrator = options.integrator;
+  double duration = options.duration;
+  if (duration == 0) {
+    duration = discrete
+                   ? spec.tau
+                   : (spec.demo.duration > 0 ? spec.demo.duration : 3 * policy.demo_time_scale());
+  }
+  out.duration = duration;
+  out.tau = discrete ? duration : spec.tau / options.frequency_scale;
+  const std::vector<double> times =
+      options.output_times.empty() ? OutputTimes(duration, options.rate) : options.output_times;
+
+  // initial state: at rest at the start, goal filter at the start
+  Dynamics dynamics;
+  dynamics.policy = &policy;
+  dynamics.tau = out.tau;
+  dynamics.amplitude_target = options.amplitude_scale;
+  dynamics.p_goal_target = X_WG.translation();
+  dynamics.q_goal_target = Eigen::Quaterniond(X_WG.rotation());
+  dynamics.q_ref = Eigen::Quaterniond(X_WE_start.rotation());
+  out.X_WE_start = MakePose(X_WE_start.translation(), dynamics.q_ref);
+  out.X_WG = MakePose(X_WG.translation(), dynamics.q_goal_target);
+  Vector20d state = Vector20d::Zero();
+  state[kPhase] = discrete ? 1.0 : 0.0;
+  state.segment<3>(kY) = X_WE_start.translation();
+  state.segment<3>(kG) = X_WE_start.translation();
+  state[kR] = discrete ? options.amplitude_scale : 0.0;
+
+  std::unique_ptr<internal::CvodeIntegrator> cvode;
+  if (options.integrator == Integrator::kCvode) {
+    internal::CvodeSettings settings;
+    settings.rtol = options.rtol;
+    settings.atol = options.atol;
+    settings.max_num_steps = options.max_num_steps;
+    cvode = std::make_unique<internal::CvodeIntegrator>(
+        kStateSize,
+        [&dynamics](double, const Eigen::Ref<const Eigen::VectorXd>& y,
+                    Eigen::Ref<Eigen::VectorXd> ydot) { dynamics.Calc(y, ydot); },
+        settings);
+  }
+
+  std::vector<Pose> poses;
+  poses.reserve(times.size());
+  out.q_WE.reserve(times.size());
+  out.v_WE.reserve(times.size());
+  out.w_WE.reserve(times.size());
+  double t = 0;
+  bool restart = true;
+  Eigen::VectorXd y_out(kStateSize);
+  size_t next_change = 0;
+  const double t_end = times.back();
+  auto fail = [&](const std::string& message) {
+    out.status = GenerateStatus::kIntegratorFailed;
+    out.message = message;
+    out.q_WE.clear();
+    out.v_WE.clear();
+    out.w_WE.clear();
+    out.trajectory = PoseTrajectory();
+    return out;
+  };
+  // integrate the state from t to t1 (t1 > t), restarting CVODE after a discontinuity
+  auto advance = [&](double t1) -> bool {
+    if (cvode == nullptr) {
+      IntegrateRk4(dynamics, t, t1, options.rk4_max_step, &state, &out.num_steps,
+                   &out.num_rhs_evals);
+    } else {
+      if (restart) {
+        const double t_stop = next_change < options.goal_changes.size()
+                                  ? std::min(options.goal_changes[next_change].time, t_end)
+                                  : t_end;
+        // CVodeReInit zeroes the counters: bank them first
+        out.num_steps += cvode->num_steps();
+        out.num_rhs_evals += cvode->num_rhs_evals();
+        if (!cvode->Reset(t, state, t_stop)) return false;
+        restart = false;
+      }
+      if (!cvode->Advance(t1, y_out)) return false;
+      state = y_out;
+    }
+    t = t1;
+    return true;
+  };
+
+  for (const double t_out : times) {
+    // goal changes up to this output time: a jump in g*, so CVODE restarts there
+    while (next_change < options.goal_changes.size() &&
+           options.goal_changes[next_change].time <= t_out) {
+      const GoalChange& change = options.goal_changes[next_change];
+      if (change.time > t && !advance(change.time)) return fail(cvode->message());
+      dynamics.p_goal_target = change.X_WG.translation();
+      dynamics.q_goal_target = Eigen::Quaterniond(change.X_WG.rotation());
+      ++next_change;
+      restart = true;
+    }
+    if (t_out > t && !advance(t_out)) return fail(cvode->message());
+    if (!state.allFinite()) return fail("the state became non-finite");
+    // record the output sample
+    const Eigen::Quaterniond q = ExpRotation(state.segment<3>(kPhi)) * dynamics.q_ref;
+    out.q_WE.push_back(q);
+    out.v_WE.push_back(state.segment<3>(kZ) / out.tau);
+    out.w_WE.push_back(state.segment<3>(kEta) / out.tau);
+    poses.push_back(MakePose(state.segment<3>(kY), q));
+    // re-anchor the orientation chart before it nears its singularity at |φ| = 2π
+    if (state.segment<3>(kPhi).norm() > kChartLimit ||
+        state.segment<3>(kPhiG).norm() > kChartLimit) {
+      const Eigen::Quaterniond q_g = ExpRotation(state.segment<3>(kPhiG)) * dynamics.q_ref;
+      dynamics.q_ref = q;
+      state.segment<3>(kPhi).setZero();
+      state.segment<3>(kPhiG) = LogRotation(q_g * q.conjugate());
+      ++out.num_chart_switches;
+      restart = true;
+    }
+  }
+  if (cvode != nullptr) {
+    out.num_steps += cvode->num_steps();
+    out.num_rhs_evals += cvode->num_rhs_evals();
+  }
+  out.trajectory = PoseTrajectory(times, std::move(poses));
+  return out;
+}
+
+PoseTrajectory GeneratePoseTrajectory(const DmpPolicy& policy, const Pose& X_WE_start,
+                                      const Pose& X_WG, double tau, double rate,
+                                      std::string* error) {
+  GenerateOptions options;
+  options.duration = tau;
+  options.rate = rate;
+  DmpRollout rollout = GenerateRollout(policy, X_WE_start, X_WG, options);
+  if (error != nullptr) *error = rollout.message;
+  return rollout.ok() ? std::move(rollout.trajectory) : PoseTrajectory();
+}
+
+}  // namespace sagat::dmp

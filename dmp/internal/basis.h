@@ -1,0 +1,52 @@
+#pragma once
+// The basis functions of both DMP kinds, shared by evaluation and fitting so they cannot
+// drift apart.
+
+#include <algorithm>
+#include <cmath>
+
+#include "dmp/dmp_policy.h"
+
+namespace sagat::dmp::internal {
+
+// Zero-weight basis functions continuing the discrete centres past u = 1 (t = τ).
+inline constexpr int kNumTrailingBasis = 3;
+
+// Calls visit(i, ψ_i) for the n basis functions at `phase` and returns gate / Σ_i ψ_i, so
+// that the forcing term is a ⊙ (factor · Σ_i w_i ψ_i). The ψ_i are scaled so that the nearest
+// centre has ψ = 1 (this cancels in the normalised sum and avoids underflow far past τ).
+//  discrete: Gaussians in u = −ln(x)/α_x, centres i/(n−1), σ = width/(n−1), gate x, plus
+//    kNumTrailingBasis zero-weight Gaussians past u = 1 so that f fades out after τ;
+//  rhythmic: von Mises exp(h (cos(φ − c_i) − 1)), c_i = 2π i/n, h = 1/(width·2π/n)², gate 1.
+template <typename Visit>
+double VisitBasis(DmpKind kind, int n, double width, double alpha_x, double phase, Visit&& visit) {
+  double total = 0;
+  if (kind == DmpKind::kDiscrete) {
+    const double x = std::max(phase, 1e-300);
+    const double u = -std::log(x) / alpha_x;
+    const double spacing = 1.0 / (n - 1);
+    const double inv_two_var = 0.5 / (width * spacing * width * spacing);
+    const double nearest =
+        std::clamp(std::round(u / spacing), 0.0, n - 1.0 + kNumTrailingBasis) * spacing;
+    const double e_max = -(u - nearest) * (u - nearest) * inv_two_var;
+    for (int i = 0; i < n + kNumTrailingBasis; ++i) {
+      const double d = u - i * spacing;
+      const double psi = std::exp(-d * d * inv_two_var - e_max);
+      if (i < n) visit(i, psi);
+      total += psi;
+    }
+    return x / total;
+  }
+  const double spacing = 2.0 * M_PI / n;
+  const double h = 1.0 / (width * spacing * width * spacing);
+  const double nearest = std::round(phase / spacing) * spacing;
+  const double e_max = h * (std::cos(phase - nearest) - 1.0);
+  for (int i = 0; i < n; ++i) {
+    const double psi = std::exp(h * (std::cos(phase - i * spacing) - 1.0) - e_max);
+    visit(i, psi);
+    total += psi;
+  }
+  return 1.0 / total;
+}
+
+}  // namespace sagat::dmp::internal

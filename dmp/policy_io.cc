@@ -1,0 +1,220 @@
+#include "dmp/policy_io.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "common/atomic_file.h"
+#include "common/error.h"
+
+namespace sagat::dmp {
+namespace {
+
+using nlohmann::json;
+
+const char* const kFormat = "sagat-dmp-policy";
+const char* const kWeightRows[] = {"x", "y", "z", "rx", "ry", "rz"};
+
+json PoseJson(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+  return json{{"position", {p.x(), p.y(), p.z()}}, {"orientation", {q.x(), q.y(), q.z(), q.w()}}};
+}
+
+// Reads fields with errors that name the file and the dotted field path.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const std::string& field, const std::string& detail) const {
+    ThrowInputError(file_, field, detail);
+  }
+
+  const json& Field(const json& parent, const std::string& parent_name,
+                    const std::string& key) const {
+    const std::string name = parent_name.empty() ? key : parent_name + "." + key;
+    if (!parent.is_object()) Fail(parent_name, "expected an object");
+    const auto it = parent.find(key);
+    if (it == parent.end()) Fail(name, "missing");
+    return *it;
+  }
+
+  double Number(const json& parent, const std::string& parent_name, const std::string& key) const {
+    const json& v = Field(parent, parent_name, key);
+    const std::string name = Name(parent_name, key);
+    if (!v.is_number()) Fail(name, "expected a number, got " + v.dump());
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) Fail(name, "not finite");
+    return d;
+  }
+
+  int Integer(const json& parent, const std::string& parent_name, const std::string& key) const {
+    const json& v = Field(parent, parent_name, key);
+    if (!v.is_number_integer())
+      Fail(Name(parent_name, key), "expected an integer, got " + v.dump());
+    return v.get<int>();
+  }
+
+  std::string String(const json& parent, const std::string& parent_name,
+                     const std::string& key) const {
+    const json& v = Field(parent, parent_name, key);
+    if (!v.is_string()) Fail(Name(parent_name, key), "expected a string, got " + v.dump());
+    return v.get<std::string>();
+  }
+
+  Eigen::VectorXd Vector(const json& parent, const std::string& parent_name, const std::string& key,
+                         int size) const {
+    const json& v = Field(parent, parent_name, key);
+    const std::string name = Name(parent_name, key);
+    if (!v.is_array()) Fail(name, "expected an array of " + std::to_string(size) + " numbers");
+    if (static_cast<int>(v.size()) != size) {
+      Fail(name, "expected " + std::to_string(size) + " numbers, got " + std::to_string(v.size()));
+    }
+    Eigen::VectorXd out(size);
+    for (int i = 0; i < size; ++i) {
+      if (!v[i].is_number()) Fail(name, "element " + std::to_string(i) + " is not a number");
+      out[i] = v[i].get<double>();
+      if (!std::isfinite(out[i])) Fail(name, "element " + std::to_string(i) + " is not finite");
+    }
+    return out;
+  }
+
+  void ReadPose(const json& root, const std::string& key, Eigen::Vector3d* p,
+                Eigen::Quaterniond* q) const {
+    const json& pose = Field(root, "", key);
+    *p = Vector(pose, key, "position", 3);
+    const Eigen::VectorXd c = Vector(pose, key, "orientation", 4);
+    Eigen::Quaterniond raw = QuaternionFromXyzw(c[0], c[1], c[2], c[3]);
+    // keep the bits of a quaternion that is already unit, so that files round-trip exactly
+    if (std::abs(raw.norm() - 1.0) > 1e-15) {
+      try {
+        raw = CheckedUnitQuaternion(raw, "");
+      } catch (const InputError& e) {
+        Fail(key + ".orientation", e.what());
+      }
+    }
+    *q = raw;
+  }
+
+ private:
+  static std::string Name(const std::string& parent, const std::string& key) {
+    return parent.empty() ? key : parent + "." + key;
+  }
+  std::string file_;
+};
+
+}  // namespace
+
+std::string PolicyToJson(const DmpPolicy& policy) {
+  const DmpPolicySpec& s = policy.spec();
+  json weights = json::object();
+  for (int r = 0; r < 6; ++r) {
+    json row = json::array();
+    for (int c = 0; c < s.weights.cols(); ++c) row.push_back(s.weights(r, c));
+    weights[kWeightRows[r]] = row;
+  }
+  json amplitude = json::array();
+  for (int r = 0; r < 6; ++r) amplitude.push_back(s.amplitude[r]);
+  const json j = {
+      {"format", kFormat},
+      {"version", kPolicyFormatVersion},
+      {"type", DmpKindName(s.kind)},
+      {"parameters",
+       {{"alpha_z", s.gains.alpha_z},
+        {"beta_z", s.gains.beta_z},
+        {"alpha_g", s.gains.alpha_g},
+        {"alpha_x", s.gains.alpha_x},
+        {"tau", s.tau},
+        {"basis_width", s.basis_width},
+        {"num_basis", policy.num_basis()}}},
+      {"start", PoseJson(s.p_start, s.q_start)},
+      {"goal", PoseJson(s.p_goal, s.q_goal)},
+      {"amplitude", amplitude},
+      {"weights", weights},
+      {"demo",
+       {{"path", s.demo.path},
+        {"checksum", s.demo.checksum},
+        {"num_samples", s.demo.num_samples},
+        {"duration", s.demo.duration}}},
+      {"fit",
+       {{"ridge", s.ridge},
+        {"smoothing_half_window", s.smoothing_half_window},
+        {"smoothing_degree", s.smoothing_degree}}},
+  };
+  return j.dump(2) + "\n";
+}
+
+DmpPolicy PolicyFromJson(const std::string& text, const std::string& file) {
+  const Reader in(file);
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    in.Fail("", std::string("not valid JSON: ") + e.what());
+  }
+  if (!root.is_object()) in.Fail("", "expected a JSON object");
+  // format and version first, so that other files get a clear message
+  const std::string format = in.String(root, "", "format");
+  if (format != kFormat)
+    in.Fail("format", "expected '" + std::string(kFormat) + "', got '" + format + "'");
+  const int version = in.Integer(root, "", "version");
+  if (version != kPolicyFormatVersion) {
+    in.Fail("version", "unsupported version " + std::to_string(version) + " (this build reads " +
+                           std::to_string(kPolicyFormatVersion) + ")");
+  }
+  DmpPolicySpec s;
+  const std::string type = in.String(root, "", "type");
+  if (type == "discrete") {
+    s.kind = DmpKind::kDiscrete;
+  } else if (type == "rhythmic") {
+    s.kind = DmpKind::kRhythmic;
+  } else {
+    in.Fail("type", "expected 'discrete' or 'rhythmic', got '" + type + "'");
+  }
+  const json& p = in.Field(root, "", "parameters");
+  s.gains.alpha_z = in.Number(p, "parameters", "alpha_z");
+  s.gains.beta_z = in.Number(p, "parameters", "beta_z");
+  s.gains.alpha_g = in.Number(p, "parameters", "alpha_g");
+  s.gains.alpha_x = in.Number(p, "parameters", "alpha_x");
+  s.tau = in.Number(p, "parameters", "tau");
+  s.basis_width = in.Number(p, "parameters", "basis_width");
+  const int num_basis = in.Integer(p, "parameters", "num_basis");
+  if (num_basis < 2 || num_basis > 1000) {
+    in.Fail("parameters.num_basis", std::to_string(num_basis) + " is not in [2, 1000]");
+  }
+  in.ReadPose(root, "start", &s.p_start, &s.q_start);
+  in.ReadPose(root, "goal", &s.p_goal, &s.q_goal);
+  s.amplitude = in.Vector(root, "", "amplitude", 6);
+  const json& w = in.Field(root, "", "weights");
+  s.weights.resize(6, num_basis);
+  for (int r = 0; r < 6; ++r) s.weights.row(r) = in.Vector(w, "weights", kWeightRows[r], num_basis);
+  const json& demo = in.Field(root, "", "demo");
+  s.demo.path = in.String(demo, "demo", "path");
+  s.demo.checksum = in.String(demo, "demo", "checksum");
+  s.demo.num_samples = in.Integer(demo, "demo", "num_samples");
+  s.demo.duration = in.Number(demo, "demo", "duration");
+  const json& fit = in.Field(root, "", "fit");
+  s.ridge = in.Number(fit, "fit", "ridge");
+  s.smoothing_half_window = in.Integer(fit, "fit", "smoothing_half_window");
+  s.smoothing_degree = in.Integer(fit, "fit", "smoothing_degree");
+  // the remaining checks (positive gains, amplitudes, ...) are the policy's own
+  try {
+    return DmpPolicy(std::move(s));
+  } catch (const InputError& e) {
+    in.Fail("", e.what());
+  }
+}
+
+void SavePolicy(const std::string& path, const DmpPolicy& policy) {
+  WriteFileAtomically(path, PolicyToJson(policy));
+}
+
+DmpPolicy LoadPolicy(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) ThrowInputError(path, "", "cannot open policy file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return PolicyFromJson(text.str(), path);
+}
+
+}  // namespace sagat::dmp
