@@ -58,17 +58,26 @@ bool operator==(const DmpPolicySpec& a, const DmpPolicySpec& b) {
 
 DmpPolicy::DmpPolicy(DmpPolicySpec spec) : spec_(std::move(spec)) {
   CheckGains(spec_.gains);
-  SAGAT_THROW_UNLESS(std::isfinite(spec_.tau) && spec_.tau > 0, spec_.tau);
-  SAGAT_THROW_UNLESS(std::isfinite(spec_.basis_width) && spec_.basis_width > 0, spec_.basis_width);
-  SAGAT_THROW_UNLESS(spec_.weights.rows() == 6, spec_.weights.rows());
-  SAGAT_THROW_UNLESS(spec_.weights.cols() >= 2, spec_.weights.cols());
-  SAGAT_THROW_UNLESS(spec_.weights.allFinite(), "non-finite weights");
-  SAGAT_THROW_UNLESS(spec_.amplitude.allFinite() && (spec_.amplitude.array() > 0).all(),
-                     spec_.amplitude.transpose());
-  SAGAT_THROW_UNLESS(spec_.p_start.allFinite(), spec_.p_start.transpose());
-  SAGAT_THROW_UNLESS(spec_.p_goal.allFinite(), spec_.p_goal.transpose());
-  CheckUnit(spec_.q_start, "start orientation");
-  CheckUnit(spec_.q_goal, "goal orientation");
+  auto require = [](bool ok, const char* field, const auto& value, const char* what) {
+    if (ok) return;
+    std::ostringstream detail;
+    detail << value << " " << what;
+    ThrowInputError("", field, detail.str());
+  };
+  require(std::isfinite(spec_.tau) && spec_.tau > 0, "parameters.tau", spec_.tau,
+          "must be finite and > 0");
+  require(std::isfinite(spec_.basis_width) && spec_.basis_width > 0, "parameters.basis_width",
+          spec_.basis_width, "must be finite and > 0");
+  require(spec_.weights.rows() == 6 && spec_.weights.cols() >= 2, "weights",
+          std::to_string(spec_.weights.rows()) + " x " + std::to_string(spec_.weights.cols()),
+          "weights; expected 6 x N with N >= 2");
+  require(spec_.weights.allFinite(), "weights", "a weight", "is not finite");
+  require(spec_.amplitude.allFinite() && (spec_.amplitude.array() > 0).all(), "amplitude",
+          spec_.amplitude.transpose(), "must be finite and > 0");
+  require(spec_.p_start.allFinite(), "start.position", spec_.p_start.transpose(), "is not finite");
+  require(spec_.p_goal.allFinite(), "goal.position", spec_.p_goal.transpose(), "is not finite");
+  CheckUnit(spec_.q_start, "start.orientation");
+  CheckUnit(spec_.q_goal, "goal.orientation");
 }
 
 double DmpPolicy::demo_time_scale() const {

@@ -1,0 +1,99 @@
+// Every bad demonstration gives an InputError naming the file, the line and the field.
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "dmp/fit.h"
+
+namespace sagat::dmp {
+namespace {
+
+// A valid 40-row demo with row `bad_row` (1-based data row) replaced by `bad`.
+std::string WriteDemo(const std::string& name, int bad_row = -1, const std::string& bad = "") {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream out(path);
+  out << "t,x,y,z,qx,qy,qz,qw\n";
+  for (int i = 1; i <= 40; ++i) {
+    if (i == bad_row) {
+      out << bad << "\n";
+    } else {
+      out << 0.05 * i << "," << 0.01 * i << ",0,0.2,0,0," << std::sin(0.01 * i) << ","
+          << std::cos(0.01 * i) << "\n";
+    }
+  }
+  return path;
+}
+
+std::string FitError(const std::string& path, int num_basis = 30) {
+  FitOptions options;
+  options.num_basis = num_basis;
+  try {
+    FitDmpFromCsv(path, DmpKind::kDiscrete, options);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void ExpectContains(const std::string& text, const std::string& part) {
+  EXPECT_NE(text.find(part), std::string::npos) << "'" << text << "' lacks '" << part << "'";
+}
+
+TEST(DmpBadInput, ValidDemoFits) { EXPECT_EQ(FitError(WriteDemo("valid.csv")), ""); }
+
+TEST(DmpBadInput, RaggedRow) {
+  const std::string path = WriteDemo("ragged.csv", 7, "0.35,0.07,0,0.2,0,0,0");
+  ExpectContains(FitError(path), path + ":8: field 'row': expected 8 fields");
+}
+
+TEST(DmpBadInput, NonNumericField) {
+  const std::string path = WriteDemo("text.csv", 3, "0.15,0.03,abc,0.2,0,0,0,1");
+  ExpectContains(FitError(path), path + ":4: field 'y': 'abc' is not a number");
+}
+
+TEST(DmpBadInput, NonIncreasingTime) {
+  const std::string path = WriteDemo("backwards.csv", 5, "0.1,0.05,0,0.2,0,0,0,1");
+  ExpectContains(FitError(path),
+                 path + ":6: field 't': time 0.10000000000000001 does not increase");
+}
+
+TEST(DmpBadInput, DuplicateTimestamp) {
+  const std::string path = WriteDemo("duplicate.csv", 5, "0.2,0.05,0,0.2,0,0,0,1");
+  ExpectContains(FitError(path), path + ":6: field 't'");
+  ExpectContains(FitError(path), "does not increase");
+}
+
+TEST(DmpBadInput, NotANumber) {
+  const std::string path = WriteDemo("nan.csv", 9, "0.45,nan,0,0.2,0,0,0,1");
+  ExpectContains(FitError(path), path + ":10: field 'x': value is not finite");
+}
+
+TEST(DmpBadInput, ZeroQuaternion) {
+  const std::string path = WriteDemo("zero_q.csv", 12, "0.6,0.12,0,0.2,0,0,0,0");
+  ExpectContains(FitError(path), path + ":13: field 'qx,qy,qz,qw'");
+  ExpectContains(FitError(path), "has norm 0");
+}
+
+TEST(DmpBadInput, FewerSamplesThanBasisFunctions) {
+  const std::string path = WriteDemo("short.csv");
+  ExpectContains(FitError(path, 50),
+                 path +
+                     ": field 'basis': the demonstration has 40 samples, fewer than the 50 basis "
+                     "functions");
+}
+
+TEST(DmpBadInput, MissingFile) {
+  ExpectContains(FitError("/nonexistent/demo.csv"), "/nonexistent/demo.csv: cannot open");
+}
+
+TEST(DmpBadInput, InvalidFitOptions) {
+  FitOptions options;
+  options.smoothing_degree = 1;
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  ExpectContains(error, "smoothing_degree = 1");
+}
+
+}  // namespace
+}  // namespace sagat::dmp
