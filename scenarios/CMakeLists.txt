@@ -1,10 +1,17 @@
 # Scenario descriptions, their YAML loaders, and the rollout.
 set(SAGAT_SCENARIOS_SOURCES
   # camera and scene files (rendering issue)
+  camera_file.cc
+  render_scene_file.cc
   # objects, tasks and the rollout (foundation issue)
+  grasp.cc
+  internal/yaml_fields.cc
+  object.cc
+  rollout.cc
+  task.cc
 )
 # floor-2 modules that exist in this tree
-set(scenario_deps sagat::common yaml-cpp)
+set(scenario_deps sagat::common yaml-cpp nlohmann_json::nlohmann_json)
 foreach(module dmp physics rendering)
   if(TARGET sagat_${module})
     list(APPEND scenario_deps sagat::${module})
