@@ -215,10 +215,13 @@ double EstimatePeriod(const PoseTrajectory& demo, const std::string& file) {
     s.block<1, 3>(i, 0) = X.translation().transpose();
     s.block<1, 3>(i, 3) = LogRotation(q * q0.conjugate()).transpose();
   }
-  s.rowwise() -= s.colwise().mean();
+  const Eigen::RowVectorXd mean_row = s.colwise().mean();
+  s.rowwise() -= mean_row;
+  Eigen::Matrix<double, 6, 1> inv_spread;
   for (int c = 0; c < 6; ++c) {
     const double spread = s.col(c).norm() / std::sqrt(m);
-    s.col(c) = spread > 1e-9 ? Eigen::VectorXd(s.col(c) / spread) : Eigen::VectorXd::Zero(m);
+    inv_spread[c] = spread > 1e-9 ? 1.0 / spread : 0.0;
+    s.col(c) *= inv_spread[c];
   }
   // normalised autocorrelation over lags up to 2/3 of the record
   const int max_lag = 2 * m / 3;
@@ -250,7 +253,48 @@ double EstimatePeriod(const PoseTrajectory& demo, const std::string& file) {
   const double a = r[peak - 1], b = r[peak], c = r[peak + 1];
   const double denominator = a - 2 * b + c;
   const double shift = std::abs(denominator) > 1e-15 ? 0.5 * (a - c) / denominator : 0.0;
-  return (peak + std::clamp(shift, -0.5, 0.5)) * dt;
+  const double coarse = (peak + std::clamp(shift, -0.5, 0.5)) * dt;
+  // then minimise the mismatch between the demo and itself one period later (golden section
+  // search within one resampling step), on the same normalised signals
+  const Eigen::Matrix<double, 6, 1> mean = mean_row.transpose();
+  auto signal = [&](double t) {
+    const Pose X = demo.Sample(t);
+    Eigen::Quaterniond q(X.rotation());
+    Eigen::Matrix<double, 6, 1> v;
+    v.head<3>() = X.translation();
+    v.tail<3>() = LogRotation(q * q0.conjugate());
+    return Eigen::Matrix<double, 6, 1>((v - mean).cwiseProduct(inv_spread));
+  };
+  auto mismatch = [&](double period) {
+    double sum = 0;
+    int count = 0;
+    for (const double t : demo.times()) {
+      if (t + period > demo.end_time()) break;
+      sum += (signal(t + period) - signal(t)).squaredNorm();
+      ++count;
+    }
+    return sum / std::max(count, 1);
+  };
+  const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
+  double lo = coarse - dt, hi = coarse + dt;
+  double x1 = hi - golden * (hi - lo), x2 = lo + golden * (hi - lo);
+  double f1 = mismatch(x1), f2 = mismatch(x2);
+  for (int iteration = 0; iteration < 40; ++iteration) {
+    if (f1 < f2) {
+      hi = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = hi - golden * (hi - lo);
+      f1 = mismatch(x1);
+    } else {
+      lo = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = lo + golden * (hi - lo);
+      f2 = mismatch(x2);
+    }
+  }
+  return 0.5 * (lo + hi);
 }
 
 DmpPolicy FitRhythmicDmp(const PoseTrajectory& demo, const FitOptions& options,

@@ -1,5 +1,7 @@
 # The `sagat` command. One source file per subcommand; main() only dispatches.
 add_executable(sagat
-  sagat.cc)
-target_link_libraries(sagat PRIVATE sagat::common CLI11::CLI11 spdlog::spdlog)
+  sagat.cc
+  dmp_command.cc
+  rollout_command.cc)
+target_link_libraries(sagat PRIVATE sagat::common sagat::dmp sagat::scenarios CLI11::CLI11 spdlog::spdlog)
 sagat_set_warnings(sagat)

@@ -17,5 +17,8 @@ void SetExitCode(int code);
 int GetExitCode();
 
 // one Add<Name>Command() per subcommand
+void AddRenderCommand(CLI::App* app);
+void AddDmpCommand(CLI::App* app);
+void AddRolloutCommand(CLI::App* app);
 
 }  // namespace sagat::tools

@@ -20,6 +20,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "sagat 0.1.0");
   // subcommands, one line each
+  sagat::tools::AddRenderCommand(&app);
+  sagat::tools::AddDmpCommand(&app);
+  sagat::tools::AddRolloutCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -25,9 +25,9 @@ DmpPolicy FitShake() {
 }
 
 TEST(RhythmicDmp, EstimatesThePeriod) {
-  EXPECT_NEAR(EstimatePeriod(ShakeDemo()), kPeriod, 1e-3);
-  EXPECT_NEAR(EstimatePeriod(ShakeDemo(0.8, 4)), 0.8, 2e-3);
-  EXPECT_NEAR(FitShake().demo_time_scale(), kPeriod, 1e-3);
+  EXPECT_NEAR(EstimatePeriod(ShakeDemo()), kPeriod, 1e-5);
+  EXPECT_NEAR(EstimatePeriod(ShakeDemo(0.8, 4)), 0.8, 1e-5);
+  EXPECT_NEAR(FitShake().demo_time_scale(), kPeriod, 1e-5);
 }
 
 TEST(RhythmicDmp, ReproducesAPeriodicDemonstration) {
@@ -38,7 +38,7 @@ TEST(RhythmicDmp, ReproducesAPeriodicDemonstration) {
               1e3 * e.position_rms, e.position_rms_percent, 1e3 * e.path_length,
               e.orientation_rms / kDeg);
   EXPECT_LT(e.position_rms_percent, 1.0);
-  EXPECT_LT(e.position_rms, 1e-3);
+  EXPECT_LT(e.position_rms, 1e-4);
   EXPECT_LT(e.orientation_rms, 1.0 * kDeg);
   // the anchor is the mean pose
   EXPECT_LT((policy.spec().p_goal - testing::kShakeCentre).norm(), 1e-3);
@@ -62,10 +62,10 @@ TEST(RhythmicDmp, KeepsItsLimitCycleFromAnyStart) {
     const Pose X = rollout.trajectory.poses()[i];
     const Pose X_earlier = rollout.trajectory.Sample(t - period);
     EXPECT_LT(PositionError(X, X_earlier), 1e-3) << t;
-    // the demo at the same phase (its period estimate differs from 0.5 s by < 1e-3)
+    // the demo at the same phase
     const double demo_t = std::fmod(t, period) * kPeriod / period;
-    EXPECT_LT(PositionError(X, ShakePose(demo_t, kPeriod)), 3e-3) << t;
-    EXPECT_LT(AngleError(X, ShakePose(demo_t, kPeriod)), 1 * kDeg) << t;
+    EXPECT_LT(PositionError(X, ShakePose(demo_t, kPeriod)), 1e-4) << t;
+    EXPECT_LT(AngleError(X, ShakePose(demo_t, kPeriod)), 0.01 * kDeg) << t;
   }
 }
 
