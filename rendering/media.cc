@@ -138,6 +138,14 @@ RgbImage ConcatenateHorizontally(const std::vector<RgbImage>& images, int gap_px
   return out;
 }
 
+RgbImage MakeRenderPanels(const RenderedFrame& frame, int gap_px) {
+  if (frame.rgb.empty() || frame.labels.empty() || frame.depth.empty()) {
+    ThrowInputError("", "frame", "has an empty image: render it first");
+  }
+  return ConcatenateHorizontally(
+      {frame.rgb, ColorizeLabels(frame.labels), ColorizeDepth(frame.depth)}, gap_px);
+}
+
 RgbImage MakeContactSheet(const std::vector<RgbImage>& frames, int columns, int gap_px) {
   if (frames.empty()) ThrowInputError("", "frames", "there is no frame for the contact sheet");
   SAGAT_THROW_UNLESS(columns >= 1, columns);

@@ -34,6 +34,11 @@ RgbImage DrawOverlay(const RgbImage& rgb, const MaskImage* mask, double time_s,
 /// @throws InputError if the heights differ or the list is empty.
 RgbImage ConcatenateHorizontally(const std::vector<RgbImage>& images, int gap_px = 4);
 
+/// The three panels of `sagat render`, side by side with a `gap_px` white gap: the colour
+/// image, ColorizeLabels(labels) and ColorizeDepth(depth).
+/// @throws InputError if the images differ in height or one is empty.
+RgbImage MakeRenderPanels(const RenderedFrame& frame, int gap_px = 4);
+
 /// A grid of equal-size frames, `columns` wide, row by row, with a `gap_px` white gap; missing
 /// cells of the last row stay white.
 /// @throws InputError if there is no frame, the sizes differ or columns < 1.

@@ -34,9 +34,10 @@ struct RendererOptions {
   int sphere_subdivisions = 1;
   /// Colour of pixels where nothing is drawn (linear RGB in [0, 1]).
   Eigen::Vector3f background_color{0.62f, 0.70f, 0.78f};
-  /// Direction towards the light in the optical frame C (from above, left, behind the camera);
+  /// Direction towards the light in the optical frame C (a headlight slightly above and left of
+  /// the camera);
   /// normalised on use.
-  Eigen::Vector3d light_direction_C{-0.3, -0.7, -0.65};
+  Eigen::Vector3d light_direction_C{-0.25, -0.35, -0.9};
   /// Ambient share of the Lambert shading: colour = albedo · (ambient + (1 − ambient) · max(0,
   /// n · l)), in [0, 1].
   double ambient = 0.35;

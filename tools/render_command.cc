@@ -1,0 +1,89 @@
+// `sagat render`: draws one snapshot (a render scene file) to one PNG with three panels,
+// colour | labels | depth, and prints the action region's state and the label shares.
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "common/error.h"
+#include "rendering/media.h"
+#include "rendering/renderer.h"
+#include "rendering/segmentation.h"
+#include "scenarios/camera_file.h"
+#include "scenarios/render_scene_file.h"
+#include "tools/command.h"
+
+namespace sagat::tools {
+namespace {
+
+struct RenderArgs {
+  std::string scene;   // render scene file
+  std::string camera;  // camera file; overrides the scene's camera
+  std::string out;     // output PNG
+};
+
+// Renders `snapshot`, writes the panels to `out` and prints what the camera saw. Shared by
+// every source of a snapshot (a scene file now; a rollout record at a time later).
+void RenderToPng(const rendering::Camera& camera, const rendering::SceneSnapshot& snapshot,
+                 rendering::Renderer* renderer, const std::string& out) {
+  rendering::RenderedFrame frame;
+  renderer->Render(camera, snapshot, &frame);
+  rendering::MaskImage mask;
+  rendering::LabelSegmenter().Segment(frame, &mask);
+  const rendering::ActionRegionState state = rendering::CalcActionRegionState(mask);
+  const rendering::RgbImage panels = rendering::MakeRenderPanels(frame);
+  rendering::WritePng(out, panels);
+
+  std::printf("sagat render: wrote %s (%d x %d px: colour | labels | depth), camera %d x %d\n",
+              out.c_str(), panels.width, panels.height, camera.width, camera.height);
+  if (state.visible) {
+    std::printf(
+        "action region: visible, %.0f px (%.2f %% of the image), centroid (%.1f, %.1f) px, "
+        "orientation %.1f deg, box x %d-%d y %d-%d\n",
+        state.area_px, 100 * state.area_fraction, state.centroid_px.x(), state.centroid_px.y(),
+        state.orientation_rad * 180 / M_PI, state.bounding_box.x,
+        state.bounding_box.x + state.bounding_box.width - 1, state.bounding_box.y,
+        state.bounding_box.y + state.bounding_box.height - 1);
+  } else {
+    std::printf("action region: not visible\n");
+  }
+  // the share of each label, in label order
+  std::map<rendering::Label, size_t> counts;
+  for (rendering::Label label : frame.labels.data) ++counts[label];
+  std::printf("labels:");
+  for (const auto& [label, count] : counts) {
+    std::printf(" %s %.1f %%", rendering::LabelName(label).c_str(),
+                100.0 * count / frame.labels.num_pixels());
+  }
+  std::printf("\n");
+}
+
+void RunRender(const RenderArgs& args) {
+  if (args.scene.empty()) ThrowInputError("", "--scene", "give a render scene file");
+  const scenarios::RenderScene scene = scenarios::ReadRenderSceneFile(args.scene);
+  const rendering::Camera camera = !args.camera.empty() ? scenarios::ReadCameraFile(args.camera)
+                                   : scene.camera       ? *scene.camera
+                                                        : rendering::Camera{};
+  rendering::Renderer renderer;
+  const rendering::SceneSnapshot snapshot = scenarios::UploadRenderScene(scene, &renderer);
+  RenderToPng(camera, snapshot, &renderer, args.out);
+}
+
+}  // namespace
+
+void AddRenderCommand(CLI::App* app) {
+  CLI::App* command = app->add_subcommand(
+      "render", "Draw one scene snapshot to a PNG: colour | labels | depth side by side");
+  // shared with the callback, which runs after this function has returned
+  auto args = std::make_shared<RenderArgs>();
+  command->add_option("--scene", args->scene, "render scene file (YAML)")->required();
+  command->add_option("--camera", args->camera,
+                      "camera file (YAML); default: the scene's camera, else the default head "
+                      "camera");
+  command->add_option("--out", args->out, "output PNG with the three panels")->required();
+  command->callback([args] { RunRender(*args); });
+}
+
+}  // namespace sagat::tools
