@@ -36,9 +36,13 @@ bool g_settings_applied = false;
 // --- shaders -------------------------------------------------------------------------------
 
 // the one fragment shader of meshes and sphere particles: flat Lambert shading, both sides lit
+// the one fragment shader of meshes and sphere particles: Lambert shading, both sides lit. Meshes
+// are shaded flat with the face normal from the screen-space derivatives of the position (exact
+// per triangle, so meshes can be drawn indexed without normals); spheres pass smooth normals.
 constexpr const char* kShadedFragment = R"(#version 450 core
 in vec3 v_position_C;
 in vec3 v_normal_C;
+uniform bool u_flat;
 uniform vec3 u_color;
 uniform uint u_label;
 uniform vec3 u_light_C;
@@ -47,7 +51,8 @@ layout(location = 0) out vec4 o_color;
 layout(location = 1) out uint o_label;
 layout(location = 2) out float o_depth;
 void main() {
-  vec3 n = normalize(v_normal_C);
+  vec3 n = u_flat ? cross(dFdx(v_position_C), dFdy(v_position_C)) : v_normal_C;
+  n = normalize(n);
   if (dot(n, v_position_C) > 0.0) n = -n;
   float lambert = max(dot(n, u_light_C), 0.0);
   o_color = vec4(u_color * (u_ambient + (1.0 - u_ambient) * lambert), 1.0);
@@ -58,7 +63,6 @@ void main() {
 
 constexpr const char* kMeshVertex = R"(#version 450 core
 layout(location = 0) in vec3 a_position_M;
-layout(location = 1) in vec3 a_normal_M;
 uniform mat4 u_X_CM;
 uniform mat4 u_projection;
 out vec3 v_position_C;
@@ -66,7 +70,7 @@ out vec3 v_normal_C;
 void main() {
   vec4 p_C = u_X_CM * vec4(a_position_M, 1.0);
   v_position_C = p_C.xyz;
-  v_normal_C = mat3(u_X_CM) * a_normal_M;
+  v_normal_C = vec3(0.0, 0.0, -1.0);
   gl_Position = u_projection * p_C;
 }
 )";
@@ -195,6 +199,7 @@ struct Program {
   GLint intrinsics = -1;
   GLint max_point_size = -1;
   GLint depth_ab = -1;
+  GLint flat = -1;
 
   void Link(const char* vertex, const char* fragment, const char* pose_name) {
     id = LinkProgram(vertex, fragment);
@@ -208,13 +213,15 @@ struct Program {
     intrinsics = glGetUniformLocation(id, "u_intrinsics");
     max_point_size = glGetUniformLocation(id, "u_max_point_size");
     depth_ab = glGetUniformLocation(id, "u_depth_ab");
+    flat = glGetUniformLocation(id, "u_flat");
   }
 };
 
 struct GpuMesh {
   GLuint vao = 0;
   GLuint vbo = 0;
-  GLsizei vertex_count = 0;
+  GLuint ebo = 0;
+  GLsizei index_count = 0;
   Eigen::AlignedBox3d bounds;
 };
 
@@ -382,6 +389,7 @@ struct Renderer::Impl {
   void DeleteMeshes() {
     for (auto& m : meshes) {
       glDeleteBuffers(1, &m.vbo);
+      glDeleteBuffers(1, &m.ebo);
       glDeleteVertexArrays(1, &m.vao);
     }
     meshes.clear();
@@ -479,9 +487,6 @@ MeshId Renderer::AddMesh(const TriangleMesh& mesh) {
   for (const auto& v : mesh.vertices) {
     if (!v.allFinite()) ThrowInputError("", "mesh", "has a vertex that is not finite");
   }
-  // un-indexed triangles with their face normal: flat shading
-  std::vector<float> data;
-  data.reserve(mesh.triangles.size() * 18);
   for (const auto& t : mesh.triangles) {
     for (int k = 0; k < 3; ++k) {
       if (t[k] < 0 || t[k] >= num_vertices) {
@@ -490,30 +495,33 @@ MeshId Renderer::AddMesh(const TriangleMesh& mesh) {
                             std::to_string(num_vertices) + ")");
       }
     }
-    const Eigen::Vector3d& a = mesh.vertices[t[0]];
-    const Eigen::Vector3d& b = mesh.vertices[t[1]];
-    const Eigen::Vector3d& c = mesh.vertices[t[2]];
-    Eigen::Vector3d n = (b - a).cross(c - a);
-    n = n.norm() > 0 ? n.normalized() : Eigen::Vector3d::UnitZ();
-    for (const Eigen::Vector3d* p : {&a, &b, &c}) {
-      data.insert(data.end(), {float(p->x()), float(p->y()), float(p->z()), float(n.x()),
-                               float(n.y()), float(n.z())});
-    }
+  }
+  // indexed triangles, positions only: the fragment shader shades them flat
+  std::vector<float> positions;
+  positions.reserve(mesh.vertices.size() * 3);
+  for (const auto& v : mesh.vertices) {
+    positions.insert(positions.end(), {float(v.x()), float(v.y()), float(v.z())});
+  }
+  std::vector<GLuint> indices;
+  indices.reserve(mesh.triangles.size() * 3);
+  for (const auto& t : mesh.triangles) {
+    indices.insert(indices.end(), {GLuint(t[0]), GLuint(t[1]), GLuint(t[2])});
   }
   impl_->MakeCurrent();
   GpuMesh gpu;
-  gpu.vertex_count = static_cast<GLsizei>(mesh.triangles.size() * 3);
+  gpu.index_count = static_cast<GLsizei>(indices.size());
   gpu.bounds = mesh.CalcBounds();
   glGenVertexArrays(1, &gpu.vao);
   glBindVertexArray(gpu.vao);
   glGenBuffers(1, &gpu.vbo);
   glBindBuffer(GL_ARRAY_BUFFER, gpu.vbo);
-  glBufferData(GL_ARRAY_BUFFER, data.size() * sizeof(float), data.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, positions.size() * sizeof(float), positions.data(), GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
-                        reinterpret_cast<const void*>(3 * sizeof(float)));
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glGenBuffers(1, &gpu.ebo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu.ebo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, indices.size() * sizeof(GLuint), indices.data(),
+               GL_STATIC_DRAW);
   glBindVertexArray(0);
   impl_->CheckGl("AddMesh");
   impl_->meshes.push_back(gpu);
@@ -613,6 +621,7 @@ void Renderer::Render(const Camera& camera, const SceneSnapshot& snapshot, Rende
   // meshes; with in_color false only into the label image, after everything else
   auto draw_meshes = [&](bool in_color) {
     set_common(gl.mesh_program);
+    glUniform1i(gl.mesh_program.flat, 1);
     for (const MeshInstance& instance : snapshot.meshes) {
       if (instance.in_color != in_color) continue;
       const GpuMesh& mesh = gl.meshes[instance.mesh.value];
@@ -621,7 +630,7 @@ void Renderer::Render(const Camera& camera, const SceneSnapshot& snapshot, Rende
       glUniform3fv(gl.mesh_program.color, 1, instance.color.data());
       glUniform1ui(gl.mesh_program.label, instance.label);
       glBindVertexArray(mesh.vao);
-      glDrawArrays(GL_TRIANGLES, 0, mesh.vertex_count);
+      glDrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
     }
   };
   draw_meshes(true);
@@ -648,6 +657,7 @@ void Renderer::Render(const Camera& camera, const SceneSnapshot& snapshot, Rende
     const bool impostors = options_.particle_mode == ParticleMode::kImpostor;
     const Program& p = impostors ? gl.impostor_program : gl.sphere_program;
     set_common(p);
+    if (!impostors) glUniform1i(p.flat, 0);
     glUniformMatrix4fv(p.X, 1, GL_FALSE, X_CW_f.data());
     if (impostors) {
       glUniform4f(p.intrinsics, static_cast<float>(camera.fx), static_cast<float>(camera.fy),

@@ -1,0 +1,93 @@
+// One 320 × 240 camera frame as the rollout renders it: colour + labels + depth, readback, the
+// label segmenter and the action-region state; the libmujoco-samples mug (24.5k triangles),
+// table, cap, target and 300 liquid particles drawn as impostors or as 80-triangle spheres.
+#include <benchmark/benchmark.h>
+
+#include "rendering/renderer.h"
+#include "rendering/segmentation.h"
+#include "tests/rendering/test_scene.h"
+
+namespace sagat::rendering {
+namespace {
+
+void RunFrames(benchmark::State& state, ParticleMode mode, int num_particles, bool with_mug,
+               bool color_segmenter) {
+  RendererOptions options;
+  options.particle_mode = mode;
+  Renderer renderer(options);
+  test::TestScene scene = test::MakeMugScene(&renderer, num_particles, with_mug);
+  const Camera camera;
+  RenderedFrame frame;
+  MaskImage mask;
+  std::unique_ptr<Segmenter> segmenter;
+  if (color_segmenter) {
+    segmenter = std::make_unique<ColorSegmenter>(ColorSegmenter::RangeForColor(test::kCapColor));
+  } else {
+    segmenter = std::make_unique<LabelSegmenter>();
+  }
+  // the particles fall a little every frame, as in a rollout
+  std::vector<Eigen::Vector3d>* positions =
+      scene.snapshot.particles.empty() ? nullptr : &scene.snapshot.particles[0].positions_W;
+  int k = 0;
+  double visible = 0;
+  for (auto _ : state) {
+    if (positions != nullptr) {
+      for (auto& p : *positions) p.z() += (k % 2 ? 1e-3 : -1e-3);
+    }
+    ++k;
+    renderer.Render(camera, scene.snapshot, &frame);
+    segmenter->Segment(frame, &mask);
+    const ActionRegionState region = CalcActionRegionState(mask);
+    visible += region.visible;
+    benchmark::DoNotOptimize(region);
+  }
+  state.counters["visible"] = benchmark::Counter(visible, benchmark::Counter::kAvgIterations);
+}
+
+void BM_FrameMugImpostors(benchmark::State& state) {
+  RunFrames(state, ParticleMode::kImpostor, 300, true, false);
+}
+void BM_FrameMugSpheres(benchmark::State& state) {
+  RunFrames(state, ParticleMode::kSphere, 300, true, false);
+}
+void BM_FrameMugNoParticles(benchmark::State& state) {
+  RunFrames(state, ParticleMode::kImpostor, 0, true, false);
+}
+void BM_FrameCylinderImpostors(benchmark::State& state) {
+  RunFrames(state, ParticleMode::kImpostor, 300, false, false);
+}
+void BM_FrameMugImpostorsColorSegmenter(benchmark::State& state) {
+  RunFrames(state, ParticleMode::kImpostor, 300, true, true);
+}
+
+void BM_EmptyFrame(benchmark::State& state) {
+  Renderer renderer;
+  RenderedFrame frame;
+  for (auto _ : state) renderer.Render(Camera{}, SceneSnapshot{}, &frame);
+}
+
+void BM_ActionRegionState(benchmark::State& state) {
+  Renderer renderer;
+  const test::TestScene scene = test::MakeMugScene(&renderer, 300, false);
+  RenderedFrame frame;
+  renderer.Render(Camera{}, scene.snapshot, &frame);
+  LabelSegmenter segmenter;
+  MaskImage mask;
+  for (auto _ : state) {
+    segmenter.Segment(frame, &mask);
+    benchmark::DoNotOptimize(CalcActionRegionState(mask));
+  }
+}
+
+BENCHMARK(BM_FrameMugImpostors)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameMugSpheres)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameMugNoParticles)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameCylinderImpostors)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameMugImpostorsColorSegmenter)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EmptyFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ActionRegionState)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace sagat::rendering
+
+BENCHMARK_MAIN();
