@@ -3,6 +3,7 @@
 sagat_add_module(rendering
   SOURCES
     camera.cc
+    camera_view.cc
     labels.cc
     media.cc
     renderer.cc

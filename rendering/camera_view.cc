@@ -1,0 +1,20 @@
+#include "rendering/camera_view.h"
+
+#include <utility>
+
+namespace sagat::rendering {
+
+CameraView::CameraView(const RendererOptions& options, std::unique_ptr<Segmenter> segmenter,
+                       double min_area_px)
+    : renderer_(options),
+      segmenter_(segmenter ? std::move(segmenter) : std::make_unique<LabelSegmenter>()),
+      min_area_px_(min_area_px) {}
+
+const ActionRegionState& CameraView::Observe(const Camera& camera, const SceneSnapshot& snapshot) {
+  renderer_.Render(camera, snapshot, &frame_);
+  segmenter_->Segment(frame_, &mask_);
+  state_ = CalcActionRegionState(mask_, min_area_px_);
+  return state_;
+}
+
+}  // namespace sagat::rendering

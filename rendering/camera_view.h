@@ -1,0 +1,57 @@
+#pragma once
+/// @file
+/// The camera of a rollout: render, segment and measure the action region, one call a frame.
+
+#include <memory>
+
+#include "rendering/camera.h"
+#include "rendering/image.h"
+#include "rendering/renderer.h"
+#include "rendering/scene.h"
+#include "rendering/segmentation.h"
+
+namespace sagat::rendering {
+
+/// A Renderer, a Segmenter and the buffers of the latest frame. Each camera tick of a rollout:
+/// @code
+///   CameraView view;                       // once per worker thread
+///   MeshId mug = view.renderer().AddMesh(mug_mesh);   // once per rollout (ClearMeshes() first)
+///   ...
+///   const ActionRegionState& s = view.Observe(camera, snapshot);  // every frame
+///   record.push_back(s);                   // view.frame(), view.mask() for PNGs and videos
+/// @endcode
+/// Thread-safety: as Renderer (bound to the constructing thread, not movable).
+class CameraView {
+ public:
+  /// @param[in] options for the Renderer.
+  /// @param[in] segmenter the action-region segmenter; null gives LabelSegmenter() (the
+  ///   kActionRegion label). Nullable.
+  /// @param[in] min_area_px smallest area reported as visible (pixels).
+  /// @throws as Renderer's constructor.
+  explicit CameraView(const RendererOptions& options = {},
+                      std::unique_ptr<Segmenter> segmenter = nullptr, double min_area_px = 1);
+  CameraView(const CameraView&) = delete;
+  CameraView& operator=(const CameraView&) = delete;
+
+  Renderer& renderer() { return renderer_; }
+  Segmenter& segmenter() { return *segmenter_; }
+
+  /// Renders the snapshot, segments it and returns the action-region state. Reuses its
+  /// buffers (no image allocation after the first frame of a size).
+  /// @throws InputError as Renderer::Render().
+  const ActionRegionState& Observe(const Camera& camera, const SceneSnapshot& snapshot);
+
+  const RenderedFrame& frame() const { return frame_; }  ///< of the last Observe()
+  const MaskImage& mask() const { return mask_; }        ///< of the last Observe()
+  const ActionRegionState& state() const { return state_; }
+
+ private:
+  Renderer renderer_;
+  std::unique_ptr<Segmenter> segmenter_;
+  double min_area_px_;
+  RenderedFrame frame_;
+  MaskImage mask_;
+  ActionRegionState state_;
+};
+
+}  // namespace sagat::rendering
