@@ -16,76 +16,107 @@ namespace {
 using internal::ExpRotation;
 using internal::InverseLeftJacobianTimes;
 using internal::LogRotation;
-using Vector20d = Eigen::Matrix<double, 20, 1>;
+using Vector12d = Eigen::Matrix<double, 12, 1>;
 
-// state layout
-constexpr int kPhase = 0;  // x (discrete) or φ (rhythmic)
-constexpr int kY = 1;      // position y (m)
-constexpr int kZ = 4;      // z = τ ẏ (m)
-constexpr int kG = 7;      // filtered position goal g (m)
-constexpr int kPhi = 10;   // rotation vector of q ⊗ q_ref⁻¹ (rad)
-constexpr int kEta = 13;   // η = τ ω (rad)
-constexpr int kPhiG = 16;  // rotation vector of q_g ⊗ q_ref⁻¹ (rad)
-constexpr int kR = 19;     // forcing amplitude scale r
-constexpr int kStateSize = 20;
+// State integrated numerically: the transformation system. The canonical phase, the goal
+// filters and the amplitude filter are linear first-order systems driven by piecewise
+// constant targets; their exact solutions are evaluated in closed form instead.
+constexpr int kY = 0;    // position y (m)
+constexpr int kZ = 3;    // z = τ ẏ (m)
+constexpr int kPhi = 6;  // rotation vector of q ⊗ q_ref⁻¹ (rad)
+constexpr int kEta = 9;  // η = τ ω (rad)
+constexpr int kStateSize = 12;
 // re-anchor the orientation chart beyond this rotation-vector norm (rad; singular at 2π)
 constexpr double kChartLimit = 3.0;
 
-// The per-rollout part of the dynamics: the goal in force and the chart reference change
+// The goal filter since the last goal change at t0: τ ġ = α_g (g* − g) gives
+// g(t) = g* + (g(t0) − g*) e(t), and τ ω_g = α_g Log(q_g* ⊗ q̄_g) moves q_g along the geodesic:
+// q_g(t) = Exp((1 − e(t)) Log(q_g* ⊗ q_g(t0)⁻¹)) ⊗ q_g(t0), with e(t) = exp(−α_g (t − t0)/τ).
+struct GoalSegment {
+  double t0 = 0;
+  Eigen::Vector3d p_from = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_to = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_from = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();  // Log(q_to ⊗ q_from⁻¹)
+};
+
+// The per-rollout part of the dynamics: the goal segment and the chart reference change
 // during one rollout; the policy is only read.
 struct Dynamics {
   const DmpPolicy* policy = nullptr;
   double tau = 1;
   double amplitude_target = 1;
-  Eigen::Vector3d p_goal_target = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond q_goal_target = Eigen::Quaterniond::Identity();
+  GoalSegment goal;
   Eigen::Quaterniond q_ref = Eigen::Quaterniond::Identity();
 
-  template <typename In, typename Out>
-  void Calc(const In& s, Out&& ds) const {
+  // canonical phase: x = exp(−α_x t/τ) (discrete) or φ = t/τ (rhythmic)
+  double Phase(double t) const {
     const DmpPolicySpec& spec = policy->spec();
-    const DmpGains& k = spec.gains;
+    return spec.kind == DmpKind::kDiscrete ? std::exp(-spec.gains.alpha_x * t / tau) : t / tau;
+  }
+  // forcing amplitude r: constant (discrete); from 0 towards r* (rhythmic)
+  double Amplitude(double t) const {
+    const DmpPolicySpec& spec = policy->spec();
+    if (spec.kind == DmpKind::kDiscrete) return amplitude_target;
+    return amplitude_target * (1.0 - std::exp(-spec.gains.alpha_g * t / tau));
+  }
+  void CalcGoal(double t, Eigen::Vector3d* p_goal, Eigen::Quaterniond* q_goal) const {
+    const double e = std::exp(-policy->spec().gains.alpha_g * (t - goal.t0) / tau);
+    *p_goal = goal.p_to + (goal.p_from - goal.p_to) * e;
+    *q_goal = ExpRotation((1.0 - e) * goal.v) * goal.q_from;
+  }
+  // A new goal target from t0 on; the filter continues from where it is at t0 (at t0 = 0 from
+  // goal.p_from, goal.q_from as set by the caller: the start pose).
+  void StartGoalSegment(double t0, const Eigen::Vector3d& p_to, const Eigen::Quaterniond& q_to) {
+    if (t0 > 0) {
+      Eigen::Vector3d p_now;
+      Eigen::Quaterniond q_now;
+      CalcGoal(t0, &p_now, &q_now);
+      goal.p_from = p_now;
+      goal.q_from = q_now;
+    }
+    goal.t0 = t0;
+    goal.p_to = p_to;
+    goal.v = LogRotation(q_to * goal.q_from.conjugate());
+  }
+
+  template <typename In, typename Out>
+  void Calc(double t, const In& s, Out&& ds) const {
+    const DmpGains& k = policy->spec().gains;
     const double inv_tau = 1.0 / tau;
-    const bool discrete = spec.kind == DmpKind::kDiscrete;
-    // canonical phase
-    ds[kPhase] = discrete ? -k.alpha_x * s[kPhase] * inv_tau : inv_tau;
-    const Eigen::Matrix<double, 6, 1> f = s[kR] * policy->CalcForcing(s[kPhase]);
+    const Eigen::Matrix<double, 6, 1> f = Amplitude(t) * policy->CalcForcing(Phase(t));
+    Eigen::Vector3d g;
+    Eigen::Quaterniond q_g;
+    CalcGoal(t, &g, &q_g);
     // position: spring-damper towards the filtered goal, plus forcing
     const Eigen::Vector3d y = s.template segment<3>(kY);
     const Eigen::Vector3d z = s.template segment<3>(kZ);
-    const Eigen::Vector3d g = s.template segment<3>(kG);
     ds.template segment<3>(kY) = z * inv_tau;
     ds.template segment<3>(kZ) = (k.alpha_z * (k.beta_z * (g - y) - z) + f.head<3>()) * inv_tau;
-    ds.template segment<3>(kG) = k.alpha_g * (p_goal_target - g) * inv_tau;
     // orientation in the chart q = Exp(φ) q_ref: unit by construction
     const Eigen::Vector3d phi = s.template segment<3>(kPhi);
     const Eigen::Vector3d eta = s.template segment<3>(kEta);
-    const Eigen::Vector3d phi_g = s.template segment<3>(kPhiG);
     const Eigen::Quaterniond q = ExpRotation(phi) * q_ref;
-    const Eigen::Quaterniond q_g = ExpRotation(phi_g) * q_ref;
     const Eigen::Vector3d e_o = LogRotation(q_g * q.conjugate());
     ds.template segment<3>(kPhi) = InverseLeftJacobianTimes(phi, eta) * inv_tau;
     ds.template segment<3>(kEta) = (k.alpha_z * (k.beta_z * e_o - eta) + f.tail<3>()) * inv_tau;
-    const Eigen::Vector3d w_g = k.alpha_g * LogRotation(q_goal_target * q_g.conjugate());
-    ds.template segment<3>(kPhiG) = InverseLeftJacobianTimes(phi_g, w_g) * inv_tau;
-    // amplitude filter (rhythmic); constant for discrete
-    ds[kR] = discrete ? 0.0 : k.alpha_g * (amplitude_target - s[kR]) * inv_tau;
   }
 };
 
 // Fixed-step classical RK4 over [t0, t1] in n equal steps.
-void IntegrateRk4(const Dynamics& dynamics, double t0, double t1, double max_step, Vector20d* state,
+void IntegrateRk4(const Dynamics& dynamics, double t0, double t1, double max_step, Vector12d* state,
                   long* num_steps, long* num_rhs) {
   const double span = t1 - t0;
   const long n = std::max(1L, static_cast<long>(std::ceil(span / max_step - 1e-9)));
   const double h = span / n;
-  Vector20d k1, k2, k3, k4;
-  Vector20d& s = *state;
+  Vector12d k1, k2, k3, k4;
+  Vector12d& s = *state;
   for (long i = 0; i < n; ++i) {
-    dynamics.Calc(s, k1);
-    dynamics.Calc(Vector20d(s + 0.5 * h * k1), k2);
-    dynamics.Calc(Vector20d(s + 0.5 * h * k2), k3);
-    dynamics.Calc(Vector20d(s + h * k3), k4);
+    const double t = t0 + i * h;
+    dynamics.Calc(t, s, k1);
+    dynamics.Calc(t + 0.5 * h, Vector12d(s + 0.5 * h * k1), k2);
+    dynamics.Calc(t + 0.5 * h, Vector12d(s + 0.5 * h * k2), k3);
+    dynamics.Calc(t + h, Vector12d(s + h * k3), k4);
     s += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
   *num_steps += n;
@@ -151,6 +182,8 @@ bool GenerateOptions::IsValid(std::string* error) const {
   }
   finite_positive(rtol, "rtol");
   finite_positive(atol, "atol");
+  if (max_order < 0 || max_order > 12)
+    why << "max_order = " << max_order << " must be in [0, 12]; ";
   if (max_num_steps <= 0) why << "max_num_steps = " << max_num_steps << " must be > 0; ";
   finite_positive(rk4_max_step, "rk4_max_step");
   const std::string text = Why(why);
@@ -186,21 +219,20 @@ DmpRollout GenerateRollout(const DmpPolicy& policy, const Pose& X_WE_start, cons
   const std::vector<double> times =
       options.output_times.empty() ? OutputTimes(duration, options.rate) : options.output_times;
 
-  // initial state: at rest at the start, goal filter at the start
+  // initial state: at rest at the start, goal filter starting at the start
   Dynamics dynamics;
   dynamics.policy = &policy;
   dynamics.tau = out.tau;
   dynamics.amplitude_target = options.amplitude_scale;
-  dynamics.p_goal_target = X_WG.translation();
-  dynamics.q_goal_target = Eigen::Quaterniond(X_WG.rotation());
   dynamics.q_ref = Eigen::Quaterniond(X_WE_start.rotation());
+  dynamics.goal.p_from = X_WE_start.translation();
+  dynamics.goal.q_from = dynamics.q_ref;
+  const Eigen::Quaterniond q_goal(X_WG.rotation());
+  dynamics.StartGoalSegment(0.0, X_WG.translation(), q_goal);
   out.X_WE_start = MakePose(X_WE_start.translation(), dynamics.q_ref);
-  out.X_WG = MakePose(X_WG.translation(), dynamics.q_goal_target);
-  Vector20d state = Vector20d::Zero();
-  state[kPhase] = discrete ? 1.0 : 0.0;
+  out.X_WG = MakePose(X_WG.translation(), q_goal);
+  Vector12d state = Vector12d::Zero();
   state.segment<3>(kY) = X_WE_start.translation();
-  state.segment<3>(kG) = X_WE_start.translation();
-  state[kR] = discrete ? options.amplitude_scale : 0.0;
 
   std::unique_ptr<internal::CvodeIntegrator> cvode;
   if (options.integrator == Integrator::kCvode) {
@@ -208,10 +240,11 @@ DmpRollout GenerateRollout(const DmpPolicy& policy, const Pose& X_WE_start, cons
     settings.rtol = options.rtol;
     settings.atol = options.atol;
     settings.max_num_steps = options.max_num_steps;
+    settings.max_order = options.max_order;
     cvode = std::make_unique<internal::CvodeIntegrator>(
         kStateSize,
-        [&dynamics](double, const Eigen::Ref<const Eigen::VectorXd>& y,
-                    Eigen::Ref<Eigen::VectorXd> ydot) { dynamics.Calc(y, ydot); },
+        [&dynamics](double time, const Eigen::Ref<const Eigen::VectorXd>& y,
+                    Eigen::Ref<Eigen::VectorXd> ydot) { dynamics.Calc(time, y, ydot); },
         settings);
   }
 
@@ -263,8 +296,8 @@ DmpRollout GenerateRollout(const DmpPolicy& policy, const Pose& X_WE_start, cons
            options.goal_changes[next_change].time <= t_out) {
       const GoalChange& change = options.goal_changes[next_change];
       if (change.time > t && !advance(change.time)) return fail(cvode->message());
-      dynamics.p_goal_target = change.X_WG.translation();
-      dynamics.q_goal_target = Eigen::Quaterniond(change.X_WG.rotation());
+      dynamics.StartGoalSegment(change.time, change.X_WG.translation(),
+                                Eigen::Quaterniond(change.X_WG.rotation()));
       ++next_change;
       restart = true;
     }
@@ -277,12 +310,9 @@ DmpRollout GenerateRollout(const DmpPolicy& policy, const Pose& X_WE_start, cons
     out.w_WE.push_back(state.segment<3>(kEta) / out.tau);
     poses.push_back(MakePose(state.segment<3>(kY), q));
     // re-anchor the orientation chart before it nears its singularity at |φ| = 2π
-    if (state.segment<3>(kPhi).norm() > kChartLimit ||
-        state.segment<3>(kPhiG).norm() > kChartLimit) {
-      const Eigen::Quaterniond q_g = ExpRotation(state.segment<3>(kPhiG)) * dynamics.q_ref;
+    if (state.segment<3>(kPhi).norm() > kChartLimit) {
       dynamics.q_ref = q;
       state.segment<3>(kPhi).setZero();
-      state.segment<3>(kPhiG) = LogRotation(q_g * q.conjugate());
       ++out.num_chart_switches;
       restart = true;
     }

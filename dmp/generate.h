@@ -45,10 +45,12 @@ struct GenerateOptions {
   /// Goal changes during execution, strictly increasing in time.
   std::vector<GoalChange> goal_changes;
   Integrator integrator = Integrator::kCvode;
-  double rtol = 1e-8;           ///< CVODE relative tolerance
-  double atol = 1e-10;          ///< CVODE absolute tolerance (m, rad)
+  double rtol = 1e-7;  ///< CVODE relative tolerance (global error ~1e-8 m, ~3e-8 rad over 4 s)
+  double atol = 1e-9;  ///< CVODE absolute tolerance (m, rad)
   long max_num_steps = 100000;  ///< CVODE step limit per output interval
-  double rk4_max_step = 1e-3;   ///< RK4 largest step (s); each output interval is split evenly
+  int max_order =
+      5;  ///< CVODE Adams order limit (1–12; 0: CVODE default 12); 5 is cheaper per step
+  double rk4_max_step = 1e-3;  ///< RK4 largest step (s); each output interval is split evenly
 
   /// True if the options can be used; otherwise says why in *error (nullable).
   bool IsValid(std::string* error) const;

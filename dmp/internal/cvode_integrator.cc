@@ -54,6 +54,8 @@ CvodeIntegrator::CvodeIntegrator(int size, OdeRhs rhs, const CvodeSettings& sett
     return;
   }
   N_VConst(0.0, h.y);
+  // fused vector operations: fewer passes over the (small) state in each step
+  if (!Check(N_VEnableFusedOps_Serial(h.y, SUNTRUE), "N_VEnableFusedOps_Serial")) return;
   h.cvode_mem = CVodeCreate(settings_.bdf ? CV_BDF : CV_ADAMS, h.context);
   if (h.cvode_mem == nullptr) {
     message_ = "CVodeCreate failed";
@@ -100,6 +102,10 @@ bool CvodeIntegrator::Reset(double t0, const Eigen::Ref<const Eigen::VectorXd>& 
       return false;
     }
     if (!Check(CVodeSetMaxNumSteps(h.cvode_mem, settings_.max_num_steps), "CVodeSetMaxNumSteps")) {
+      return false;
+    }
+    if (settings_.max_order > 0 &&
+        !Check(CVodeSetMaxOrd(h.cvode_mem, settings_.max_order), "CVodeSetMaxOrd")) {
       return false;
     }
     if (settings_.bdf) {

@@ -16,10 +16,11 @@ using OdeRhs = std::function<void(double t, const Eigen::Ref<const Eigen::Vector
                                   Eigen::Ref<Eigen::VectorXd> ydot)>;
 
 struct CvodeSettings {
-  double rtol = 1e-8;           // relative tolerance
-  double atol = 1e-10;          // absolute tolerance (m, rad, dimensionless)
+  double rtol = 1e-7;           // relative tolerance
+  double atol = 1e-9;           // absolute tolerance (m, rad, dimensionless)
   long max_num_steps = 100000;  // CVodeSetMaxNumSteps (the CVODE default is 500)
   bool bdf = false;             // Adams–Moulton with fixed-point iteration unless true
+  int max_order = 0;            // CVodeSetMaxOrd; 0 keeps the CVODE default (12 Adams, 5 BDF)
 };
 
 // Not copyable or movable (CVODE keeps a pointer to it as user data). Not thread-safe: one
