@@ -17,7 +17,9 @@ struct PhysicsSettings {
   double contact_breaking_threshold = 2e-3;  ///< absolute, process-wide (m)
   double broadphase_margin = 2e-3;       ///< DBVT margin, process-wide (m)
   bool particle_ccd = true;              ///< continuous collision for liquid particles
-  double max_speed = 30.0;               ///< a body faster than this (m/s) is unstable
+  /// A body faster than this (m/s) is unstable. Nothing in a table-top task moves faster than
+  /// a drop from the table to the floor (≈ 4.5 m/s) or the hand (≈ 2 m/s).
+  double max_speed = 10.0;
   double world_half_extent = 3.0;        ///< broadphase bounds, ±(m) around the origin
 
   /// @return false and an explanation if a value is out of range.

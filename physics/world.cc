@@ -28,8 +28,11 @@ Pose FromBt(const btTransform& X) {
   return MakePose(FromBt(X.getOrigin()), QuaternionFromXyzw(q.x(), q.y(), q.z(), q.w()));
 }
 
-// Pad separation beyond which the slider stops the pads (they may not cross the centre).
+// Pad bounding boxes are inflated so that manifolds against compounds are not dropped.
 constexpr double kPadAabbInflation = 2e-3;
+// Collision group of liquid particles. The kinematic palm ignores them: a particle caught
+// between the palm (infinite mass) and a held wall is crushed out at non-physical speed.
+constexpr int kParticleGroup = 1 << 6;
 
 }  // namespace
 
@@ -179,6 +182,7 @@ World::World(const PhysicsSettings& settings, uint64_t seed) : impl_(std::make_u
   m.world->getDispatchInfo().m_deterministicOverlappingPairs = true;
   btContactSolverInfo& info = m.world->getSolverInfo();
   info.m_numIterations = settings.solver_iterations;
+
   // one friction direction is enough: the pads are frictionless and the grasp's friction
   // lives in its own joint; a second direction would cost a row per particle contact
 }
@@ -262,7 +266,7 @@ void World::AddParticles(const std::vector<Eigen::Vector3d>& p_W, const LiquidPa
       body->setCcdMotionThreshold(btScalar(liquid.radius));
       body->setCcdSweptSphereRadius(btScalar(0.9 * liquid.radius));
     }
-    m.world->addRigidBody(body.get());
+    m.world->addRigidBody(body.get(), kParticleGroup, btBroadphaseProxy::AllFilter);
     m.particles.push_back(body.get());
     m.bodies.push_back(std::move(body));
   }
@@ -304,7 +308,8 @@ void World::AddGripper(const GripperParams& gripper, const Pose& X_WE, double in
   m.shapes.push_back(std::move(palm_shape));
   m.motion_states.push_back(std::move(state));
   m.bodies.push_back(std::move(palm));
-  m.world->addRigidBody(m.palm);
+  m.world->addRigidBody(m.palm, btBroadphaseProxy::StaticFilter,
+                        btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter ^ kParticleGroup);
 
   // pads on sliders along ±y, frictionless
   const double pad_mass = gripper.pad_mass;
@@ -440,6 +445,19 @@ void World::GetParticlePositions(std::vector<Eigen::Vector3d>* p_W) const {
   }
 }
 
+int World::RetireParticlesBelow(double z) {
+  int count = 0;
+  for (btRigidBody* particle : impl_->particles) {
+    if (particle->getActivationState() == DISABLE_SIMULATION) continue;
+    if (particle->getCenterOfMassPosition().z() >= z) continue;
+    particle->setLinearVelocity(btVector3(0, 0, 0));
+    particle->setAngularVelocity(btVector3(0, 0, 0));
+    particle->forceActivationState(DISABLE_SIMULATION);
+    ++count;
+  }
+  return count;
+}
+
 bool World::CheckStable(std::string* reason) const {
   const Impl& m = *impl_;
   const double limit2 = m.settings.max_speed * m.settings.max_speed;
@@ -455,7 +473,8 @@ bool World::CheckStable(std::string* reason) const {
         std::ostringstream s;
         s << (body == m.object ? "object" : body == m.palm ? "palm" : "body " + std::to_string(i))
           << (finite ? " exceeded the speed or world bounds" : " has a non-finite state")
-          << " at t = " << time() << " s (speed " << v.length() << " m/s)";
+          << " at t = " << time() << " s (position " << p.x() << ", " << p.y() << ", " << p.z()
+          << " m; speed " << v.length() << " m/s)";
         *reason = s.str();
       }
       return false;

@@ -130,6 +130,10 @@ class World {
   /// World positions of every particle, in insertion order. @param[out] p_W resized.
   void GetParticlePositions(std::vector<Eigen::Vector3d>* p_W) const;
 
+  /// Takes particles below height z (m) out of the dynamics, where they stay: liquid on the
+  /// floor has left the task and would otherwise roll on for metres. Returns how many.
+  int RetireParticlesBelow(double z);
+
   /// False with a reason if any body is non-finite or faster than settings.max_speed.
   bool CheckStable(std::string* reason) const;
 

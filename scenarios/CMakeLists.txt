@@ -4,6 +4,7 @@ set(SAGAT_SCENARIOS_SOURCES
   camera_file.cc
   render_scene_file.cc
   # objects, tasks and the rollout (foundation issue)
+  demonstration.cc
   grasp.cc
   internal/yaml_fields.cc
   object.cc

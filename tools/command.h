@@ -20,5 +20,6 @@ int GetExitCode();
 void AddRenderCommand(CLI::App* app);
 void AddDmpCommand(CLI::App* app);
 void AddRolloutCommand(CLI::App* app);
+void AddDemoCommand(CLI::App* app);
 
 }  // namespace sagat::tools

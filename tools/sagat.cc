@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   sagat::tools::AddRenderCommand(&app);
   sagat::tools::AddDmpCommand(&app);
   sagat::tools::AddRolloutCommand(&app);
+  sagat::tools::AddDemoCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

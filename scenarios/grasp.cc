@@ -1,0 +1,20 @@
+#include "scenarios/grasp.h"
+
+#include "common/error.h"
+#include "scenarios/internal/yaml_fields.h"
+
+namespace sagat::scenarios {
+
+GraspCandidate LoadGraspFile(const std::string& path) {
+  const internal::Fields f = internal::Fields::Load(path);
+  f.RejectUnknown({"id", "position", "orientation", "width", "score"});
+  GraspCandidate g;
+  g.id = f.String("id", g.id);
+  g.X_OG = f.AsPose();
+  g.width = f.Double("width", 0.0);
+  if (g.width < 0) f.Fail("width", "must be ≥ 0");
+  g.score = f.Double("score", 0.0);
+  return g;
+}
+
+}  // namespace sagat::scenarios

@@ -1,0 +1,121 @@
+#pragma once
+/// @file
+/// The rollout: one grasp candidate executing a task trajectory in a fresh physics world.
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/pose.h"
+#include "common/trajectory.h"
+#include "physics/liquid.h"
+#include "physics/world.h"
+#include "scenarios/grasp.h"
+#include "scenarios/object.h"
+#include "scenarios/task.h"
+
+namespace sagat::scenarios {
+
+/// How a trajectory file's poses drive the hand.
+enum class TrajectoryFrame {
+  /// X_WE(t) as written, blended in from the grasp pose over the task's blend time (the
+  /// hand goes where the demonstration's hand went, whatever the grasp).
+  kWorld,
+  /// The displacement of the trajectory applied to the grasp pose: p = p_WG + (p(t) − p(0)),
+  /// R = R(t) R(0)ᵀ R_WG (world-frame rotation about the hand).
+  kRelative,
+};
+const char* TrajectoryFrameName(TrajectoryFrame frame);
+/// @throws InputError for a name other than "world" or "relative".
+TrajectoryFrame ParseTrajectoryFrame(const std::string& name);
+
+/// The outcome class of a rollout. Failures of one candidate are statuses, not exceptions.
+enum class RolloutStatus {
+  kOk,             ///< ran to the end with the object in the hand
+  kGraspMissed,    ///< the pads closed on nothing
+  kObjectDropped,  ///< the object left the hand
+  kSimUnstable,    ///< a non-finite or exploding state; the rollout stopped there
+};
+const char* StatusName(RolloutStatus status);
+
+enum class Phase : uint8_t { kSettle, kClose, kTask, kHold };
+const char* PhaseName(Phase phase);
+
+/// One recorded frame (at the task's frame rate).
+struct RolloutFrame {
+  double t = 0;                 ///< s since the world was built
+  Phase phase = Phase::kSettle;
+  Pose X_WO = Pose::Identity();
+  Pose X_WE = Pose::Identity();  ///< identity before the gripper exists
+  double grip_force = 0;         ///< pads' normal force (N)
+  double slip_distance = 0;      ///< accumulated slip (m)
+  double slip_angle = 0;         ///< accumulated slip (rad)
+  double in_hand_offset = 0;     ///< object displacement in the hand since the grasp closed (m)
+  double in_hand_angle = 0;      ///< object rotation in the hand since the grasp closed (rad)
+  physics::FateCounts fates{};
+};
+
+/// What an observer sees at each recorded frame (e.g. a camera).
+struct SceneState {
+  const RolloutFrame* frame = nullptr;
+  bool has_gripper = false;
+  physics::GripperGeometry gripper;
+  const std::vector<Eigen::Vector3d>* particles = nullptr;  ///< world positions
+  const std::vector<physics::ParticleFate>* fates = nullptr;
+};
+using FrameObserver = std::function<void(const SceneState&)>;
+
+struct RolloutOptions {
+  bool record_particles = false;  ///< keep every particle's position at every frame
+  FrameObserver observer;         ///< Nullable: called at every recorded frame
+};
+
+/// Wall-clock time spent per phase (s). Not part of the reproducible result.
+struct RolloutTiming {
+  double build = 0, settle = 0, close = 0, task = 0, hold = 0, observer = 0, total = 0;
+  int steps = 0;
+  int task_steps = 0;
+};
+
+/// Everything a rollout produced. Value type.
+struct RolloutRecord {
+  RolloutStatus status = RolloutStatus::kOk;
+  std::string message;
+  uint64_t seed = 0;
+  std::string object_name, object_file;
+  TaskSpec task;
+  GraspCandidate grasp;
+  TrajectoryFrame trajectory_frame = TrajectoryFrame::kWorld;
+  double trajectory_duration = 0;
+  double task_start_time = 0;     ///< s, when the trajectory began
+  double drop_time = -1;          ///< s, when the object left the hand (−1: never)
+  int num_particles = 0;
+  std::vector<RolloutFrame> frames;
+  std::vector<std::vector<Eigen::Vector3f>> particle_positions;  ///< per frame, on request
+  RolloutTiming timing;
+
+  const RolloutFrame& final_frame() const { return frames.back(); }
+};
+
+/// Runs one rollout: builds the world (table, floor, target, object at rest, particles in its
+/// cavity), lets the liquid settle, places the gripper at X_WG = X_WO X_OG and closes it, drives
+/// the hand along the trajectory, then holds still. Deterministic: the same inputs and seed
+/// give a bit-identical record (timing aside), whatever else runs in other threads.
+/// @throws InputError for inputs that cannot be simulated at all (no cavity for the liquid, an
+///   opening wider than the gripper); expected failures are statuses in the record.
+RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
+                         const GraspCandidate& grasp, const PoseTrajectory& trajectory,
+                         TrajectoryFrame frame, uint64_t seed, const RolloutOptions& options = {});
+
+/// The record as JSON text (format "sagat.rollout/1"). With `include_timing` false the text is
+/// reproducible bit for bit.
+std::string RecordToJson(const RolloutRecord& record, bool include_timing = true);
+
+/// Writes RecordToJson atomically. @throws InputError if the file cannot be written.
+void WriteRecord(const std::string& path, const RolloutRecord& record);
+
+}  // namespace sagat::scenarios

@@ -1,0 +1,54 @@
+// `sagat demo`: writes a synthetic kinaesthetic demonstration of a task as a trajectory CSV.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "common/error.h"
+#include "common/trajectory.h"
+#include "scenarios/demonstration.h"
+#include "scenarios/grasp.h"
+#include "scenarios/task.h"
+#include "tools/command.h"
+
+namespace sagat::tools {
+namespace {
+
+struct DemoArgs {
+  std::string task_name = "pour", task_file, grasp_file, out;
+  double rate = 100;
+  uint64_t seed = 1;
+};
+
+void Run(const DemoArgs& a) {
+  const scenarios::TaskSpec task = a.task_file.empty() ? scenarios::DefaultPourTask() : scenarios::LoadTaskSpec(a.task_file);
+  const scenarios::GraspCandidate grasp = scenarios::LoadGraspFile(a.grasp_file);
+  const Pose X_WE0 = task.X_WO * grasp.X_OG;
+  std::vector<scenarios::Waypoint> waypoints;
+  if (a.task_name == "pour") {
+    waypoints = scenarios::PourWaypoints(X_WE0);
+  } else {
+    ThrowInputError("", "--task", "unknown task '" + a.task_name + "' (known: pour)");
+  }
+  const PoseTrajectory demo = scenarios::MakeDemonstration(waypoints, a.rate, {}, a.seed);
+  WriteTrajectoryCsv(a.out, demo);
+  std::printf("sagat demo: %s from grasp %s, %zu samples over %.2f s at %.0f Hz (synthetic) -> %s\n",
+              a.task_name.c_str(), grasp.id.c_str(), demo.size(), demo.duration(), a.rate, a.out.c_str());
+}
+
+}  // namespace
+
+void AddDemoCommand(CLI::App* app) {
+  auto args = std::make_shared<DemoArgs>();
+  CLI::App* cmd = app->add_subcommand("demo", "Write a synthetic kinaesthetic demonstration (trajectory CSV)");
+  cmd->add_option("--task", args->task_name, "task: pour")->capture_default_str();
+  cmd->add_option("--task-file", args->task_file, "task set-up file (YAML); default: the built-in pour")->check(CLI::ExistingFile);
+  cmd->add_option("--grasp", args->grasp_file, "the grasp the demonstrator used (YAML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--rate", args->rate, "samples per second")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", args->seed, "seed of the tremor")->capture_default_str();
+  cmd->add_option("--out", args->out, "trajectory CSV")->required();
+  cmd->callback([args] { Run(*args); });
+}
+
+}  // namespace sagat::tools

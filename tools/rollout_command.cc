@@ -1,0 +1,98 @@
+// `sagat rollout`: one grasp executing a trajectory, reported as a JSON record.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "common/error.h"
+#include "common/pose.h"
+#include "common/trajectory.h"
+#include "scenarios/grasp.h"
+#include "scenarios/object.h"
+#include "scenarios/rollout.h"
+#include "scenarios/task.h"
+#include "tools/command.h"
+
+namespace sagat::tools {
+namespace {
+
+struct RolloutArgs {
+  std::string object, grasp_file, grasp_pose, trajectory, task, out, frame = "world";
+  uint64_t seed = 1;
+  int particles = -1;
+  double grip_force = 0, friction = -1, width = 0;
+  bool record_particles = false;
+};
+
+void PrintSummary(const scenarios::RolloutRecord& r, const std::string& out) {
+  const auto& f = r.final_frame();
+  std::printf("sagat rollout: %s, grasp %s, seed %llu\n", r.object_name.c_str(), r.grasp.id.c_str(),
+              static_cast<unsigned long long>(r.seed));
+  std::printf("  status        %s%s%s\n", scenarios::StatusName(r.status),
+              r.message.empty() ? "" : ": ", r.message.c_str());
+  std::printf("  liquid (%d)   in source %d | in target %d | table %d | floor %d | in flight %d\n",
+              r.num_particles, f.fates[0], f.fates[1], f.fates[2], f.fates[3], f.fates[4]);
+  std::printf("  in hand       moved %.1f mm, turned %.1f deg (slip %.1f mm, %.1f deg)\n",
+              1e3 * f.in_hand_offset, f.in_hand_angle * 180 / M_PI, 1e3 * f.slip_distance,
+              f.slip_angle * 180 / M_PI);
+  std::printf("  time          %.2f s wall for %.2f s simulated (%d steps; task %.2f ms/step)\n",
+              r.timing.total, f.t, r.timing.steps,
+              r.timing.task_steps ? 1e3 * r.timing.task / r.timing.task_steps : 0.0);
+  std::printf("  record        %s\n", out.c_str());
+}
+
+void Run(const RolloutArgs& a) {
+  const auto object = scenarios::LoadObject(a.object);
+  scenarios::TaskSpec task = a.task.empty() ? scenarios::DefaultPourTask() : scenarios::LoadTaskSpec(a.task);
+  if (a.particles >= 0) task.particles = a.particles;
+  if (a.grip_force > 0) task.gripper.grip_force = a.grip_force;
+  if (a.friction >= 0) task.gripper.friction = a.friction;
+  scenarios::GraspCandidate grasp;
+  if (!a.grasp_file.empty()) {
+    grasp = scenarios::LoadGraspFile(a.grasp_file);
+  } else {
+    grasp.id = "grasp_pose";
+    grasp.X_OG = ParsePose(a.grasp_pose, "--grasp-pose");
+  }
+  if (a.width > 0) grasp.width = a.width;
+  const PoseTrajectory trajectory = ReadTrajectoryCsv(a.trajectory);
+  const scenarios::TrajectoryFrame frame = scenarios::ParseTrajectoryFrame(a.frame);
+  scenarios::RolloutOptions options;
+  options.record_particles = a.record_particles;
+  const scenarios::RolloutRecord record =
+      scenarios::RunRollout(*object, task, grasp, trajectory, frame, a.seed, options);
+  scenarios::WriteRecord(a.out, record);
+  PrintSummary(record, a.out);
+}
+
+}  // namespace
+
+void AddRolloutCommand(CLI::App* app) {
+  auto args = std::make_shared<RolloutArgs>();
+  CLI::App* cmd = app->add_subcommand(
+      "rollout", "Execute a trajectory from one grasp in the physics and write a JSON record");
+  cmd->add_option("--object", args->object, "object file (YAML)")->required()->check(CLI::ExistingFile);
+  auto* grasp = cmd->add_option("--grasp", args->grasp_file, "grasp file (YAML/JSON: position, orientation, width)")->check(CLI::ExistingFile);
+  auto* pose = cmd->add_option("--grasp-pose", args->grasp_pose, "grasp pose X_OG as \"x y z qx qy qz qw\" (object frame)");
+  grasp->excludes(pose);
+  pose->excludes(grasp);
+  cmd->add_option("--trajectory", args->trajectory, "end-effector trajectory CSV t,x,y,z,qx,qy,qz,qw")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--trajectory-frame", args->frame, "world: poses as written, blended in from the grasp; relative: displacements applied to the grasp pose")->capture_default_str();
+  cmd->add_option("--task", args->task, "task set-up file (YAML); default: the built-in pour")->check(CLI::ExistingFile);
+  cmd->add_option("--seed", args->seed, "random seed")->capture_default_str();
+  cmd->add_option("--particles", args->particles, "number of liquid particles (overrides the task)");
+  cmd->add_option("--grip-force", args->grip_force, "grip force per pad (N, overrides the task)");
+  cmd->add_option("--friction", args->friction, "pad friction coefficient (overrides the task)");
+  cmd->add_option("--width", args->width, "opening before closing (m, overrides the grasp)");
+  cmd->add_flag("--record-particles", args->record_particles, "store every particle position at every frame");
+  cmd->add_option("--out", args->out, "record file (JSON)")->required();
+  cmd->callback([args] {
+    if (args->grasp_file.empty() && args->grasp_pose.empty()) {
+      throw CLI::RequiredError("--grasp or --grasp-pose");
+    }
+    Run(*args);
+  });
+}
+
+}  // namespace sagat::tools
