@@ -1,5 +1,6 @@
 // One 320 × 240 camera frame as the rollout renders it: colour + labels + depth, readback, the
-// label segmenter and the action-region state; the libmujoco-samples mug (24.5k triangles),
+// label segmenter and the action-region state; the libmujoco-samples mug (24.5k triangles, or
+// 9.0k after vertex clustering),
 // table, cap, target and 300 liquid particles drawn as impostors or as 80-triangle spheres.
 #include <benchmark/benchmark.h>
 
@@ -11,11 +12,11 @@ namespace sagat::rendering {
 namespace {
 
 void RunFrames(benchmark::State& state, ParticleMode mode, int num_particles, bool with_mug,
-               bool color_segmenter) {
+               bool color_segmenter, double mug_cell = 0) {
   RendererOptions options;
   options.particle_mode = mode;
   Renderer renderer(options);
-  test::TestScene scene = test::MakeMugScene(&renderer, num_particles, with_mug);
+  test::TestScene scene = test::MakeMugScene(&renderer, num_particles, with_mug, mug_cell);
   const Camera camera;
   RenderedFrame frame;
   MaskImage mask;
@@ -50,6 +51,13 @@ void BM_FrameMugImpostors(benchmark::State& state) {
 void BM_FrameMugSpheres(benchmark::State& state) {
   RunFrames(state, ParticleMode::kSphere, 300, true, false);
 }
+// the mug simplified to 9.0k triangles by 3 mm vertex clustering (mask IoU 0.99 with the full one)
+void BM_FrameMug9kImpostors(benchmark::State& state) {
+  RunFrames(state, ParticleMode::kImpostor, 300, true, false, 0.003);
+}
+void BM_FrameMug9kSpheres(benchmark::State& state) {
+  RunFrames(state, ParticleMode::kSphere, 300, true, false, 0.003);
+}
 void BM_FrameMugNoParticles(benchmark::State& state) {
   RunFrames(state, ParticleMode::kImpostor, 0, true, false);
 }
@@ -81,6 +89,8 @@ void BM_ActionRegionState(benchmark::State& state) {
 
 BENCHMARK(BM_FrameMugImpostors)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameMugSpheres)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameMug9kImpostors)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameMug9kSpheres)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameMugNoParticles)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameCylinderImpostors)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameMugImpostorsColorSegmenter)->Unit(benchmark::kMillisecond);

@@ -1,7 +1,10 @@
 #include "rendering/shapes.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
+#include <set>
 #include <utility>
 
 #include "common/error.h"
@@ -91,6 +94,43 @@ TriangleMesh MakeSphereMesh(double radius, int subdivisions) {
   }
   for (auto& v : mesh.vertices) v *= radius;
   return mesh;
+}
+
+TriangleMesh SimplifyByVertexClustering(const TriangleMesh& mesh, double cell_size) {
+  SAGAT_THROW_UNLESS(cell_size > 0 && std::isfinite(cell_size), cell_size);
+  // each vertex to its cell, cells numbered in order of first use
+  std::map<std::array<long long, 3>, int> cells;
+  std::vector<int> cell_of(mesh.vertices.size());
+  std::vector<Eigen::Vector3d> sums;
+  std::vector<int> counts;
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3d& v = mesh.vertices[i];
+    const std::array<long long, 3> key = {static_cast<long long>(std::floor(v.x() / cell_size)),
+                                          static_cast<long long>(std::floor(v.y() / cell_size)),
+                                          static_cast<long long>(std::floor(v.z() / cell_size))};
+    auto [it, added] = cells.emplace(key, static_cast<int>(sums.size()));
+    if (added) {
+      sums.push_back(Eigen::Vector3d::Zero());
+      counts.push_back(0);
+    }
+    cell_of[i] = it->second;
+    sums[it->second] += v;
+    ++counts[it->second];
+  }
+  TriangleMesh out;
+  out.vertices.reserve(sums.size());
+  for (size_t c = 0; c < sums.size(); ++c) out.vertices.push_back(sums[c] / counts[c]);
+  // keep the triangles whose corners stay in three cells, each once (either winding)
+  std::set<std::array<int, 3>> seen;
+  for (const auto& t : mesh.triangles) {
+    const int a = cell_of[t[0]], b = cell_of[t[1]], c = cell_of[t[2]];
+    if (a == b || b == c || c == a) continue;
+    std::array<int, 3> key = {a, b, c};
+    std::sort(key.begin(), key.end());
+    if (!seen.insert(key).second) continue;
+    out.triangles.emplace_back(a, b, c);
+  }
+  return out;
 }
 
 }  // namespace sagat::rendering

@@ -21,4 +21,13 @@ TriangleMesh MakeCylinderMesh(double radius, double height, int segments = 48);
 /// @throws InputError if radius is not positive or subdivisions is outside [0, 6].
 TriangleMesh MakeSphereMesh(double radius, int subdivisions = 1);
 
+/// A coarser copy of a mesh for rendering, by vertex clustering: vertices are snapped to a grid
+/// of `cell_size` (m), each cell's vertices merge at their mean, and triangles that collapse
+/// or repeat are dropped. Every vertex moves by less than the cell's diagonal, so a cell well
+/// under a pixel's footprint (1 px ≈ 3.2 mm at 0.85 m with the default camera) leaves the
+/// image all but unchanged while cutting the triangles that cover no pixel centre. The result
+/// may be non-manifold: use it for drawing only, never for physics.
+/// @throws InputError if cell_size is not positive.
+TriangleMesh SimplifyByVertexClustering(const TriangleMesh& mesh, double cell_size);
+
 }  // namespace sagat::rendering

@@ -24,8 +24,10 @@ struct TestScene {
 };
 
 // Uploads the meshes and builds the snapshot; `num_particles` particles in a loose column
-// above the target; `with_mug` false replaces the 24.5k-triangle mug by a cylinder.
-inline TestScene MakeMugScene(Renderer* renderer, int num_particles = 300, bool with_mug = true) {
+// above the target; `with_mug` false replaces the 24.5k-triangle mug by a cylinder;
+// `mug_cell` > 0 draws the mug simplified by vertex clustering (3 mm: 9.0k triangles).
+inline TestScene MakeMugScene(Renderer* renderer, int num_particles = 300, bool with_mug = true,
+                              double mug_cell = 0) {
   TestScene scene;
   const auto add = [&](const TriangleMesh& mesh, const Pose& X_WM, PartLabel part,
                        const Eigen::Vector3f& color) {
@@ -42,8 +44,10 @@ inline TestScene MakeMugScene(Renderer* renderer, int num_particles = 300, bool 
       PartLabel::kTable, {0.55f, 0.40f, 0.25f});
   // the mug: centimetres, y up -> metres, z up
   if (with_mug) {
-    add(LoadMesh(kMugPath, 0.01), MakePose(p_mug, QuaternionFromXyzw(M_SQRT1_2, 0, 0, M_SQRT1_2)),
-        PartLabel::kObject, {0.85f, 0.85f, 0.80f});
+    const TriangleMesh mug = LoadMesh(kMugPath, 0.01);
+    add(mug_cell > 0 ? SimplifyByVertexClustering(mug, mug_cell) : mug,
+        MakePose(p_mug, QuaternionFromXyzw(M_SQRT1_2, 0, 0, M_SQRT1_2)), PartLabel::kObject,
+        {0.85f, 0.85f, 0.80f});
   } else {
     add(MakeCylinderMesh(0.0447, 0.072),
         MakePose(p_mug + Eigen::Vector3d(0, 0, 0.036), Eigen::Quaterniond::Identity()),
