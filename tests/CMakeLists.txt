@@ -5,5 +5,6 @@ target_compile_features(sagat_test_main PUBLIC cxx_std_17)
 
 add_subdirectory(common)
 add_subdirectory(dmp)
+add_subdirectory(physics)
 add_subdirectory(rendering)
 add_subdirectory(scenarios)

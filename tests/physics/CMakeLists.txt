@@ -1,0 +1,3 @@
+sagat_add_test(physics/settings LIBS sagat::physics)
+sagat_add_test(physics/geometry LIBS sagat::physics)
+sagat_add_test(physics/world LIBS sagat::physics)

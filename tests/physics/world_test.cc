@@ -1,0 +1,185 @@
+#include "physics/world.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "common/rng.h"
+#include "physics/liquid.h"
+#include "physics/shapes.h"
+
+namespace sagat::physics {
+namespace {
+
+BoxPiece Table() {
+  BoxPiece table;
+  table.X_OB.translation() = Eigen::Vector3d(0.1, 0, -0.02);
+  table.half_extents = Eigen::Vector3d(0.6, 0.45, 0.02);
+  return table;
+}
+
+RigidBodyDesc Mug(ObjectGeometry* geometry) {
+  CupParams cup;
+  cup.has_handle = true;
+  *geometry = BuildCup(cup);
+  RigidBodyDesc d;
+  d.collision = geometry->collision;
+  d.mass = CalcMassProperties(geometry->solid, 2000, 1e-3);
+  return d;
+}
+
+TEST(World, FreeFallMatchesTheAnalyticSolution) {
+  PhysicsSettings settings;
+  World world(settings, 1);
+  RigidBodyDesc box;
+  box.collision.push_back({Pose::Identity(), Eigen::Vector3d(0.01, 0.01, 0.01)});
+  box.mass.mass = 0.1;
+  box.mass.inertia_O = 0.1 * 0.0002 / 6 * Eigen::Matrix3d::Identity();
+  world.AddObject(box, MakePose(Eigen::Vector3d(0, 0, 2.0), Eigen::Quaterniond::Identity()));
+  const int n = 240;
+  for (int i = 0; i < n; ++i) world.Step();
+  const double t = n * settings.time_step;
+  const double h = settings.time_step;
+  const double z = world.object_pose().translation().z();
+  // semi-implicit Euler falls g t h / 2 further than the continuous solution
+  const double analytic = 2.0 - 0.5 * settings.gravity * t * t;
+  EXPECT_NEAR(z, analytic - 0.5 * settings.gravity * t * h, 1e-4);
+  EXPECT_NEAR(z, analytic, 0.5 * settings.gravity * t * h + 1e-4);
+  EXPECT_NEAR(world.object_linear_velocity().z(), -settings.gravity * t, 1e-4);
+}
+
+TEST(World, FilledMugAtRestKeepsEveryParticleFor10Seconds) {
+  ObjectGeometry mug;
+  World world(PhysicsSettings{}, 3);
+  world.AddStaticBox(Table(), 0.8);
+  const Pose X_WO = MakePose(Eigen::Vector3d(0, 0, 0.0005), Eigen::Quaterniond::Identity());
+  world.AddObject(Mug(&mug), X_WO);
+  std::mt19937_64 rng = MakeGenerator(3);
+  auto p = SpawnInCavity(mug.cavity, 300, 0.004, 0.6e-3, 0.3e-3, &rng);
+  for (auto& q : p) q = X_WO * q;
+  world.AddParticles(p, LiquidParams{});
+  FateRegions regions;
+  regions.source = &mug.cavity;
+  regions.table_xy = Eigen::AlignedBox2d(Eigen::Vector2d(-0.5, -0.45), Eigen::Vector2d(0.7, 0.45));
+  std::vector<ParticleFate> fates;
+  for (int i = 1; i <= 2400; ++i) {
+    world.Step();
+    if (i % 240 != 0) continue;
+    world.GetParticlePositions(&p);
+    regions.X_WSource = world.object_pose();
+    const FateCounts counts = ClassifyParticles(p, regions, &fates);
+    ASSERT_EQ(counts[0], 300) << "at t = " << world.time();
+    // none inside a wall or below the table
+    for (const auto& q : p) {
+      EXPECT_FALSE(mug.solid.Contains(world.object_pose().inverse() * q));
+      EXPECT_GT(q.z(), 0);
+    }
+  }
+  EXPECT_TRUE(world.CheckStable(nullptr));
+}
+
+// Lifts the mug by its handle 15 cm, then tilts it 110° about the approach axis.
+struct CarryResult {
+  bool contact;
+  double lift;       // m the mug rose
+  double rotation;   // rad the mug turned in the hand
+};
+CarryResult CarryByHandle(double grip_force, double friction) {
+  ObjectGeometry mug;
+  World world(PhysicsSettings{}, 5);
+  world.AddStaticBox(Table(), 0.8);
+  world.AddObject(Mug(&mug), MakePose(Eigen::Vector3d(0, 0, 0.0005), Eigen::Quaterniond::Identity()));
+  for (int i = 0; i < 60; ++i) world.Step();
+  Pose X_OE = Pose::Identity();
+  X_OE.linear() << 0, 0, -1, 0, 1, 0, 1, 0, 0;
+  X_OE.translation() = Eigen::Vector3d(0.07, 0, 0.0475);
+  const Pose X_WE0 = world.object_pose() * X_OE;
+  GripperParams gripper;
+  gripper.grip_force = grip_force;
+  gripper.friction = friction;
+  world.AddGripper(gripper, X_WE0, 0.03);
+  Pose X_EO_held = Pose::Identity();
+  for (int i = 0; i < 960; ++i) {
+    const double t = i / 240.0;
+    auto ramp = [](double s) {
+      s = std::clamp(s, 0.0, 1.0);
+      return s * s * s * (10 - 15 * s + 6 * s * s);
+    };
+    Pose X = X_WE0;
+    X.translation().z() += 0.15 * ramp((t - 0.3) / 1.0);
+    X.linear() = Eigen::AngleAxisd(-110 * M_PI / 180 * ramp((t - 1.5) / 1.5), Eigen::Vector3d::UnitX()).toRotationMatrix() * X_WE0.linear();
+    world.SetGripperTarget(X);
+    world.Step();
+    if (i == 60) X_EO_held = world.gripper_pose().inverse() * world.object_pose();
+  }
+  const Pose X_EO = world.gripper_pose().inverse() * world.object_pose();
+  return {world.grasp_state().in_contact, world.object_pose().translation().z(),
+          Eigen::AngleAxisd(X_EO_held.linear().transpose() * X_EO.linear()).angle()};
+}
+
+TEST(Grasp, FirmHandleGraspCarriesTheMug) {
+  const CarryResult r = CarryByHandle(60, 0.8);
+  EXPECT_TRUE(r.contact);
+  EXPECT_GT(r.lift, 0.14);
+  EXPECT_LT(r.rotation, 2 * M_PI / 180);
+}
+
+TEST(Grasp, WeakGripDropsTheMug) {
+  const CarryResult r = CarryByHandle(3, 0.5);  // 2 μ F = 3 N < weight 2.5 N · margin
+  EXPECT_LT(r.lift, 0.06);
+}
+
+TEST(Grasp, LowFrictionTurnsTheMugInTheFingers) {
+  const CarryResult r = CarryByHandle(10, 0.3);
+  EXPECT_GT(r.rotation, 30 * M_PI / 180);
+}
+
+TEST(World, SameSeedGivesBitIdenticalStates) {
+  auto run = [] {
+    ObjectGeometry mug;
+    World world(PhysicsSettings{}, 11);
+    world.AddStaticBox(Table(), 0.8);
+    world.AddObject(Mug(&mug), MakePose(Eigen::Vector3d(0, 0, 0.0005), Eigen::Quaterniond::Identity()));
+    std::mt19937_64 rng = MakeGenerator(11);
+    auto p = SpawnInCavity(mug.cavity, 100, 0.004, 0.6e-3, 0.3e-3, &rng);
+    world.AddParticles(p, LiquidParams{});
+    for (int i = 0; i < 240; ++i) world.Step();
+    world.GetParticlePositions(&p);
+    return p;
+  };
+  const auto a = run();
+  const auto b = run();
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]);
+}
+
+TEST(Liquid, FatesSumToTheParticleCount) {
+  ObjectGeometry mug;
+  Mug(&mug);
+  std::mt19937_64 rng = MakeGenerator(2);
+  std::vector<Eigen::Vector3d> p = SpawnInCavity(mug.cavity, 50, 0.004, 0.6e-3, 0.3e-3, &rng);
+  p.emplace_back(0.3, 0.0, 0.002);   // on the table
+  p.emplace_back(0.3, 0.0, -0.7);    // on the floor
+  p.emplace_back(0.3, 0.0, 0.3);     // in the air
+  FateRegions regions;
+  regions.source = &mug.cavity;
+  regions.table_xy = Eigen::AlignedBox2d(Eigen::Vector2d(-0.5, -0.45), Eigen::Vector2d(0.7, 0.45));
+  std::vector<ParticleFate> fates;
+  const FateCounts c = ClassifyParticles(p, regions, &fates);
+  EXPECT_EQ(c[0], 50);
+  EXPECT_EQ(c[static_cast<int>(ParticleFate::kSpilledTable)], 1);
+  EXPECT_EQ(c[static_cast<int>(ParticleFate::kSpilledFloor)], 1);
+  EXPECT_EQ(c[static_cast<int>(ParticleFate::kInFlight)], 1);
+  EXPECT_EQ(c[0] + c[1] + c[2] + c[3] + c[4], static_cast<int>(p.size()));
+}
+
+TEST(Liquid, OverfillIsRejected) {
+  ObjectGeometry mug;
+  Mug(&mug);
+  std::mt19937_64 rng = MakeGenerator(2);
+  EXPECT_THROW(SpawnInCavity(mug.cavity, 5000, 0.004, 0.6e-3, 0.3e-3, &rng), InputError);
+}
+
+}  // namespace
+}  // namespace sagat::physics
