@@ -1,0 +1,90 @@
+#include "scenarios/object.h"
+
+#include <fstream>
+
+#include <functional>
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "scenarios/grasp.h"
+#include "scenarios/task.h"
+
+namespace sagat::scenarios {
+namespace {
+
+std::string Write(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kMug = R"(name: mug
+shape: {type: cup, radius: 0.04, height: 0.09, wall: 0.004, base: 0.006}
+)";
+
+TEST(Object, ShippedObjectsHavePositiveMassAndInertia) {
+  for (const char* name : {"blue_mug", "mujoco_mug"}) {
+    const auto model = LoadObject(std::string(SAGAT_SOURCE_DIR) + "/scenarios/objects/" + name + ".yaml");
+    EXPECT_GT(model->mass.mass, 0.05) << name;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(model->mass.inertia_O);
+    EXPECT_GT(eig.eigenvalues().minCoeff(), 0) << name;
+    EXPECT_GT(model->geometry.cavity.CalcVolume(), 100e-6) << name;
+  }
+}
+
+TEST(Object, MissingFieldNamesFileAndField) {
+  const std::string path = Write("noname.yaml", "shape: {type: cup}\n");
+  const std::string e = ErrorOf([&] { LoadObjectSpec(path); });
+  EXPECT_NE(e.find("noname.yaml"), std::string::npos);
+  EXPECT_NE(e.find("'name'"), std::string::npos);
+}
+
+TEST(Object, NanAndNegativeValuesAreRejected) {
+  const std::string nan = Write("nan.yaml", std::string(kMug) + "density: .nan\n");
+  EXPECT_NE(ErrorOf([&] { LoadObjectSpec(nan); }).find("density"), std::string::npos);
+  const std::string negative = Write("neg.yaml", std::string(kMug) + "mass: -1\n");
+  const std::string e = ErrorOf([&] { LoadObjectSpec(negative); });
+  EXPECT_NE(e.find("mass"), std::string::npos);
+  EXPECT_NE(e.find("-1"), std::string::npos);
+}
+
+TEST(Object, UnknownFieldIsRejected) {
+  const std::string path = Write("typo.yaml", std::string(kMug) + "densty: 100\n");
+  EXPECT_NE(ErrorOf([&] { LoadObjectSpec(path); }).find("densty"), std::string::npos);
+}
+
+TEST(Object, EmptyMeshIsRejected) {
+  const std::string mesh = Write("empty.obj", "# no faces\nv 0 0 0\n");
+  const std::string path = Write("meshobj.yaml", "name: m\nmesh: {file: " + mesh + "}\n");
+  const std::string e = ErrorOf([&] { LoadObject(path); });
+  EXPECT_NE(e.find("empty.obj"), std::string::npos);
+  EXPECT_NE(e.find("no triangles"), std::string::npos);
+}
+
+TEST(Grasp, QuaternionFarFromUnitIsRejected) {
+  const std::string path = Write("g.yaml", "position: [0, 0, 0]\norientation: [0, 0, 0, 2]\n");
+  const std::string e = ErrorOf([&] { LoadGraspFile(path); });
+  EXPECT_NE(e.find("g.yaml"), std::string::npos);
+  EXPECT_NE(e.find("orientation"), std::string::npos);
+  EXPECT_NE(e.find("norm 2"), std::string::npos);
+}
+
+TEST(Task, BadGripperValueNamesTheField) {
+  const std::string path = Write("t.yaml", "gripper: {grip_force: -3}\n");
+  const std::string e = ErrorOf([&] { LoadTaskSpec(path); });
+  EXPECT_NE(e.find("gripper.grip_force"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sagat::scenarios

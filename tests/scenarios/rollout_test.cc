@@ -1,0 +1,137 @@
+#include "scenarios/rollout.h"
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "common/trajectory.h"
+#include "scenarios/demonstration.h"
+
+namespace sagat::scenarios {
+namespace {
+
+const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios/";
+
+struct Fixture {
+  std::shared_ptr<const ObjectModel> mug = LoadObject(kScenarios + "objects/blue_mug.yaml");
+  TaskSpec task = DefaultPourTask();
+  GraspCandidate handle = LoadGraspFile(kScenarios + "grasps/blue_mug_handle.yaml");
+  GraspCandidate flipped = LoadGraspFile(kScenarios + "grasps/blue_mug_handle_flipped.yaml");
+  PoseTrajectory pour = ReadTrajectoryCsv(kScenarios + "demos/pour.csv");
+};
+
+const Fixture& Shared() {
+  static const Fixture* fixture = new Fixture();
+  return *fixture;
+}
+
+int Count(const RolloutFrame& f, physics::ParticleFate fate) { return f.fates[static_cast<int>(fate)]; }
+
+TEST(Rollout, HandleGraspPoursIntoTheTarget) {
+  const Fixture& s = Shared();
+  const RolloutRecord r = RunRollout(*s.mug, s.task, s.handle, s.pour, TrajectoryFrame::kWorld, 1);
+  EXPECT_EQ(r.status, RolloutStatus::kOk) << r.message;
+  const RolloutFrame& f = r.final_frame();
+  EXPECT_GE(Count(f, physics::ParticleFate::kInTarget), 0.8 * r.num_particles);
+  EXPECT_LE(Count(f, physics::ParticleFate::kSpilledTable) + Count(f, physics::ParticleFate::kSpilledFloor),
+            0.1 * r.num_particles);
+  EXPECT_LT(f.in_hand_angle, 5 * M_PI / 180);
+  // fates sum to N at every frame
+  for (const RolloutFrame& frame : r.frames) {
+    int sum = 0;
+    for (int c : frame.fates) sum += c;
+    ASSERT_EQ(sum, r.num_particles) << "at t = " << frame.t;
+  }
+}
+
+TEST(Rollout, FlippedGraspSpillsBeforeThePour) {
+  const Fixture& s = Shared();
+  const RolloutRecord r = RunRollout(*s.mug, s.task, s.flipped, s.pour, TrajectoryFrame::kWorld, 1);
+  ASSERT_NE(r.status, RolloutStatus::kSimUnstable) << r.message;
+  // the demonstration starts tilting 1.6 s into the task; by then most liquid is out
+  const double tilt_start = r.task_start_time + 1.6;
+  const RolloutFrame* before = nullptr;
+  for (const RolloutFrame& f : r.frames) {
+    if (f.t <= tilt_start) before = &f;
+  }
+  ASSERT_NE(before, nullptr);
+  EXPECT_LT(Count(*before, physics::ParticleFate::kInSource), 0.3 * r.num_particles);
+  EXPECT_LT(Count(r.final_frame(), physics::ParticleFate::kInTarget), 0.1 * r.num_particles);
+}
+
+TEST(Rollout, WeakGripDropsOrTurnsAndTheRecordSaysSo) {
+  const Fixture& s = Shared();
+  TaskSpec task = s.task;
+  task.gripper.grip_force = 2;
+  task.gripper.friction = 0.3;
+  const RolloutRecord r = RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 1);
+  EXPECT_EQ(r.status, RolloutStatus::kObjectDropped) << r.message;
+  EXPECT_GT(r.drop_time, r.task_start_time);
+}
+
+TEST(Rollout, MissedGraspIsAStatus) {
+  const Fixture& s = Shared();
+  GraspCandidate air = s.handle;
+  air.X_OG.translation() += Eigen::Vector3d(0.3, 0, 0.2);  // nothing between the pads
+  TaskSpec task = s.task;
+  task.particles = 20;
+  const RolloutRecord r = RunRollout(*s.mug, task, air, s.pour, TrajectoryFrame::kWorld, 1);
+  EXPECT_EQ(r.status, RolloutStatus::kGraspMissed);
+}
+
+TEST(Rollout, SameInputsAndSeedGiveABitIdenticalRecord) {
+  const Fixture& s = Shared();
+  TaskSpec task = s.task;
+  task.particles = 120;
+  const RolloutRecord a = RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 7);
+  const RolloutRecord b = RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 7);
+  EXPECT_EQ(RecordToJson(a, false), RecordToJson(b, false));
+  const RolloutRecord c = RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 8);
+  EXPECT_NE(RecordToJson(a, false), RecordToJson(c, false));
+}
+
+TEST(Rollout, MeshMugHoldsItsLiquidAtRestFor10Seconds) {
+  const auto mug = LoadObject(kScenarios + "objects/mujoco_mug.yaml");
+  TaskSpec task = Shared().task;
+  task.has_target = false;
+  task.particles = 240;  // its cavity is shorter than the blue mug's
+  task.settle_time = 10.0;
+  task.close_time = 0.01;
+  task.hold_time = 0;
+  // a grasp far from the mug: the gripper never touches it
+  GraspCandidate away;
+  away.X_OG.translation() = Eigen::Vector3d(0.5, 0.5, 0.3);
+  const PoseTrajectory still({0.0, 0.01}, {Pose::Identity(), Pose::Identity()});
+  const RolloutRecord r = RunRollout(*mug, task, away, still, TrajectoryFrame::kRelative, 2);
+  for (const RolloutFrame& f : r.frames) {
+    ASSERT_EQ(Count(f, physics::ParticleFate::kInSource), r.num_particles) << "at t = " << f.t;
+  }
+  EXPECT_EQ(r.num_particles, 240);
+}
+
+TEST(Rollout, StandardPourLeavesNoParticleBelowTheTableOrInAWall) {
+  const Fixture& s = Shared();
+  RolloutOptions options;
+  options.record_particles = true;
+  const RolloutRecord r = RunRollout(*s.mug, s.task, s.handle, s.pour, TrajectoryFrame::kWorld, 3, options);
+  ASSERT_EQ(r.particle_positions.size(), r.frames.size());
+  for (size_t i = 0; i < r.frames.size(); ++i) {
+    const Pose X_OW = r.frames[i].X_WO.inverse();
+    for (const Eigen::Vector3f& p : r.particle_positions[i]) {
+      const Eigen::Vector3d q = p.cast<double>();
+      if (q.z() > -0.5) {
+        EXPECT_GT(q.z(), 0.0) << "below the table top at t = " << r.frames[i].t;
+      }
+      EXPECT_FALSE(s.mug->geometry.solid.Contains(X_OW * q)) << "inside a wall at t = " << r.frames[i].t;
+    }
+  }
+}
+
+TEST(Rollout, TooWideAGraspIsBadInput) {
+  const Fixture& s = Shared();
+  GraspCandidate wide = s.handle;
+  wide.width = 0.5;
+  EXPECT_THROW(RunRollout(*s.mug, s.task, wide, s.pour, TrajectoryFrame::kWorld, 1), InputError);
+}
+
+}  // namespace
+}  // namespace sagat::scenarios
