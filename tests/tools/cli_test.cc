@@ -1,0 +1,91 @@
+// The `sagat` command as a user runs it: exit codes, messages, and no output on bad input.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios/";
+
+struct Result {
+  int code;
+  std::string output;
+};
+
+Result RunSagat(const std::string& args) {
+  const std::string log = ::testing::TempDir() + "cli_output.txt";
+  const std::string command = std::string(SAGAT_BINARY) + " " + args + " > " + log + " 2>&1";
+  const int status = std::system(command.c_str());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  return {WEXITSTATUS(status), text.str()};
+}
+
+std::string Write(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(Cli, EveryCommandHasHelp) {
+  for (const char* command : {"", "rollout", "demo"}) {
+    const Result r = RunSagat(std::string(command) + " --help");
+    EXPECT_EQ(r.code, 0) << command;
+    EXPECT_NE(r.output.find("Usage"), std::string::npos) << command;
+  }
+}
+
+TEST(Cli, RolloutWritesARecordAndASummary) {
+  const std::string out = ::testing::TempDir() + "record.json";
+  std::filesystem::remove(out);
+  const Result r = RunSagat("rollout --object " + kScenarios + "objects/blue_mug.yaml --grasp " + kScenarios +
+                       "grasps/blue_mug_handle.yaml --trajectory " + kScenarios +
+                       "demos/pour.csv --particles 60 --out " + out);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("status        ok"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(out));
+}
+
+TEST(Cli, NonIncreasingTrajectoryIsExitCode2AndWritesNothing) {
+  const std::string bad = Write("back.csv", "t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,1\n0,0,0,0.1,0,0,0,1\n");
+  const std::string out = ::testing::TempDir() + "never.json";
+  std::filesystem::remove(out);
+  const Result r = RunSagat("rollout --object " + kScenarios + "objects/blue_mug.yaml --grasp-pose \"0.07 0 0.05 0 0 0 1\" --trajectory " + bad + " --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("back.csv:3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("field 't'"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(Cli, BadGraspPoseIsExitCode2) {
+  const Result r = RunSagat("rollout --object " + kScenarios + "objects/blue_mug.yaml --grasp-pose \"0 0 0 0 0 0 3\" --trajectory " + kScenarios + "demos/pour.csv --out /tmp/x.json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--grasp-pose"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("norm 3"), std::string::npos) << r.output;
+}
+
+TEST(Cli, NegativeMassIsExitCode2) {
+  const std::string object = Write("neg_mass.yaml", "name: m\nshape: {type: cup}\nmass: -0.2\n");
+  const Result r = RunSagat("rollout --object " + object + " --grasp-pose \"0 0 0 0 0 0 1\" --trajectory " + kScenarios + "demos/pour.csv --out /tmp/x.json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("neg_mass.yaml"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("mass"), std::string::npos) << r.output;
+}
+
+TEST(Cli, ExistingRecordSurvivesAFailedRun) {
+  const std::string out = Write("kept.json", "{\"kept\": true}\n");
+  const Result r = RunSagat("rollout --object " + kScenarios + "objects/blue_mug.yaml --grasp-pose \"0 0 0 0 0 0 9\" --trajectory " + kScenarios + "demos/pour.csv --out " + out);
+  EXPECT_EQ(r.code, 2);
+  std::ifstream in(out);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "{\"kept\": true}\n");
+}
+
+}  // namespace
