@@ -560,7 +560,8 @@ void Renderer::Render(const Camera& camera, const SceneSnapshot& snapshot, Rende
           instance.X_WM.inverse(Eigen::Isometry) * camera.X_WC.translation();
       if (bounds.contains(p_M)) {
         std::ostringstream message;
-        message << "origin (" << camera.X_WC.translation().transpose()
+        const Eigen::Vector3d& eye = camera.X_WC.translation();
+        message << "origin (" << eye.x() << ", " << eye.y() << ", " << eye.z()
                 << ") m lies inside the bounding box of mesh instance " << i << " (label "
                 << LabelName(instance.label) << ")";
         ThrowInputError("camera", "pose", message.str());
