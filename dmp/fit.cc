@@ -107,7 +107,7 @@ Eigen::MatrixXd RegressWeights(DmpKind kind, const FitOptions& options,
                                const Eigen::Matrix<double, 6, 1>& amplitude) {
   const int n = static_cast<int>(phases.size());
   const int N = options.num_basis;
-  Eigen::MatrixXd Phi(n, N);
+  Eigen::MatrixXd Phi = Eigen::MatrixXd::Zero(n, N);
   for (int i = 0; i < n; ++i) {
     const double factor =
         internal::VisitBasis(kind, N, options.basis_width, options.gains.alpha_x, phases[i],

@@ -12,7 +12,9 @@ namespace sagat::dmp::internal {
 // Zero-weight basis functions continuing the discrete centres past u = 1 (t = τ).
 inline constexpr int kNumTrailingBasis = 3;
 
-// Calls visit(i, ψ_i) for the n basis functions at `phase` and returns gate / Σ_i ψ_i, so
+// Calls visit(i, ψ_i) for the basis functions at `phase` that matter (discrete: the centres
+// within 8σ of the nearest; the others are zero to 1e-14 and are not visited) and returns
+// gate / Σ_i ψ_i, so
 // that the forcing term is a ⊙ (factor · Σ_i w_i ψ_i). The ψ_i are scaled so that the nearest
 // centre has ψ = 1 (this cancels in the normalised sum and avoids underflow far past τ).
 //  discrete: Gaussians in u = −ln(x)/α_x, centres i/(n−1), σ = width/(n−1), gate x, plus
@@ -26,10 +28,16 @@ double VisitBasis(DmpKind kind, int n, double width, double alpha_x, double phas
     const double u = -std::log(x) / alpha_x;
     const double spacing = 1.0 / (n - 1);
     const double inv_two_var = 0.5 / (width * spacing * width * spacing);
-    const double nearest =
-        std::clamp(std::round(u / spacing), 0.0, n - 1.0 + kNumTrailingBasis) * spacing;
+    const int last = n - 1 + kNumTrailingBasis;
+    const int nearest_index =
+        static_cast<int>(std::clamp(std::round(u / spacing), 0.0, static_cast<double>(last)));
+    const double nearest = nearest_index * spacing;
     const double e_max = -(u - nearest) * (u - nearest) * inv_two_var;
-    for (int i = 0; i < n + kNumTrailingBasis; ++i) {
+    // only centres within 8σ of the nearest: the others weigh < exp(−32) ≈ 1e-14 of it
+    const int reach = static_cast<int>(std::ceil(8.0 * width));
+    const int begin = std::max(0, nearest_index - reach);
+    const int end = std::min(last, nearest_index + reach);
+    for (int i = begin; i <= end; ++i) {
       const double d = u - i * spacing;
       const double psi = std::exp(-d * d * inv_two_var - e_max);
       if (i < n) visit(i, psi);
