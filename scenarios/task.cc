@@ -77,10 +77,13 @@ TaskSpec LoadTaskSpec(const std::string& path) {
   }
   if (f.Has("physics")) {
     const internal::Fields p = f.Child("physics");
-    p.RejectUnknown({"time_step", "solver_iterations", "particle_ccd"});
+    p.RejectUnknown({"time_step", "solver_iterations", "particle_ccd", "contact_breaking_threshold"});
     task.physics.time_step = p.Positive("time_step", task.physics.time_step);
     task.physics.solver_iterations = p.Int("solver_iterations", task.physics.solver_iterations);
     task.physics.particle_ccd = p.Bool("particle_ccd", task.physics.particle_ccd);
+    task.physics.contact_breaking_threshold =
+        p.Positive("contact_breaking_threshold", task.physics.contact_breaking_threshold);
+    task.physics.broadphase_margin = task.physics.contact_breaking_threshold;
     std::string error;
     if (!task.physics.IsValid(&error)) p.Fail("", error);
   }

@@ -88,3 +88,21 @@ TEST(Task, BadGripperValueNamesTheField) {
 
 }  // namespace
 }  // namespace sagat::scenarios
+
+namespace sagat::scenarios {
+namespace {
+
+TEST(Task, ShippedPourFileEqualsTheBuiltInDefaults) {
+  const TaskSpec file = LoadTaskSpec(std::string(SAGAT_SOURCE_DIR) + "/scenarios/tasks/pour.yaml");
+  const TaskSpec builtin = DefaultPourTask();
+  EXPECT_TRUE(file.X_WO.isApprox(builtin.X_WO, 1e-12));
+  EXPECT_TRUE(file.X_WT.isApprox(builtin.X_WT, 1e-12));
+  EXPECT_EQ(file.particles, builtin.particles);
+  EXPECT_DOUBLE_EQ(file.gripper.grip_force, builtin.gripper.grip_force);
+  EXPECT_DOUBLE_EQ(file.physics.time_step, builtin.physics.time_step);
+  EXPECT_DOUBLE_EQ(file.target_shape.top_radius, builtin.target_shape.top_radius);
+  EXPECT_DOUBLE_EQ(file.liquid.linear_damping, builtin.liquid.linear_damping);
+}
+
+}  // namespace
+}  // namespace sagat::scenarios
