@@ -123,8 +123,6 @@ void IntegrateRk4(const Dynamics& dynamics, double t0, double t1, double max_ste
   *num_rhs += 4 * n;
 }
 
-std::string Why(const std::ostringstream& s) { return s.str(); }
-
 }  // namespace
 
 std::vector<double> OutputTimes(double duration, double rate) {
@@ -182,11 +180,12 @@ bool GenerateOptions::IsValid(std::string* error) const {
   }
   finite_positive(rtol, "rtol");
   finite_positive(atol, "atol");
-  if (max_order < 0 || max_order > 12)
+  if (max_order < 0 || max_order > 12) {
     why << "max_order = " << max_order << " must be in [0, 12]; ";
+  }
   if (max_num_steps <= 0) why << "max_num_steps = " << max_num_steps << " must be > 0; ";
   finite_positive(rk4_max_step, "rk4_max_step");
-  const std::string text = Why(why);
+  const std::string text = why.str();
   if (text.empty()) return true;
   if (error != nullptr) *error = text.substr(0, text.size() - 2);
   return false;

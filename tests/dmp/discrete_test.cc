@@ -36,6 +36,17 @@ TEST(DiscreteDmp, ReproducesDemonstration) {
   }
 }
 
+// the shipped example file (tests/data/dmp, used in the README) fits as documented
+TEST(DiscreteDmp, FitsTheShippedDemonstration) {
+  const std::string path = std::string(SAGAT_TEST_DATA_DIR) + "/dmp/pour_demo.csv";
+  const DmpPolicy policy = FitDmpFromCsv(path, DmpKind::kDiscrete, FitOptions{});
+  EXPECT_EQ(policy.spec().demo.path, path);
+  EXPECT_EQ(policy.spec().demo.num_samples, 201);
+  const ReproductionError e = CalcReproductionError(policy, ReadTrajectoryCsv(path));
+  EXPECT_LT(e.position_rms_percent, 0.01);
+  EXPECT_LT(e.orientation_rms, 0.01 * kDeg);
+}
+
 TEST(DiscreteDmp, ConvergesToDisplacedGoals) {
   const DmpPolicy policy = FitPour();
   const Pose X_start = policy.start_pose();
