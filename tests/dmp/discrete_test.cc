@@ -223,6 +223,19 @@ TEST(DiscreteDmp, OutputsAtTheRequestedRate) {
   EXPECT_DOUBLE_EQ(times.back(), 1.001);
 }
 
+// tier 3: a CVODE failure is a status with CVODE's message, not an exception or a print
+TEST(DiscreteDmp, IntegratorFailureIsAStatus) {
+  const DmpPolicy policy = FitPour();
+  GenerateOptions options;
+  options.max_num_steps = 2;
+  const DmpRollout rollout =
+      GenerateRollout(policy, policy.start_pose(), policy.goal_pose(), options);
+  EXPECT_EQ(rollout.status, GenerateStatus::kIntegratorFailed);
+  EXPECT_NE(rollout.message.find("CVode failed with code -1"), std::string::npos)
+      << rollout.message;
+  EXPECT_TRUE(rollout.trajectory.empty());
+}
+
 TEST(DiscreteDmp, InvalidOptionsThrow) {
   const DmpPolicy policy = FitPour();
   GenerateOptions options;
