@@ -9,6 +9,7 @@ set(SAGAT_SCENARIOS_SOURCES
   internal/yaml_fields.cc
   object.cc
   rollout.cc
+  rollout_camera.cc
   task.cc
 )
 # floor-2 modules that exist in this tree

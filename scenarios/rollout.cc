@@ -8,6 +8,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/rng.h"
+#include "scenarios/rollout_camera.h"
 
 namespace sagat::scenarios {
 namespace {
@@ -140,6 +141,13 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
   regions.table_xy = Eigen::AlignedBox2d(task.table.center - task.table.half_size,
                                          task.table.center + task.table.half_size);
   std::vector<physics::ParticleFate> fates;
+  std::unique_ptr<RolloutCamera> camera;
+  if (options.camera_view) {
+    camera = std::make_unique<RolloutCamera>(options.camera_view, options.camera, object, task,
+                                             options.camera_outputs);
+    record.has_camera = true;
+    record.camera = options.camera;
+  }
 
   const int steps_per_frame = std::max(1, static_cast<int>(std::lround(1.0 / (task.frame_rate * h))));
   const int settle_steps = static_cast<int>(std::lround(task.settle_time / h));
@@ -181,7 +189,7 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
       for (size_t i = 0; i < particles.size(); ++i) positions[i] = particles[i].cast<float>();
       record.particle_positions.push_back(std::move(positions));
     }
-    if (options.observer) {
+    if (options.observer || camera) {
       const auto observer_start = Clock::now();
       SceneState state;
       state.frame = &record.frames.back();
@@ -189,7 +197,8 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
       if (state.has_gripper) state.gripper = world.gripper_geometry();
       state.particles = &particles;
       state.fates = &fates;
-      options.observer(state);
+      if (camera) camera->Observe(state);
+      if (options.observer) options.observer(state);
       observer_seconds += Seconds(observer_start);
     }
   };
@@ -271,6 +280,10 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
   }
   if (stable && world.num_steps() % steps_per_frame != 0) record_frame(Phase::kHold);
   record.timing.hold = Seconds(phase_start);
+  if (camera) {
+    camera->Finish();
+    record.action_region = camera->states();
+  }
   record.timing.steps = world.num_steps();
   record.timing.observer = observer_seconds;
   record.timing.total = Seconds(start);
@@ -366,6 +379,25 @@ std::string RecordToJson(const RolloutRecord& r, bool include_timing) {
       all.push_back(positions);
     }
     j["particles"] = all;
+  }
+  if (r.has_camera) {
+    const rendering::Camera& c = r.camera;
+    j["camera"] = {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy},
+                   {"cx", c.cx}, {"cy", c.cy}, {"pose", PoseJson(c.X_WC)}};
+    std::vector<int> visible;
+    std::vector<double> area, fraction, orientation;
+    json centroid = json::array(), box = json::array();
+    for (const rendering::ActionRegionState& a : r.action_region) {
+      visible.push_back(a.visible ? 1 : 0);
+      area.push_back(a.area_px);
+      fraction.push_back(a.area_fraction);
+      orientation.push_back(a.orientation_rad);
+      centroid.push_back(a.visible ? json({a.centroid_px.x(), a.centroid_px.y()}) : json(nullptr));
+      box.push_back({a.bounding_box.x, a.bounding_box.y, a.bounding_box.width, a.bounding_box.height});
+    }
+    j["action_region"] = {{"visible", visible},           {"area_px", area},
+                          {"area_fraction", fraction},    {"centroid_px", centroid},
+                          {"orientation_rad", orientation}, {"bounding_box", box}};
   }
   json final_state;
   if (!r.frames.empty()) {

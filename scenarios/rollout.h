@@ -14,8 +14,12 @@
 #include "common/trajectory.h"
 #include "physics/liquid.h"
 #include "physics/world.h"
+#include "rendering/camera.h"
+#include "rendering/camera_view.h"
+#include "rendering/segmentation.h"
 #include "scenarios/grasp.h"
 #include "scenarios/object.h"
+#include "scenarios/rollout_camera.h"
 #include "scenarios/task.h"
 
 namespace sagat::scenarios {
@@ -72,6 +76,11 @@ using FrameObserver = std::function<void(const SceneState&)>;
 struct RolloutOptions {
   bool record_particles = false;  ///< keep every particle's position at every frame
   FrameObserver observer;         ///< Nullable: called at every recorded frame
+  /// The worker thread's camera view; when set, every recorded frame is rendered and its
+  /// action-region state recorded. Nullable (no camera).
+  rendering::CameraView* camera_view = nullptr;
+  rendering::Camera camera;       ///< the robot's head camera
+  CameraOutputs camera_outputs;   ///< pictures and video, on request
 };
 
 /// Wall-clock time spent per phase (s). Not part of the reproducible result.
@@ -96,6 +105,10 @@ struct RolloutRecord {
   int num_particles = 0;
   std::vector<RolloutFrame> frames;
   std::vector<std::vector<Eigen::Vector3f>> particle_positions;  ///< per frame, on request
+  bool has_camera = false;
+  rendering::Camera camera;
+  /// The action region's state in the camera image, one per frame (when has_camera).
+  std::vector<rendering::ActionRegionState> action_region;
   RolloutTiming timing;
 
   const RolloutFrame& final_frame() const { return frames.back(); }

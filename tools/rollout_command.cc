@@ -8,6 +8,8 @@
 #include "common/error.h"
 #include "common/pose.h"
 #include "common/trajectory.h"
+#include "rendering/camera_view.h"
+#include "scenarios/camera_file.h"
 #include "scenarios/grasp.h"
 #include "scenarios/object.h"
 #include "scenarios/rollout.h"
@@ -23,6 +25,8 @@ struct RolloutArgs {
   int particles = -1;
   double grip_force = 0, friction = -1, width = 0;
   bool record_particles = false;
+  bool no_camera = false;
+  std::string camera, frames, video, contact_sheet;
 };
 
 void PrintSummary(const scenarios::RolloutRecord& r, const std::string& out) {
@@ -39,6 +43,12 @@ void PrintSummary(const scenarios::RolloutRecord& r, const std::string& out) {
   std::printf("  time          %.2f s wall for %.2f s simulated (%d steps; task %.2f ms/step)\n",
               r.timing.total, f.t, r.timing.steps,
               r.timing.task_steps ? 1e3 * r.timing.task / r.timing.task_steps : 0.0);
+  if (r.has_camera) {
+    int visible = 0;
+    for (const auto& a : r.action_region) visible += a.visible ? 1 : 0;
+    std::printf("  camera        %zu frames at %.0f Hz, action region visible in %d\n",
+                r.action_region.size(), r.task.frame_rate, visible);
+  }
   std::printf("  record        %s\n", out.c_str());
 }
 
@@ -60,6 +70,17 @@ void Run(const RolloutArgs& a) {
   const scenarios::TrajectoryFrame frame = scenarios::ParseTrajectoryFrame(a.frame);
   scenarios::RolloutOptions options;
   options.record_particles = a.record_particles;
+  std::unique_ptr<rendering::CameraView> view;
+  if (!a.no_camera) {
+    options.camera = a.camera.empty() ? rendering::Camera{} : scenarios::ReadCameraFile(a.camera);
+    view = std::make_unique<rendering::CameraView>();
+    options.camera_view = view.get();
+    options.camera_outputs.frames_dir = a.frames;
+    options.camera_outputs.video_path = a.video;
+    options.camera_outputs.contact_sheet_path = a.contact_sheet;
+  } else if (!a.frames.empty() || !a.video.empty() || !a.contact_sheet.empty()) {
+    ThrowInputError("", "--no-camera", "cannot write frames, a video or a contact sheet without the camera");
+  }
   const scenarios::RolloutRecord record =
       scenarios::RunRollout(*object, task, grasp, trajectory, frame, a.seed, options);
   scenarios::WriteRecord(a.out, record);
@@ -86,6 +107,11 @@ void AddRolloutCommand(CLI::App* app) {
   cmd->add_option("--friction", args->friction, "pad friction coefficient (overrides the task)");
   cmd->add_option("--width", args->width, "opening before closing (m, overrides the grasp)");
   cmd->add_flag("--record-particles", args->record_particles, "store every particle position at every frame");
+  cmd->add_option("--camera", args->camera, "camera file (YAML); default: the PR2-like head camera, 320 x 240")->check(CLI::ExistingFile);
+  cmd->add_option("--frames", args->frames, "write every camera frame as PNG into this folder");
+  cmd->add_option("--video", args->video, "write an MP4 video of the camera view");
+  cmd->add_option("--contact-sheet", args->contact_sheet, "write 12 evenly spaced frames as one PNG");
+  cmd->add_flag("--no-camera", args->no_camera, "physics only: no rendering, no action-region states");
   cmd->add_option("--out", args->out, "record file (JSON)")->required();
   cmd->callback([args] {
     if (args->grasp_file.empty() && args->grasp_pose.empty()) {

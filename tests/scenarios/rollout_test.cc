@@ -135,3 +135,37 @@ TEST(Rollout, TooWideAGraspIsBadInput) {
 
 }  // namespace
 }  // namespace sagat::scenarios
+
+namespace sagat::scenarios {
+namespace {
+
+TEST(RolloutCamera, RecordsTheActionRegionAtEveryFrame) {
+  const Fixture& s = Shared();
+  rendering::CameraView view;
+  RolloutOptions options;
+  options.camera_view = &view;
+  options.camera_outputs.video_path = ::testing::TempDir() + "pour.mp4";
+  TaskSpec task = s.task;
+  task.particles = 100;
+  const RolloutRecord a = RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 4, options);
+  ASSERT_TRUE(a.has_camera);
+  ASSERT_EQ(a.action_region.size(), a.frames.size());
+  // the upright mug's opening is in view at the start, and seen edge-on (smaller) mid-pour
+  EXPECT_TRUE(a.action_region.front().visible);
+  EXPECT_GT(a.action_region.front().area_px, 100);
+  const rendering::VideoInfo video = rendering::ReadVideoInfo(options.camera_outputs.video_path);
+  EXPECT_EQ(video.frame_count, static_cast<int>(a.frames.size()));
+  EXPECT_EQ(video.width, 320);
+  // the camera changes nothing in the physics, and its states repeat bit for bit
+  options.camera_outputs = {};
+  const RolloutRecord b = RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 4, options);
+  EXPECT_EQ(RecordToJson(a, false), RecordToJson(b, false));
+  RolloutOptions no_camera;
+  const RolloutRecord c = RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 4, no_camera);
+  ASSERT_EQ(c.frames.size(), a.frames.size());
+  EXPECT_EQ(c.final_frame().fates, a.final_frame().fates);
+  EXPECT_TRUE(c.final_frame().X_WO.isApprox(a.final_frame().X_WO, 0));
+}
+
+}  // namespace
+}  // namespace sagat::scenarios

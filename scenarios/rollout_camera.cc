@@ -1,0 +1,143 @@
+#include "scenarios/rollout_camera.h"
+
+#include <cstdio>
+
+#include "common/atomic_file.h"
+#include "common/error.h"
+#include "rendering/media.h"
+#include "rendering/shapes.h"
+#include "scenarios/rollout.h"
+
+namespace sagat::scenarios {
+namespace {
+
+using rendering::PartLabel;
+using rendering::ToLabel;
+
+// Meshes above this many triangles are simplified for drawing (3 mm vertex clustering keeps
+// the mask within IoU 0.99 at the default camera; see rendering/shapes.h).
+constexpr size_t kSimplifyAbove = 10000;
+
+}  // namespace
+
+RolloutCamera::RolloutCamera(rendering::CameraView* view, const rendering::Camera& camera,
+                             const ObjectModel& object, const TaskSpec& task,
+                             const CameraOutputs& outputs)
+    : view_(view), camera_(camera), outputs_(outputs), liquid_radius_(task.liquid.radius) {
+  SAGAT_DEMAND(view != nullptr);
+  camera_.Validate("camera");
+  rendering::Renderer& renderer = view_->renderer();
+  renderer.ClearMeshes();
+  // static scene: the table and the target
+  rendering::MeshInstance table;
+  table.mesh = renderer.AddMesh(rendering::MakeBoxMesh(
+      Eigen::Vector3d(2 * task.table.half_size.x(), 2 * task.table.half_size.y(), task.table.thickness)));
+  table.X_WM.translation() << task.table.center, -0.5 * task.table.thickness;
+  table.label = ToLabel(PartLabel::kTable);
+  table.color = Eigen::Vector3f(0.55f, 0.42f, 0.3f);
+  snapshot_.meshes.push_back(table);
+  if (task.has_target) {
+    const physics::ObjectGeometry target = physics::BuildCup(task.target_shape, "target");
+    for (const TriangleMesh& part : target.visual) {
+      rendering::MeshInstance instance;
+      instance.mesh = renderer.AddMesh(part);
+      instance.X_WM = task.X_WT;
+      instance.label = ToLabel(PartLabel::kTarget);
+      instance.color = task.target_color.cast<float>();
+      snapshot_.meshes.push_back(instance);
+    }
+  }
+  // the object and the cap of its opening, posed every frame
+  for (const TriangleMesh& part : object.geometry.visual) {
+    rendering::MeshInstance instance;
+    instance.mesh = renderer.AddMesh(part.triangles.size() > kSimplifyAbove
+                                         ? rendering::SimplifyByVertexClustering(part, 3e-3)
+                                         : part);
+    instance.label = ToLabel(PartLabel::kObject);
+    instance.color = object.spec.color.cast<float>();
+    object_parts_.push_back(instance);
+  }
+  const physics::Cavity& cavity = object.geometry.cavity;
+  if (!cavity.empty()) {
+    const Eigen::AlignedBox3d& b = cavity.bounds();
+    const double radius = 0.25 * (b.sizes().x() + b.sizes().y());
+    rendering::MeshInstance cap;
+    cap.mesh = renderer.AddMesh(rendering::MakeCylinderMesh(radius, 1e-3));
+    cap.X_WM.translation() << b.center().x(), b.center().y(), cavity.rim_z() - 1e-3;
+    cap.label = ToLabel(PartLabel::kActionRegion);
+    cap.in_color = false;
+    object_parts_.push_back(cap);
+  }
+  if (!outputs_.frames_dir.empty()) EnsureDirectory(outputs_.frames_dir);
+  if (!outputs_.video_path.empty()) {
+    video_ = std::make_unique<rendering::VideoWriter>(outputs_.video_path, camera_.width,
+                                                      camera_.height, task.frame_rate);
+  }
+}
+
+RolloutCamera::~RolloutCamera() = default;
+
+void RolloutCamera::Observe(const SceneState& state) {
+  rendering::Renderer& renderer = view_->renderer();
+  rendering::SceneSnapshot snapshot = snapshot_;
+  for (rendering::MeshInstance part : object_parts_) {
+    part.X_WM = state.frame->X_WO * part.X_WM;
+    snapshot.meshes.push_back(part);
+  }
+  if (state.has_gripper) {
+    const physics::GripperGeometry& g = state.gripper;
+    if (!gripper_uploaded_) {
+      palm_ = renderer.AddMesh(rendering::MakeBoxMesh(2 * g.palm_half_extents));
+      pad_ = renderer.AddMesh(rendering::MakeBoxMesh(2 * g.pad_half_extents));
+      gripper_uploaded_ = true;
+    }
+    rendering::MeshInstance palm;
+    palm.mesh = palm_;
+    palm.X_WM = g.X_W_palm;
+    palm.label = ToLabel(PartLabel::kGripper);
+    palm.color = Eigen::Vector3f(0.3f, 0.3f, 0.32f);
+    snapshot.meshes.push_back(palm);
+    for (const Pose& X_W_pad : g.X_W_pad) {
+      rendering::MeshInstance pad = palm;
+      pad.mesh = pad_;
+      pad.X_WM = X_W_pad;
+      snapshot.meshes.push_back(pad);
+    }
+  }
+  rendering::ParticleSet liquid;
+  liquid.positions_W = *state.particles;
+  liquid.radius = liquid_radius_;
+  liquid.color = liquid_color_;
+  snapshot.particles.push_back(std::move(liquid));
+  const rendering::ActionRegionState& region = view_->Observe(camera_, snapshot);
+  states_.push_back(region);
+  times_.push_back(state.frame->t);
+  const bool wants_pictures = !outputs_.frames_dir.empty() || video_ || !outputs_.contact_sheet_path.empty();
+  if (!wants_pictures) return;
+  const rendering::RgbImage overlay =
+      rendering::DrawOverlay(view_->frame().rgb, &view_->mask(), state.frame->t);
+  if (!outputs_.frames_dir.empty()) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "/frame_%04zu.png", states_.size() - 1);
+    rendering::WritePng(outputs_.frames_dir + name, overlay);
+  }
+  if (video_) video_->AddFrame(overlay);
+  if (!outputs_.contact_sheet_path.empty()) sheet_frames_.push_back(overlay);
+}
+
+void RolloutCamera::Finish() {
+  if (video_) video_->Close();
+  if (!outputs_.contact_sheet_path.empty() && !sheet_frames_.empty()) {
+    // evenly spaced frames, first and last included
+    const int wanted = std::max(1, std::min<int>(outputs_.contact_sheet_frames, sheet_frames_.size()));
+    std::vector<rendering::RgbImage> picked;
+    for (int i = 0; i < wanted; ++i) {
+      const size_t index = wanted == 1 ? 0 : i * (sheet_frames_.size() - 1) / (wanted - 1);
+      picked.push_back(sheet_frames_[index]);
+    }
+    rendering::WritePng(outputs_.contact_sheet_path,
+                        rendering::MakeContactSheet(picked, outputs_.contact_sheet_columns));
+  }
+}
+
+}  // namespace sagat::scenarios

@@ -1,0 +1,68 @@
+#pragma once
+/// @file
+/// The camera of a rollout: draws each recorded frame of a rollout from the robot's head camera,
+/// extracts the action-region state, and on request writes PNG frames, an MP4 video and a
+/// contact sheet.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rendering/camera.h"
+#include "rendering/camera_view.h"
+#include "rendering/image.h"
+#include "rendering/media.h"
+#include "rendering/segmentation.h"
+#include "scenarios/object.h"
+#include "scenarios/task.h"
+
+namespace sagat::scenarios {
+
+struct SceneState;
+
+/// What the camera of a rollout produces besides the per-frame states. Empty paths: nothing.
+struct CameraOutputs {
+  std::string frames_dir;          ///< one PNG per frame (colour with the action-region outline)
+  std::string video_path;          ///< MP4 of the rollout with the outline and the time
+  std::string contact_sheet_path;  ///< a grid of evenly spaced frames in one PNG
+  int contact_sheet_frames = 12;
+  int contact_sheet_columns = 4;
+};
+
+/// Builds the scene of a rollout for a CameraView: table, target, the object with its action
+/// region (the cap of its opening, drawn into the label image only), the gripper's boxes and
+/// the liquid. Meshes are uploaded once at construction (the view's previous meshes are
+/// cleared). Not thread-safe: lives in the thread of its CameraView.
+class RolloutCamera {
+ public:
+  /// @param[in] view the worker's CameraView; must outlive this object.
+  /// @throws InputError if the camera is invalid or an output cannot be opened.
+  RolloutCamera(rendering::CameraView* view, const rendering::Camera& camera,
+                const ObjectModel& object, const TaskSpec& task, const CameraOutputs& outputs);
+  ~RolloutCamera();
+
+  /// Renders one frame and records its action-region state.
+  void Observe(const SceneState& state);
+  /// Closes the video and writes the contact sheet. @throws InputError if writing fails.
+  void Finish();
+
+  const std::vector<rendering::ActionRegionState>& states() const { return states_; }
+  const std::vector<double>& times() const { return times_; }
+
+ private:
+  rendering::CameraView* view_;
+  rendering::Camera camera_;
+  CameraOutputs outputs_;
+  rendering::SceneSnapshot snapshot_;
+  std::vector<rendering::MeshInstance> object_parts_;  // in the object frame
+  rendering::MeshId palm_, pad_;
+  bool gripper_uploaded_ = false;
+  std::unique_ptr<rendering::VideoWriter> video_;
+  std::vector<rendering::RgbImage> sheet_frames_;
+  std::vector<rendering::ActionRegionState> states_;
+  std::vector<double> times_;
+  Eigen::Vector3f liquid_color_{0.25f, 0.55f, 0.95f};
+  double liquid_radius_;
+};
+
+}  // namespace sagat::scenarios
