@@ -283,6 +283,7 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
   if (camera) {
     camera->Finish();
     record.action_region = camera->states();
+    record.action_region_occupancy = camera->occupancy();
   }
   record.timing.steps = world.num_steps();
   record.timing.observer = observer_seconds;
@@ -395,7 +396,11 @@ std::string RecordToJson(const RolloutRecord& r, bool include_timing) {
       centroid.push_back(a.visible ? json({a.centroid_px.x(), a.centroid_px.y()}) : json(nullptr));
       box.push_back({a.bounding_box.x, a.bounding_box.y, a.bounding_box.width, a.bounding_box.height});
     }
-    j["action_region"] = {{"visible", visible},           {"area_px", area},
+    json occupancy = json::array();
+    for (const auto& cells : r.action_region_occupancy) occupancy.push_back(cells);
+    j["action_region"] = {{"occupancy_grid", {kOccupancyRows, kOccupancyColumns}},
+                          {"occupancy", occupancy},
+                          {"visible", visible},           {"area_px", area},
                           {"area_fraction", fraction},    {"centroid_px", centroid},
                           {"orientation_rad", orientation}, {"bounding_box", box}};
   }

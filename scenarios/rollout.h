@@ -109,6 +109,9 @@ struct RolloutRecord {
   rendering::Camera camera;
   /// The action region's state in the camera image, one per frame (when has_camera).
   std::vector<rendering::ActionRegionState> action_region;
+  /// Per frame, the action region's coverage of each cell of a kOccupancyRows ×
+  /// kOccupancyColumns grid over the image (row-major, top first), in [0, 1].
+  std::vector<std::vector<float>> action_region_occupancy;
   RolloutTiming timing;
 
   const RolloutFrame& final_frame() const { return frames.back(); }

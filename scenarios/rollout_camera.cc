@@ -112,6 +112,20 @@ void RolloutCamera::Observe(const SceneState& state) {
   const rendering::ActionRegionState& region = view_->Observe(camera_, snapshot);
   states_.push_back(region);
   times_.push_back(state.frame->t);
+  // fraction of each grid cell covered by the action region
+  const rendering::MaskImage& mask = view_->mask();
+  std::vector<float> cells(kOccupancyRows * kOccupancyColumns, 0.0f);
+  std::vector<int> pixels(cells.size(), 0);
+  for (int v = 0; v < mask.height; ++v) {
+    const int row = v * kOccupancyRows / mask.height;
+    for (int u = 0; u < mask.width; ++u) {
+      const int cell = row * kOccupancyColumns + u * kOccupancyColumns / mask.width;
+      ++pixels[cell];
+      if (mask.data[static_cast<size_t>(v) * mask.width + u]) cells[cell] += 1.0f;
+    }
+  }
+  for (size_t c = 0; c < cells.size(); ++c) cells[c] = pixels[c] ? cells[c] / pixels[c] : 0.0f;
+  occupancy_.push_back(std::move(cells));
   const bool wants_pictures = !outputs_.frames_dir.empty() || video_ || !outputs_.contact_sheet_path.empty();
   if (!wants_pictures) return;
   const rendering::RgbImage overlay =

@@ -21,6 +21,11 @@ namespace sagat::scenarios {
 struct SceneState;
 
 /// What the camera of a rollout produces besides the per-frame states. Empty paths: nothing.
+/// The image is cut into a grid of cells; per frame, the fraction of each cell the action
+/// region covers (row-major, top row first) is an occupancy outcome's raw material.
+inline constexpr int kOccupancyColumns = 16;
+inline constexpr int kOccupancyRows = 12;
+
 struct CameraOutputs {
   std::string frames_dir;          ///< one PNG per frame (colour with the action-region outline)
   std::string video_path;          ///< MP4 of the rollout with the outline and the time
@@ -48,6 +53,8 @@ class RolloutCamera {
 
   const std::vector<rendering::ActionRegionState>& states() const { return states_; }
   const std::vector<double>& times() const { return times_; }
+  /// kOccupancyRows × kOccupancyColumns fractions in [0, 1] per frame.
+  const std::vector<std::vector<float>>& occupancy() const { return occupancy_; }
 
  private:
   rendering::CameraView* view_;
@@ -61,6 +68,7 @@ class RolloutCamera {
   std::vector<rendering::RgbImage> sheet_frames_;
   std::vector<rendering::ActionRegionState> states_;
   std::vector<double> times_;
+  std::vector<std::vector<float>> occupancy_;
   Eigen::Vector3f liquid_color_{0.25f, 0.55f, 0.95f};
   double liquid_radius_;
 };
