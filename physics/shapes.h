@@ -28,22 +28,47 @@ struct StemParams {
   double foot_thickness = 0.004;
 };
 
+/// A bottle's shoulder and neck above the body: a conical shoulder from the body's top radius
+/// in to the neck, then a straight neck up to the mouth (outer radii, m; same wall thickness).
+struct NeckParams {
+  double shoulder = 0.03;  ///< height of the conical shoulder above the body's top
+  double radius = 0.014;   ///< outer radius of the neck
+  double height = 0.04;    ///< height of the straight neck above the shoulder
+};
+
+/// A pitcher's spout: an open trough (a floor and two side walls) leaving the rim along −x,
+/// opposite a handle. Its floor's top is level with the rim, so liquid poured over that side
+/// of the rim runs out along it. The rim itself is not notched.
+struct SpoutParams {
+  double length = 0.03;       ///< how far the trough reaches outside the wall (m)
+  double width = 0.03;        ///< inner width between the side walls (m)
+  double thickness = 0.003;   ///< floor and side-wall thickness (m)
+  double wall_height = 0.01;  ///< side-wall height above the floor's top (m)
+};
+
 /// A cup: a frustum wall on a flat base, optionally a handle, a stem, or a long handle bar
-/// (a spoon). Radii are outer radii (m).
+/// (a spoon), a bottle neck or a spout. Radii are outer radii (m).
 struct CupParams {
   double bottom_radius = 0.04;
   double top_radius = 0.04;
-  double height = 0.095;     ///< outer height of the cup from its base to the rim
+  double height = 0.095;  ///< outer height of the cup from its base to the rim
   double wall = 0.004;
-  double base = 0.006;       ///< bottom thickness
+  double base = 0.006;  ///< bottom thickness
   bool has_handle = false;
   HandleParams handle;
   bool has_stem = false;
   StemParams stem;
-  bool has_bar = false;      ///< a straight handle bar along +x at the rim (a spoon)
+  bool has_bar = false;  ///< a straight handle bar along +x at the rim (a spoon)
   double bar_length = 0.1;
   double bar_width = 0.012;
   double bar_thickness = 0.004;
+  bool has_neck = false;     ///< a bottle: shoulder and neck above `height`
+  NeckParams neck;
+  bool has_spout = false;    ///< a pitcher's spout at the rim along −x
+  SpoutParams spout;
+
+  /// Height of the mouth (the rim, or the top of the neck) above the cup's base (m).
+  double CalcRimHeight() const;
 
   /// @return false and why if a dimension is not positive or the walls do not fit.
   bool IsValid(std::string* error) const;

@@ -1,6 +1,9 @@
 #include "scenarios/object.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "common/error.h"
 #include "common/mesh.h"
@@ -12,7 +15,7 @@ namespace internal {
 
 physics::CupParams ReadCupParams(const Fields& shape) {
   shape.RejectUnknown({"type", "bottom_radius", "top_radius", "radius", "height", "wall", "base",
-                       "handle", "stem", "bar"});
+                       "handle", "stem", "bar", "neck", "spout"});
   physics::CupParams p;
   const double radius = shape.Positive("radius", p.bottom_radius);
   p.bottom_radius = shape.Positive("bottom_radius", radius);
@@ -47,17 +50,169 @@ physics::CupParams ReadCupParams(const Fields& shape) {
     p.bar_width = b.Positive("width", p.bar_width);
     p.bar_thickness = b.Positive("thickness", p.bar_thickness);
   }
+  if (shape.Has("neck")) {
+    const Fields n = shape.Child("neck");
+    n.RejectUnknown({"shoulder", "radius", "height"});
+    p.has_neck = true;
+    p.neck.shoulder = n.Positive("shoulder", p.neck.shoulder);
+    p.neck.radius = n.Positive("radius", p.neck.radius);
+    p.neck.height = n.Positive("height", p.neck.height);
+  }
+  if (shape.Has("spout")) {
+    const Fields s = shape.Child("spout");
+    s.RejectUnknown({"length", "width", "thickness", "wall_height"});
+    p.has_spout = true;
+    p.spout.length = s.Positive("length", p.spout.length);
+    p.spout.width = s.Positive("width", p.spout.width);
+    p.spout.thickness = s.Positive("thickness", p.spout.thickness);
+    p.spout.wall_height = s.Positive("wall_height", p.spout.wall_height);
+  }
   std::string error;
   if (!p.IsValid(&error)) shape.Fail("", error);
   return p;
 }
+
+namespace {
+
+// [qx, qy, qz, qw] under `key` (identity if absent), checked and normalised.
+Eigen::Quaterniond ReadOrientation(const Fields& f, const std::string& key) {
+  if (!f.Has(key)) return Eigen::Quaterniond::Identity();
+  const YAML::Node n = f.node()[key];
+  if (!n.IsSequence() || n.size() != 4) f.Fail(key, "expected [qx, qy, qz, qw]");
+  double c[4];
+  for (int i = 0; i < 4; ++i) {
+    try {
+      c[i] = n[i].as<double>();
+    } catch (const YAML::Exception&) {
+      f.Fail(key, "element " + std::to_string(i) + " is not a number");
+    }
+  }
+  try {
+    return CheckedUnitQuaternion(QuaternionFromXyzw(c[0], c[1], c[2], c[3]), "");
+  } catch (const InputError& e) {
+    f.Fail(key, e.what());
+  }
+}
+
+Eigen::Vector3d PositiveVector3(const Fields& f, const std::string& key) {
+  const Eigen::Vector3d v = f.Vector3(key);
+  if (!(v.array() > 0).all()) {
+    std::ostringstream s;
+    s << "components must be positive, got [" << v.x() << ", " << v.y() << ", " << v.z() << "]";
+    f.Fail(key, s.str());
+  }
+  return v;
+}
+
+bool IsKnownTask(const std::string& task) {
+  const auto& known = KnownTasks();
+  return std::find(known.begin(), known.end(), task) != known.end();
+}
+
+std::string KnownTaskList() {
+  std::string list;
+  for (const auto& t : KnownTasks()) list += (list.empty() ? "" : ", ") + t;
+  return list;
+}
+
+std::string PartList(const std::vector<ObjectPart>& parts) {
+  std::string list;
+  for (const auto& p : parts) list += (list.empty() ? "" : ", ") + p.name;
+  return list.empty() ? "none" : list;
+}
+
+ObjectPart ReadPart(const Fields& f) {
+  f.RejectUnknown({"name", "type", "center", "orientation", "half_size", "radius", "half_height"});
+  ObjectPart part;
+  part.name = f.String("name");
+  const std::string type = f.String("type");
+  part.X_OP = MakePose(f.Vector3("center"), ReadOrientation(f, "orientation"));
+  if (type == "box") {
+    part.kind = ObjectPart::Kind::kBox;
+    if (f.Has("radius") || f.Has("half_height")) f.Fail("type", "a box has half_size, not radius or half_height");
+    part.half_size = PositiveVector3(f, "half_size");
+  } else if (type == "cylinder") {
+    part.kind = ObjectPart::Kind::kCylinder;
+    if (f.Has("half_size")) f.Fail("type", "a cylinder has radius and half_height, not half_size");
+    const double r = f.Positive("radius");
+    part.half_size = Eigen::Vector3d(r, r, f.Positive("half_height"));
+  } else {
+    f.Fail("type", "unknown part type '" + type + "' (known: box, cylinder)");
+  }
+  return part;
+}
+
+OrientedBox BoxAroundPart(const ObjectPart& part, double margin) {
+  OrientedBox box;
+  box.X_OB = part.X_OP;
+  box.half_size = part.half_size + Eigen::Vector3d::Constant(margin);
+  return box;
+}
+
+OrientedBox ReadGraspRegion(const Fields& f, const std::vector<ObjectPart>& parts) {
+  if (f.Has("part")) {
+    f.RejectUnknown({"part", "margin"});
+    const std::string name = f.String("part");
+    const auto it = std::find_if(parts.begin(), parts.end(), [&](const ObjectPart& p) { return p.name == name; });
+    if (it == parts.end()) f.Fail("part", "unknown part '" + name + "' (parts: " + PartList(parts) + ")");
+    const double margin = f.Double("margin", 0.0);
+    if (margin < 0) f.Fail("margin", "must be ≥ 0");
+    return BoxAroundPart(*it, margin);
+  }
+  f.RejectUnknown({"center", "half_size", "orientation"});
+  OrientedBox box;
+  box.X_OB = MakePose(f.Vector3("center"), ReadOrientation(f, "orientation"));
+  box.half_size = PositiveVector3(f, "half_size");
+  return box;
+}
+
+// Fills in parts (from the cup parameters) and the regions a file left out.
+void CompleteParts(ObjectSpec* spec, const physics::ObjectGeometry* geometry) {
+  const std::string what = spec->file.empty() ? spec->name : spec->file;
+  if (spec->parts.empty()) {
+    if (spec->shape == ObjectSpec::Shape::kCup) {
+      spec->parts = DeriveCupParts(spec->cup);
+      spec->parts_derived = true;
+    } else if (geometry != nullptr) {
+      // a mesh without parts: its bounding box as the body, the cavity's top as the opening
+      const Eigen::AlignedBox3d b = geometry->solid.CalcBounds();
+      ObjectPart body;
+      body.name = "body";
+      body.X_OP.translation() = b.center();
+      body.half_size = 0.5 * b.sizes();
+      spec->parts.push_back(body);
+      if (!geometry->cavity.empty()) {
+        const Eigen::AlignedBox3d& c = geometry->cavity.bounds();
+        ObjectPart opening;
+        opening.name = "opening";
+        opening.kind = ObjectPart::Kind::kCylinder;
+        const double r = 0.25 * (c.sizes().x() + c.sizes().y());
+        opening.X_OP.translation() << c.center().x(), c.center().y(), geometry->cavity.rim_z() - 0.002;
+        opening.half_size = Eigen::Vector3d(r, r, 0.005);
+        spec->parts.push_back(opening);
+      }
+      spec->parts_derived = true;
+    } else {
+      return;  // a mesh: completed once its geometry is built
+    }
+  }
+  for (const auto& [task, part] : DeriveActionRegions(spec->parts)) spec->action_region.emplace(task, part);
+  for (const auto& [task, box] : DeriveGraspRegions(spec->parts, what)) spec->grasp_region.emplace(task, box);
+  for (const auto& [task, part] : spec->action_region) {
+    if (spec->FindPart(part) == nullptr) {
+      ThrowInputError(what, "action_region." + task, "unknown part '" + part + "' (parts: " + PartList(spec->parts) + ")");
+    }
+  }
+}
+
+}  // namespace
 
 }  // namespace internal
 
 ObjectSpec LoadObjectSpec(const std::string& path) {
   const internal::Fields f = internal::Fields::Load(path);
   f.RejectUnknown({"name", "description", "shape", "mesh", "density", "mass", "friction",
-                   "restitution", "color"});
+                   "restitution", "color", "parts", "action_region", "grasp_region"});
   ObjectSpec spec;
   spec.file = path;
   spec.name = f.String("name");
@@ -90,8 +245,201 @@ ObjectSpec LoadObjectSpec(const std::string& path) {
   spec.restitution = f.Double("restitution", spec.restitution);
   if (spec.restitution < 0 || spec.restitution > 1) f.Fail("restitution", "must be in [0, 1]");
   spec.color = f.Vector3("color", spec.color);
-  if ((spec.color.array() < 0).any() || (spec.color.array() > 1).any()) f.Fail("color", "components must be in [0, 1]");
+  if ((spec.color.array() < 0).any() || (spec.color.array() > 1).any())
+    f.Fail("color", "components must be in [0, 1]");
+  // semantic parts, then the regions that name them
+  for (const internal::Fields& item : f.Items("parts")) {
+    ObjectPart part = internal::ReadPart(item);
+    if (spec.FindPart(part.name) != nullptr) item.Fail("name", "duplicate part '" + part.name + "'");
+    spec.parts.push_back(std::move(part));
+  }
+  if (f.Has("parts") && spec.parts.empty()) f.Fail("parts", "empty list");
+  if (spec.parts.empty() && spec.shape == ObjectSpec::Shape::kCup) {
+    spec.parts = DeriveCupParts(spec.cup);
+    spec.parts_derived = true;
+  }
+  const bool parts_known = !spec.parts.empty();
+  if (f.Has("action_region")) {
+    const internal::Fields a = f.Child("action_region");
+    if (!a.node().IsMap()) f.Fail("action_region", "expected a mapping task: part");
+    for (const auto& entry : a.node()) {
+      const std::string task = entry.first.Scalar();
+      if (!internal::IsKnownTask(task)) a.Fail(task, "unknown task (known: " + internal::KnownTaskList() + ")");
+      const std::string part = a.String(task);
+      if (parts_known && spec.FindPart(part) == nullptr) {
+        a.Fail(task, "unknown part '" + part + "' (parts: " + internal::PartList(spec.parts) + ")");
+      }
+      spec.action_region[task] = part;
+    }
+  }
+  if (f.Has("grasp_region")) {
+    const internal::Fields g = f.Child("grasp_region");
+    if (!g.node().IsMap()) f.Fail("grasp_region", "expected a mapping task: box");
+    for (const auto& entry : g.node()) {
+      const std::string task = entry.first.Scalar();
+      if (!internal::IsKnownTask(task)) g.Fail(task, "unknown task (known: " + internal::KnownTaskList() + ")");
+      spec.grasp_region[task] = internal::ReadGraspRegion(g.Child(task), spec.parts);
+    }
+  }
+  internal::CompleteParts(&spec, nullptr);
   return spec;
+}
+
+bool OrientedBox::Contains(const Eigen::Vector3d& p_O) const {
+  const Eigen::Vector3d p_B = X_OB.inverse() * p_O;
+  return (p_B.cwiseAbs().array() <= half_size.array()).all();
+}
+
+bool ObjectPart::Contains(const Eigen::Vector3d& p_O, double margin) const {
+  const Eigen::Vector3d p_P = X_OP.inverse() * p_O;
+  if (kind == Kind::kBox) {
+    return (p_P.cwiseAbs().array() <= (half_size.array() + margin)).all();
+  }
+  return p_P.head<2>().norm() <= half_size.x() + margin && std::abs(p_P.z()) <= half_size.z() + margin;
+}
+
+double ObjectPart::CalcVolume() const {
+  if (kind == Kind::kBox) return 8 * half_size.prod();
+  return M_PI * half_size.x() * half_size.x() * 2 * half_size.z();
+}
+
+Eigen::AlignedBox3d ObjectPart::CalcBounds() const {
+  Eigen::AlignedBox3d b;
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d corner((i & 1) ? half_size.x() : -half_size.x(),
+                                 (i & 2) ? half_size.y() : -half_size.y(),
+                                 (i & 4) ? half_size.z() : -half_size.z());
+    b.extend(X_OP * corner);
+  }
+  return b;
+}
+
+const ObjectPart* ObjectSpec::FindPart(const std::string& part_name) const {
+  for (const ObjectPart& p : parts) {
+    if (p.name == part_name) return &p;
+  }
+  return nullptr;
+}
+
+const ObjectPart& ObjectSpec::ActionRegionPart(const std::string& task) const {
+  const std::string what = file.empty() ? name : file;
+  const auto it = action_region.find(task);
+  if (it == action_region.end()) ThrowInputError(what, "action_region." + task, "no action region for task '" + task + "'");
+  const ObjectPart* part = FindPart(it->second);
+  if (part == nullptr) ThrowInputError(what, "action_region." + task, "unknown part '" + it->second + "' (parts: " + internal::PartList(parts) + ")");
+  return *part;
+}
+
+const OrientedBox& ObjectSpec::GraspRegion(const std::string& task) const {
+  const auto it = grasp_region.find(task);
+  if (it == grasp_region.end()) {
+    ThrowInputError(file.empty() ? name : file, "grasp_region." + task, "no grasp region for task '" + task + "'");
+  }
+  return it->second;
+}
+
+std::vector<ObjectPart> DeriveCupParts(const physics::CupParams& cup) {
+  std::vector<ObjectPart> parts;
+  const double z0 = cup.has_stem ? cup.stem.height : 0.0;
+  const double r_max = std::max(cup.bottom_radius, cup.top_radius);
+  auto cylinder = [](const std::string& name, double z_low, double z_high, double r) {
+    ObjectPart p;
+    p.name = name;
+    p.kind = ObjectPart::Kind::kCylinder;
+    p.X_OP.translation() = Eigen::Vector3d(0, 0, 0.5 * (z_low + z_high));
+    p.half_size = Eigen::Vector3d(r, r, 0.5 * (z_high - z_low));
+    return p;
+  };
+  parts.push_back(cylinder(cup.has_bar ? "bowl" : "body", z0, z0 + cup.height, r_max));
+  // the opening: a disc at the mouth (the rim, or the top of a neck)
+  const double z_mouth = z0 + cup.CalcRimHeight();
+  const double r_mouth = (cup.has_neck ? cup.neck.radius : cup.top_radius) - cup.wall;
+  parts.push_back(cylinder("opening", z_mouth - 0.007, z_mouth + 0.003, r_mouth));
+  if (cup.has_handle) {
+    const physics::HandleParams& h = cup.handle;
+    const double r_low = cup.bottom_radius + (cup.top_radius - cup.bottom_radius) * h.z_low / cup.height;
+    const double r_high = cup.bottom_radius + (cup.top_radius - cup.bottom_radius) * h.z_high / cup.height;
+    const double x_in = std::min(r_low, r_high);
+    const double x_out = 0.5 * (r_low + r_high) + h.reach + 0.5 * h.thickness;
+    ObjectPart p;
+    p.name = "handle";
+    p.X_OP.translation() = Eigen::Vector3d(0.5 * (x_in + x_out), 0, z0 + 0.5 * (h.z_low + h.z_high));
+    p.half_size = Eigen::Vector3d(0.5 * (x_out - x_in), 0.5 * h.width, 0.5 * (h.z_high - h.z_low + h.thickness));
+    parts.push_back(p);
+  }
+  if (cup.has_bar) {
+    ObjectPart p;
+    p.name = "handle";
+    const double x_in = cup.top_radius;
+    const double x_out = cup.top_radius - 0.5 * cup.wall + cup.bar_length;
+    p.X_OP.translation() = Eigen::Vector3d(0.5 * (x_in + x_out), 0, z0 + cup.height - 0.5 * cup.bar_thickness);
+    p.half_size = Eigen::Vector3d(0.5 * (x_out - x_in), 0.5 * cup.bar_width, 0.5 * cup.bar_thickness);
+    parts.push_back(p);
+  }
+  if (cup.has_stem) parts.push_back(cylinder("stem", 0, z0, cup.stem.foot_radius));
+  if (cup.has_neck) {
+    parts.push_back(cylinder("neck", z0 + cup.height, z_mouth, cup.top_radius));
+  }
+  if (cup.has_spout) {
+    const physics::SpoutParams& s = cup.spout;
+    ObjectPart p;
+    p.name = "spout";
+    const double x_in = cup.top_radius, x_out = cup.top_radius + s.length;
+    p.X_OP.translation() = Eigen::Vector3d(-0.5 * (x_in + x_out), 0, z0 + cup.height + 0.5 * (s.wall_height - s.thickness));
+    p.half_size = Eigen::Vector3d(0.5 * s.length, 0.5 * s.width + s.thickness, 0.5 * (s.wall_height + s.thickness));
+    parts.push_back(p);
+  }
+  return parts;
+}
+
+std::map<std::string, std::string> DeriveActionRegions(const std::vector<ObjectPart>& parts) {
+  auto has = [&](const std::string& name) {
+    return std::any_of(parts.begin(), parts.end(), [&](const ObjectPart& p) { return p.name == name; });
+  };
+  const std::string body = has("body") ? "body" : (has("bowl") ? "bowl" : "");
+  std::map<std::string, std::string> regions;
+  if (has("opening")) regions["pour"] = "opening";
+  if (!body.empty()) regions["shake"] = body;
+  if (has("handle")) regions["handover"] = "handle";
+  else if (!body.empty()) regions["handover"] = body;
+  return regions;
+}
+
+std::map<std::string, OrientedBox> DeriveGraspRegions(const std::vector<ObjectPart>& parts,
+                                                      const std::string& what) {
+  const ObjectPart* body = nullptr;
+  const ObjectPart* handle = nullptr;
+  Eigen::AlignedBox3d all;
+  for (const ObjectPart& p : parts) {
+    if (p.name == "body" || p.name == "bowl") body = &p;
+    if (p.name == "handle") handle = &p;
+    all.extend(p.CalcBounds());
+  }
+  if (body == nullptr) ThrowInputError(what, "parts", "no 'body' or 'bowl' part to derive grasp regions from (parts: " + internal::PartList(parts) + ")");
+  constexpr double kMargin = 0.01;
+  const Eigen::AlignedBox3d b = body->CalcBounds();
+  OrientedBox whole;
+  whole.X_OB.translation() = b.center();
+  whole.half_size = 0.5 * b.sizes() + Eigen::Vector3d::Constant(kMargin);
+  std::map<std::string, OrientedBox> regions;
+  const OrientedBox hold = handle ? internal::BoxAroundPart(*handle, kMargin) : whole;
+  regions["pour"] = hold;
+  regions["shake"] = hold;
+  OrientedBox handover;
+  if (handle != nullptr) {
+    // the body away from the handle: x from −(r + margin) to 0.3 r
+    const double r = 0.5 * b.sizes().x();
+    const double x_low = b.min().x() - kMargin, x_high = b.center().x() + 0.3 * r;
+    handover.X_OB.translation() << 0.5 * (x_low + x_high), b.center().y(), b.center().z();
+    handover.half_size << 0.5 * (x_high - x_low), 0.5 * b.sizes().y() + kMargin, 0.5 * b.sizes().z() + kMargin;
+  } else {
+    // the top 30 % of the object (its rim or neck); the receiver takes the body below
+    const double z_high = all.max().z(), z_low = all.min().z() + 0.7 * all.sizes().z();
+    handover.X_OB.translation() << b.center().x(), b.center().y(), 0.5 * (z_low + z_high + kMargin);
+    handover.half_size << 0.5 * b.sizes().x() + kMargin, 0.5 * b.sizes().y() + kMargin, 0.5 * (z_high + kMargin - z_low);
+  }
+  regions["handover"] = handover;
+  return regions;
 }
 
 physics::RigidBodyDesc ObjectModel::BodyDesc() const {
@@ -110,11 +458,13 @@ std::shared_ptr<const ObjectModel> BuildObjectModel(const ObjectSpec& spec) {
   if (spec.shape == ObjectSpec::Shape::kCup) {
     model->geometry = physics::BuildCup(spec.cup, what);
   } else {
-    auto mesh = std::make_shared<TriangleMesh>(CleanMesh(LoadMesh(spec.mesh_path, spec.mesh_scale), 1e-7));
+    auto mesh =
+        std::make_shared<TriangleMesh>(CleanMesh(LoadMesh(spec.mesh_path, spec.mesh_scale), 1e-7));
     mesh->Transform(spec.X_OM);
     physics::VoxelOptions options;
     options.voxel = spec.voxel;
-    model->geometry = physics::DecomposeMesh(mesh, options, what + " (mesh " + spec.mesh_path + ")");
+    model->geometry =
+        physics::DecomposeMesh(mesh, options, what + " (mesh " + spec.mesh_path + ")");
   }
   model->mass = physics::CalcMassProperties(model->geometry.solid, spec.density, 1e-3);
   if (spec.mass > 0) {
@@ -122,6 +472,7 @@ std::shared_ptr<const ObjectModel> BuildObjectModel(const ObjectSpec& spec) {
     model->mass.mass = spec.mass;
     model->mass.inertia_O *= scale;
   }
+  internal::CompleteParts(&model->spec, &model->geometry);
   return model;
 }
 

@@ -2,8 +2,10 @@
 /// @file
 /// Object descriptions (YAML) and the immutable models built from them.
 
+#include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -14,6 +16,41 @@
 
 namespace sagat::scenarios {
 
+/// The tasks an object file can name regions for.
+inline const std::vector<std::string>& KnownTasks() {
+  static const std::vector<std::string> tasks = {"pour", "shake", "handover"};
+  return tasks;
+}
+
+/// An oriented box in the object frame: centre and axes X_OB, half extents (m). The grasp
+/// affordance region G* of a task is one. Value type.
+struct OrientedBox {
+  Pose X_OB = Pose::Identity();
+  Eigen::Vector3d half_size = Eigen::Vector3d::Zero();
+
+  /// True if p_O lies inside (boundary included).
+  bool Contains(const Eigen::Vector3d& p_O) const;
+};
+
+/// A named semantic part of an object (body, handle, opening, bowl, stem, neck, spout...): a
+/// box or a cylinder in the object frame. Parts label the object for pictures and name the
+/// action region of a task; they do not take part in the physics. Value type.
+struct ObjectPart {
+  enum class Kind { kBox, kCylinder };
+  std::string name;
+  Kind kind = Kind::kBox;
+  Pose X_OP = Pose::Identity();  ///< centre and axes; a cylinder's axis is z_P
+  /// Box: half extents along x_P, y_P, z_P. Cylinder: (radius, radius, half height).
+  Eigen::Vector3d half_size = Eigen::Vector3d::Zero();
+
+  /// True if p_O lies inside the part grown by `margin` (m) on every side.
+  bool Contains(const Eigen::Vector3d& p_O, double margin = 0) const;
+  /// Volume (m³).
+  double CalcVolume() const;
+  /// The part's axis-aligned bounding box in O.
+  Eigen::AlignedBox3d CalcBounds() const;
+};
+
 /// An object file, as written. Value type.
 struct ObjectSpec {
   std::string name;
@@ -21,17 +58,53 @@ struct ObjectSpec {
   std::string file;  ///< where it was read from ("" if built in code)
   enum class Shape { kCup, kMesh };
   Shape shape = Shape::kCup;
-  physics::CupParams cup;          ///< for kCup
-  std::string mesh_path;           ///< for kMesh: absolute, or relative to the object file
-  double mesh_scale = 1.0;         ///< e.g. 0.01 for a mesh in centimetres
-  Pose X_OM = Pose::Identity();    ///< the mesh's frame in the object frame
-  double voxel = 3e-3;             ///< decomposition voxel for meshes (m)
-  double density = 2000.0;         ///< kg/m³ of the solid (ceramic ≈ 2000–2400)
-  double mass = 0;                 ///< kg; if > 0 the density is scaled to give this mass
+  physics::CupParams cup;        ///< for kCup
+  std::string mesh_path;         ///< for kMesh: absolute, or relative to the object file
+  double mesh_scale = 1.0;       ///< e.g. 0.01 for a mesh in centimetres
+  Pose X_OM = Pose::Identity();  ///< the mesh's frame in the object frame
+  double voxel = 3e-3;           ///< decomposition voxel for meshes (m)
+  double density = 2000.0;       ///< kg/m³ of the solid (ceramic ≈ 2000–2400)
+  double mass = 0;               ///< kg; if > 0 the density is scaled to give this mass
   double friction = 0.8;
   double restitution = 0.05;
   Eigen::Vector3d color{0.15, 0.35, 0.8};  ///< RGB in [0, 1]
+  /// Semantic parts. From the file's `parts:` list, or, for procedural shapes without one,
+  /// derived from the CupParams (DeriveCupParts()).
+  std::vector<ObjectPart> parts;
+  bool parts_derived = false;  ///< true when the parts came from DeriveCupParts()
+  /// The action-region part per task (task name → part name), e.g. pour → opening. For
+  /// handover it is the part the receiver takes (the handle, or the body when there is none).
+  std::map<std::string, std::string> action_region;
+  /// The grasp affordance region G* per task (task name → oriented box in O).
+  std::map<std::string, OrientedBox> grasp_region;
+
+  /// The part called `name`, or nullptr. Nullable result.
+  const ObjectPart* FindPart(const std::string& name) const;
+  /// The action-region part of `task`. @throws InputError naming the object file if the task
+  /// has none.
+  const ObjectPart& ActionRegionPart(const std::string& task) const;
+  /// G* of `task`. @throws InputError naming the object file if the task has none.
+  const OrientedBox& GraspRegion(const std::string& task) const;
 };
+
+/// Parts of a procedural cup, from its parameters (object frame O, z up, handle along +x):
+/// `body` (a cylinder from the base to the rim at the larger radius; `bowl` for a spoon),
+/// `opening` (a disc of the inner rim radius, 1 cm thick, centred 2 mm below the mouth),
+/// `handle` (the box around a handle's bars, or a spoon's bar), `stem` (stem and foot),
+/// `neck` (shoulder and neck of a bottle) and `spout`.
+std::vector<ObjectPart> DeriveCupParts(const physics::CupParams& cup);
+
+/// Default action regions of an object with these parts: pour → opening, shake → body (or
+/// bowl), handover → handle when there is one, else body (or bowl). Only parts that exist
+/// are named.
+std::map<std::string, std::string> DeriveActionRegions(const std::vector<ObjectPart>& parts);
+
+/// Default G* per task, from the parts: pour and shake → the handle grown by 1 cm when there
+/// is one, else the whole body grown by 1 cm; handover → the side of the body away from the
+/// handle (x_O ≤ 0.3 r) when there is a handle (the receiver takes it), else the top 30 % of
+/// the object (rim, or neck). @throws InputError if there is neither a body nor a bowl.
+std::map<std::string, OrientedBox> DeriveGraspRegions(const std::vector<ObjectPart>& parts,
+                                                      const std::string& what);
 
 /// Reads an object file.
 /// @throws InputError naming the file, the field and the value for anything malformed.

@@ -11,3 +11,14 @@ mesh:
 density: 2000
 friction: 0.8
 color: [0.85, 0.45, 0.2]
+# Semantic parts in the object frame (measured on the mesh: body r 4.47 cm, 7.19 cm high;
+# handle along +x from the wall to x = 7.85 cm, z 1.6-6.2 cm, 1.45 cm wide).
+parts:
+  - {name: body, type: cylinder, center: [0.0, 0.0, 0.036], radius: 0.0447, half_height: 0.036}
+  - {name: opening, type: cylinder, center: [0.0, 0.0, 0.0699], radius: 0.039, half_height: 0.005}
+  - {name: handle, type: box, center: [0.0616, 0.0, 0.039], half_size: [0.0169, 0.0073, 0.023]}
+action_region: {pour: opening, shake: body, handover: handle}
+grasp_region:
+  pour: {part: handle, margin: 0.01}
+  shake: {part: handle, margin: 0.01}
+  handover: {center: [-0.0112, 0.0, 0.036], half_size: [0.0435, 0.0547, 0.046]}
