@@ -13,8 +13,7 @@ std::string FormatInputError(const std::string& file, const std::string& field,
   return message + detail;
 }
 
-void ThrowInputError(const std::string& file, const std::string& field,
-                     const std::string& detail) {
+void ThrowInputError(const std::string& file, const std::string& field, const std::string& detail) {
   throw InputError(FormatInputError(file, field, detail));
 }
 
@@ -23,8 +22,8 @@ namespace internal {
 void ThrowUnless(const char* condition, const char* func, const char* file, int line,
                  const std::string& values) {
   std::ostringstream message;
-  message << func << ": requirement '" << condition << "' failed (" << values << ") at "
-          << file << ":" << line;
+  message << func << ": requirement '" << condition << "' failed (" << values << ") at " << file
+          << ":" << line;
   throw InputError(message.str());
 }
 

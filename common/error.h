@@ -36,19 +36,18 @@ namespace internal {
 
 /// Throws sagat::InputError unless `cond` holds; the message shows the condition and the
 /// value of `value`, e.g. SAGAT_THROW_UNLESS(mass > 0, mass).
-#define SAGAT_THROW_UNLESS(cond, value)                                                \
-  do {                                                                                 \
-    if (!(cond)) {                                                                     \
-      std::ostringstream sagat_values_;                                                \
-      sagat_values_ << #value << " = " << (value);                                     \
-      ::sagat::internal::ThrowUnless(#cond, __func__, __FILE__, __LINE__,              \
-                                     sagat_values_.str());                             \
-    }                                                                                  \
+#define SAGAT_THROW_UNLESS(cond, value)                                                         \
+  do {                                                                                          \
+    if (!(cond)) {                                                                              \
+      std::ostringstream sagat_values_;                                                         \
+      sagat_values_ << #value << " = " << (value);                                              \
+      ::sagat::internal::ThrowUnless(#cond, __func__, __FILE__, __LINE__, sagat_values_.str()); \
+    }                                                                                           \
   } while (0)
 
 /// Aborts with a message unless `cond` holds. Always on: for broken internal invariants.
-#define SAGAT_DEMAND(cond)                                                  \
-  do {                                                                      \
+#define SAGAT_DEMAND(cond)                                                      \
+  do {                                                                          \
     if (!(cond)) ::sagat::internal::Abort(#cond, __func__, __FILE__, __LINE__); \
   } while (0)
 

@@ -192,8 +192,7 @@ MassProperties CalcMassProperties(const TriangleMesh& mesh, const std::string& w
   MassProperties props;
   props.volume = volume;
   props.centroid = first / volume;
-  const Eigen::Matrix3d second_c =
-      second - volume * props.centroid * props.centroid.transpose();
+  const Eigen::Matrix3d second_c = second - volume * props.centroid * props.centroid.transpose();
   props.inertia = second_c.trace() * Eigen::Matrix3d::Identity() - second_c;
   return props;
 }
@@ -221,9 +220,9 @@ TriangleMesh CleanMesh(const TriangleMesh& mesh, double weld_distance) {
   TriangleMesh out;
   for (size_t i = 0; i < mesh.vertices.size(); ++i) {
     const Eigen::Vector3d& v = mesh.vertices[i];
-    const auto key = std::make_tuple(std::llround(v.x() / weld_distance),
-                                     std::llround(v.y() / weld_distance),
-                                     std::llround(v.z() / weld_distance));
+    const auto key =
+        std::make_tuple(std::llround(v.x() / weld_distance), std::llround(v.y() / weld_distance),
+                        std::llround(v.z() / weld_distance));
     auto [it, inserted] = cell_index.emplace(key, static_cast<int>(out.vertices.size()));
     if (inserted) out.vertices.push_back(v);
     remap[i] = it->second;
@@ -231,8 +230,9 @@ TriangleMesh CleanMesh(const TriangleMesh& mesh, double weld_distance) {
   for (const auto& t : mesh.triangles) {
     const Eigen::Vector3i r(remap[t[0]], remap[t[1]], remap[t[2]]);
     if (r[0] == r[1] || r[1] == r[2] || r[0] == r[2]) continue;
-    const double area =
-        0.5 * (out.vertices[r[1]] - out.vertices[r[0]]).cross(out.vertices[r[2]] - out.vertices[r[0]]).norm();
+    const double area = 0.5 * (out.vertices[r[1]] - out.vertices[r[0]])
+                                  .cross(out.vertices[r[2]] - out.vertices[r[0]])
+                                  .norm();
     if (area <= weld_distance * weld_distance) continue;
     out.triangles.push_back(r);
   }

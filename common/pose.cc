@@ -64,7 +64,9 @@ Pose ParsePose(const std::string& text, const std::string& what) {
   int count = 0;
   std::string token;
   while (in >> token) {
-    if (count == 7) ThrowInputError("", what, "expected 7 numbers (x y z qx qy qz qw), got more in '" + text + "'");
+    if (count == 7)
+      ThrowInputError("", what,
+                      "expected 7 numbers (x y z qx qy qz qw), got more in '" + text + "'");
     try {
       size_t used = 0;
       v[count] = std::stod(token, &used);

@@ -36,8 +36,9 @@ std::string Trim(const std::string& s) {
 PoseTrajectory::PoseTrajectory(std::vector<double> times, std::vector<Pose> poses)
     : times_(std::move(times)), poses_(std::move(poses)) {
   if (times_.size() != poses_.size()) {
-    ThrowInputError("", "trajectory", "got " + std::to_string(times_.size()) + " times but " +
-                                          std::to_string(poses_.size()) + " poses");
+    ThrowInputError("", "trajectory",
+                    "got " + std::to_string(times_.size()) + " times but " +
+                        std::to_string(poses_.size()) + " poses");
   }
   if (times_.size() < 2) {
     ThrowInputError("", "trajectory",
@@ -46,8 +47,8 @@ PoseTrajectory::PoseTrajectory(std::vector<double> times, std::vector<Pose> pose
   for (size_t i = 1; i < times_.size(); ++i) {
     if (!(times_[i] > times_[i - 1])) {
       std::ostringstream s;
-      s << "times must increase strictly: t[" << i << "] = " << times_[i] << " after t["
-        << i - 1 << "] = " << times_[i - 1];
+      s << "times must increase strictly: t[" << i << "] = " << times_[i] << " after t[" << i - 1
+        << "] = " << times_[i - 1];
       ThrowInputError("", "t", s.str());
     }
   }
@@ -90,9 +91,9 @@ PoseTrajectory ReadTrajectoryCsv(const std::string& path) {
       continue;
     }
     if (fields.size() != 8) {
-      ThrowInputError(where, "row",
-                      "expected 8 fields (t,x,y,z,qx,qy,qz,qw), got " +
-                          std::to_string(fields.size()));
+      ThrowInputError(
+          where, "row",
+          "expected 8 fields (t,x,y,z,qx,qy,qz,qw), got " + std::to_string(fields.size()));
     }
     double v[8];
     for (int k = 0; k < 8; ++k) {
@@ -104,7 +105,8 @@ PoseTrajectory ReadTrajectoryCsv(const std::string& path) {
       } catch (const std::exception&) {
         ThrowInputError(where, kColumns[k], "'" + field + "' is not a number");
       }
-      if (!std::isfinite(v[k])) ThrowInputError(where, kColumns[k], "value is not finite: " + field);
+      if (!std::isfinite(v[k]))
+        ThrowInputError(where, kColumns[k], "value is not finite: " + field);
     }
     if (!times.empty() && !(v[0] > times.back())) {
       std::ostringstream s;
@@ -125,8 +127,8 @@ PoseTrajectory ReadTrajectoryCsv(const std::string& path) {
     poses.push_back(MakePose(Eigen::Vector3d(v[1], v[2], v[3]), q));
   }
   if (times.size() < 2) {
-    ThrowInputError(path, "", "a trajectory needs at least 2 rows, got " +
-                                  std::to_string(times.size()));
+    ThrowInputError(path, "",
+                    "a trajectory needs at least 2 rows, got " + std::to_string(times.size()));
   }
   return PoseTrajectory(std::move(times), std::move(poses));
 }

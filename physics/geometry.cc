@@ -226,8 +226,7 @@ Eigen::AlignedBox3d SolidDescription::CalcBounds() const {
   return box;
 }
 
-RigidMassProperties CalcMassProperties(const SolidDescription& solid, double density,
-                                       double cell) {
+RigidMassProperties CalcMassProperties(const SolidDescription& solid, double density, double cell) {
   RigidMassProperties props;
   if (solid.mesh && solid.walls.empty() && solid.boxes.empty()) {
     const MassProperties m = sagat::CalcMassProperties(*solid.mesh, "mesh");
@@ -299,8 +298,8 @@ ObjectGeometry BuildRevolvedObject(const std::vector<WallSegment>& walls,
       g.collision.push_back(box);
     }
     const std::vector<Eigen::Vector2d> rectangle = {
-        w.a - 0.5 * w.thickness * nrm, w.b - 0.5 * w.thickness * nrm,
-        w.b + 0.5 * w.thickness * nrm, w.a + 0.5 * w.thickness * nrm};
+        w.a - 0.5 * w.thickness * nrm, w.b - 0.5 * w.thickness * nrm, w.b + 0.5 * w.thickness * nrm,
+        w.a + 0.5 * w.thickness * nrm};
     g.visual.push_back(RevolvePolygon(rectangle, options.visual_segments));
   }
   for (const auto& box : boxes) {
@@ -356,8 +355,7 @@ ObjectGeometry DecomposeMesh(std::shared_ptr<const TriangleMesh> mesh, const Vox
   const double fine = voxel / ss;
   Eigen::AlignedBox3d bounds = mesh->CalcBounds();
   const Eigen::Vector3d origin = bounds.min() - Eigen::Vector3d::Constant(voxel);
-  const Eigen::Vector3i dims =
-      ((bounds.max() - origin) / voxel).array().ceil().cast<int>() + 1;
+  const Eigen::Vector3i dims = ((bounds.max() - origin) / voxel).array().ceil().cast<int>() + 1;
   const auto at = [&](int i, int j, int k) {
     return (static_cast<size_t>(k) * dims.y() + j) * dims.x() + i;
   };

@@ -121,9 +121,9 @@ ObjectGeometry BuildRevolvedObject(const std::vector<WallSegment>& walls,
 
 /// Options for decomposing a closed mesh into boxes.
 struct VoxelOptions {
-  double voxel = 3e-3;        ///< voxel edge (m)
-  int supersampling = 2;      ///< inside samples per voxel edge; a voxel is solid if any is
-  bool find_cavity = true;    ///< find the open cavity (a container) by horizontal enclosure
+  double voxel = 3e-3;      ///< voxel edge (m)
+  int supersampling = 2;    ///< inside samples per voxel edge; a voxel is solid if any is
+  bool find_cavity = true;  ///< find the open cavity (a container) by horizontal enclosure
 };
 
 /// Decomposes a closed mesh into a union of boxes: voxelise the solid by ray parity, merge

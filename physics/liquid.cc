@@ -10,7 +10,8 @@ namespace sagat::physics {
 std::vector<Eigen::Vector3d> SpawnInCavity(const Cavity& cavity, int count, double radius,
                                            double gap, double jitter, std::mt19937_64* rng) {
   SAGAT_DEMAND(rng != nullptr);
-  if (count < 0) ThrowInputError("", "particles", "count must be ≥ 0, got " + std::to_string(count));
+  if (count < 0)
+    ThrowInputError("", "particles", "count must be ≥ 0, got " + std::to_string(count));
   std::vector<Eigen::Vector3d> points;
   if (count == 0) return points;
   if (cavity.empty()) ThrowInputError("", "particles", "the object has no cavity to fill");
@@ -22,7 +23,7 @@ std::vector<Eigen::Vector3d> SpawnInCavity(const Cavity& cavity, int count, doub
     if (!cavity.Contains(p)) return false;
     const double d = clearance;
     const double s = d * std::sqrt(0.5);
-    const Eigen::Vector3d probes[] = {{d, 0, 0}, {-d, 0, 0}, {0, d, 0}, {0, -d, 0}, {0, 0, -d},
+    const Eigen::Vector3d probes[] = {{d, 0, 0}, {-d, 0, 0}, {0, d, 0},  {0, -d, 0}, {0, 0, -d},
                                       {s, s, 0}, {s, -s, 0}, {-s, s, 0}, {-s, -s, 0}};
     for (const auto& o : probes) {
       if (!cavity.Contains(p + o)) return false;
@@ -68,7 +69,8 @@ const char* FateName(ParticleFate fate) {
 
 namespace {
 
-bool InCavity(const Cavity& cavity, const Pose& X_WC, const Eigen::Vector3d& p_W, double rim_tolerance) {
+bool InCavity(const Cavity& cavity, const Pose& X_WC, const Eigen::Vector3d& p_W,
+              double rim_tolerance) {
   const Eigen::Vector3d p_C = X_WC.inverse() * p_W;
   if (cavity.Contains(p_C)) return true;
   // just above the rim still counts (a full container's top layer)
@@ -89,7 +91,8 @@ FateCounts ClassifyParticles(const std::vector<Eigen::Vector3d>& p_W, const Fate
     ParticleFate fate = ParticleFate::kInFlight;
     if (regions.source && InCavity(*regions.source, regions.X_WSource, p, regions.rim_tolerance)) {
       fate = ParticleFate::kInSource;
-    } else if (regions.target && InCavity(*regions.target, regions.X_WTarget, p, regions.rim_tolerance)) {
+    } else if (regions.target &&
+               InCavity(*regions.target, regions.X_WTarget, p, regions.rim_tolerance)) {
       fate = ParticleFate::kInTarget;
     } else if (p.z() < regions.table_top_z - 1e-3) {
       fate = ParticleFate::kSpilledFloor;

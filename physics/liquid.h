@@ -24,11 +24,11 @@ std::vector<Eigen::Vector3d> SpawnInCavity(const Cavity& cavity, int count, doub
 
 /// Where a particle is.
 enum class ParticleFate : uint8_t {
-  kInSource = 0,     ///< in the held container's cavity
-  kInTarget = 1,     ///< in the target receptacle's cavity
-  kSpilledTable = 2, ///< on the table (resting low, outside both)
-  kSpilledFloor = 3, ///< fell below the table top
-  kInFlight = 4,     ///< anywhere else: falling, or resting on the gripper or a rim
+  kInSource = 0,      ///< in the held container's cavity
+  kInTarget = 1,      ///< in the target receptacle's cavity
+  kSpilledTable = 2,  ///< on the table (resting low, outside both)
+  kSpilledFloor = 3,  ///< fell below the table top
+  kInFlight = 4,      ///< anywhere else: falling, or resting on the gripper or a rim
 };
 inline constexpr int kNumParticleFates = 5;
 const char* FateName(ParticleFate fate);
@@ -41,10 +41,10 @@ struct FateRegions {
   Pose X_WSource = Pose::Identity();
   const Cavity* target = nullptr;  ///< Nullable: no target
   Pose X_WTarget = Pose::Identity();
-  double table_top_z = 0;          ///< world z of the table top (m)
-  Eigen::AlignedBox2d table_xy;    ///< the table's extent in world x, y
-  double resting_height = 0.012;   ///< above the table top, a particle counts as on it (m)
-  double rim_tolerance = 0.004;    ///< a particle up to this far above a rim is still inside (m)
+  double table_top_z = 0;         ///< world z of the table top (m)
+  Eigen::AlignedBox2d table_xy;   ///< the table's extent in world x, y
+  double resting_height = 0.012;  ///< above the table top, a particle counts as on it (m)
+  double rim_tolerance = 0.004;   ///< a particle up to this far above a rim is still inside (m)
 };
 
 /// Classifies each particle; @param[out] fates resized to p_W.size(). Returns the counts,

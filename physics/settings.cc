@@ -14,14 +14,22 @@ namespace sagat::physics {
 
 bool PhysicsSettings::IsValid(std::string* error) const {
   std::ostringstream s;
-  if (!(time_step > 0 && time_step <= 0.02)) s << "time_step must be in (0, 0.02] s, got " << time_step;
-  else if (solver_iterations < 1 || solver_iterations > 1000) s << "solver_iterations must be in [1, 1000], got " << solver_iterations;
-  else if (!(gravity >= 0 && std::isfinite(gravity))) s << "gravity must be ≥ 0, got " << gravity;
-  else if (!(collision_margin > 0 && collision_margin < 0.01)) s << "collision_margin must be in (0, 0.01) m, got " << collision_margin;
-  else if (!(contact_breaking_threshold > 0 && contact_breaking_threshold < 0.05)) s << "contact_breaking_threshold must be in (0, 0.05) m, got " << contact_breaking_threshold;
-  else if (!(broadphase_margin >= 0 && broadphase_margin < 0.05)) s << "broadphase_margin must be in [0, 0.05) m, got " << broadphase_margin;
-  else if (!(max_speed > 0)) s << "max_speed must be positive, got " << max_speed;
-  else if (!(world_half_extent > 1)) s << "world_half_extent must exceed 1 m, got " << world_half_extent;
+  if (!(time_step > 0 && time_step <= 0.02))
+    s << "time_step must be in (0, 0.02] s, got " << time_step;
+  else if (solver_iterations < 1 || solver_iterations > 1000)
+    s << "solver_iterations must be in [1, 1000], got " << solver_iterations;
+  else if (!(gravity >= 0 && std::isfinite(gravity)))
+    s << "gravity must be ≥ 0, got " << gravity;
+  else if (!(collision_margin > 0 && collision_margin < 0.01))
+    s << "collision_margin must be in (0, 0.01) m, got " << collision_margin;
+  else if (!(contact_breaking_threshold > 0 && contact_breaking_threshold < 0.05))
+    s << "contact_breaking_threshold must be in (0, 0.05) m, got " << contact_breaking_threshold;
+  else if (!(broadphase_margin >= 0 && broadphase_margin < 0.05))
+    s << "broadphase_margin must be in [0, 0.05) m, got " << broadphase_margin;
+  else if (!(max_speed > 0))
+    s << "max_speed must be positive, got " << max_speed;
+  else if (!(world_half_extent > 1))
+    s << "world_half_extent must exceed 1 m, got " << world_half_extent;
   if (error) *error = s.str();
   return s.str().empty();
 }

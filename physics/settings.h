@@ -10,17 +10,17 @@ namespace sagat::physics {
 /// pinned here and recorded with every result. Defaults are the measured ones of the README's
 /// physical model.
 struct PhysicsSettings {
-  double time_step = 1.0 / 240.0;        ///< fixed step h (s); 240 Hz keeps v·h below r
-  int solver_iterations = 10;            ///< sequential-impulse iterations per step
-  double gravity = 9.81;                 ///< m/s², along −z
-  double collision_margin = 1e-3;        ///< margin of every collision shape (m)
+  double time_step = 1.0 / 240.0;            ///< fixed step h (s); 240 Hz keeps v·h below r
+  int solver_iterations = 10;                ///< sequential-impulse iterations per step
+  double gravity = 9.81;                     ///< m/s², along −z
+  double collision_margin = 1e-3;            ///< margin of every collision shape (m)
   double contact_breaking_threshold = 2e-3;  ///< absolute, process-wide (m)
-  double broadphase_margin = 2e-3;       ///< DBVT margin, process-wide (m)
-  bool particle_ccd = true;              ///< continuous collision for liquid particles
+  double broadphase_margin = 2e-3;           ///< DBVT margin, process-wide (m)
+  bool particle_ccd = true;                  ///< continuous collision for liquid particles
   /// A body faster than this (m/s) is unstable. Nothing in a table-top task moves faster than
   /// a drop from the table to the floor (≈ 4.5 m/s) or the hand (≈ 2 m/s).
   double max_speed = 10.0;
-  double world_half_extent = 3.0;        ///< broadphase bounds, ±(m) around the origin
+  double world_half_extent = 3.0;  ///< broadphase bounds, ±(m) around the origin
 
   /// @return false and an explanation if a value is out of range.
   bool IsValid(std::string* error) const;

@@ -1,11 +1,12 @@
 #include "physics/world.h"
 
+#include <btBulletDynamicsCommon.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include <BulletCollision/CollisionDispatch/btSphereBoxCollisionAlgorithm.h>
-#include <btBulletDynamicsCommon.h>
 #include <Eigen/Eigenvalues>
 
 #include "common/error.h"
@@ -14,13 +15,16 @@
 namespace sagat::physics {
 namespace {
 
-btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z())); }
+btVector3 ToBt(const Eigen::Vector3d& v) {
+  return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z()));
+}
 Eigen::Vector3d FromBt(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 
 btTransform ToBt(const Pose& X) {
   const Eigen::Quaterniond q(X.rotation());
-  return btTransform(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
-                     ToBt(X.translation()));
+  return btTransform(
+      btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
+      ToBt(X.translation()));
 }
 
 Pose FromBt(const btTransform& X) {
@@ -38,15 +42,24 @@ constexpr int kParticleGroup = 1 << 6;
 
 bool GripperParams::IsValid(std::string* error) const {
   std::ostringstream s;
-  if (!(grip_force > 0 && std::isfinite(grip_force))) s << "grip_force must be positive, got " << grip_force;
-  else if (!(friction >= 0 && std::isfinite(friction))) s << "friction must be ≥ 0, got " << friction;
-  else if (!(max_opening > 0 && max_opening < 0.5)) s << "max_opening must be in (0, 0.5) m, got " << max_opening;
-  else if (!(close_speed > 0)) s << "close_speed must be positive, got " << close_speed;
-  else if (!(pad_size.array() > 0).all()) s << "pad_size must be positive";
-  else if (!(pad_mass > 0)) s << "pad_mass must be positive, got " << pad_mass;
-  else if (!(torsion_radius >= 0)) s << "torsion_radius must be ≥ 0, got " << torsion_radius;
-  else if (!(slip_distance > 0) || !(slip_angle > 0)) s << "slip thresholds must be positive";
-  else if (!(erp > 0 && erp <= 1)) s << "erp must be in (0, 1], got " << erp;
+  if (!(grip_force > 0 && std::isfinite(grip_force)))
+    s << "grip_force must be positive, got " << grip_force;
+  else if (!(friction >= 0 && std::isfinite(friction)))
+    s << "friction must be ≥ 0, got " << friction;
+  else if (!(max_opening > 0 && max_opening < 0.5))
+    s << "max_opening must be in (0, 0.5) m, got " << max_opening;
+  else if (!(close_speed > 0))
+    s << "close_speed must be positive, got " << close_speed;
+  else if (!(pad_size.array() > 0).all())
+    s << "pad_size must be positive";
+  else if (!(pad_mass > 0))
+    s << "pad_mass must be positive, got " << pad_mass;
+  else if (!(torsion_radius >= 0))
+    s << "torsion_radius must be ≥ 0, got " << torsion_radius;
+  else if (!(slip_distance > 0) || !(slip_angle > 0))
+    s << "slip thresholds must be positive";
+  else if (!(erp > 0 && erp <= 1))
+    s << "erp must be in (0, 1], got " << erp;
   if (error) *error = s.str();
   return s.str().empty();
 }
@@ -57,10 +70,15 @@ double LiquidParams::particle_mass() const {
 
 bool LiquidParams::IsValid(std::string* error) const {
   std::ostringstream s;
-  if (!(radius > 0.0005 && radius < 0.05)) s << "radius must be in (0.5 mm, 5 cm), got " << radius;
-  else if (!(density > 0 && std::isfinite(density))) s << "density must be positive, got " << density;
-  else if (!(friction >= 0) || !(restitution >= 0 && restitution <= 1)) s << "friction must be ≥ 0 and restitution in [0, 1]";
-  else if (!(linear_damping >= 0 && linear_damping < 1) || !(angular_damping >= 0 && angular_damping < 1)) s << "damping must be in [0, 1)";
+  if (!(radius > 0.0005 && radius < 0.05))
+    s << "radius must be in (0.5 mm, 5 cm), got " << radius;
+  else if (!(density > 0 && std::isfinite(density)))
+    s << "density must be positive, got " << density;
+  else if (!(friction >= 0) || !(restitution >= 0 && restitution <= 1))
+    s << "friction must be ≥ 0 and restitution in [0, 1]";
+  else if (!(linear_damping >= 0 && linear_damping < 1) ||
+           !(angular_damping >= 0 && angular_damping < 1))
+    s << "damping must be in [0, 1)";
   if (error) *error = s.str();
   return s.str().empty();
 }
@@ -149,8 +167,8 @@ struct World::Impl {
 
   double Opening() const {
     const btVector3 y = quatRotate(palm->getWorldTransform().getRotation(), btVector3(0, 1, 0));
-    const double centre_distance = std::abs(y.dot(pads[0]->getCenterOfMassPosition() -
-                                                   pads[1]->getCenterOfMassPosition()));
+    const double centre_distance =
+        std::abs(y.dot(pads[0]->getCenterOfMassPosition() - pads[1]->getCenterOfMassPosition()));
     return centre_distance - gripper.pad_size.y();
   }
 };
@@ -164,14 +182,17 @@ World::World(const PhysicsSettings& settings, uint64_t seed) : impl_(std::make_u
   m.configuration = std::make_unique<btDefaultCollisionConfiguration>();
   m.dispatcher = std::make_unique<btCollisionDispatcher>(m.configuration.get());
   // contact thresholds are absolute, not scaled by each shape's size
-  m.dispatcher->setDispatcherFlags(m.dispatcher->getDispatcherFlags() &
-                                   ~btCollisionDispatcher::CD_USE_RELATIVE_CONTACT_BREAKING_THRESHOLD);
+  m.dispatcher->setDispatcherFlags(
+      m.dispatcher->getDispatcherFlags() &
+      ~btCollisionDispatcher::CD_USE_RELATIVE_CONTACT_BREAKING_THRESHOLD);
   // exact sphere–box contacts (the default goes through GJK, which is off by mm at this scale)
   m.sphere_box = std::make_unique<btSphereBoxCollisionAlgorithm::CreateFunc>();
   m.box_sphere = std::make_unique<btSphereBoxCollisionAlgorithm::CreateFunc>();
   m.box_sphere->m_swapped = true;
-  m.dispatcher->registerCollisionCreateFunc(SPHERE_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE, m.sphere_box.get());
-  m.dispatcher->registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, SPHERE_SHAPE_PROXYTYPE, m.box_sphere.get());
+  m.dispatcher->registerCollisionCreateFunc(SPHERE_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE,
+                                            m.sphere_box.get());
+  m.dispatcher->registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, SPHERE_SHAPE_PROXYTYPE,
+                                            m.box_sphere.get());
   const btScalar e = btScalar(settings.world_half_extent);
   m.broadphase = std::make_unique<btAxisSweep3>(btVector3(-e, -e, -e), btVector3(e, e, e), 16384);
   m.solver = std::make_unique<btSequentialImpulseConstraintSolver>();
@@ -193,18 +214,21 @@ World::~World() {
   for (auto it = m.constraints.rbegin(); it != m.constraints.rend(); ++it) {
     m.world->removeConstraint(it->get());
   }
-  for (auto it = m.bodies.rbegin(); it != m.bodies.rend(); ++it) m.world->removeRigidBody(it->get());
+  for (auto it = m.bodies.rbegin(); it != m.bodies.rend(); ++it)
+    m.world->removeRigidBody(it->get());
 }
 
 void World::AddStaticBox(const BoxPiece& box_W, double friction) {
   Impl& m = *impl_;
   auto shape = std::make_unique<btBoxShape>(ToBt(box_W.half_extents));
   shape->setMargin(btScalar(m.settings.collision_margin));
-  btRigidBody* body = m.AddBody(std::move(shape), 0, btVector3(0, 0, 0), ToBt(box_W.X_OB), friction);
+  btRigidBody* body =
+      m.AddBody(std::move(shape), 0, btVector3(0, 0, 0), ToBt(box_W.X_OB), friction);
   m.world->addRigidBody(body);
 }
 
-void World::AddStaticBody(const std::vector<BoxPiece>& collision, const Pose& X_WS, double friction) {
+void World::AddStaticBody(const std::vector<BoxPiece>& collision, const Pose& X_WS,
+                          double friction) {
   Impl& m = *impl_;
   auto compound = m.MakeCompound(collision, btTransform::getIdentity());
   btRigidBody* body = m.AddBody(std::move(compound), 0, btVector3(0, 0, 0), ToBt(X_WS), friction);
@@ -221,8 +245,10 @@ void World::AddObject(const RigidBodyDesc& object, const Pose& X_WO) {
     ThrowInputError("", "mass", s.str());
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(mp.inertia_O);
-  if (eig.eigenvalues().minCoeff() <= 0) ThrowInputError("", "inertia", "inertia must be positive definite");
-  if (object.collision.empty()) ThrowInputError("", "collision", "the object has no collision pieces");
+  if (eig.eigenvalues().minCoeff() <= 0)
+    ThrowInputError("", "inertia", "inertia must be positive definite");
+  if (object.collision.empty())
+    ThrowInputError("", "collision", "the object has no collision pieces");
   // body frame B: centre of mass with principal axes
   Eigen::Matrix3d R_OB = eig.eigenvectors();
   if (R_OB.determinant() < 0) R_OB.col(2) = -R_OB.col(2);
@@ -232,8 +258,8 @@ void World::AddObject(const RigidBodyDesc& object, const Pose& X_WO) {
   m.X_OB = ToBt(X_OB);
   auto compound = m.MakeCompound(object.collision, m.X_OB.inverse());
   const Eigen::Vector3d inertia = eig.eigenvalues();
-  btRigidBody* body = m.AddBody(std::move(compound), mp.mass, ToBt(inertia), ToBt(X_WO) * m.X_OB,
-                                object.friction);
+  btRigidBody* body =
+      m.AddBody(std::move(compound), mp.mass, ToBt(inertia), ToBt(X_WO) * m.X_OB, object.friction);
   body->setRestitution(btScalar(object.restitution));
   body->setActivationState(DISABLE_DEACTIVATION);
   m.world->addRigidBody(body);
@@ -287,9 +313,9 @@ void World::AddGripper(const GripperParams& gripper, const Pose& X_WE, double in
   const btScalar margin = btScalar(m.settings.collision_margin);
   const Eigen::Vector3d pad_half = 0.5 * gripper.pad_size;
   // palm: a kinematic plate behind the pads, spanning the largest opening
-  m.palm_half_extents = btVector3(btScalar(pad_half.x() + 0.005),
-                                  btScalar(0.5 * gripper.max_opening + gripper.pad_size.y() + 0.004),
-                                  btScalar(0.01));
+  m.palm_half_extents =
+      btVector3(btScalar(pad_half.x() + 0.005),
+                btScalar(0.5 * gripper.max_opening + gripper.pad_size.y() + 0.004), btScalar(0.01));
   m.p_E_palm = btVector3(0, 0, btScalar(-(pad_half.z() + 0.015 + 0.01)));
   auto palm_shape = std::make_unique<btCompoundShape>(true, 1);
   auto palm_box = std::make_unique<btBoxShape>(m.palm_half_extents);
@@ -308,23 +334,27 @@ void World::AddGripper(const GripperParams& gripper, const Pose& X_WE, double in
   m.shapes.push_back(std::move(palm_shape));
   m.motion_states.push_back(std::move(state));
   m.bodies.push_back(std::move(palm));
-  m.world->addRigidBody(m.palm, btBroadphaseProxy::StaticFilter,
-                        btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter ^ kParticleGroup);
+  m.world->addRigidBody(
+      m.palm, btBroadphaseProxy::StaticFilter,
+      btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter ^ kParticleGroup);
 
   // pads on sliders along ±y, frictionless
   const double pad_mass = gripper.pad_mass;
   const Eigen::Vector3d pad_inertia =
-      pad_mass / 3.0 * Eigen::Vector3d(pad_half.y() * pad_half.y() + pad_half.z() * pad_half.z(),
-                                       pad_half.x() * pad_half.x() + pad_half.z() * pad_half.z(),
-                                       pad_half.x() * pad_half.x() + pad_half.y() * pad_half.y());
+      pad_mass / 3.0 *
+      Eigen::Vector3d(pad_half.y() * pad_half.y() + pad_half.z() * pad_half.z(),
+                      pad_half.x() * pad_half.x() + pad_half.z() * pad_half.z(),
+                      pad_half.x() * pad_half.x() + pad_half.y() * pad_half.y());
   const double offset = 0.5 * initial_opening + pad_half.y();
   const btTransform X_WE_bt = ToBt(X_WE);
   for (int i = 0; i < 2; ++i) {
     const double side = i == 0 ? 1.0 : -1.0;
-    auto shape = std::make_unique<internal::InflatedBoxShape>(ToBt(pad_half), btScalar(kPadAabbInflation));
+    auto shape =
+        std::make_unique<internal::InflatedBoxShape>(ToBt(pad_half), btScalar(kPadAabbInflation));
     shape->setMargin(margin);
     const btTransform X_EPad(btQuaternion::getIdentity(), btVector3(0, btScalar(side * offset), 0));
-    btRigidBody* pad = m.AddBody(std::move(shape), pad_mass, ToBt(pad_inertia), X_WE_bt * X_EPad, 0.0);
+    btRigidBody* pad =
+        m.AddBody(std::move(shape), pad_mass, ToBt(pad_inertia), X_WE_bt * X_EPad, 0.0);
     pad->setActivationState(DISABLE_DEACTIVATION);
     m.world->addRigidBody(pad);
     m.pads[i] = pad;
@@ -332,7 +362,8 @@ void World::AddGripper(const GripperParams& gripper, const Pose& X_WE, double in
     const btQuaternion to_y(btVector3(0, 0, 1), btScalar(side > 0 ? M_PI_2 : -M_PI_2));
     const btTransform frame_in_palm(to_y, btVector3(0, 0, 0));
     const btTransform frame_in_pad(to_y, btVector3(0, 0, 0));
-    auto slider = std::make_unique<btSliderConstraint>(*m.palm, *pad, frame_in_palm, frame_in_pad, true);
+    auto slider =
+        std::make_unique<btSliderConstraint>(*m.palm, *pad, frame_in_palm, frame_in_pad, true);
     slider->setLowerLinLimit(btScalar(pad_half.y()));
     slider->setUpperLinLimit(btScalar(0.5 * gripper.max_opening + pad_half.y()));
     slider->setLowerAngLimit(0);
@@ -344,7 +375,8 @@ void World::AddGripper(const GripperParams& gripper, const Pose& X_WE, double in
     m.constraints.push_back(std::move(slider));
   }
   auto coupling = std::make_unique<internal::PadCouplingConstraint>(
-      *m.pads[0], *m.pads[1], *m.palm, btVector3(0, 0, 0), btVector3(0, 1, 0), btScalar(gripper.erp));
+      *m.pads[0], *m.pads[1], *m.palm, btVector3(0, 0, 0), btVector3(0, 1, 0),
+      btScalar(gripper.erp));
   m.coupling = coupling.get();
   m.world->addConstraint(coupling.get(), true);
   m.constraints.push_back(std::move(coupling));
@@ -412,7 +444,8 @@ GripperGeometry World::gripper_geometry() const {
   const Impl& m = *impl_;
   SAGAT_DEMAND(m.palm != nullptr);
   GripperGeometry g;
-  g.X_W_palm = FromBt(m.palm->getWorldTransform() * btTransform(btQuaternion::getIdentity(), m.p_E_palm));
+  g.X_W_palm =
+      FromBt(m.palm->getWorldTransform() * btTransform(btQuaternion::getIdentity(), m.p_E_palm));
   g.palm_half_extents = FromBt(m.palm_half_extents);
   for (int i = 0; i < 2; ++i) g.X_W_pad[i] = FromBt(m.pads[i]->getWorldTransform());
   g.pad_half_extents = 0.5 * m.gripper.pad_size;
@@ -467,11 +500,14 @@ bool World::CheckStable(std::string* reason) const {
     const btVector3& v = body->getLinearVelocity();
     const bool finite = std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()) &&
                         std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
-    const bool outside = finite && p.absolute()[p.absolute().maxAxis()] > m.settings.world_half_extent;
+    const bool outside =
+        finite && p.absolute()[p.absolute().maxAxis()] > m.settings.world_half_extent;
     if (!finite || v.length2() > limit2 || outside) {
       if (reason) {
         std::ostringstream s;
-        s << (body == m.object ? "object" : body == m.palm ? "palm" : "body " + std::to_string(i))
+        s << (body == m.object ? "object"
+              : body == m.palm ? "palm"
+                               : "body " + std::to_string(i))
           << (finite ? " exceeded the speed or world bounds" : " has a non-finite state")
           << " at t = " << time() << " s (position " << p.x() << ", " << p.y() << ", " << p.z()
           << " m; speed " << v.length() << " m/s)";

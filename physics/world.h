@@ -21,7 +21,7 @@ namespace sagat::physics {
 struct RigidBodyDesc {
   std::vector<BoxPiece> collision;
   RigidMassProperties mass;
-  double friction = 0.8;      ///< Coulomb μ (Bullet multiplies the two bodies' values)
+  double friction = 0.8;  ///< Coulomb μ (Bullet multiplies the two bodies' values)
   double restitution = 0.05;
 };
 
@@ -40,24 +40,24 @@ struct RigidBodyDesc {
 /// with ERP 0.2; errors beyond 0.3 mm or 0.005 rad drag the anchor, and that drag is the slip.
 /// With no contact N = 0 and the object falls.
 struct GripperParams {
-  double grip_force = 60.0;        ///< F, the motor force limit per pad (N)
-  double friction = 0.8;           ///< μ between pads and object
-  double max_opening = 0.09;       ///< largest distance between the pad faces (m)
-  double close_speed = 0.1;        ///< closing speed of each pad (m/s)
+  double grip_force = 60.0;                    ///< F, the motor force limit per pad (N)
+  double friction = 0.8;                       ///< μ between pads and object
+  double max_opening = 0.09;                   ///< largest distance between the pad faces (m)
+  double close_speed = 0.1;                    ///< closing speed of each pad (m/s)
   Eigen::Vector3d pad_size{0.02, 0.01, 0.02};  ///< pad box along x, y (thickness), z (m)
-  double pad_mass = 0.2;           ///< kg; lighter pads act like soft joints
-  double torsion_radius = 0.005;   ///< r_t (m)
-  double slip_distance = 0.3e-3;   ///< error beyond which the anchor is dragged (m)
-  double slip_angle = 0.005;       ///< rad
-  double erp = 0.2;                ///< error reduction per step of the friction rows
+  double pad_mass = 0.2;                       ///< kg; lighter pads act like soft joints
+  double torsion_radius = 0.005;               ///< r_t (m)
+  double slip_distance = 0.3e-3;               ///< error beyond which the anchor is dragged (m)
+  double slip_angle = 0.005;                   ///< rad
+  double erp = 0.2;                            ///< error reduction per step of the friction rows
 
   bool IsValid(std::string* error) const;
 };
 
 /// Liquid proxy particles: spheres with the density of water.
 struct LiquidParams {
-  double radius = 0.004;       ///< m
-  double density = 1000.0;     ///< kg/m³
+  double radius = 0.004;    ///< m
+  double density = 1000.0;  ///< kg/m³
   double friction = 0.1;
   double restitution = 0.05;
   double linear_damping = 0.05;
@@ -70,12 +70,12 @@ struct LiquidParams {
 
 /// What the grasp is doing after the last step.
 struct GraspState {
-  double normal_force = 0;        ///< N1 + N2 of the last step (N)
-  double limit_force = 0;         ///< the held N the friction limits used (N)
-  double opening = 0;             ///< distance between the pad faces (m)
-  double slip_distance = 0;       ///< accumulated anchor drag (m)
-  double slip_angle = 0;          ///< accumulated anchor drag (rad)
-  bool in_contact = false;        ///< a pad touches the object
+  double normal_force = 0;   ///< N1 + N2 of the last step (N)
+  double limit_force = 0;    ///< the held N the friction limits used (N)
+  double opening = 0;        ///< distance between the pad faces (m)
+  double slip_distance = 0;  ///< accumulated anchor drag (m)
+  double slip_angle = 0;     ///< accumulated anchor drag (rad)
+  bool in_contact = false;   ///< a pad touches the object
 };
 
 /// Poses and sizes of the gripper's boxes, for pictures.

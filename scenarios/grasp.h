@@ -13,8 +13,8 @@ namespace sagat::scenarios {
 struct GraspCandidate {
   std::string id = "grasp";
   Pose X_OG = Pose::Identity();
-  double width = 0;   ///< pad opening before closing (m); 0 means the gripper's largest
-  double score = 0;   ///< the detector's quality score, if any
+  double width = 0;  ///< pad opening before closing (m); 0 means the gripper's largest
+  double score = 0;  ///< the detector's quality score, if any
 };
 
 /// Reads one grasp from a YAML or JSON file with `position`, `orientation` (ROS order) and

@@ -43,7 +43,7 @@ Pose CommandedPose(const PoseTrajectory& trajectory, TrajectoryFrame frame, cons
   return out;
 }
 
-constexpr double kDropDistance = 0.02;     // m from the in-hand pose
+constexpr double kDropDistance = 0.02;       // m from the in-hand pose
 constexpr double kDropNoContactTime = 0.15;  // s without pad contact
 
 }  // namespace
@@ -100,9 +100,10 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
   record.trajectory_duration = trajectory.duration();
   const double opening = grasp.width > 0 ? grasp.width : task.gripper.max_opening;
   if (opening > task.gripper.max_opening + 1e-9) {
-    ThrowInputError("", "width", "grasp " + grasp.id + " opens " + std::to_string(opening) +
-                                     " m, more than the gripper's " +
-                                     std::to_string(task.gripper.max_opening) + " m");
+    ThrowInputError("", "width",
+                    "grasp " + grasp.id + " opens " + std::to_string(opening) +
+                        " m, more than the gripper's " + std::to_string(task.gripper.max_opening) +
+                        " m");
   }
 
   // the scene, in canonical order: floor, table, target, object, particles, gripper
@@ -125,9 +126,8 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
   X_WO.translation().z() += 0.5e-3;  // start just above the table
   world.AddObject(object.BodyDesc(), X_WO);
   std::mt19937_64 rng = MakeGenerator(seed, 1);
-  std::vector<Eigen::Vector3d> particles =
-      physics::SpawnInCavity(object.geometry.cavity, task.particles, task.liquid.radius, 0.6e-3,
-                             0.3e-3, &rng);
+  std::vector<Eigen::Vector3d> particles = physics::SpawnInCavity(
+      object.geometry.cavity, task.particles, task.liquid.radius, 0.6e-3, 0.3e-3, &rng);
   for (auto& p : particles) p = X_WO * p;
   world.AddParticles(particles, task.liquid);
   record.num_particles = static_cast<int>(particles.size());
@@ -149,7 +149,8 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
     record.camera = options.camera;
   }
 
-  const int steps_per_frame = std::max(1, static_cast<int>(std::lround(1.0 / (task.frame_rate * h))));
+  const int steps_per_frame =
+      std::max(1, static_cast<int>(std::lround(1.0 / (task.frame_rate * h))));
   const int settle_steps = static_cast<int>(std::lround(task.settle_time / h));
   const int close_steps = static_cast<int>(std::lround(task.close_time / h));
   const int task_steps = static_cast<int>(std::ceil(trajectory.duration() / h - 1e-9));
@@ -175,7 +176,8 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
       if (grasped) {
         const Pose X_EO = f.X_WE.inverse() * f.X_WO;
         f.in_hand_offset = (X_EO.translation() - X_EO_grasped.translation()).norm();
-        f.in_hand_angle = Eigen::AngleAxisd(X_EO_grasped.linear().transpose() * X_EO.linear()).angle();
+        f.in_hand_angle =
+            Eigen::AngleAxisd(X_EO_grasped.linear().transpose() * X_EO.linear()).angle();
       }
     }
     // liquid that reached the floor stays there
@@ -263,7 +265,8 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
     }
   };
   for (int i = 1; i <= task_steps && stable; ++i) {
-    X_last = CommandedPose(trajectory, frame, X_WG, task.blend_time, std::min(i * h, trajectory.duration()));
+    X_last = CommandedPose(trajectory, frame, X_WG, task.blend_time,
+                           std::min(i * h, trajectory.duration()));
     world.SetGripperTarget(X_last);
     stable = step();
     watch_grasp();
@@ -308,10 +311,13 @@ std::string RecordToJson(const RolloutRecord& r, bool include_timing) {
   j["message"] = r.message;
   j["seed"] = r.seed;
   j["object"] = {{"name", r.object_name}, {"file", r.object_file}};
-  j["grasp"] = {{"id", r.grasp.id}, {"pose", PoseJson(r.grasp.X_OG)}, {"width", r.grasp.width},
+  j["grasp"] = {{"id", r.grasp.id},
+                {"pose", PoseJson(r.grasp.X_OG)},
+                {"width", r.grasp.width},
                 {"score", r.grasp.score}};
   j["trajectory"] = {{"frame", TrajectoryFrameName(r.trajectory_frame)},
-                     {"duration", r.trajectory_duration}, {"start_time", r.task_start_time}};
+                     {"duration", r.trajectory_duration},
+                     {"start_time", r.task_start_time}};
   const TaskSpec& t = r.task;
   j["settings"] = {
       {"task", t.name},
@@ -337,8 +343,11 @@ std::string RecordToJson(const RolloutRecord& r, bool include_timing) {
         {"friction", t.liquid.friction},
         {"restitution", t.liquid.restitution}}},
       {"timing",
-       {{"settle", t.settle_time}, {"close", t.close_time}, {"hold", t.hold_time},
-        {"blend", t.blend_time}, {"frame_rate", t.frame_rate}}},
+       {{"settle", t.settle_time},
+        {"close", t.close_time},
+        {"hold", t.hold_time},
+        {"blend", t.blend_time},
+        {"frame_rate", t.frame_rate}}},
       {"object_pose", PoseJson(t.X_WO)},
       {"target_pose", t.has_target ? PoseJson(t.X_WT) : json(nullptr)},
   };
@@ -383,8 +392,9 @@ std::string RecordToJson(const RolloutRecord& r, bool include_timing) {
   }
   if (r.has_camera) {
     const rendering::Camera& c = r.camera;
-    j["camera"] = {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy},
-                   {"cx", c.cx}, {"cy", c.cy}, {"pose", PoseJson(c.X_WC)}};
+    j["camera"] = {
+        {"width", c.width}, {"height", c.height},      {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx},
+        {"cy", c.cy},       {"pose", PoseJson(c.X_WC)}};
     std::vector<int> visible;
     std::vector<double> area, fraction, orientation;
     json centroid = json::array(), box = json::array();
@@ -394,15 +404,19 @@ std::string RecordToJson(const RolloutRecord& r, bool include_timing) {
       fraction.push_back(a.area_fraction);
       orientation.push_back(a.orientation_rad);
       centroid.push_back(a.visible ? json({a.centroid_px.x(), a.centroid_px.y()}) : json(nullptr));
-      box.push_back({a.bounding_box.x, a.bounding_box.y, a.bounding_box.width, a.bounding_box.height});
+      box.push_back(
+          {a.bounding_box.x, a.bounding_box.y, a.bounding_box.width, a.bounding_box.height});
     }
     json occupancy = json::array();
     for (const auto& cells : r.action_region_occupancy) occupancy.push_back(cells);
     j["action_region"] = {{"occupancy_grid", {kOccupancyRows, kOccupancyColumns}},
                           {"occupancy", occupancy},
-                          {"visible", visible},           {"area_px", area},
-                          {"area_fraction", fraction},    {"centroid_px", centroid},
-                          {"orientation_rad", orientation}, {"bounding_box", box}};
+                          {"visible", visible},
+                          {"area_px", area},
+                          {"area_fraction", fraction},
+                          {"centroid_px", centroid},
+                          {"orientation_rad", orientation},
+                          {"bounding_box", box}};
   }
   json final_state;
   if (!r.frames.empty()) {
@@ -422,9 +436,14 @@ std::string RecordToJson(const RolloutRecord& r, bool include_timing) {
   j["final"] = final_state;
   if (include_timing) {
     const RolloutTiming& tm = r.timing;
-    j["timing"] = {{"build_s", tm.build},   {"settle_s", tm.settle}, {"close_s", tm.close},
-                   {"task_s", tm.task},     {"hold_s", tm.hold},     {"observer_s", tm.observer},
-                   {"total_s", tm.total},   {"steps", tm.steps},
+    j["timing"] = {{"build_s", tm.build},
+                   {"settle_s", tm.settle},
+                   {"close_s", tm.close},
+                   {"task_s", tm.task},
+                   {"hold_s", tm.hold},
+                   {"observer_s", tm.observer},
+                   {"total_s", tm.total},
+                   {"steps", tm.steps},
                    {"task_ms_per_step", tm.task_steps ? 1e3 * tm.task / tm.task_steps : 0.0}};
   }
   return j.dump(1);

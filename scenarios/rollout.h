@@ -51,7 +51,7 @@ const char* PhaseName(Phase phase);
 
 /// One recorded frame (at the task's frame rate).
 struct RolloutFrame {
-  double t = 0;                 ///< s since the world was built
+  double t = 0;  ///< s since the world was built
   Phase phase = Phase::kSettle;
   Pose X_WO = Pose::Identity();
   Pose X_WE = Pose::Identity();  ///< identity before the gripper exists
@@ -79,8 +79,8 @@ struct RolloutOptions {
   /// The worker thread's camera view; when set, every recorded frame is rendered and its
   /// action-region state recorded. Nullable (no camera).
   rendering::CameraView* camera_view = nullptr;
-  rendering::Camera camera;       ///< the robot's head camera
-  CameraOutputs camera_outputs;   ///< pictures and video, on request
+  rendering::Camera camera;      ///< the robot's head camera
+  CameraOutputs camera_outputs;  ///< pictures and video, on request
 };
 
 /// Wall-clock time spent per phase (s). Not part of the reproducible result.
@@ -100,8 +100,8 @@ struct RolloutRecord {
   GraspCandidate grasp;
   TrajectoryFrame trajectory_frame = TrajectoryFrame::kWorld;
   double trajectory_duration = 0;
-  double task_start_time = 0;     ///< s, when the trajectory began
-  double drop_time = -1;          ///< s, when the object left the hand (−1: never)
+  double task_start_time = 0;  ///< s, when the trajectory began
+  double drop_time = -1;       ///< s, when the object left the hand (−1: never)
   int num_particles = 0;
   std::vector<RolloutFrame> frames;
   std::vector<std::vector<Eigen::Vector3f>> particle_positions;  ///< per frame, on request

@@ -30,8 +30,8 @@ RolloutCamera::RolloutCamera(rendering::CameraView* view, const rendering::Camer
   renderer.ClearMeshes();
   // static scene: the table and the target
   rendering::MeshInstance table;
-  table.mesh = renderer.AddMesh(rendering::MakeBoxMesh(
-      Eigen::Vector3d(2 * task.table.half_size.x(), 2 * task.table.half_size.y(), task.table.thickness)));
+  table.mesh = renderer.AddMesh(rendering::MakeBoxMesh(Eigen::Vector3d(
+      2 * task.table.half_size.x(), 2 * task.table.half_size.y(), task.table.thickness)));
   table.X_WM.translation() << task.table.center, -0.5 * task.table.thickness;
   table.label = ToLabel(PartLabel::kTable);
   table.color = Eigen::Vector3f(0.55f, 0.42f, 0.3f);
@@ -126,7 +126,8 @@ void RolloutCamera::Observe(const SceneState& state) {
   }
   for (size_t c = 0; c < cells.size(); ++c) cells[c] = pixels[c] ? cells[c] / pixels[c] : 0.0f;
   occupancy_.push_back(std::move(cells));
-  const bool wants_pictures = !outputs_.frames_dir.empty() || video_ || !outputs_.contact_sheet_path.empty();
+  const bool wants_pictures =
+      !outputs_.frames_dir.empty() || video_ || !outputs_.contact_sheet_path.empty();
   if (!wants_pictures) return;
   const rendering::RgbImage overlay =
       rendering::DrawOverlay(view_->frame().rgb, &view_->mask(), state.frame->t);
@@ -143,7 +144,8 @@ void RolloutCamera::Finish() {
   if (video_) video_->Close();
   if (!outputs_.contact_sheet_path.empty() && !sheet_frames_.empty()) {
     // evenly spaced frames, first and last included
-    const int wanted = std::max(1, std::min<int>(outputs_.contact_sheet_frames, sheet_frames_.size()));
+    const int wanted =
+        std::max(1, std::min<int>(outputs_.contact_sheet_frames, sheet_frames_.size()));
     std::vector<rendering::RgbImage> picked;
     for (int i = 0; i < wanted; ++i) {
       const size_t index = wanted == 1 ? 0 : i * (sheet_frames_.size() - 1) / (wanted - 1);

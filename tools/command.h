@@ -9,8 +9,8 @@ namespace sagat::tools {
 
 // Exit codes shared by every subcommand.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;    // the work ran but reported failures
-inline constexpr int kExitBadInput = 2;   // bad input: nothing was written
+inline constexpr int kExitFailure = 1;   // the work ran but reported failures
+inline constexpr int kExitBadInput = 2;  // bad input: nothing was written
 
 // The process exit code a subcommand's callback asks for (default kExitOk).
 void SetExitCode(int code);

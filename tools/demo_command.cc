@@ -22,7 +22,8 @@ struct DemoArgs {
 };
 
 void Run(const DemoArgs& a) {
-  const scenarios::TaskSpec task = a.task_file.empty() ? scenarios::DefaultPourTask() : scenarios::LoadTaskSpec(a.task_file);
+  const scenarios::TaskSpec task =
+      a.task_file.empty() ? scenarios::DefaultPourTask() : scenarios::LoadTaskSpec(a.task_file);
   const scenarios::GraspCandidate grasp = scenarios::LoadGraspFile(a.grasp_file);
   const Pose X_WE0 = task.X_WO * grasp.X_OG;
   std::vector<scenarios::Waypoint> waypoints;
@@ -33,19 +34,27 @@ void Run(const DemoArgs& a) {
   }
   const PoseTrajectory demo = scenarios::MakeDemonstration(waypoints, a.rate, {}, a.seed);
   WriteTrajectoryCsv(a.out, demo);
-  std::printf("sagat demo: %s from grasp %s, %zu samples over %.2f s at %.0f Hz (synthetic) -> %s\n",
-              a.task_name.c_str(), grasp.id.c_str(), demo.size(), demo.duration(), a.rate, a.out.c_str());
+  std::printf(
+      "sagat demo: %s from grasp %s, %zu samples over %.2f s at %.0f Hz (synthetic) -> %s\n",
+      a.task_name.c_str(), grasp.id.c_str(), demo.size(), demo.duration(), a.rate, a.out.c_str());
 }
 
 }  // namespace
 
 void AddDemoCommand(CLI::App* app) {
   auto args = std::make_shared<DemoArgs>();
-  CLI::App* cmd = app->add_subcommand("demo", "Write a synthetic kinaesthetic demonstration (trajectory CSV)");
+  CLI::App* cmd =
+      app->add_subcommand("demo", "Write a synthetic kinaesthetic demonstration (trajectory CSV)");
   cmd->add_option("--task", args->task_name, "task: pour")->capture_default_str();
-  cmd->add_option("--task-file", args->task_file, "task set-up file (YAML); default: the built-in pour")->check(CLI::ExistingFile);
-  cmd->add_option("--grasp", args->grasp_file, "the grasp the demonstrator used (YAML)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--rate", args->rate, "samples per second")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--task-file", args->task_file,
+                  "task set-up file (YAML); default: the built-in pour")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--grasp", args->grasp_file, "the grasp the demonstrator used (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--rate", args->rate, "samples per second")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", args->seed, "seed of the tremor")->capture_default_str();
   cmd->add_option("--out", args->out, "trajectory CSV")->required();
   cmd->callback([args] { Run(*args); });

@@ -54,7 +54,8 @@ void PrintSummary(const scenarios::RolloutRecord& r, const std::string& out) {
 
 void Run(const RolloutArgs& a) {
   const auto object = scenarios::LoadObject(a.object);
-  scenarios::TaskSpec task = a.task.empty() ? scenarios::DefaultPourTask() : scenarios::LoadTaskSpec(a.task);
+  scenarios::TaskSpec task =
+      a.task.empty() ? scenarios::DefaultPourTask() : scenarios::LoadTaskSpec(a.task);
   if (a.particles >= 0) task.particles = a.particles;
   if (a.grip_force > 0) task.gripper.grip_force = a.grip_force;
   if (a.friction >= 0) task.gripper.friction = a.friction;
@@ -79,7 +80,8 @@ void Run(const RolloutArgs& a) {
     options.camera_outputs.video_path = a.video;
     options.camera_outputs.contact_sheet_path = a.contact_sheet;
   } else if (!a.frames.empty() || !a.video.empty() || !a.contact_sheet.empty()) {
-    ThrowInputError("", "--no-camera", "cannot write frames, a video or a contact sheet without the camera");
+    ThrowInputError("", "--no-camera",
+                    "cannot write frames, a video or a contact sheet without the camera");
   }
   const scenarios::RolloutRecord record =
       scenarios::RunRollout(*object, task, grasp, trajectory, frame, a.seed, options);
@@ -93,25 +95,43 @@ void AddRolloutCommand(CLI::App* app) {
   auto args = std::make_shared<RolloutArgs>();
   CLI::App* cmd = app->add_subcommand(
       "rollout", "Execute a trajectory from one grasp in the physics and write a JSON record");
-  cmd->add_option("--object", args->object, "object file (YAML)")->required()->check(CLI::ExistingFile);
-  auto* grasp = cmd->add_option("--grasp", args->grasp_file, "grasp file (YAML/JSON: position, orientation, width)")->check(CLI::ExistingFile);
-  auto* pose = cmd->add_option("--grasp-pose", args->grasp_pose, "grasp pose X_OG as \"x y z qx qy qz qw\" (object frame)");
+  cmd->add_option("--object", args->object, "object file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  auto* grasp = cmd->add_option("--grasp", args->grasp_file,
+                                "grasp file (YAML/JSON: position, orientation, width)")
+                    ->check(CLI::ExistingFile);
+  auto* pose = cmd->add_option("--grasp-pose", args->grasp_pose,
+                               "grasp pose X_OG as \"x y z qx qy qz qw\" (object frame)");
   grasp->excludes(pose);
   pose->excludes(grasp);
-  cmd->add_option("--trajectory", args->trajectory, "end-effector trajectory CSV t,x,y,z,qx,qy,qz,qw")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--trajectory-frame", args->frame, "world: poses as written, blended in from the grasp; relative: displacements applied to the grasp pose")->capture_default_str();
-  cmd->add_option("--task", args->task, "task set-up file (YAML); default: the built-in pour")->check(CLI::ExistingFile);
+  cmd->add_option("--trajectory", args->trajectory,
+                  "end-effector trajectory CSV t,x,y,z,qx,qy,qz,qw")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--trajectory-frame", args->frame,
+                  "world: poses as written, blended in from the grasp; relative: displacements "
+                  "applied to the grasp pose")
+      ->capture_default_str();
+  cmd->add_option("--task", args->task, "task set-up file (YAML); default: the built-in pour")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--seed", args->seed, "random seed")->capture_default_str();
-  cmd->add_option("--particles", args->particles, "number of liquid particles (overrides the task)");
+  cmd->add_option("--particles", args->particles,
+                  "number of liquid particles (overrides the task)");
   cmd->add_option("--grip-force", args->grip_force, "grip force per pad (N, overrides the task)");
   cmd->add_option("--friction", args->friction, "pad friction coefficient (overrides the task)");
   cmd->add_option("--width", args->width, "opening before closing (m, overrides the grasp)");
-  cmd->add_flag("--record-particles", args->record_particles, "store every particle position at every frame");
-  cmd->add_option("--camera", args->camera, "camera file (YAML); default: the PR2-like head camera, 320 x 240")->check(CLI::ExistingFile);
+  cmd->add_flag("--record-particles", args->record_particles,
+                "store every particle position at every frame");
+  cmd->add_option("--camera", args->camera,
+                  "camera file (YAML); default: the PR2-like head camera, 320 x 240")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--frames", args->frames, "write every camera frame as PNG into this folder");
   cmd->add_option("--video", args->video, "write an MP4 video of the camera view");
-  cmd->add_option("--contact-sheet", args->contact_sheet, "write 12 evenly spaced frames as one PNG");
-  cmd->add_flag("--no-camera", args->no_camera, "physics only: no rendering, no action-region states");
+  cmd->add_option("--contact-sheet", args->contact_sheet,
+                  "write 12 evenly spaced frames as one PNG");
+  cmd->add_flag("--no-camera", args->no_camera,
+                "physics only: no rendering, no action-region states");
   cmd->add_option("--out", args->out, "record file (JSON)")->required();
   cmd->callback([args] {
     if (args->grasp_file.empty() && args->grasp_pose.empty()) {

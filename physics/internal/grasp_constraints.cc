@@ -31,8 +31,8 @@ btScalar Clamp(btVector3* v, btScalar limit) {
 }  // namespace
 
 FrictionGraspConstraint::FrictionGraspConstraint(btRigidBody& palm, btRigidBody& object,
-                                                 const btVector3& p_P_centre,
-                                                 const btVector3& y_P, const Params& params)
+                                                 const btVector3& p_P_centre, const btVector3& y_P,
+                                                 const Params& params)
     : btTypedConstraint(D6_CONSTRAINT_TYPE, palm, object),
       params_(params),
       p_P_centre_(p_P_centre),

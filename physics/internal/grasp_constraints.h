@@ -39,8 +39,8 @@ class FrictionGraspConstraint : public btTypedConstraint {
   btJointFeedback feedback_;
   btScalar normal_impulse_ = 0, half_opening_ = 0;
   bool anchored_ = false;
-  btVector3 p_B_anchor_;       // material point of the object at the grasp centre
-  btQuaternion q_PB_anchor_;   // object orientation in the palm frame
+  btVector3 p_B_anchor_;      // material point of the object at the grasp centre
+  btQuaternion q_PB_anchor_;  // object orientation in the palm frame
   // errors and axes of the coming step, world frame
   btVector3 centre_W_, anchor_W_, error_linear_, error_angular_, y_W_, t1_W_, t2_W_;
   btScalar slip_distance_ = 0, slip_angle_ = 0;

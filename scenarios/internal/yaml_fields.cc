@@ -54,7 +54,8 @@ double Fields::Double(const std::string& key) const {
   try {
     value = n.as<double>();
   } catch (const YAML::Exception&) {
-    Fail(key, "expected a number, got '" + (n.IsScalar() ? n.Scalar() : std::string("a non-scalar")) + "'");
+    Fail(key, "expected a number, got '" +
+                  (n.IsScalar() ? n.Scalar() : std::string("a non-scalar")) + "'");
   }
   if (!std::isfinite(value)) Fail(key, "expected a finite number, got '" + n.Scalar() + "'");
   return value;

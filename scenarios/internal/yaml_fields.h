@@ -20,7 +20,7 @@ class Fields {
   static Fields Load(const std::string& file);
 
   bool Has(const std::string& key) const;
-  Fields Child(const std::string& key) const;  // @throws InputError if missing
+  Fields Child(const std::string& key) const;               // @throws InputError if missing
   std::vector<Fields> Items(const std::string& key) const;  // a sequence, possibly empty
 
   double Double(const std::string& key) const;  // required, finite

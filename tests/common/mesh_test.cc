@@ -13,7 +13,8 @@ namespace {
 TriangleMesh Box(double a, double b, double c, const Eigen::Vector3d& c0) {
   TriangleMesh m;
   for (int i = 0; i < 8; ++i) {
-    m.vertices.push_back(c0 + Eigen::Vector3d((i & 1) ? a : -a, (i & 2) ? b : -b, (i & 4) ? c : -c));
+    m.vertices.push_back(c0 +
+                         Eigen::Vector3d((i & 1) ? a : -a, (i & 2) ? b : -b, (i & 4) ? c : -c));
   }
   const int faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
                             {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};

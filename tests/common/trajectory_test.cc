@@ -52,8 +52,9 @@ TEST(Trajectory, RoundTripIsExact) {
   std::vector<double> times{0.0, 0.1, 0.25};
   std::vector<Pose> poses;
   for (int i = 0; i < 3; ++i) {
-    poses.push_back(MakePose(Eigen::Vector3d(0.1 * i, 1.0 / 3.0, -0.2),
-                             Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * i, Eigen::Vector3d(1, 2, 3).normalized()))));
+    poses.push_back(MakePose(
+        Eigen::Vector3d(0.1 * i, 1.0 / 3.0, -0.2),
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * i, Eigen::Vector3d(1, 2, 3).normalized()))));
   }
   const PoseTrajectory original(times, poses);
   const std::string path = ::testing::TempDir() + "roundtrip.csv";
@@ -74,10 +75,12 @@ TEST(Trajectory, BadInputNamesFileLineAndField) {
             std::string::npos);
   EXPECT_NE(ErrorOf(WriteTemp("dup.csv", "0,0,0,0,0,0,0,1\n0,0,0,0,0,0,0,1\n")).find("field 't'"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(WriteTemp("back.csv", "1,0,0,0,0,0,0,1\n0.5,0,0,0,0,0,0,1\n")).find("does not increase"),
+  EXPECT_NE(ErrorOf(WriteTemp("back.csv", "1,0,0,0,0,0,0,1\n0.5,0,0,0,0,0,0,1\n"))
+                .find("does not increase"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(WriteTemp("zeroq.csv", "0,0,0,0,0,0,0,1\n1,0,0,0,0,0,0,0\n")).find("zeroq.csv:2"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf(WriteTemp("zeroq.csv", "0,0,0,0,0,0,0,1\n1,0,0,0,0,0,0,0\n")).find("zeroq.csv:2"),
+      std::string::npos);
   EXPECT_NE(ErrorOf(WriteTemp("one.csv", "0,0,0,0,0,0,0,1\n")).find("at least 2"),
             std::string::npos);
   EXPECT_NE(ErrorOf(::testing::TempDir() + "missing.csv").find("cannot open"), std::string::npos);

@@ -56,7 +56,8 @@ TEST(Geometry, VisualComponentsAreClosed) {
 }
 
 TEST(Geometry, DecomposeRejectsAnOpenMesh) {
-  auto open = std::make_shared<TriangleMesh>(BoxPiece{Pose::Identity(), Eigen::Vector3d(0.05, 0.05, 0.05)}.ToMesh());
+  auto open = std::make_shared<TriangleMesh>(
+      BoxPiece{Pose::Identity(), Eigen::Vector3d(0.05, 0.05, 0.05)}.ToMesh());
   open->triangles.pop_back();
   EXPECT_THROW(DecomposeMesh(open, VoxelOptions{}, "open.obj"), InputError);
 }

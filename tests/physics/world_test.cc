@@ -82,14 +82,15 @@ TEST(World, FilledMugAtRestKeepsEveryParticleFor10Seconds) {
 // Lifts the mug by its handle 15 cm, then tilts it 110° about the approach axis.
 struct CarryResult {
   bool contact;
-  double lift;       // m the mug rose
-  double rotation;   // rad the mug turned in the hand
+  double lift;      // m the mug rose
+  double rotation;  // rad the mug turned in the hand
 };
 CarryResult CarryByHandle(double grip_force, double friction) {
   ObjectGeometry mug;
   World world(PhysicsSettings{}, 5);
   world.AddStaticBox(Table(), 0.8);
-  world.AddObject(Mug(&mug), MakePose(Eigen::Vector3d(0, 0, 0.0005), Eigen::Quaterniond::Identity()));
+  world.AddObject(Mug(&mug),
+                  MakePose(Eigen::Vector3d(0, 0, 0.0005), Eigen::Quaterniond::Identity()));
   for (int i = 0; i < 60; ++i) world.Step();
   Pose X_OE = Pose::Identity();
   X_OE.linear() << 0, 0, -1, 0, 1, 0, 1, 0, 0;
@@ -108,7 +109,10 @@ CarryResult CarryByHandle(double grip_force, double friction) {
     };
     Pose X = X_WE0;
     X.translation().z() += 0.15 * ramp((t - 0.3) / 1.0);
-    X.linear() = Eigen::AngleAxisd(-110 * M_PI / 180 * ramp((t - 1.5) / 1.5), Eigen::Vector3d::UnitX()).toRotationMatrix() * X_WE0.linear();
+    X.linear() =
+        Eigen::AngleAxisd(-110 * M_PI / 180 * ramp((t - 1.5) / 1.5), Eigen::Vector3d::UnitX())
+            .toRotationMatrix() *
+        X_WE0.linear();
     world.SetGripperTarget(X);
     world.Step();
     if (i == 60) X_EO_held = world.gripper_pose().inverse() * world.object_pose();
@@ -140,7 +144,8 @@ TEST(World, SameSeedGivesBitIdenticalStates) {
     ObjectGeometry mug;
     World world(PhysicsSettings{}, 11);
     world.AddStaticBox(Table(), 0.8);
-    world.AddObject(Mug(&mug), MakePose(Eigen::Vector3d(0, 0, 0.0005), Eigen::Quaterniond::Identity()));
+    world.AddObject(Mug(&mug),
+                    MakePose(Eigen::Vector3d(0, 0, 0.0005), Eigen::Quaterniond::Identity()));
     std::mt19937_64 rng = MakeGenerator(11);
     auto p = SpawnInCavity(mug.cavity, 100, 0.004, 0.6e-3, 0.3e-3, &rng);
     world.AddParticles(p, LiquidParams{});
@@ -159,9 +164,9 @@ TEST(Liquid, FatesSumToTheParticleCount) {
   Mug(&mug);
   std::mt19937_64 rng = MakeGenerator(2);
   std::vector<Eigen::Vector3d> p = SpawnInCavity(mug.cavity, 50, 0.004, 0.6e-3, 0.3e-3, &rng);
-  p.emplace_back(0.3, 0.0, 0.002);   // on the table
-  p.emplace_back(0.3, 0.0, -0.7);    // on the floor
-  p.emplace_back(0.3, 0.0, 0.3);     // in the air
+  p.emplace_back(0.3, 0.0, 0.002);  // on the table
+  p.emplace_back(0.3, 0.0, -0.7);   // on the floor
+  p.emplace_back(0.3, 0.0, 0.3);    // in the air
   FateRegions regions;
   regions.source = &mug.cavity;
   regions.table_xy = Eigen::AlignedBox2d(Eigen::Vector2d(-0.5, -0.45), Eigen::Vector2d(0.7, 0.45));

@@ -24,7 +24,9 @@ const Fixture& Shared() {
   return *fixture;
 }
 
-int Count(const RolloutFrame& f, physics::ParticleFate fate) { return f.fates[static_cast<int>(fate)]; }
+int Count(const RolloutFrame& f, physics::ParticleFate fate) {
+  return f.fates[static_cast<int>(fate)];
+}
 
 TEST(Rollout, HandleGraspPoursIntoTheTarget) {
   const Fixture& s = Shared();
@@ -32,7 +34,8 @@ TEST(Rollout, HandleGraspPoursIntoTheTarget) {
   EXPECT_EQ(r.status, RolloutStatus::kOk) << r.message;
   const RolloutFrame& f = r.final_frame();
   EXPECT_GE(Count(f, physics::ParticleFate::kInTarget), 0.8 * r.num_particles);
-  EXPECT_LE(Count(f, physics::ParticleFate::kSpilledTable) + Count(f, physics::ParticleFate::kSpilledFloor),
+  EXPECT_LE(Count(f, physics::ParticleFate::kSpilledTable) +
+                Count(f, physics::ParticleFate::kSpilledFloor),
             0.1 * r.num_particles);
   EXPECT_LT(f.in_hand_angle, 5 * M_PI / 180);
   // fates sum to N at every frame
@@ -112,7 +115,8 @@ TEST(Rollout, StandardPourLeavesNoParticleBelowTheTableOrInAWall) {
   const Fixture& s = Shared();
   RolloutOptions options;
   options.record_particles = true;
-  const RolloutRecord r = RunRollout(*s.mug, s.task, s.handle, s.pour, TrajectoryFrame::kWorld, 3, options);
+  const RolloutRecord r =
+      RunRollout(*s.mug, s.task, s.handle, s.pour, TrajectoryFrame::kWorld, 3, options);
   ASSERT_EQ(r.particle_positions.size(), r.frames.size());
   for (size_t i = 0; i < r.frames.size(); ++i) {
     const Pose X_OW = r.frames[i].X_WO.inverse();
@@ -121,7 +125,8 @@ TEST(Rollout, StandardPourLeavesNoParticleBelowTheTableOrInAWall) {
       if (q.z() > -0.5) {
         EXPECT_GT(q.z(), 0.0) << "below the table top at t = " << r.frames[i].t;
       }
-      EXPECT_FALSE(s.mug->geometry.solid.Contains(X_OW * q)) << "inside a wall at t = " << r.frames[i].t;
+      EXPECT_FALSE(s.mug->geometry.solid.Contains(X_OW * q))
+          << "inside a wall at t = " << r.frames[i].t;
     }
   }
 }
@@ -147,7 +152,8 @@ TEST(RolloutCamera, RecordsTheActionRegionAtEveryFrame) {
   options.camera_outputs.video_path = ::testing::TempDir() + "pour.mp4";
   TaskSpec task = s.task;
   task.particles = 100;
-  const RolloutRecord a = RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 4, options);
+  const RolloutRecord a =
+      RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 4, options);
   ASSERT_TRUE(a.has_camera);
   ASSERT_EQ(a.action_region.size(), a.frames.size());
   // the upright mug's opening is in view at the start, and seen edge-on (smaller) mid-pour
@@ -158,10 +164,12 @@ TEST(RolloutCamera, RecordsTheActionRegionAtEveryFrame) {
   EXPECT_EQ(video.width, 320);
   // the camera changes nothing in the physics, and its states repeat bit for bit
   options.camera_outputs = {};
-  const RolloutRecord b = RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 4, options);
+  const RolloutRecord b =
+      RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 4, options);
   EXPECT_EQ(RecordToJson(a, false), RecordToJson(b, false));
   RolloutOptions no_camera;
-  const RolloutRecord c = RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 4, no_camera);
+  const RolloutRecord c =
+      RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 4, no_camera);
   ASSERT_EQ(c.frames.size(), a.frames.size());
   EXPECT_EQ(c.final_frame().fates, a.final_frame().fates);
   EXPECT_TRUE(c.final_frame().X_WO.isApprox(a.final_frame().X_WO, 0));

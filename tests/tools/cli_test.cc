@@ -1,6 +1,4 @@
 // The `sagat` command as a user runs it: exit codes, messages, and no output on bad input.
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -8,6 +6,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 namespace {
 
@@ -45,19 +44,23 @@ TEST(Cli, EveryCommandHasHelp) {
 TEST(Cli, RolloutWritesARecordAndASummary) {
   const std::string out = ::testing::TempDir() + "record.json";
   std::filesystem::remove(out);
-  const Result r = RunSagat("rollout --object " + kScenarios + "objects/blue_mug.yaml --grasp " + kScenarios +
-                       "grasps/blue_mug_handle.yaml --trajectory " + kScenarios +
-                       "demos/pour.csv --particles 60 --out " + out);
+  const Result r = RunSagat("rollout --object " + kScenarios + "objects/blue_mug.yaml --grasp " +
+                            kScenarios + "grasps/blue_mug_handle.yaml --trajectory " + kScenarios +
+                            "demos/pour.csv --particles 60 --out " + out);
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("status        ok"), std::string::npos) << r.output;
   EXPECT_TRUE(std::filesystem::exists(out));
 }
 
 TEST(Cli, NonIncreasingTrajectoryIsExitCode2AndWritesNothing) {
-  const std::string bad = Write("back.csv", "t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,1\n0,0,0,0.1,0,0,0,1\n");
+  const std::string bad =
+      Write("back.csv", "t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,1\n0,0,0,0.1,0,0,0,1\n");
   const std::string out = ::testing::TempDir() + "never.json";
   std::filesystem::remove(out);
-  const Result r = RunSagat("rollout --object " + kScenarios + "objects/blue_mug.yaml --grasp-pose \"0.07 0 0.05 0 0 0 1\" --trajectory " + bad + " --out " + out);
+  const Result r =
+      RunSagat("rollout --object " + kScenarios +
+               "objects/blue_mug.yaml --grasp-pose \"0.07 0 0.05 0 0 0 1\" --trajectory " + bad +
+               " --out " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("back.csv:3"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("field 't'"), std::string::npos) << r.output;
@@ -65,7 +68,9 @@ TEST(Cli, NonIncreasingTrajectoryIsExitCode2AndWritesNothing) {
 }
 
 TEST(Cli, BadGraspPoseIsExitCode2) {
-  const Result r = RunSagat("rollout --object " + kScenarios + "objects/blue_mug.yaml --grasp-pose \"0 0 0 0 0 0 3\" --trajectory " + kScenarios + "demos/pour.csv --out /tmp/x.json");
+  const Result r = RunSagat("rollout --object " + kScenarios +
+                            "objects/blue_mug.yaml --grasp-pose \"0 0 0 0 0 0 3\" --trajectory " +
+                            kScenarios + "demos/pour.csv --out /tmp/x.json");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("--grasp-pose"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("norm 3"), std::string::npos) << r.output;
@@ -73,7 +78,9 @@ TEST(Cli, BadGraspPoseIsExitCode2) {
 
 TEST(Cli, NegativeMassIsExitCode2) {
   const std::string object = Write("neg_mass.yaml", "name: m\nshape: {type: cup}\nmass: -0.2\n");
-  const Result r = RunSagat("rollout --object " + object + " --grasp-pose \"0 0 0 0 0 0 1\" --trajectory " + kScenarios + "demos/pour.csv --out /tmp/x.json");
+  const Result r =
+      RunSagat("rollout --object " + object + " --grasp-pose \"0 0 0 0 0 0 1\" --trajectory " +
+               kScenarios + "demos/pour.csv --out /tmp/x.json");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("neg_mass.yaml"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("mass"), std::string::npos) << r.output;
@@ -81,7 +88,9 @@ TEST(Cli, NegativeMassIsExitCode2) {
 
 TEST(Cli, ExistingRecordSurvivesAFailedRun) {
   const std::string out = Write("kept.json", "{\"kept\": true}\n");
-  const Result r = RunSagat("rollout --object " + kScenarios + "objects/blue_mug.yaml --grasp-pose \"0 0 0 0 0 0 9\" --trajectory " + kScenarios + "demos/pour.csv --out " + out);
+  const Result r = RunSagat("rollout --object " + kScenarios +
+                            "objects/blue_mug.yaml --grasp-pose \"0 0 0 0 0 0 9\" --trajectory " +
+                            kScenarios + "demos/pour.csv --out " + out);
   EXPECT_EQ(r.code, 2);
   std::ifstream in(out);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
