@@ -1,7 +1,6 @@
 #include "scenarios/object.h"
 
 #include <fstream>
-
 #include <functional>
 
 #include <Eigen/Eigenvalues>
@@ -35,7 +34,8 @@ shape: {type: cup, radius: 0.04, height: 0.09, wall: 0.004, base: 0.006}
 
 TEST(Object, ShippedObjectsHavePositiveMassAndInertia) {
   for (const char* name : {"blue_mug", "mujoco_mug"}) {
-    const auto model = LoadObject(std::string(SAGAT_SOURCE_DIR) + "/scenarios/objects/" + name + ".yaml");
+    const auto model =
+        LoadObject(std::string(SAGAT_SOURCE_DIR) + "/scenarios/objects/" + name + ".yaml");
     EXPECT_GT(model->mass.mass, 0.05) << name;
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(model->mass.inertia_O);
     EXPECT_GT(eig.eigenvalues().minCoeff(), 0) << name;
