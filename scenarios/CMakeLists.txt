@@ -11,6 +11,9 @@ set(SAGAT_SCENARIOS_SOURCES
   rollout.cc
   rollout_camera.cc
   task.cc
+  # object catalogue and grasp candidates (issue 5)
+  candidates.cc
+  catalogue.cc
 )
 # floor-2 modules that exist in this tree
 set(scenario_deps sagat::common yaml-cpp nlohmann_json::nlohmann_json)
