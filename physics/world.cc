@@ -519,6 +519,15 @@ bool World::CheckStable(std::string* reason) const {
   return true;
 }
 
+int World::num_active_particles() const {
+  int count = 0;
+  for (const btRigidBody* particle : impl_->particles) {
+    const int state = particle->getActivationState();
+    count += state == ACTIVE_TAG || state == WANTS_DEACTIVATION || state == DISABLE_DEACTIVATION;
+  }
+  return count;
+}
+
 int World::num_broadphase_pairs() const {
   return impl_->broadphase->getOverlappingPairCache()->getNumOverlappingPairs();
 }

@@ -137,6 +137,9 @@ class World {
   /// False with a reason if any body is non-finite or faster than settings.max_speed.
   bool CheckStable(std::string* reason) const;
 
+  /// Number of particles the solver still simulates (not asleep, not retired).
+  int num_active_particles() const;
+
   /// Number of overlapping broadphase pairs (a cost diagnostic).
   int num_broadphase_pairs() const;
 

@@ -199,6 +199,7 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
       if (state.has_gripper) state.gripper = world.gripper_geometry();
       state.particles = &particles;
       state.fates = &fates;
+      state.world = &world;
       if (camera) camera->Observe(state);
       if (options.observer) options.observer(state);
       observer_seconds += Seconds(observer_start);

@@ -70,6 +70,7 @@ struct SceneState {
   physics::GripperGeometry gripper;
   const std::vector<Eigen::Vector3d>* particles = nullptr;  ///< world positions
   const std::vector<physics::ParticleFate>* fates = nullptr;
+  const physics::World* world = nullptr;  ///< read-only, for diagnostics
 };
 using FrameObserver = std::function<void(const SceneState&)>;
 
