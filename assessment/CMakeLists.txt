@@ -1,1 +1,28 @@
-# The assessment module arrives with its issue.
+# Self-assessment: outcomes, KL confidence, δ, the task-affordance library, one-shot ordering
+# and Algorithm 1.
+find_package(OpenSSL REQUIRED)  # SHA-256 for the library checksum (libssl-dev)
+if(NOT TARGET OpenSSL::Crypto)
+  message(FATAL_ERROR "assessment: OpenSSL::Crypto not found (install libssl-dev)")
+endif()
+# static library: the private dependency is linked by every consumer, in other directories too
+set_target_properties(OpenSSL::Crypto PROPERTIES IMPORTED_GLOBAL TRUE)
+
+sagat_add_module(assessment
+  SOURCES
+    divergence.cc
+    learning.cc
+    library.cc
+    one_shot.cc
+    outcome.cc
+    threshold.cc
+    transfer.cc
+    internal/sha256.cc
+  PUBLIC_DEPS
+    sagat::scenarios
+    sagat::dmp
+    sagat::rendering
+    sagat::common
+    Eigen3::Eigen
+  PRIVATE_DEPS
+    nlohmann_json::nlohmann_json
+    OpenSSL::Crypto)

@@ -1,0 +1,575 @@
+#include "assessment/library.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "assessment/internal/sha256.h"
+#include "common/atomic_file.h"
+#include "common/error.h"
+#include "dmp/policy_io.h"
+
+namespace sagat::assessment {
+namespace {
+
+using nlohmann::json;
+
+const char* const kChecksumPrefix = "sha256:";
+
+std::string Join(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+// ---- writing ----------------------------------------------------------------------------------
+
+// Refuses numbers JSON cannot hold (they would be written as null).
+double Finite(double v, const std::string& field) {
+  if (!std::isfinite(v)) ThrowInputError("", field, "cannot save a number that is not finite");
+  return v;
+}
+
+json PoseJson(const Pose& X, const std::string& field) {
+  const Vector7d v = PoseToXyzQxyzw(X);
+  json j;
+  j["position"] = {Finite(v[0], field), Finite(v[1], field), Finite(v[2], field)};
+  j["orientation"] = {Finite(v[3], field), Finite(v[4], field), Finite(v[5], field),
+                      Finite(v[6], field)};
+  return j;
+}
+
+json OutcomeParamsJson(const OutcomeParams& p) {
+  return json{{"kind", OutcomeKindName(p.kind)},
+              {"time_bins", p.time_bins},
+              {"occupancy_rows", p.occupancy_rows},
+              {"occupancy_columns", p.occupancy_columns},
+              {"u_bins", p.u_bins},
+              {"v_bins", p.v_bins},
+              {"orientation_bins", p.orientation_bins},
+              {"area_bins", p.area_bins},
+              {"max_area_fraction", p.max_area_fraction},
+              {"epsilon", p.epsilon}};
+}
+
+json ConfidenceJson(const ConfidenceOptions& c) {
+  return json{{"divergence", DivergenceKindName(c.divergence)},
+              {"knn_k", c.knn.k},
+              {"knn_min_distance", c.knn.min_distance},
+              {"min_divergence", c.min_divergence}};
+}
+
+json ThresholdJson(const ConfidenceThreshold& t, const std::string& field) {
+  return json{{"delta", Finite(t.delta, field + ".delta")},
+              {"intercept", Finite(t.intercept, field + ".intercept")},
+              {"slope", Finite(t.slope, field + ".slope")},
+              {"log_c_mean", Finite(t.log_c_mean, field + ".log_c_mean")},
+              {"log_c_scale", Finite(t.log_c_scale, field + ".log_c_scale")},
+              {"l2", Finite(t.l2, field + ".l2")},
+              {"youden_threshold", Finite(t.youden_threshold, field + ".youden_threshold")},
+              {"youden_j", Finite(t.youden_j, field + ".youden_j")},
+              {"auc", Finite(t.auc, field + ".auc")},
+              {"num_success", t.num_success},
+              {"num_failure", t.num_failure},
+              {"iterations", t.iterations}};
+}
+
+json CameraJson(const rendering::Camera& c, const std::string& field) {
+  json j{{"width", c.width},
+         {"height", c.height},
+         {"fx", Finite(c.fx, field)},
+         {"fy", Finite(c.fy, field)},
+         {"cx", Finite(c.cx, field)},
+         {"cy", Finite(c.cy, field)},
+         {"near", Finite(c.near, field)},
+         {"far", Finite(c.far, field)}};
+  const json pose = PoseJson(c.X_WC, field);
+  j["position"] = pose["position"];
+  j["orientation"] = pose["orientation"];
+  return j;
+}
+
+json TaskJson(const TaskAffordance& e, const std::string& field) {
+  if (!e.policy) ThrowInputError("", field + ".policy", "the entry has no policy");
+  e.outcome_params.Validate(field + ".outcome");
+  e.confidence_options.Validate(field + ".confidence");
+  json j;
+  j["task"] = e.task;
+  j["policy"] = json::parse(dmp::PolicyToJson(*e.policy));
+  j["outcome"] = OutcomeParamsJson(e.outcome_params);
+  j["confidence"] = ConfidenceJson(e.confidence_options);
+  // A
+  json successes = json::array();
+  for (size_t i = 0; i < e.successes.size(); ++i) {
+    const StoredOutcome& s = e.successes[i];
+    const std::string f = field + ".successes[" + std::to_string(i) + "]";
+    if (s.outcome.distribution.size() != e.outcome_params.num_bins()) {
+      ThrowInputError("", f + ".distribution",
+                      "has " + std::to_string(s.outcome.distribution.size()) +
+                          " bins, the outcome parameters give " +
+                          std::to_string(e.outcome_params.num_bins()));
+    }
+    json d = json::array();
+    for (Eigen::Index k = 0; k < s.outcome.distribution.size(); ++k)
+      d.push_back(Finite(s.outcome.distribution[k], f + ".distribution"));
+    json states = json::array();
+    for (Eigen::Index r = 0; r < s.outcome.states.rows(); ++r) {
+      for (Eigen::Index c = 0; c < s.outcome.states.cols(); ++c)
+        states.push_back(Finite(s.outcome.states(r, c), f + ".states"));
+    }
+    successes.push_back(json{{"grasp_id", s.grasp_id},
+                             {"seed", s.seed},
+                             {"distribution", d},
+                             {"state_dimension", s.outcome.states.cols()},
+                             {"states", states}});
+  }
+  j["successes"] = successes;
+  // R
+  json ranked = json::array();
+  for (size_t i = 0; i < e.ranked_grasps.size(); ++i) {
+    const ExperiencedGrasp& g = e.ranked_grasps[i];
+    const std::string f = field + ".ranked_grasps[" + std::to_string(i) + "]";
+    json r = PoseJson(g.X_RG, f);
+    r["id"] = g.id;
+    r["confidence"] = Finite(g.confidence, f + ".confidence");
+    r["success"] = g.success;
+    ranked.push_back(r);
+  }
+  j["ranked_grasps"] = ranked;
+  json region = PoseJson(e.training_region.X_OR, field + ".training_region");
+  region["half_size"] = {Finite(e.training_region.half_size.x(), field + ".training_region"),
+                         Finite(e.training_region.half_size.y(), field + ".training_region"),
+                         Finite(e.training_region.half_size.z(), field + ".training_region")};
+  j["training_region"] = region;
+  j["threshold"] = ThresholdJson(e.threshold, field + ".threshold");
+  j["camera"] = CameraJson(e.camera, field + ".camera");
+  j["training_object"] = json{{"name", e.training_object.name}, {"file", e.training_object.file}};
+  json replays = json::array();
+  for (size_t i = 0; i < e.replays.size(); ++i) {
+    const ReplaySummary& r = e.replays[i];
+    replays.push_back(json{
+        {"grasp_id", r.grasp_id},
+        {"seed", r.seed},
+        {"success", r.success},
+        {"confidence", Finite(r.confidence, field + ".replays[" + std::to_string(i) + "]")},
+        {"status", r.status}});
+  }
+  j["replays"] = replays;
+  j["provenance"] = json{{"demo_file", e.provenance.demo_file},
+                         {"demo_checksum", e.provenance.demo_checksum},
+                         {"seeds", e.provenance.seeds},
+                         {"generator", e.provenance.generator},
+                         {"notes", e.provenance.notes}};
+  return j;
+}
+
+// ---- reading ----------------------------------------------------------------------------------
+
+// Reads fields with errors that name the file and the dotted field path.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const std::string& field, const std::string& detail) const {
+    ThrowInputError(file_, field, detail);
+  }
+
+  const json& Field(const json& parent, const std::string& parent_name,
+                    const std::string& key) const {
+    if (!parent.is_object()) Fail(parent_name, "expected an object");
+    const auto it = parent.find(key);
+    if (it == parent.end()) Fail(Join(parent_name, key), "missing");
+    return *it;
+  }
+
+  const json& Object(const json& parent, const std::string& parent_name,
+                     const std::string& key) const {
+    const json& v = Field(parent, parent_name, key);
+    if (!v.is_object()) Fail(Join(parent_name, key), "expected an object, got " + Short(v));
+    return v;
+  }
+
+  const json& Array(const json& parent, const std::string& parent_name,
+                    const std::string& key) const {
+    const json& v = Field(parent, parent_name, key);
+    if (!v.is_array()) Fail(Join(parent_name, key), "expected an array, got " + Short(v));
+    return v;
+  }
+
+  double Number(const json& parent, const std::string& parent_name, const std::string& key) const {
+    const json& v = Field(parent, parent_name, key);
+    return NumberValue(v, Join(parent_name, key));
+  }
+
+  double NumberValue(const json& v, const std::string& name) const {
+    if (!v.is_number()) Fail(name, "expected a number, got " + Short(v));
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) Fail(name, "not finite");
+    return d;
+  }
+
+  int Integer(const json& parent, const std::string& parent_name, const std::string& key) const {
+    const json& v = Field(parent, parent_name, key);
+    if (!v.is_number_integer())
+      Fail(Join(parent_name, key), "expected an integer, got " + Short(v));
+    const int64_t i = v.get<int64_t>();
+    if (i < -1000000000 || i > 1000000000) Fail(Join(parent_name, key), "out of range");
+    return static_cast<int>(i);
+  }
+
+  uint64_t Unsigned(const json& parent, const std::string& parent_name,
+                    const std::string& key) const {
+    const json& v = Field(parent, parent_name, key);
+    return UnsignedValue(v, Join(parent_name, key));
+  }
+
+  uint64_t UnsignedValue(const json& v, const std::string& name) const {
+    if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<int64_t>() >= 0))
+      Fail(name, "expected an unsigned integer, got " + Short(v));
+    return v.get<uint64_t>();
+  }
+
+  bool Bool(const json& parent, const std::string& parent_name, const std::string& key) const {
+    const json& v = Field(parent, parent_name, key);
+    if (!v.is_boolean()) Fail(Join(parent_name, key), "expected true or false, got " + Short(v));
+    return v.get<bool>();
+  }
+
+  std::string String(const json& parent, const std::string& parent_name,
+                     const std::string& key) const {
+    const json& v = Field(parent, parent_name, key);
+    if (!v.is_string()) Fail(Join(parent_name, key), "expected a string, got " + Short(v));
+    return v.get<std::string>();
+  }
+
+  Eigen::VectorXd Vector(const json& parent, const std::string& parent_name,
+                         const std::string& key, int size) const {
+    const json& v = Array(parent, parent_name, key);
+    const std::string name = Join(parent_name, key);
+    if (size >= 0 && static_cast<int>(v.size()) != size) {
+      Fail(name, "expected " + std::to_string(size) + " numbers, got " + std::to_string(v.size()));
+    }
+    Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
+    for (size_t i = 0; i < v.size(); ++i)
+      out[static_cast<Eigen::Index>(i)] = NumberValue(v[i], name + "[" + std::to_string(i) + "]");
+    return out;
+  }
+
+  Pose ReadPose(const json& parent, const std::string& parent_name) const {
+    const Eigen::VectorXd p = Vector(parent, parent_name, "position", 3);
+    const Eigen::VectorXd q = Vector(parent, parent_name, "orientation", 4);
+    Vector7d v;
+    v << p, q;
+    try {
+      return PoseFromXyzQxyzw(v, "orientation");
+    } catch (const InputError& e) {
+      Fail(Join(parent_name, "orientation"), e.what());
+    }
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  static std::string Short(const json& v) {
+    std::string s = v.dump();
+    if (s.size() > 40) s = s.substr(0, 37) + "...";
+    return s;
+  }
+
+  std::string file_;
+};
+
+OutcomeParams ReadOutcomeParams(const Reader& in, const json& j, const std::string& f) {
+  OutcomeParams p;
+  try {
+    p.kind = ParseOutcomeKind(in.String(j, f, "kind"), "");
+  } catch (const InputError& e) {
+    in.Fail(Join(f, "kind"), e.what());
+  }
+  p.time_bins = in.Integer(j, f, "time_bins");
+  p.occupancy_rows = in.Integer(j, f, "occupancy_rows");
+  p.occupancy_columns = in.Integer(j, f, "occupancy_columns");
+  p.u_bins = in.Integer(j, f, "u_bins");
+  p.v_bins = in.Integer(j, f, "v_bins");
+  p.orientation_bins = in.Integer(j, f, "orientation_bins");
+  p.area_bins = in.Integer(j, f, "area_bins");
+  p.max_area_fraction = in.Number(j, f, "max_area_fraction");
+  p.epsilon = in.Number(j, f, "epsilon");
+  std::string error;
+  if (!p.IsValid(&error)) in.Fail(f, error);
+  return p;
+}
+
+ConfidenceOptions ReadConfidence(const Reader& in, const json& j, const std::string& f) {
+  ConfidenceOptions c;
+  try {
+    c.divergence = ParseDivergenceKind(in.String(j, f, "divergence"), "");
+  } catch (const InputError& e) {
+    in.Fail(Join(f, "divergence"), e.what());
+  }
+  c.knn.k = in.Integer(j, f, "knn_k");
+  c.knn.min_distance = in.Number(j, f, "knn_min_distance");
+  c.min_divergence = in.Number(j, f, "min_divergence");
+  std::string error;
+  if (!c.IsValid(&error)) in.Fail(f, error);
+  return c;
+}
+
+ConfidenceThreshold ReadThreshold(const Reader& in, const json& j, const std::string& f) {
+  ConfidenceThreshold t;
+  t.delta = in.Number(j, f, "delta");
+  t.intercept = in.Number(j, f, "intercept");
+  t.slope = in.Number(j, f, "slope");
+  t.log_c_mean = in.Number(j, f, "log_c_mean");
+  t.log_c_scale = in.Number(j, f, "log_c_scale");
+  t.l2 = in.Number(j, f, "l2");
+  t.youden_threshold = in.Number(j, f, "youden_threshold");
+  t.youden_j = in.Number(j, f, "youden_j");
+  t.auc = in.Number(j, f, "auc");
+  t.num_success = in.Integer(j, f, "num_success");
+  t.num_failure = in.Integer(j, f, "num_failure");
+  t.iterations = in.Integer(j, f, "iterations");
+  if (!(t.log_c_scale > 0)) in.Fail(Join(f, "log_c_scale"), "must be positive");
+  if (!(t.delta >= 0)) in.Fail(Join(f, "delta"), "must be ≥ 0");
+  return t;
+}
+
+rendering::Camera ReadCamera(const Reader& in, const json& j, const std::string& f) {
+  rendering::Camera c;
+  c.width = in.Integer(j, f, "width");
+  c.height = in.Integer(j, f, "height");
+  c.fx = in.Number(j, f, "fx");
+  c.fy = in.Number(j, f, "fy");
+  c.cx = in.Number(j, f, "cx");
+  c.cy = in.Number(j, f, "cy");
+  c.near = in.Number(j, f, "near");
+  c.far = in.Number(j, f, "far");
+  c.X_WC = in.ReadPose(j, f);
+  std::string error;
+  if (!c.IsValid(&error)) in.Fail(f, error);
+  return c;
+}
+
+TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
+                        const std::string& key) {
+  TaskAffordance e;
+  e.task = in.String(j, f, "task");
+  if (e.task != key) in.Fail(Join(f, "task"), "is '" + e.task + "' under the key '" + key + "'");
+  // π
+  const json& policy = in.Object(j, f, "policy");
+  try {
+    e.policy = dmp::PolicyFromJson(policy.dump(), "");
+  } catch (const InputError& err) {
+    in.Fail(Join(f, "policy"), err.what());
+  }
+  e.outcome_params = ReadOutcomeParams(in, in.Object(j, f, "outcome"), Join(f, "outcome"));
+  e.confidence_options =
+      ReadConfidence(in, in.Object(j, f, "confidence"), Join(f, "confidence"));
+  // A
+  const json& successes = in.Array(j, f, "successes");
+  for (size_t i = 0; i < successes.size(); ++i) {
+    const std::string g = Join(f, "successes") + "[" + std::to_string(i) + "]";
+    const json& s = successes[i];
+    StoredOutcome stored;
+    stored.grasp_id = in.String(s, g, "grasp_id");
+    stored.seed = in.Unsigned(s, g, "seed");
+    stored.outcome.distribution =
+        in.Vector(s, g, "distribution", e.outcome_params.num_bins());
+    for (Eigen::Index k = 0; k < stored.outcome.distribution.size(); ++k) {
+      if (!(stored.outcome.distribution[k] > 0))
+        in.Fail(Join(g, "distribution"), "entry " + std::to_string(k) + " is not positive");
+    }
+    const int d = in.Integer(s, g, "state_dimension");
+    if (d != kStateDimension)
+      in.Fail(Join(g, "state_dimension"), "expected " + std::to_string(kStateDimension));
+    const Eigen::VectorXd flat = in.Vector(s, g, "states", -1);
+    if (flat.size() % d != 0)
+      in.Fail(Join(g, "states"), "its length is not a multiple of " + std::to_string(d));
+    stored.outcome.states.resize(flat.size() / d, d);
+    for (Eigen::Index r = 0; r < stored.outcome.states.rows(); ++r)
+      stored.outcome.states.row(r) = flat.segment(r * d, d).transpose();
+    e.successes.push_back(std::move(stored));
+  }
+  // R
+  const json& ranked = in.Array(j, f, "ranked_grasps");
+  for (size_t i = 0; i < ranked.size(); ++i) {
+    const std::string g = Join(f, "ranked_grasps") + "[" + std::to_string(i) + "]";
+    ExperiencedGrasp r;
+    r.id = in.String(ranked[i], g, "id");
+    r.X_RG = in.ReadPose(ranked[i], g);
+    r.confidence = in.Number(ranked[i], g, "confidence");
+    r.success = in.Bool(ranked[i], g, "success");
+    e.ranked_grasps.push_back(std::move(r));
+  }
+  // G*, δ, camera, object, replays, provenance
+  const std::string rf = Join(f, "training_region");
+  const json& region = in.Object(j, f, "training_region");
+  e.training_region.X_OR = in.ReadPose(region, rf);
+  e.training_region.half_size = in.Vector(region, rf, "half_size", 3);
+  std::string error;
+  if (!e.training_region.IsValid(&error)) in.Fail(rf, error);
+  e.threshold = ReadThreshold(in, in.Object(j, f, "threshold"), Join(f, "threshold"));
+  e.camera = ReadCamera(in, in.Object(j, f, "camera"), Join(f, "camera"));
+  const json& object = in.Object(j, f, "training_object");
+  e.training_object.name = in.String(object, Join(f, "training_object"), "name");
+  e.training_object.file = in.String(object, Join(f, "training_object"), "file");
+  const json& replays = in.Array(j, f, "replays");
+  for (size_t i = 0; i < replays.size(); ++i) {
+    const std::string g = Join(f, "replays") + "[" + std::to_string(i) + "]";
+    ReplaySummary r;
+    r.grasp_id = in.String(replays[i], g, "grasp_id");
+    r.seed = in.Unsigned(replays[i], g, "seed");
+    r.success = in.Bool(replays[i], g, "success");
+    r.confidence = in.Number(replays[i], g, "confidence");
+    r.status = in.String(replays[i], g, "status");
+    e.replays.push_back(std::move(r));
+  }
+  const std::string pf = Join(f, "provenance");
+  const json& provenance = in.Object(j, f, "provenance");
+  e.provenance.demo_file = in.String(provenance, pf, "demo_file");
+  e.provenance.demo_checksum = in.String(provenance, pf, "demo_checksum");
+  const json& seeds = in.Array(provenance, pf, "seeds");
+  for (size_t i = 0; i < seeds.size(); ++i)
+    e.provenance.seeds.push_back(
+        in.UnsignedValue(seeds[i], Join(pf, "seeds") + "[" + std::to_string(i) + "]"));
+  e.provenance.generator = in.String(provenance, pf, "generator");
+  e.provenance.notes = in.String(provenance, pf, "notes");
+  return e;
+}
+
+std::string Checksum(const json& content) {
+  return kChecksumPrefix + internal::Sha256Hex(content.dump());
+}
+
+}  // namespace
+
+std::vector<Outcome> TaskAffordance::outcomes() const {
+  std::vector<Outcome> out;
+  out.reserve(successes.size());
+  for (const StoredOutcome& s : successes) out.push_back(s.outcome);
+  return out;
+}
+
+bool operator==(const TaskAffordance& a, const TaskAffordance& b) {
+  auto same_pose = [](const Pose& x, const Pose& y) { return x.matrix() == y.matrix(); };
+  if (a.task != b.task || a.policy.has_value() != b.policy.has_value()) return false;
+  if (a.policy && !(a.policy->spec() == b.policy->spec())) return false;
+  if (!(a.outcome_params == b.outcome_params) || !(a.confidence_options == b.confidence_options))
+    return false;
+  if (a.successes.size() != b.successes.size()) return false;
+  for (size_t i = 0; i < a.successes.size(); ++i) {
+    const StoredOutcome &x = a.successes[i], &y = b.successes[i];
+    if (x.grasp_id != y.grasp_id || x.seed != y.seed || !(x.outcome == y.outcome)) return false;
+  }
+  if (a.ranked_grasps.size() != b.ranked_grasps.size()) return false;
+  for (size_t i = 0; i < a.ranked_grasps.size(); ++i) {
+    const ExperiencedGrasp &x = a.ranked_grasps[i], &y = b.ranked_grasps[i];
+    if (x.id != y.id || !same_pose(x.X_RG, y.X_RG) || x.confidence != y.confidence ||
+        x.success != y.success)
+      return false;
+  }
+  if (!same_pose(a.training_region.X_OR, b.training_region.X_OR) ||
+      a.training_region.half_size != b.training_region.half_size)
+    return false;
+  if (!(a.threshold == b.threshold)) return false;
+  const rendering::Camera &c = a.camera, &d = b.camera;
+  if (c.width != d.width || c.height != d.height || c.fx != d.fx || c.fy != d.fy ||
+      c.cx != d.cx || c.cy != d.cy || c.near != d.near || c.far != d.far ||
+      !same_pose(c.X_WC, d.X_WC))
+    return false;
+  if (a.training_object.name != b.training_object.name ||
+      a.training_object.file != b.training_object.file)
+    return false;
+  if (a.replays.size() != b.replays.size()) return false;
+  for (size_t i = 0; i < a.replays.size(); ++i) {
+    const ReplaySummary &x = a.replays[i], &y = b.replays[i];
+    if (x.grasp_id != y.grasp_id || x.seed != y.seed || x.success != y.success ||
+        x.confidence != y.confidence || x.status != y.status)
+      return false;
+  }
+  const Provenance &p = a.provenance, &q = b.provenance;
+  return p.demo_file == q.demo_file && p.demo_checksum == q.demo_checksum && p.seeds == q.seeds &&
+         p.generator == q.generator && p.notes == q.notes;
+}
+
+const TaskAffordance& Library::task(const std::string& name) const {
+  const auto it = tasks.find(name);
+  if (it != tasks.end()) return it->second;
+  std::string names;
+  for (const auto& [key, entry] : tasks) names += (names.empty() ? "" : ", ") + key;
+  ThrowInputError(file, "tasks." + name,
+                  "the library has no task '" + name + "' (it has: " +
+                      (names.empty() ? "none" : names) + ")");
+}
+
+std::string LibraryToJson(const Library& library) {
+  json tasks = json::object();
+  for (const auto& [key, entry] : library.tasks) {
+    const std::string field = "tasks." + key;
+    if (entry.task != key)
+      ThrowInputError(library.file, field + ".task",
+                      "is '" + entry.task + "' under the key '" + key + "'");
+    tasks[key] = TaskJson(entry, field);
+  }
+  const json content{{"tasks", tasks}};
+  // keys come out sorted: checksum, content, format
+  json root = json::object();
+  root["format"] = kLibraryFormat;
+  root["checksum"] = Checksum(content);
+  root["content"] = content;
+  return root.dump(1) + "\n";
+}
+
+Library LibraryFromJson(const std::string& text, const std::string& file) {
+  const Reader in(file);
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    in.Fail("", std::string("not valid JSON (truncated or damaged file?): ") + e.what());
+  }
+  if (!root.is_object()) in.Fail("", "expected a JSON object");
+  // the format first, so that other files get a clear message
+  const std::string format = in.String(root, "", "format");
+  if (format != kLibraryFormat) {
+    in.Fail("format", "expected '" + std::string(kLibraryFormat) + "', got '" + format +
+                          "' (a library of another version or not a library)");
+  }
+  const std::string checksum = in.String(root, "", "checksum");
+  const json& content = in.Object(root, "", "content");
+  const std::string actual = Checksum(content);
+  if (checksum != actual) {
+    in.Fail("checksum", "does not match the content (the file was edited or damaged): file says " +
+                            checksum + ", content gives " + actual);
+  }
+  Library library;
+  library.file = file;
+  const json& tasks = in.Object(content, "content", "tasks");
+  for (const auto& [key, value] : tasks.items()) {
+    const std::string field = "content.tasks." + key;
+    if (!value.is_object()) in.Fail(field, "expected an object");
+    library.tasks.emplace(key, ReadTask(in, value, field, key));
+  }
+  return library;
+}
+
+void SaveLibrary(const std::string& path, const Library& library) {
+  std::string text;
+  try {
+    text = LibraryToJson(library);
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+  WriteFileAtomically(path, text);
+}
+
+Library LoadLibrary(const std::string& path) {
+  std::ifstream stream(path, std::ios::binary);
+  if (!stream) ThrowInputError(path, "", "cannot open the library file");
+  std::ostringstream buffer;
+  buffer << stream.rdbuf();
+  if (stream.bad()) ThrowInputError(path, "", "cannot read the library file");
+  return LibraryFromJson(buffer.str(), path);
+}
+
+}  // namespace sagat::assessment

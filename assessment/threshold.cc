@@ -1,0 +1,203 @@
+#include "assessment/threshold.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "common/error.h"
+
+namespace sagat::assessment {
+namespace {
+
+double Sigmoid(double x) {
+  if (x >= 0) return 1.0 / (1.0 + std::exp(-x));
+  const double e = std::exp(x);
+  return e / (1.0 + e);
+}
+
+// log σ(x) and log(1 − σ(x)) without overflow.
+double LogSigmoid(double x) { return x >= 0 ? -std::log1p(std::exp(-x)) : x - std::log1p(std::exp(x)); }
+
+double PenalisedLogLikelihood(const std::vector<double>& z, const std::vector<bool>& y,
+                              double b0, double b1, double l2) {
+  double ll = 0;
+  for (size_t i = 0; i < z.size(); ++i) {
+    const double eta = b0 + b1 * z[i];
+    ll += y[i] ? LogSigmoid(eta) : LogSigmoid(-eta);
+  }
+  return ll - 0.5 * l2 * b1 * b1;
+}
+
+double YoudenThreshold(const std::vector<double>& c, const std::vector<bool>& y, double* j_out) {
+  std::vector<double> distinct = c;
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  // candidate thresholds: below the smallest, between neighbours (geometric mean), the largest
+  std::vector<double> thresholds;
+  thresholds.push_back(distinct.front() > 0 ? 0.5 * distinct.front() : -1.0);
+  for (size_t k = 0; k + 1 < distinct.size(); ++k) {
+    const double a = std::max(distinct[k], kMinConfidence), b = distinct[k + 1];
+    thresholds.push_back(std::sqrt(a) * std::sqrt(b));
+  }
+  thresholds.push_back(distinct.back());
+  const double positives = static_cast<double>(std::count(y.begin(), y.end(), true));
+  const double negatives = static_cast<double>(y.size()) - positives;
+  double best_t = thresholds.front(), best_j = -2;
+  for (const double t : thresholds) {
+    double tp = 0, fp = 0;
+    for (size_t i = 0; i < c.size(); ++i) {
+      if (c[i] > t) (y[i] ? tp : fp) += 1;
+    }
+    const double j = tp / positives - fp / negatives;
+    if (j > best_j) {
+      best_j = j;
+      best_t = t;
+    }
+  }
+  *j_out = best_j;
+  return best_t;
+}
+
+}  // namespace
+
+bool ThresholdOptions::IsValid(std::string* error) const {
+  std::ostringstream s;
+  if (!(l2 >= 0 && std::isfinite(l2))) {
+    s << "field 'l2': must be ≥ 0 and finite, got " << l2;
+  } else if (max_iterations < 1) {
+    s << "field 'max_iterations': must be at least 1, got " << max_iterations;
+  } else if (!(tolerance > 0 && std::isfinite(tolerance))) {
+    s << "field 'tolerance': must be positive, got " << tolerance;
+  } else {
+    return true;
+  }
+  if (error) *error = s.str();
+  return false;
+}
+
+double ConfidenceThreshold::CalcProbability(double confidence) const {
+  const double z = (std::log(std::max(confidence, kMinConfidence)) - log_c_mean) / log_c_scale;
+  return Sigmoid(intercept + slope * z);
+}
+
+bool operator==(const ConfidenceThreshold& a, const ConfidenceThreshold& b) {
+  return a.delta == b.delta && a.intercept == b.intercept && a.slope == b.slope &&
+         a.log_c_mean == b.log_c_mean && a.log_c_scale == b.log_c_scale && a.l2 == b.l2 &&
+         a.youden_threshold == b.youden_threshold && a.youden_j == b.youden_j &&
+         a.auc == b.auc && a.num_success == b.num_success && a.num_failure == b.num_failure &&
+         a.iterations == b.iterations;
+}
+
+double CalcRocAuc(const std::vector<double>& scores, const std::vector<bool>& labels) {
+  SAGAT_THROW_UNLESS(scores.size() == labels.size(), labels.size());
+  for (const double s : scores) SAGAT_THROW_UNLESS(!std::isnan(s), s);
+  const size_t n = scores.size();
+  const size_t positives = static_cast<size_t>(std::count(labels.begin(), labels.end(), true));
+  const size_t negatives = n - positives;
+  if (positives == 0 || negatives == 0) {
+    ThrowInputError("", "labels",
+                    "the ROC AUC needs at least one success and one failure, got " +
+                        std::to_string(positives) + " and " + std::to_string(negatives));
+  }
+  // mid-ranks (1-based) of the sorted scores; a run of ties shares its mean rank
+  std::vector<size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return scores[a] < scores[b]; });
+  double positive_rank_sum = 0;
+  for (size_t i = 0; i < n;) {
+    size_t j = i;
+    while (j + 1 < n && scores[order[j + 1]] == scores[order[i]]) ++j;
+    const double mid_rank = 0.5 * static_cast<double>(i + j) + 1.0;
+    for (size_t k = i; k <= j; ++k) {
+      if (labels[order[k]]) positive_rank_sum += mid_rank;
+    }
+    i = j + 1;
+  }
+  const double p = static_cast<double>(positives), q = static_cast<double>(negatives);
+  return (positive_rank_sum - p * (p + 1) / 2) / (p * q);
+}
+
+ConfidenceThreshold FitThreshold(const std::vector<double>& confidences,
+                                 const std::vector<bool>& success,
+                                 const ThresholdOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError("threshold options: " + error);
+  SAGAT_THROW_UNLESS(confidences.size() == success.size(), success.size());
+  for (const double c : confidences) SAGAT_THROW_UNLESS(c >= 0 && std::isfinite(c), c);
+  ConfidenceThreshold t;
+  t.l2 = options.l2;
+  t.auc = CalcRocAuc(confidences, success);  // also checks that both classes occur
+  t.num_success = static_cast<int>(std::count(success.begin(), success.end(), true));
+  t.num_failure = static_cast<int>(success.size()) - t.num_success;
+
+  // standardise log C
+  const size_t n = confidences.size();
+  std::vector<double> z(n);
+  for (size_t i = 0; i < n; ++i) z[i] = std::log(std::max(confidences[i], kMinConfidence));
+  double mean = 0;
+  for (const double v : z) mean += v;
+  mean /= static_cast<double>(n);
+  double var = 0;
+  for (const double v : z) var += (v - mean) * (v - mean);
+  var /= static_cast<double>(n);
+  const double scale = var > 0 ? std::sqrt(var) : 1.0;
+  for (double& v : z) v = (v - mean) / scale;
+  t.log_c_mean = mean;
+  t.log_c_scale = scale;
+
+  // Newton (IRLS) with step halving on the penalised log-likelihood
+  double b0 = 0, b1 = 0;
+  double ll = PenalisedLogLikelihood(z, success, b0, b1, options.l2);
+  int it = 0;
+  for (; it < options.max_iterations; ++it) {
+    double g0 = 0, g1 = -options.l2 * b1, h00 = 0, h01 = 0, h11 = options.l2;
+    for (size_t i = 0; i < n; ++i) {
+      const double p = Sigmoid(b0 + b1 * z[i]);
+      const double r = (success[i] ? 1.0 : 0.0) - p;
+      const double w = p * (1 - p);
+      g0 += r;
+      g1 += r * z[i];
+      h00 += w;
+      h01 += w * z[i];
+      h11 += w * z[i] * z[i];
+    }
+    // solve the 2 × 2 system H s = g (H is the negated Hessian, positive definite)
+    const double det = h00 * h11 - h01 * h01;
+    if (!(det > 0)) break;
+    double s0 = (h11 * g0 - h01 * g1) / det;
+    double s1 = (h00 * g1 - h01 * g0) / det;
+    double step = 1;
+    double next = PenalisedLogLikelihood(z, success, b0 + s0, b1 + s1, options.l2);
+    while (!(next >= ll) && step > 1e-10) {
+      step *= 0.5;
+      next = PenalisedLogLikelihood(z, success, b0 + step * s0, b1 + step * s1, options.l2);
+    }
+    if (!(next >= ll)) break;
+    b0 += step * s0;
+    b1 += step * s1;
+    ll = next;
+    if (std::max(std::abs(step * s0), std::abs(step * s1)) < options.tolerance) {
+      ++it;
+      break;
+    }
+  }
+  t.intercept = b0;
+  t.slope = b1;
+  t.iterations = it;
+
+  // the operating point p = ½, and Youden's threshold
+  if (b1 > 0) {
+    // clamped so that δ stays finite in files (C itself is at most 1 / D_min = 1e9)
+    const double log_delta = std::clamp(mean + scale * (-b0 / b1), std::log(kMinConfidence),
+                                        std::log(1e12));
+    t.delta = std::exp(log_delta);
+  } else {
+    t.delta = *std::max_element(confidences.begin(), confidences.end());
+  }
+  t.youden_threshold = YoudenThreshold(confidences, success, &t.youden_j);
+  return t;
+}
+
+}  // namespace sagat::assessment
