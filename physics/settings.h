@@ -14,8 +14,8 @@ struct PhysicsSettings {
   int solver_iterations = 10;                ///< sequential-impulse iterations per step
   double gravity = 9.81;                     ///< m/s², along −z
   double collision_margin = 1e-3;            ///< margin of every collision shape (m)
-  double contact_breaking_threshold = 2e-3;  ///< absolute, process-wide (m)
-  double broadphase_margin = 2e-3;           ///< DBVT margin, process-wide (m)
+  double contact_breaking_threshold = 1e-3;  ///< absolute, process-wide (m)
+  double broadphase_margin = 1e-3;           ///< DBVT margin, process-wide (m)
   bool particle_ccd = true;                  ///< continuous collision for liquid particles
   /// A body faster than this (m/s) is unstable. Nothing in a table-top task moves faster than
   /// a drop from the table to the floor (≈ 4.5 m/s) or the hand (≈ 2 m/s).

@@ -29,10 +29,25 @@ physics:
   time_step: 0.004166666666666667   # 240 Hz
   solver_iterations: 10
   particle_ccd: true
-  contact_breaking_threshold: 0.002 # m, process-wide
+  contact_breaking_threshold: 0.001 # m, process-wide
 timing:
   settle: 0.5                # s of liquid settling before the gripper arrives
   close: 0.3                 # s for the fingers to close
   hold: 0.5                  # s after the trajectory
   blend: 1.0                 # s to blend a world-frame trajectory in from the grasp pose
   frame_rate: 30             # Hz of recorded frames
+camera: ../cameras/pour.yaml # the head camera (PR2-like); paths are relative to this file
+policy:                      # the task policy: a DMP fitted to the demonstration
+  demo: ../demos/pour.csv    # synthetic kinaesthetic demonstration (sagat demo --task pour)
+  grasp: ../grasps/blue_mug_handle.yaml    # the grasp it was taught from
+  object: ../objects/blue_mug.yaml         # the training object
+  kind: discrete
+  basis: 30
+  goal:                      # the hand's goal: the demonstration's end pose, above the target
+    frame: target            # world | target (X_WT * goal) | start (added to the start pose)
+    position: [-0.07, -0.12, 0.1875]
+    orientation: [0.7071067811865476, 0.0, 0.7071067811865476, 0.0]
+  duration: 0                # s; 0: the demonstration's (4 s)
+success:                     # ground truth on the final frame (and status ok: no drop)
+  min_in_target: 0.70        # fraction of the particles in the target, at least
+  max_spilled: 0.10          # fraction on the table or the floor, at most

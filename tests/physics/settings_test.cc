@@ -10,8 +10,8 @@ namespace {
 TEST(BulletGlobals, AreSetBeforeTheFirstWorld) {
   const World world(PhysicsSettings{}, 1);
   const BulletGlobals g = ReadBulletGlobals();
-  EXPECT_FLOAT_EQ(g.contact_breaking_threshold, 0.002f);
-  EXPECT_FLOAT_EQ(g.broadphase_margin, 0.002f);
+  EXPECT_FLOAT_EQ(g.contact_breaking_threshold, 0.001f);
+  EXPECT_FLOAT_EQ(g.broadphase_margin, 0.001f);
   EXPECT_FLOAT_EQ(g.deactivation_time, 0.5f);
 }
 
