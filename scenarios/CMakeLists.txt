@@ -14,6 +14,9 @@ set(SAGAT_SCENARIOS_SOURCES
   # object catalogue and grasp candidates (issue 5)
   candidates.cc
   catalogue.cc
+  # tasks: ground truth and the policy-driven rollout (issue 5)
+  policy_rollout.cc
+  success.cc
 )
 # floor-2 modules that exist in this tree
 set(scenario_deps sagat::common yaml-cpp nlohmann_json::nlohmann_json)

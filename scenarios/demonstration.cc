@@ -12,7 +12,8 @@ PoseTrajectory MakeDemonstration(const std::vector<Waypoint>& waypoints, double 
                                  const TremorParams& tremor, uint64_t seed) {
   if (waypoints.size() < 2) ThrowInputError("", "waypoints", "need at least 2");
   for (size_t i = 1; i < waypoints.size(); ++i) {
-    if (!(waypoints[i].t > waypoints[i - 1].t)) ThrowInputError("", "waypoints", "times must increase");
+    if (!(waypoints[i].t > waypoints[i - 1].t))
+      ThrowInputError("", "waypoints", "times must increase");
   }
   if (!(rate > 0)) ThrowInputError("", "rate", "must be positive");
   // tremor: three sinusoids per axis with random phases and frequencies
@@ -51,18 +52,21 @@ PoseTrajectory MakeDemonstration(const std::vector<Waypoint>& waypoints, double 
       dw[axis] = tremor.angle * envelope * sw;
     }
     X.translation() += dp;
-    if (dw.norm() > 0) X.linear() = Eigen::AngleAxisd(dw.norm(), dw.normalized()).toRotationMatrix() * X.linear();
+    if (dw.norm() > 0)
+      X.linear() = Eigen::AngleAxisd(dw.norm(), dw.normalized()).toRotationMatrix() * X.linear();
     times.push_back(t);
     poses.push_back(X);
   }
   return PoseTrajectory(std::move(times), std::move(poses));
 }
 
-std::vector<Waypoint> PourWaypoints(const Pose& X_WE0, double lift, double approach_y, double tilt) {
+std::vector<Waypoint> PourWaypoints(const Pose& X_WE0, double lift, double approach_y,
+                                    double tilt) {
   auto shifted = [&](double dy, double dz, double angle) {
     Pose X = X_WE0;
     X.translation() += Eigen::Vector3d(0, dy, dz);
-    X.linear() = Eigen::AngleAxisd(-angle, Eigen::Vector3d::UnitX()).toRotationMatrix() * X_WE0.linear();
+    X.linear() =
+        Eigen::AngleAxisd(-angle, Eigen::Vector3d::UnitX()).toRotationMatrix() * X_WE0.linear();
     return X;
   };
   return {
@@ -74,6 +78,37 @@ std::vector<Waypoint> PourWaypoints(const Pose& X_WE0, double lift, double appro
       {3.6, shifted(approach_y, lift + 0.01, 0)},
       {4.0, shifted(approach_y, lift + 0.01, 0)},
   };
+}
+
+std::vector<Waypoint> ShakeWaypoints(const Pose& X_WE0, double lift, double amplitude,
+                                     double period, int cycles, const Eigen::Vector3d& axis) {
+  if (!(amplitude > 0)) ThrowInputError("", "amplitude", "must be positive");
+  if (!(period > 0)) ThrowInputError("", "period", "must be positive");
+  if (cycles < 1) ThrowInputError("", "cycles", "must be at least 1");
+  if (!(axis.norm() > 1e-9)) ThrowInputError("", "axis", "must not be zero");
+  const Eigen::Vector3d u = axis.normalized();
+  auto at = [&](double offset) {
+    Pose X = X_WE0;
+    X.translation() += Eigen::Vector3d(0, 0, lift) + offset * u;
+    return X;
+  };
+  // lift and pause
+  std::vector<Waypoint> w = {{0.0, X_WE0}, {0.8, at(0)}, {1.0, at(0)}};
+  // alternate extremes every half period, then back to the centre and hold
+  double t = 1.0;
+  for (int k = 1; k <= 2 * cycles; ++k) {
+    t += 0.5 * period;
+    w.push_back({t, at(k % 2 == 1 ? amplitude : -amplitude)});
+  }
+  w.push_back({t + 0.5 * period, at(0)});
+  w.push_back({t + 0.5 * period + 0.5, at(0)});
+  return w;
+}
+
+std::vector<Waypoint> HandoverWaypoints(const Pose& X_WE0, const Pose& X_WE_goal, double lift) {
+  Pose lifted = X_WE0;
+  lifted.translation().z() += lift;
+  return {{0.0, X_WE0}, {0.7, lifted}, {2.2, X_WE_goal}, {3.0, X_WE_goal}};
 }
 
 }  // namespace sagat::scenarios

@@ -21,5 +21,6 @@ void AddRenderCommand(CLI::App* app);
 void AddDmpCommand(CLI::App* app);
 void AddRolloutCommand(CLI::App* app);
 void AddDemoCommand(CLI::App* app);
+void AddTaskCommand(CLI::App* app);
 
 }  // namespace sagat::tools

@@ -9,6 +9,7 @@
 #include "common/trajectory.h"
 #include "scenarios/demonstration.h"
 #include "scenarios/grasp.h"
+#include "scenarios/policy_rollout.h"
 #include "scenarios/task.h"
 #include "tools/command.h"
 
@@ -26,11 +27,29 @@ void Run(const DemoArgs& a) {
       a.task_file.empty() ? scenarios::DefaultPourTask() : scenarios::LoadTaskSpec(a.task_file);
   const scenarios::GraspCandidate grasp = scenarios::LoadGraspFile(a.grasp_file);
   const Pose X_WE0 = task.X_WO * grasp.X_OG;
+  const scenarios::TaskKind kind = scenarios::ParseTaskKind(a.task_name, "--task");
+  if (!a.task_file.empty() && task.kind != kind) {
+    ThrowInputError(a.task_file, "task", std::string("is '") + scenarios::TaskKindName(task.kind) +
+                                             "', not the requested '" + a.task_name + "'");
+  }
+  if (kind != scenarios::TaskKind::kPour && a.task_file.empty()) {
+    ThrowInputError("", "--task-file", "the " + a.task_name + " needs its task file (e.g. scenarios/tasks/" +
+                                           a.task_name + ".yaml)");
+  }
   std::vector<scenarios::Waypoint> waypoints;
-  if (a.task_name == "pour") {
-    waypoints = scenarios::PourWaypoints(X_WE0);
-  } else {
-    ThrowInputError("", "--task", "unknown task '" + a.task_name + "' (known: pour)");
+  switch (kind) {
+    case scenarios::TaskKind::kPour:
+      waypoints = scenarios::PourWaypoints(X_WE0);
+      break;
+    case scenarios::TaskKind::kShake:
+      // the shake the task's success criterion expects (its amplitude and axis)
+      waypoints = scenarios::ShakeWaypoints(X_WE0, scenarios::CalcTaskGoal(task, X_WE0).translation().z() -
+                                                       X_WE0.translation().z(),
+                                            task.shake.demo_amplitude, 0.5, 5, task.shake.axis);
+      break;
+    case scenarios::TaskKind::kHandover:
+      waypoints = scenarios::HandoverWaypoints(X_WE0, scenarios::CalcTaskGoal(task, X_WE0));
+      break;
   }
   const PoseTrajectory demo = scenarios::MakeDemonstration(waypoints, a.rate, {}, a.seed);
   WriteTrajectoryCsv(a.out, demo);
@@ -45,7 +64,7 @@ void AddDemoCommand(CLI::App* app) {
   auto args = std::make_shared<DemoArgs>();
   CLI::App* cmd =
       app->add_subcommand("demo", "Write a synthetic kinaesthetic demonstration (trajectory CSV)");
-  cmd->add_option("--task", args->task_name, "task: pour")->capture_default_str();
+  cmd->add_option("--task", args->task_name, "task: pour, shake or handover")->capture_default_str();
   cmd->add_option("--task-file", args->task_file,
                   "task set-up file (YAML); default: the built-in pour")
       ->check(CLI::ExistingFile);

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   sagat::tools::AddDmpCommand(&app);
   sagat::tools::AddRolloutCommand(&app);
   sagat::tools::AddDemoCommand(&app);
+  sagat::tools::AddTaskCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,61 @@
+#pragma once
+/// @file
+/// Running a task from a grasp candidate with the task's DMP policy, and judging it: the
+/// forward simulation of the method (the policy π_τ executed from g_p, with its ground truth).
+///
+///     X_WE_start = X_WO · X_OG                       (the candidate's hand pose at rest)
+///     X_WE_goal  = the task's goal (TaskPolicySpec): X_WE_goal itself (world), X_WT · goal
+///                  (target) or the start moved by the goal (start)
+///     X_WE(t)    = the DMP from X_WE_start to X_WE_goal over τ (the task's, or the
+///                  demonstration's duration), at 240 Hz
+///     record     = RunRollout(object, task, grasp, X_WE(t), world frame, seed)
+///     success    = EvaluateSuccess(record, task, object)
+///
+/// Thread-safe: every call owns its integrator and its physics world; the object, the task and
+/// the policy are only read.
+
+#include <cstdint>
+#include <string>
+
+#include "common/pose.h"
+#include "common/trajectory.h"
+#include "dmp/dmp_policy.h"
+#include "scenarios/grasp.h"
+#include "scenarios/object.h"
+#include "scenarios/rollout.h"
+#include "scenarios/success.h"
+#include "scenarios/task.h"
+
+namespace sagat::scenarios {
+
+/// The task's policy: its demonstration (TaskPolicySpec::demo) fitted as a DMP of the task's
+/// kind with its number of basis functions.
+/// @throws InputError naming the task file if it names no demonstration, or as
+///   dmp::FitDmpFromCsv for a bad demonstration.
+dmp::DmpPolicy FitTaskPolicy(const TaskSpec& task);
+
+/// The candidate's hand pose at rest, X_WO · X_OG.
+Pose CalcTaskStart(const TaskSpec& task, const GraspCandidate& grasp);
+
+/// The policy's goal for a start pose (see the file comment).
+Pose CalcTaskGoal(const TaskSpec& task, const Pose& X_WE_start);
+
+/// Everything one task run produced. Value type.
+struct TaskRun {
+  bool policy_ok = true;       ///< false if the DMP integration failed (nothing was simulated)
+  std::string policy_message;  ///< why it failed
+  Pose X_WE_start = Pose::Identity();
+  Pose X_WE_goal = Pose::Identity();
+  double duration = 0;         ///< s of the trajectory
+  PoseTrajectory trajectory;   ///< X_WE(t) from the policy (empty if it failed)
+  RolloutRecord record;
+  SuccessReport success;
+};
+
+/// Runs the policy from the candidate and judges the rollout (see the file comment).
+/// Deterministic: the same inputs and seed give a bit-identical record (timing aside).
+/// @throws InputError as RunRollout for inputs that cannot be simulated at all.
+TaskRun RunTask(const ObjectModel& object, const TaskSpec& task, const dmp::DmpPolicy& policy,
+                const GraspCandidate& grasp, uint64_t seed, const RolloutOptions& options = {});
+
+}  // namespace sagat::scenarios

@@ -1,0 +1,109 @@
+// `sagat task run`: executes a task from one grasp with the task's DMP policy and prints the
+// ground-truth verdict with its reasons.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "common/atomic_file.h"
+#include "common/error.h"
+#include "dmp/policy_io.h"
+#include "rendering/camera_view.h"
+#include "scenarios/grasp.h"
+#include "scenarios/object.h"
+#include "scenarios/policy_rollout.h"
+#include "scenarios/success.h"
+#include "scenarios/task.h"
+#include "tools/command.h"
+
+namespace sagat::tools {
+namespace {
+
+struct TaskRunArgs {
+  std::string task, object, grasp, policy, out, success_out;
+  uint64_t seed = 1;
+  int particles = -1;
+  double grip_force = -1, friction = -1;
+  bool camera = false;
+};
+
+void PrintRun(const scenarios::TaskRun& run, const dmp::DmpPolicy& policy, const std::string& policy_source) {
+  const scenarios::RolloutRecord& r = run.record;
+  std::printf("sagat task run: %s, %s, grasp %s, seed %llu\n", scenarios::TaskKindName(r.task.kind),
+              r.object_name.c_str(), r.grasp.id.c_str(), static_cast<unsigned long long>(r.seed));
+  std::printf("  policy        %s DMP (%d basis) from %s, %.2f s\n", dmp::DmpKindName(policy.kind()),
+              policy.num_basis(), policy_source.c_str(), run.duration);
+  if (!run.policy_ok) {
+    std::printf("  policy failed %s\n", run.policy_message.c_str());
+  } else {
+    const auto& f = r.final_frame();
+    std::printf("  status        %s%s%s\n", scenarios::StatusName(r.status), r.message.empty() ? "" : ": ",
+                r.message.c_str());
+    std::printf("  liquid (%d)    in source %d | in target %d | table %d | floor %d | in flight %d\n",
+                r.num_particles, f.fates[0], f.fates[1], f.fates[2], f.fates[3], f.fates[4]);
+    std::printf("  time          %.2f s wall for %.2f s simulated\n", r.timing.total, f.t);
+  }
+  std::printf("  verdict       %s\n", run.success.success ? "SUCCESS" : "FAILURE");
+  for (const scenarios::CriterionResult& c : run.success.criteria) {
+    std::printf("    %-4s %s\n", c.passed ? "ok" : "FAIL", c.text.c_str());
+  }
+}
+
+void Run(const TaskRunArgs& a) {
+  scenarios::TaskSpec task = scenarios::LoadTaskSpec(a.task);
+  if (a.particles >= 0) task.particles = a.particles;
+  if (a.grip_force > 0) task.gripper.grip_force = a.grip_force;
+  if (a.friction >= 0) task.gripper.friction = a.friction;
+  const std::string object_file = a.object.empty() ? task.policy.object : a.object;
+  if (object_file.empty()) ThrowInputError("", "--object", "the task names no training object; give one");
+  const std::string grasp_file = a.grasp.empty() ? task.policy.grasp : a.grasp;
+  if (grasp_file.empty()) ThrowInputError("", "--grasp", "the task names no demonstrated grasp; give one");
+  const auto object = scenarios::LoadObject(object_file);
+  const scenarios::GraspCandidate grasp = scenarios::LoadGraspFile(grasp_file);
+  const dmp::DmpPolicy policy = a.policy.empty() ? scenarios::FitTaskPolicy(task) : dmp::LoadPolicy(a.policy);
+  scenarios::RolloutOptions options;
+  std::unique_ptr<rendering::CameraView> view;
+  if (a.camera) {
+    options.camera = task.camera;
+    view = std::make_unique<rendering::CameraView>();
+    options.camera_view = view.get();
+  }
+  const scenarios::TaskRun run = scenarios::RunTask(*object, task, policy, grasp, a.seed, options);
+  if (!a.out.empty() && run.policy_ok) scenarios::WriteRecord(a.out, run.record);
+  if (!a.success_out.empty()) WriteFileAtomically(a.success_out, scenarios::SuccessToJson(run.success) + "\n");
+  PrintRun(run, policy, a.policy.empty() ? task.policy.demo : a.policy);
+  if (!a.out.empty() && run.policy_ok) std::printf("  record        %s\n", a.out.c_str());
+  if (!run.success.success) SetExitCode(kExitFailure);
+}
+
+}  // namespace
+
+void AddTaskCommand(CLI::App* app) {
+  CLI::App* task = app->add_subcommand("task", "Run a task (pour, shake, handover) and judge it");
+  task->require_subcommand(1);
+  auto args = std::make_shared<TaskRunArgs>();
+  CLI::App* cmd = task->add_subcommand(
+      "run", "Execute the task's DMP policy from a grasp in the physics and print the ground truth");
+  cmd->add_option("--task", args->task, "task file (YAML), e.g. scenarios/tasks/shake.yaml")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--object", args->object, "object file (YAML); default: the task's training object")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--grasp", args->grasp, "grasp file (YAML/JSON); default: the demonstrated grasp")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--policy", args->policy,
+                  "policy file (JSON, sagat dmp fit); default: fit the task's demonstration")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--seed", args->seed, "seed of the rollout")->capture_default_str();
+  cmd->add_option("--particles", args->particles, "number of liquid particles (overrides the task)");
+  cmd->add_option("--grip-force", args->grip_force, "grip force per pad (N, overrides the task)");
+  cmd->add_option("--friction", args->friction, "pad friction coefficient (overrides the task)");
+  cmd->add_flag("--camera", args->camera, "render the task's camera at every frame into the record");
+  cmd->add_option("--out", args->out, "write the rollout record (JSON)");
+  cmd->add_option("--success", args->success_out, "write the verdict (JSON)");
+  cmd->callback([args] { Run(*args); });
+}
+
+}  // namespace sagat::tools
