@@ -56,7 +56,7 @@ struct CandidateOptions {
   double friction = -1;            ///< μ of the friction cone; < 0: the task gripper's friction
   /// The closing axis is drawn within this fraction of the friction cone's half-angle
   /// atan μ around the first contact's normal.
-  double axis_spread = 0.3;
+  double axis_spread = 0.7;
   double preshape_clearance = 0.006;  ///< opening beyond the contact distance on each side (m)
   double contact_tolerance = 1.5e-3;  ///< how far a pad may meet the object before its contact (m)
   double palm_clearance = 1e-3;    ///< smallest gap between the palm and the object (m)

@@ -42,15 +42,11 @@ TaskSpec ResolveTask(const std::string& name_or_path, const std::string& tasks_d
   if (fs::is_regular_file(name_or_path, ec)) return LoadTaskSpec(name_or_path);
   const fs::path candidate = fs::path(tasks_dir) / (name_or_path + ".yaml");
   if (fs::is_regular_file(candidate, ec)) return LoadTaskSpec(candidate.string());
-  const auto& known = KnownTasks();
-  if (std::find(known.begin(), known.end(), name_or_path) != known.end()) {
-    TaskSpec task = DefaultPourTask();
-    task.name = name_or_path;
-    return task;
-  }
+  if (name_or_path == "pour") return DefaultPourTask();
   std::string list;
-  for (const auto& t : known) list += (list.empty() ? "" : ", ") + t;
-  ThrowInputError("", "--task", "'" + name_or_path + "' is neither a task file nor a task (" + list + ")");
+  for (const auto& t : KnownTasks()) list += (list.empty() ? "" : ", ") + t;
+  ThrowInputError("", "--task", "'" + name_or_path + "' is neither a task file nor a task of " + tasks_dir +
+                                    " (" + list + ")");
 }
 
 CatalogueEntry DescribeObject(const ObjectModel& model) {

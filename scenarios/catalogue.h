@@ -20,8 +20,7 @@ std::vector<std::string> ListObjectFiles(const std::string& objects_dir);
 std::string ResolveObjectFile(const std::string& name_or_path, const std::string& objects_dir);
 
 /// A task set-up: an existing file is read (LoadTaskSpec); a name reads
-/// `tasks_dir/<name>.yaml` when it exists; otherwise a known task name (pour, shake, handover)
-/// gives DefaultPourTask() renamed, which places the object and the gripper the same way.
+/// `tasks_dir/<name>.yaml` when it exists; otherwise "pour" gives DefaultPourTask().
 /// @throws InputError for anything else.
 TaskSpec ResolveTask(const std::string& name_or_path, const std::string& tasks_dir);
 

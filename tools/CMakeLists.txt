@@ -5,6 +5,10 @@ add_executable(sagat
   dmp_command.cc
   rollout_command.cc
   demo_command.cc
-  task_command.cc)
+  objects_command.cc
+  candidates_command.cc
+  show_command.cc)
 target_link_libraries(sagat PRIVATE sagat::rendering sagat::common sagat::dmp sagat::scenarios CLI11::CLI11 spdlog::spdlog)
 sagat_set_warnings(sagat)
+# where `sagat objects`, `candidates` and `show` find the shipped catalogue and tasks
+target_compile_definitions(sagat PRIVATE SAGAT_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")

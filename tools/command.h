@@ -21,6 +21,8 @@ void AddRenderCommand(CLI::App* app);
 void AddDmpCommand(CLI::App* app);
 void AddRolloutCommand(CLI::App* app);
 void AddDemoCommand(CLI::App* app);
-void AddTaskCommand(CLI::App* app);
+void AddObjectsCommand(CLI::App* app);
+void AddCandidatesCommand(CLI::App* app);
+void AddShowCommand(CLI::App* app);
 
 }  // namespace sagat::tools

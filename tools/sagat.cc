@@ -24,7 +24,9 @@ int main(int argc, char** argv) {
   sagat::tools::AddDmpCommand(&app);
   sagat::tools::AddRolloutCommand(&app);
   sagat::tools::AddDemoCommand(&app);
-  sagat::tools::AddTaskCommand(&app);
+  sagat::tools::AddObjectsCommand(&app);
+  sagat::tools::AddCandidatesCommand(&app);
+  sagat::tools::AddShowCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,75 @@
+// `sagat objects`: the object catalogue with its parts, action regions and G* per task.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "scenarios/catalogue.h"
+#include "scenarios/object.h"
+#include "tools/catalogue_paths.h"
+#include "tools/command.h"
+
+namespace sagat::tools {
+namespace {
+
+struct ObjectsArgs {
+  std::string dir;
+  bool markdown = false;
+  bool regions = true;
+};
+
+std::string Join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+void Run(const ObjectsArgs& a) {
+  const std::string dir = a.dir.empty() ? ScenariosDir() + "/objects" : a.dir;
+  const std::vector<std::string> files = scenarios::ListObjectFiles(dir);
+  if (a.markdown) {
+    std::printf("| object | shape | mass (g) | cavity (ml) | parts | action region (pour / shake / handover) |\n");
+    std::printf("|---|---|---|---|---|---|\n");
+  } else {
+    std::printf("sagat objects: %zu in %s\n", files.size(), dir.c_str());
+    std::printf("  %-16s %-32s %9s %12s  %s\n", "name", "shape", "mass (g)", "cavity (ml)", "parts");
+  }
+  for (const std::string& file : files) {
+    const auto model = scenarios::LoadObject(file);
+    const scenarios::CatalogueEntry e = scenarios::DescribeObject(*model);
+    const scenarios::ObjectSpec& s = model->spec;
+    auto region = [&](const std::string& task) {
+      const auto it = s.action_region.find(task);
+      return it == s.action_region.end() ? std::string("-") : it->second;
+    };
+    if (a.markdown) {
+      std::printf("| `%s` | %s | %.0f | %.0f | %s | %s / %s / %s |\n", e.name.c_str(), e.shape.c_str(),
+                  1e3 * e.mass, 1e6 * e.cavity_volume, Join(e.parts).c_str(), region("pour").c_str(),
+                  region("shake").c_str(), region("handover").c_str());
+      continue;
+    }
+    std::printf("  %-16s %-32s %9.0f %12.0f  %s%s\n", e.name.c_str(), e.shape.c_str(), 1e3 * e.mass,
+                1e6 * e.cavity_volume, Join(e.parts).c_str(), s.parts_derived ? " (derived)" : "");
+    if (!a.regions) continue;
+    for (const std::string& task : scenarios::KnownTasks()) {
+      const auto g = s.grasp_region.find(task);
+      std::printf("      %-9s action region %-8s G* %s\n", task.c_str(), region(task).c_str(),
+                  g == s.grasp_region.end() ? "-" : scenarios::FormatBox(g->second).c_str());
+    }
+  }
+}
+
+}  // namespace
+
+void AddObjectsCommand(CLI::App* app) {
+  auto args = std::make_shared<ObjectsArgs>();
+  CLI::App* cmd = app->add_subcommand(
+      "objects", "List the object catalogue: shape, mass, cavity volume, parts, action region and G* per task");
+  cmd->add_option("--dir", args->dir, "object folder (default: the shipped scenarios/objects)")->check(CLI::ExistingDirectory);
+  cmd->add_flag("--markdown", args->markdown, "print one Markdown table (as in the README)");
+  cmd->add_flag("!--no-regions", args->regions, "leave out the per-task lines");
+  cmd->callback([args] { Run(*args); });
+}
+
+}  // namespace sagat::tools

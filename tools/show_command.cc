@@ -1,0 +1,195 @@
+// `sagat show`: a picture of an object on the table with its parts coloured, the task's G*
+// box and grasp candidates as small gripper glyphs (those inside G* highlighted).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "common/error.h"
+#include "rendering/camera.h"
+#include "rendering/media.h"
+#include "rendering/renderer.h"
+#include "rendering/shapes.h"
+#include "scenarios/candidates.h"
+#include "scenarios/catalogue.h"
+#include "scenarios/object.h"
+#include "scenarios/task.h"
+#include "tools/catalogue_paths.h"
+#include "tools/command.h"
+
+namespace sagat::tools {
+namespace {
+
+struct ShowArgs {
+  std::string object, task = "pour", candidates, format = "sagat", out;
+  int max_draw = 60;
+  int width = 480, height = 360;
+};
+
+// part colours, in the order of the object's parts; the body keeps the object's colour
+const Eigen::Vector3f kPartColors[] = {{0.95f, 0.55f, 0.1f}, {0.2f, 0.75f, 0.3f}, {0.85f, 0.2f, 0.6f},
+                                       {0.2f, 0.7f, 0.85f},  {0.9f, 0.85f, 0.2f}, {0.55f, 0.35f, 0.85f}};
+
+rendering::MeshInstance Instance(rendering::Renderer* r, const TriangleMesh& mesh, const Pose& X_WM,
+                                 const Eigen::Vector3f& color) {
+  rendering::MeshInstance m;
+  m.mesh = r->AddMesh(mesh);
+  m.X_WM = X_WM;
+  m.color = color;
+  return m;
+}
+
+// A bar from a to b (world), square cross-section `thickness`.
+rendering::MeshInstance Bar(rendering::Renderer* r, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                            double thickness, const Eigen::Vector3f& color) {
+  const Eigen::Vector3d d = b - a;
+  Pose X = Pose::Identity();
+  X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), d.normalized()).toRotationMatrix();
+  X.translation() = 0.5 * (a + b);
+  return Instance(r, rendering::MakeBoxMesh(Eigen::Vector3d(std::max(d.norm(), 1e-4), thickness, thickness)), X, color);
+}
+
+void Run(const ShowArgs& a) {
+  const std::string root = ScenariosDir();
+  const auto object = scenarios::LoadObject(scenarios::ResolveObjectFile(a.object, root + "/objects"));
+  const scenarios::TaskSpec task = scenarios::ResolveTask(a.task, root + "/tasks");
+  const scenarios::ObjectSpec& spec = object->spec;
+  const scenarios::OrientedBox& region = spec.GraspRegion(task.name);
+  std::vector<scenarios::GraspCandidate> candidates;
+  if (!a.candidates.empty()) {
+    candidates = scenarios::ReadCandidates(a.candidates, scenarios::ParseCandidateFormat(a.format)).candidates;
+  }
+  const auto baseline = scenarios::FindBaseline(candidates, region);
+  rendering::Renderer renderer;
+  rendering::SceneSnapshot scene;
+  // the table
+  {
+    Pose X = Pose::Identity();
+    X.translation() << task.table.center, -0.5 * task.table.thickness;
+    scene.meshes.push_back(Instance(&renderer, rendering::MakeBoxMesh(Eigen::Vector3d(
+        2 * task.table.half_size.x(), 2 * task.table.half_size.y(), task.table.thickness)), X, {0.55f, 0.42f, 0.3f}));
+  }
+  // the object, each triangle coloured by the smallest part that holds it
+  std::vector<size_t> order(spec.parts.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) {
+    return spec.parts[x].CalcVolume() < spec.parts[y].CalcVolume();
+  });
+  std::vector<TriangleMesh> pieces(spec.parts.size() + 1);
+  for (const TriangleMesh& mesh : object->geometry.visual) {
+    std::vector<TriangleMesh> split(pieces.size());
+    for (auto& s : split) s.vertices = mesh.vertices;
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+      const Eigen::Vector3d c = (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3;
+      size_t slot = spec.parts.size();
+      for (size_t i : order) {
+        if (spec.parts[i].Contains(c, 1.5e-3)) {
+          slot = i;
+          break;
+        }
+      }
+      split[slot].triangles.push_back(t);
+    }
+    for (size_t i = 0; i < split.size(); ++i) {
+      if (!split[i].empty()) pieces[i].Append(split[i]);
+    }
+  }
+  const Eigen::Vector3f base_color = spec.color.cast<float>();
+  std::printf("sagat show: %s on the table, task %s\n", spec.name.c_str(), task.name.c_str());
+  int color_index = 0;
+  for (size_t i = 0; i < pieces.size(); ++i) {
+    const bool is_body = i == spec.parts.size() || spec.parts[i].name == "body" || spec.parts[i].name == "bowl";
+    const Eigen::Vector3f color = is_body ? base_color : kPartColors[color_index++ % 6];
+    if (i < spec.parts.size()) {
+      std::printf("  part %-9s %5zu triangles, colour (%.2f, %.2f, %.2f)\n", spec.parts[i].name.c_str(),
+                  pieces[i].triangles.size(), color.x(), color.y(), color.z());
+    }
+    if (!pieces[i].empty()) scene.meshes.push_back(Instance(&renderer, pieces[i], task.X_WO, color));
+  }
+  // G*: the box's twelve edges
+  const Pose X_WB = task.X_WO * region.X_OB;
+  const Eigen::Vector3d& h = region.half_size;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int k = 0; k < 4; ++k) {
+      Eigen::Vector3d p = h;
+      p[(axis + 1) % 3] *= (k & 1) ? 1 : -1;
+      p[(axis + 2) % 3] *= (k & 2) ? 1 : -1;
+      Eigen::Vector3d q = p;
+      p[axis] = -h[axis];
+      q[axis] = h[axis];
+      scene.meshes.push_back(Bar(&renderer, X_WB * p, X_WB * q, 0.0015, {0.1f, 0.9f, 0.2f}));
+    }
+  }
+  // candidates, best first: two fingers, a cross bar, a stem
+  std::vector<size_t> drawn(candidates.size());
+  for (size_t i = 0; i < drawn.size(); ++i) drawn[i] = i;
+  std::stable_sort(drawn.begin(), drawn.end(), [&](size_t x, size_t y) { return candidates[x].score > candidates[y].score; });
+  if (static_cast<int>(drawn.size()) > a.max_draw) drawn.resize(a.max_draw);
+  if (baseline && std::find(drawn.begin(), drawn.end(), *baseline) == drawn.end()) drawn.push_back(*baseline);
+  int in_region_drawn = 0;
+  for (size_t i : drawn) {
+    const scenarios::GraspCandidate& c = candidates[i];
+    const bool inside = scenarios::InGraspRegion(region, c);
+    in_region_drawn += inside ? 1 : 0;
+    const Eigen::Vector3f color = baseline && i == *baseline ? Eigen::Vector3f(1.0f, 0.1f, 0.1f)
+                                  : inside                   ? Eigen::Vector3f(0.2f, 1.0f, 0.3f)
+                                                             : Eigen::Vector3f(0.55f, 0.55f, 0.6f);
+    const Pose X_WG = task.X_WO * c.X_OG;
+    const double w = 0.5 * (c.width > 0 ? c.width : task.gripper.max_opening);
+    const double t = baseline && i == *baseline ? 0.004 : 0.0025;
+    auto at = [&](double y, double z) { return Eigen::Vector3d(X_WG * Eigen::Vector3d(0, y, z)); };
+    scene.meshes.push_back(Bar(&renderer, at(w, 0.01), at(w, -0.02), t, color));
+    scene.meshes.push_back(Bar(&renderer, at(-w, 0.01), at(-w, -0.02), t, color));
+    scene.meshes.push_back(Bar(&renderer, at(-w, -0.02), at(w, -0.02), t, color));
+    scene.meshes.push_back(Bar(&renderer, at(0, -0.02), at(0, -0.045), t, color));
+  }
+  // two cameras framing the object and G*: oblique from the robot's side, and from above
+  Eigen::AlignedBox3d bounds;
+  for (const TriangleMesh& m : object->geometry.visual) {
+    for (const Eigen::Vector3d& v : m.vertices) bounds.extend(task.X_WO * v);
+  }
+  for (int k = 0; k < 8; ++k) {
+    bounds.extend(X_WB * Eigen::Vector3d((k & 1) ? h.x() : -h.x(), (k & 2) ? h.y() : -h.y(), (k & 4) ? h.z() : -h.z()));
+  }
+  const Eigen::Vector3d center = bounds.center();
+  const double radius = 0.5 * bounds.sizes().norm() + 0.03;
+  const double distance = 1.1 * radius / std::sin(0.5 * 2 * std::atan(0.5 * a.height / (525.0 * a.height / 480)));
+  const Eigen::Vector3d oblique = Eigen::Vector3d(-0.6, -0.5, 0.62).normalized();
+  rendering::RenderedFrame frame;
+  std::vector<rendering::RgbImage> panels;
+  const rendering::Camera side = rendering::MakeKinectCamera(a.width, a.height, rendering::LookAt(center + distance * oblique, center));
+  renderer.Render(side, scene, &frame);
+  panels.push_back(frame.rgb);
+  const rendering::Camera top = rendering::MakeKinectCamera(
+      a.width, a.height, rendering::LookAt(center + Eigen::Vector3d(0, 0, distance), center, Eigen::Vector3d::UnitX()));
+  renderer.Render(top, scene, &frame);
+  panels.push_back(frame.rgb);
+  rendering::WritePng(a.out, rendering::ConcatenateHorizontally(panels));
+  std::printf("  G*             %s (green wire box)\n", scenarios::FormatBox(region).c_str());
+  std::printf("  candidates     %zu read, %zu drawn (%d inside G*, green; others grey)\n", candidates.size(), drawn.size(),
+              in_region_drawn);
+  if (baseline) std::printf("  baseline       %s (red)\n", candidates[*baseline].id.c_str());
+  std::printf("  picture        %s (%d x %d: oblique view from the robot's side | top view)\n", a.out.c_str(),
+              2 * a.width + 4, a.height);
+}
+
+}  // namespace
+
+void AddShowCommand(CLI::App* app) {
+  auto args = std::make_shared<ShowArgs>();
+  CLI::App* cmd = app->add_subcommand(
+      "show", "Draw an object on the table with its parts, the task's G* and grasp candidates (PNG)");
+  cmd->add_option("--object", args->object, "object: a catalogue name or an object file")->required();
+  cmd->add_option("--task", args->task, "task: pour, shake, handover, or a task file")->capture_default_str();
+  cmd->add_option("--candidates", args->candidates, "candidate file to draw")->check(CLI::ExistingFile);
+  cmd->add_option("--format", args->format, "format of --candidates: sagat, contact_graspnet, gpd")->capture_default_str();
+  cmd->add_option("--max-draw", args->max_draw, "draw at most this many candidates (best scores first)")->capture_default_str();
+  cmd->add_option("--out", args->out, "picture to write (PNG)")->required();
+  cmd->callback([args] { Run(*args); });
+}
+
+}  // namespace sagat::tools
