@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "assessment/library.h"
@@ -37,6 +38,9 @@ struct LabelledReplay {
 
 /// What BuildTaskAffordance needs besides the replays. Value type.
 struct LearningInputs {
+  LearningInputs(std::string task_name, dmp::DmpPolicy task_policy)
+      : task(std::move(task_name)), policy(std::move(task_policy)) {}
+
   std::string task;
   dmp::DmpPolicy policy;
   OutcomeParams outcome_params;

@@ -30,12 +30,17 @@ double Finite(double v, const std::string& field) {
   return v;
 }
 
+// A pose as "position" [x, y, z] and "rotation" [9, row-major]: the matrix itself, so that a
+// loaded pose is bit-identical (a quaternion would not convert back exactly).
 json PoseJson(const Pose& X, const std::string& field) {
-  const Vector7d v = PoseToXyzQxyzw(X);
   json j;
-  j["position"] = {Finite(v[0], field), Finite(v[1], field), Finite(v[2], field)};
-  j["orientation"] = {Finite(v[3], field), Finite(v[4], field), Finite(v[5], field),
-                      Finite(v[6], field)};
+  const Eigen::Vector3d p = X.translation();
+  j["position"] = {Finite(p.x(), field), Finite(p.y(), field), Finite(p.z(), field)};
+  json r = json::array();
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 3; ++col) r.push_back(Finite(X.linear()(row, col), field));
+  }
+  j["rotation"] = r;
   return j;
 }
 
@@ -85,7 +90,7 @@ json CameraJson(const rendering::Camera& c, const std::string& field) {
          {"far", Finite(c.far, field)}};
   const json pose = PoseJson(c.X_WC, field);
   j["position"] = pose["position"];
-  j["orientation"] = pose["orientation"];
+  j["rotation"] = pose["rotation"];
   return j;
 }
 
@@ -257,14 +262,19 @@ class Reader {
 
   Pose ReadPose(const json& parent, const std::string& parent_name) const {
     const Eigen::VectorXd p = Vector(parent, parent_name, "position", 3);
-    const Eigen::VectorXd q = Vector(parent, parent_name, "orientation", 4);
-    Vector7d v;
-    v << p, q;
-    try {
-      return PoseFromXyzQxyzw(v, "orientation");
-    } catch (const InputError& e) {
-      Fail(Join(parent_name, "orientation"), e.what());
+    const Eigen::VectorXd r = Vector(parent, parent_name, "rotation", 9);
+    Pose X = Pose::Identity();
+    X.translation() = p;
+    for (int row = 0; row < 3; ++row) {
+      for (int col = 0; col < 3; ++col) X.linear()(row, col) = r[3 * row + col];
     }
+    // a rotation: orthonormal with determinant +1 (to rounding)
+    const Eigen::Matrix3d R = X.linear();
+    if ((R * R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-9 ||
+        R.determinant() < 0) {
+      Fail(Join(parent_name, "rotation"), "is not a rotation matrix");
+    }
+    return X;
   }
 
   const std::string& file() const { return file_; }

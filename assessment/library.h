@@ -16,20 +16,22 @@
 ///                        "min_divergence"},
 ///         "successes": [{"grasp_id", "seed", "distribution": [n], "state_dimension",
 ///                        "states": [frames · d, row-major]}],           // A
-///         "ranked_grasps": [{"id", "position", "orientation", "confidence",
+///         "ranked_grasps": [{"id", "position", "rotation", "confidence",
 ///                            "success"}],                               // R, best first
-///         "training_region": {"position", "orientation", "half_size"},  // G* of the training
+///         "training_region": {"position", "rotation", "half_size"},     // G* of the training
 ///         "threshold": {"delta", "intercept", "slope", "log_c_mean", "log_c_scale", "l2",
 ///                       "youden_threshold", "youden_j", "auc", "num_success",
 ///                       "num_failure", "iterations"},                   // δ
 ///         "camera": {"width", "height", "fx", "fy", "cx", "cy", "near", "far",
-///                    "position", "orientation"},                       // X_WC, optical frame
+///                    "position", "rotation"},                          // X_WC, optical frame
 ///         "training_object": {"name", "file"},
 ///         "replays": [{"grasp_id", "seed", "success", "confidence", "status"}],
 ///         "provenance": {"demo_file", "demo_checksum", "seeds": [...], "generator",
 ///                        "notes"}}}}}
 ///
-/// Poses are position [x, y, z] (m) and orientation [qx, qy, qz, qw] (ROS order). Numbers are
+/// Poses are "position" [x, y, z] (m) and "rotation", the 3 × 3 rotation matrix row-major: the
+/// matrix rather than a quaternion because a quaternion does not convert back to the same
+/// matrix bit for bit (the policy keeps its own quaternions, dmp/policy_io.h). Numbers are
 /// written by nlohmann::json in the shortest form that reads back to the same double, so a
 /// loaded library is bit-identical to the saved one; seeds are unsigned 64-bit integers. There
 /// is no date in the file: the same inputs give the same bytes.

@@ -1,0 +1,117 @@
+#include "assessment/transfer.h"
+
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "tests/assessment/test_outcomes.h"
+
+namespace sagat::assessment {
+namespace {
+
+using testing::MakeEntry;
+using testing::PourTrack;
+
+scenarios::GraspCandidate Candidate(const std::string& id) {
+  scenarios::GraspCandidate c;
+  c.id = id;
+  return c;
+}
+
+// A crafted forward simulation: each candidate id maps to a pour track; counts its calls.
+struct CraftedSimulator {
+  std::map<std::string, std::pair<double, double>> tracks;  // id → (shift, tilt)
+  std::vector<std::string> calls;
+
+  ForwardSimulator Callback(const OutcomeParams& params) {
+    return [this, params](const scenarios::GraspCandidate& c) {
+      calls.push_back(c.id);
+      const auto it = tracks.find(c.id);
+      if (it == tracks.end()) return Outcome{};  // e.g. a rollout with no task frame
+      return CalcOutcome(PourTrack(it->second.first, it->second.second), params);
+    };
+  }
+};
+
+const std::vector<scenarios::GraspCandidate> kOrdered = {Candidate("spill"), Candidate("good"),
+                                                         Candidate("better"), Candidate("lost")};
+
+CraftedSimulator Simulator() {
+  CraftedSimulator s;
+  s.tracks = {{"spill", {-80, -1.4}}, {"good", {75, 1.1}}, {"better", {66, 1.05}}};
+  return s;
+}
+
+TEST(OneShotTransfer, StopsAtTheFirstAcceptedCandidate) {
+  const TaskAffordance entry = MakeEntry();
+  CraftedSimulator sim = Simulator();
+  const double c_good = ScoreOutcome(entry, sim.Callback(entry.outcome_params)(Candidate("good"))).confidence;
+  const double c_spill = ScoreOutcome(entry, sim.Callback(entry.outcome_params)(Candidate("spill"))).confidence;
+  ASSERT_GT(c_good, c_spill);
+  sim.calls.clear();
+  const double delta = 0.5 * (c_good + c_spill);
+  const TransferResult r = RunOneShotTransfer(kOrdered, sim.Callback(entry.outcome_params), entry, delta);
+  ASSERT_TRUE(r.found);
+  EXPECT_EQ(r.choice().grasp.id, "good");
+  EXPECT_EQ(r.num_rollouts, 2);
+  EXPECT_EQ(sim.calls, (std::vector<std::string>{"spill", "good"}));
+  ASSERT_EQ(r.evaluated.size(), 2u);
+  EXPECT_FALSE(r.evaluated[0].accepted);
+  EXPECT_EQ(r.evaluated[0].confidence.kl.size(), entry.successes.size());
+  EXPECT_EQ(r.choice().confidence.confidence, c_good);
+  EXPECT_EQ(r.delta, delta);
+}
+
+TEST(OneShotTransfer, ReturnsNoneWhenNoCandidatePasses) {
+  const TaskAffordance entry = MakeEntry();
+  CraftedSimulator sim = Simulator();
+  const TransferResult r = RunOneShotTransfer(kOrdered, sim.Callback(entry.outcome_params), entry, 1e12);
+  EXPECT_FALSE(r.found);
+  EXPECT_EQ(r.chosen, -1);
+  EXPECT_EQ(r.num_rollouts, 4);
+  EXPECT_EQ(r.evaluated.size(), 4u);
+  EXPECT_EQ(r.evaluated[3].confidence.confidence, 0.0);  // "lost" had no outcome
+  const TransferResult empty = RunOneShotTransfer({}, sim.Callback(entry.outcome_params), entry, 1.0);
+  EXPECT_FALSE(empty.found);
+  EXPECT_EQ(empty.num_rollouts, 0);
+}
+
+TEST(ExhaustiveTransfer, SimulatesEveryCandidateAndTakesTheArgMax) {
+  const TaskAffordance entry = MakeEntry();
+  CraftedSimulator sim = Simulator();
+  const TransferResult r = RunExhaustiveTransfer(kOrdered, sim.Callback(entry.outcome_params), entry, 0.0);
+  ASSERT_TRUE(r.found);
+  EXPECT_EQ(r.num_rollouts, 4);
+  EXPECT_EQ(sim.calls.size(), 4u);
+  EXPECT_EQ(r.choice().grasp.id, "better");
+  for (const CandidateAssessment& a : r.evaluated)
+    EXPECT_LE(a.confidence.confidence, r.choice().confidence.confidence);
+  EXPECT_FALSE(r.evaluated[3].accepted);  // C = 0 never passes δ = 0
+}
+
+TEST(SelectBest, BreaksTiesByOrderAndRespectsDelta) {
+  std::vector<CandidateAssessment> a(3);
+  for (int i = 0; i < 3; ++i) {
+    a[i].order = i;
+    a[i].grasp.id = "c" + std::to_string(i);
+  }
+  a[0].confidence.confidence = 2.0;
+  a[1].confidence.confidence = 5.0;
+  a[2].confidence.confidence = 5.0;
+  const TransferResult r = SelectBest(a, 1.0);
+  EXPECT_EQ(r.choice().grasp.id, "c1");
+  EXPECT_TRUE(r.evaluated[0].accepted);
+  EXPECT_FALSE(SelectBest(a, 5.0).found);  // C > δ is strict
+}
+
+TEST(Transfer, AnOutcomeOfOtherParametersOrNoSimulatorIsAnInputError) {
+  const TaskAffordance entry = MakeEntry();
+  OutcomeParams other;
+  other.kind = OutcomeKind::kOccupancy;
+  EXPECT_THROW(ScoreOutcome(entry, CalcOutcome(PourTrack(60, 1.0), other)), InputError);
+  EXPECT_THROW(RunOneShotTransfer(kOrdered, ForwardSimulator{}, entry, 1.0), InputError);
+}
+
+}  // namespace
+}  // namespace sagat::assessment
