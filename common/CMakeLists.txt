@@ -1,6 +1,7 @@
 sagat_add_module(common
   SOURCES
     atomic_file.cc
+    checksum.cc
     error.cc
     mesh.cc
     pose.cc

@@ -1,0 +1,38 @@
+#pragma once
+/// @file
+/// The same pool past one machine: under `mpirun -np K`, rank 0 hands out items one at a time
+/// (a dynamic queue) and writes every result; ranks 1…K−1 each run one Worker. The results
+/// are those of a single-process run (each depends on its item only).
+
+#include <functional>
+
+#include "batch/pool.h"
+
+namespace sagat::batch {
+
+/// True when this process was started by mpirun with more than one rank.
+bool LaunchedUnderMpi();
+
+/// Initialises MPI for the lifetime of the object (only when LaunchedUnderMpi()).
+class MpiSession {
+ public:
+  MpiSession(int* argc, char*** argv);
+  ~MpiSession();
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+  bool active() const { return active_; }
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+
+ private:
+  bool active_ = false;
+  int rank_ = 0, size_ = 1;
+};
+
+/// Runs the items over the ranks of an active session. `on_result` runs on rank 0 only.
+/// @pre session.active() and session.size() ≥ 2.
+PoolSummary RunMpiPool(const MpiSession& session, const std::vector<WorkItem>& items,
+                       const WorkerFactory& make_worker,
+                       const std::function<void(ItemResult)>& on_result);
+
+}  // namespace sagat::batch
