@@ -14,7 +14,7 @@ packages=(
   cmake ninja-build g++ pkg-config git
   libeigen3-dev libbullet-dev libsundials-dev libosmesa6-dev libopencv-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libtbb-dev libspdlog-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin
+  libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin libssl-dev
   libmujoco-samples
 )
 
