@@ -143,6 +143,60 @@ bool Overlaps(const Pose& X_A, const Eigen::Vector3d& half_a, const Box& other, 
   return lo < hi;
 }
 
+// Entry and exit of a ray through a box (slab method), t along the ray.
+bool RayBox(const Eigen::Vector3d& p, const Eigen::Vector3d& d, const Box& b, double* t0, double* t1) {
+  const Eigen::Vector3d q = b.X.inverse() * p;
+  const Eigen::Vector3d v = b.X.linear().transpose() * d;
+  double lo = -kInf, hi = kInf;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(v[k]) < 1e-12) {
+      if (std::abs(q[k]) > b.half[k]) return false;
+      continue;
+    }
+    double a = (-b.half[k] - q[k]) / v[k], c = (b.half[k] - q[k]) / v[k];
+    if (a > c) std::swap(a, c);
+    lo = std::max(lo, a);
+    hi = std::min(hi, c);
+  }
+  *t0 = lo;
+  *t1 = hi;
+  return lo < hi;
+}
+
+
+// Where a ray from p along d first enters the union of boxes (t ≥ 0) and the outward normal of
+// the face it enters through; false if it enters none within t_max.
+bool FirstEntry(const std::vector<Box>& boxes, const Eigen::Vector3d& p, const Eigen::Vector3d& d, double t_max,
+                double* t_hit, Eigen::Vector3d* normal) {
+  double best = kInf;
+  for (const Box& b : boxes) {
+    const Eigen::Vector3d q = b.X.inverse() * p;
+    const Eigen::Vector3d v = b.X.linear().transpose() * d;
+    double lo = -kInf, hi = kInf;
+    int axis = -1;
+    bool miss = false;
+    for (int k = 0; k < 3 && !miss; ++k) {
+      if (std::abs(v[k]) < 1e-12) {
+        miss = std::abs(q[k]) > b.half[k];
+        continue;
+      }
+      double e0 = (-b.half[k] - q[k]) / v[k], e1 = (b.half[k] - q[k]) / v[k];
+      if (e0 > e1) std::swap(e0, e1);
+      if (e0 > lo) {
+        lo = e0;
+        axis = k;
+      }
+      hi = std::min(hi, e1);
+    }
+    if (miss || !(lo < hi) || lo < 0 || lo > t_max || axis < 0 || lo >= best) continue;
+    best = lo;
+    // the entered face faces against the ray
+    *normal = b.X.linear().col(axis) * (v[axis] > 0 ? -1.0 : 1.0);
+  }
+  *t_hit = best;
+  return std::isfinite(best);
+}
+
 GraspEvaluation Evaluate(const std::vector<Box>& object_boxes, const Box& table, const ObjectModel& object,
                          const TaskSpec& task, const Pose& X_OG, double width, const CandidateOptions& options) {
   GraspEvaluation e;
@@ -209,12 +263,23 @@ GraspEvaluation Evaluate(const std::vector<Box>& object_boxes, const Box& table,
     e.check = CandidateCheck::kClosingBlocked;
     return e;
   }
-  // friction cones about the closing axis
+  // friction cones about the closing axis, at the pads' contacts and where the closing line
+  // from each pad's centre meets the surface (the classical antipodal test)
   const double mu = FrictionOf(task, options);
   const double cone = std::atan(mu);
   const double angle_plus = std::acos(std::clamp(e.n_O_contact[0].dot(y), -1.0, 1.0));
   const double angle_minus = std::acos(std::clamp(e.n_O_contact[1].dot(-y), -1.0, 1.0));
   e.cone_angle = std::max(angle_plus, angle_minus);
+  for (int side = 0; side < 2; ++side) {
+    const double sign = side == 0 ? 1.0 : -1.0;
+    double t_hit;
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    if (!FirstEntry(object_boxes, X_OG.translation() + sign * 0.5 * w * y, -sign * y, 0.5 * w, &t_hit, &n)) {
+      e.check = CandidateCheck::kNoOppositeContact;
+      return e;
+    }
+    e.cone_angle = std::max(e.cone_angle, std::acos(std::clamp(n.dot(sign * y), -1.0, 1.0)));
+  }
   // centre of mass to the closing line
   const Eigen::Vector3d r = object.mass.com_O - X_OG.translation();
   e.com_distance = (r - r.dot(y) * y).norm();
@@ -253,26 +318,6 @@ void Complete(const Eigen::Vector3d& n, Eigen::Vector3d* t1, Eigen::Vector3d* t2
   const Eigen::Vector3d a = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   *t1 = n.cross(a).normalized();
   *t2 = n.cross(*t1);
-}
-
-// Entry and exit of a ray through a box (slab method), t along the ray.
-bool RayBox(const Eigen::Vector3d& p, const Eigen::Vector3d& d, const Box& b, double* t0, double* t1) {
-  const Eigen::Vector3d q = b.X.inverse() * p;
-  const Eigen::Vector3d v = b.X.linear().transpose() * d;
-  double lo = -kInf, hi = kInf;
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(v[k]) < 1e-12) {
-      if (std::abs(q[k]) > b.half[k]) return false;
-      continue;
-    }
-    double a = (-b.half[k] - q[k]) / v[k], c = (b.half[k] - q[k]) / v[k];
-    if (a > c) std::swap(a, c);
-    lo = std::max(lo, a);
-    hi = std::min(hi, c);
-  }
-  *t0 = lo;
-  *t1 = hi;
-  return lo < hi;
 }
 
 }  // namespace

@@ -1,0 +1,336 @@
+#include "scenarios/candidates.h"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "scenarios/grasp.h"
+#include "scenarios/object.h"
+#include "scenarios/task.h"
+
+namespace sagat::scenarios {
+namespace {
+
+const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios/";
+const std::string kData = std::string(SAGAT_TEST_DATA_DIR) + "/scenarios/";
+
+std::string Write(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+struct Fixture {
+  std::shared_ptr<const ObjectModel> mug = LoadObject(kScenarios + "objects/blue_mug.yaml");
+  TaskSpec task = DefaultPourTask();
+};
+const Fixture& Shared() {
+  static const Fixture* f = new Fixture;
+  return *f;
+}
+
+bool InsideAnyBox(const ObjectModel& object, const Eigen::Vector3d& p_O) {
+  for (const physics::BoxPiece& b : object.geometry.collision) {
+    if (b.Contains(p_O)) return true;
+  }
+  return false;
+}
+
+// The outward normal of the face a march crossed from `outside` to `inside` (a point of some box).
+Eigen::Vector3d CrossedFaceNormal(const ObjectModel& object, const Eigen::Vector3d& outside, const Eigen::Vector3d& inside) {
+  for (const physics::BoxPiece& b : object.geometry.collision) {
+    if (!b.Contains(inside)) continue;
+    const Eigen::Vector3d q = b.X_OB.inverse() * outside;
+    int axis = 0;
+    double worst = -1;
+    for (int k = 0; k < 3; ++k) {
+      const double excess = std::abs(q[k]) - b.half_extents[k];
+      if (excess > worst) {
+        worst = excess;
+        axis = k;
+      }
+    }
+    return b.X_OB.linear().col(axis) * (q[axis] > 0 ? 1.0 : -1.0);
+  }
+  return Eigen::Vector3d::Zero();
+}
+
+// Points of a box on a grid (its corners included), in the box's parent frame.
+std::vector<Eigen::Vector3d> GridPoints(const Pose& X, const Eigen::Vector3d& half, int n) {
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      for (int k = 0; k < n; ++k) {
+        const Eigen::Vector3d u(2.0 * i / (n - 1) - 1, 2.0 * j / (n - 1) - 1, 2.0 * k / (n - 1) - 1);
+        points.push_back(X * Eigen::Vector3d(u.cwiseProduct(half)));
+      }
+    }
+  }
+  return points;
+}
+
+TEST(Candidates, SampledCandidatesAreAntipodalWithinTheConeAndCollisionFree) {
+  const Fixture& s = Shared();
+  CandidateOptions options;
+  options.num_candidates = 60;
+  SamplingReport report;
+  const auto candidates = SampleAntipodalCandidates(*s.mug, s.task, options, 11, &report);
+  ASSERT_EQ(candidates.size(), 60u);
+  EXPECT_EQ(report.accepted, 60);
+  const physics::GripperParams& g = s.task.gripper;
+  const double cone = std::atan(g.friction) + 2.0 * M_PI / 180;  // 2° for the marching step
+  const Eigen::Vector3d pad_half = 0.5 * g.pad_size;
+  const Eigen::Vector3d palm_half(pad_half.x() + 0.005, 0.5 * g.max_opening + g.pad_size.y() + 0.004, 0.01);
+  for (const GraspCandidate& c : candidates) {
+    SCOPED_TRACE(c.id);
+    EXPECT_GT(c.width, 0);
+    EXPECT_LE(c.width, g.max_opening + 1e-12);
+    EXPECT_GE(c.score, 0);
+    EXPECT_LE(c.score, 1);
+    const Eigen::Vector3d y = c.X_OG.linear().col(1);
+    // antipodal: march from each pad face along the closing line to the surface
+    for (const double side : {1.0, -1.0}) {
+      const Eigen::Vector3d start = c.X_OG.translation() + side * 0.5 * c.width * y;
+      ASSERT_FALSE(InsideAnyBox(*s.mug, start));
+      Eigen::Vector3d hit = start, before = start;
+      bool found = false;
+      for (double t = 0; t <= 0.5 * c.width + 1e-9; t += 2e-5) {
+        before = hit;
+        hit = start - side * t * y;
+        if (InsideAnyBox(*s.mug, hit)) {
+          found = true;
+          break;
+        }
+      }
+      ASSERT_TRUE(found) << "no surface on the closing line";
+      const Eigen::Vector3d n = CrossedFaceNormal(*s.mug, before, hit);
+      EXPECT_LE(std::acos(std::clamp(n.dot(side * y), -1.0, 1.0)), cone) << "normal outside the friction cone";
+    }
+    // collision-free: no point of the open pads or the palm inside the object or the table
+    for (const double side : {1.0, -1.0}) {
+      Pose X_OPad = c.X_OG;
+      X_OPad.translation() += side * (0.5 * c.width + pad_half.y()) * y;
+      for (const Eigen::Vector3d& p : GridPoints(X_OPad, pad_half, 6)) {
+        EXPECT_FALSE(InsideAnyBox(*s.mug, p)) << "pad in the object";
+        EXPECT_GT((s.task.X_WO * p).z(), 0) << "pad in the table";
+      }
+    }
+    Pose X_OPalm = c.X_OG;
+    X_OPalm.translation() += c.X_OG.linear() * Eigen::Vector3d(0, 0, -(pad_half.z() + 0.025));
+    for (const Eigen::Vector3d& p : GridPoints(X_OPalm, palm_half, 9)) {
+      EXPECT_FALSE(InsideAnyBox(*s.mug, p)) << "palm in the object";
+      EXPECT_GT((s.task.X_WO * p).z(), 0) << "palm in the table";
+    }
+  }
+}
+
+TEST(Candidates, SamplerIsDeterministicAndALargerCountOnlyAppends) {
+  const Fixture& s = Shared();
+  CandidateOptions options;
+  options.num_candidates = 20;
+  const auto a = SampleAntipodalCandidates(*s.mug, s.task, options, 5);
+  const auto b = SampleAntipodalCandidates(*s.mug, s.task, options, 5);
+  options.num_candidates = 40;
+  const auto more = SampleAntipodalCandidates(*s.mug, s.task, options, 5);
+  const auto other = SampleAntipodalCandidates(*s.mug, s.task, options, 6);
+  ASSERT_EQ(a.size(), 20u);
+  ASSERT_EQ(more.size(), 40u);
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].id, b[i].id);
+    EXPECT_EQ(a[i].X_OG.matrix(), b[i].X_OG.matrix());
+    EXPECT_EQ(a[i].width, b[i].width);
+    EXPECT_EQ(a[i].score, b[i].score);
+    EXPECT_EQ(a[i].id, more[i].id);
+    EXPECT_EQ(a[i].X_OG.matrix(), more[i].X_OG.matrix());
+  }
+  EXPECT_NE(a[0].X_OG.matrix(), other[0].X_OG.matrix());
+}
+
+TEST(Candidates, TheDemonstrationsHandlePinchPassesAndBadPosesAreRefused) {
+  const Fixture& s = Shared();
+  const GraspCandidate handle = LoadGraspFile(kScenarios + "grasps/blue_mug_handle.yaml");
+  const GraspEvaluation ok = EvaluateGrasp(*s.mug, s.task, handle.X_OG, handle.width);
+  EXPECT_EQ(ok.check, CandidateCheck::kOk) << CandidateCheckName(ok.check);
+  EXPECT_GT(ok.quality, 0);
+  EXPECT_LT(ok.cone_angle, 1e-6);  // flat pads on the handle's flat sides
+  // pads opened inside the wall
+  Pose in_wall = handle.X_OG;
+  in_wall.translation() = Eigen::Vector3d(0.038, 0, 0.05);
+  EXPECT_EQ(EvaluateGrasp(*s.mug, s.task, in_wall, 0.03).check, CandidateCheck::kPadsCollide);
+  // the same pinch lowered into the table
+  Pose low = handle.X_OG;
+  low.translation().z() = 0.005;
+  EXPECT_EQ(EvaluateGrasp(*s.mug, s.task, low, handle.width).check, CandidateCheck::kTableCollision);
+  // far from everything: nothing to close on
+  Pose away = handle.X_OG;
+  away.translation() = Eigen::Vector3d(0.3, 0.3, 0.2);
+  EXPECT_EQ(EvaluateGrasp(*s.mug, s.task, away, 0.04).check, CandidateCheck::kNoOppositeContact);
+  EXPECT_EQ(EvaluateGrasp(*s.mug, s.task, handle.X_OG, 0.2).check, CandidateCheck::kTooWide);
+}
+
+TEST(Candidates, SweepFindsTheExactFirstContact) {
+  // a unit box moving along +x towards another 3 m away: touches after 2 m, leaves after 4 m
+  Pose X_B = Pose::Identity();
+  X_B.translation().x() = 3;
+  Eigen::Vector3d normal;
+  const auto [lo, hi] = internal::SweepBoxes(Pose::Identity(), Eigen::Vector3d::Constant(0.5), Eigen::Vector3d::UnitX(),
+                                             X_B, Eigen::Vector3d::Constant(0.5), 0.0, &normal);
+  EXPECT_NEAR(lo, 2.0, 1e-12);
+  EXPECT_NEAR(hi, 4.0, 1e-12);
+  EXPECT_NEAR((normal - Eigen::Vector3d(-1, 0, 0)).norm(), 0, 1e-12);
+  // moving away never touches
+  const auto [lo2, hi2] = internal::SweepBoxes(Pose::Identity(), Eigen::Vector3d::Constant(0.5), -Eigen::Vector3d::UnitY(),
+                                               X_B, Eigen::Vector3d::Constant(0.5), 0.0, nullptr);
+  EXPECT_FALSE(lo2 < hi2);
+}
+
+GraspCandidate At(const std::string& id, const Eigen::Vector3d& p, double score) {
+  GraspCandidate c;
+  c.id = id;
+  c.X_OG.translation() = p;
+  c.score = score;
+  return c;
+}
+
+TEST(Candidates, PruningKeepsCentresInGStarAndTheBaselineIsTheBestInside) {
+  OrientedBox region;
+  region.X_OB = MakePose(Eigen::Vector3d(0.05, 0, 0.05), Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ())));
+  region.half_size = Eigen::Vector3d(0.02, 0.01, 0.03);
+  const std::vector<GraspCandidate> set = {
+      At("outside_best", Eigen::Vector3d(0, 0, 0.05), 0.99),
+      At("inside_low", Eigen::Vector3d(0.05, 0, 0.05), 0.2),
+      At("inside_high", Eigen::Vector3d(0.06, 0.01, 0.07), 0.7),   // along the box's turned x
+      At("inside_tie", Eigen::Vector3d(0.04, -0.01, 0.03), 0.7),
+      At("outside_corner", Eigen::Vector3d(0.065, -0.0, 0.05), 0.9),  // inside unturned, outside turned
+  };
+  const auto kept = PruneToRegion(set, region);
+  ASSERT_EQ(kept.size(), 3u);
+  EXPECT_EQ(kept[0].id, "inside_low");
+  EXPECT_EQ(kept[1].id, "inside_high");
+  EXPECT_EQ(kept[2].id, "inside_tie");
+  const auto baseline = FindBaseline(set, region);
+  ASSERT_TRUE(baseline.has_value());
+  EXPECT_EQ(set[*baseline].id, "inside_high");  // the first of the tie
+  EXPECT_FALSE(FindBaseline({set[0]}, region).has_value());
+}
+
+TEST(Candidates, OurJsonRoundTripsBitForBit) {
+  const Fixture& s = Shared();
+  CandidateOptions options;
+  options.num_candidates = 8;
+  CandidateSet set;
+  set.object = "blue_mug";
+  set.task = "pour";
+  set.source = "sampler seed 3";
+  set.candidates = SampleAntipodalCandidates(*s.mug, s.task, options, 3);
+  const std::string path = ::testing::TempDir() + "round_trip.json";
+  WriteCandidates(path, set, &s.mug->spec.GraspRegion("pour"));
+  const CandidateSet back = ReadCandidates(path, CandidateFormat::kSagat);
+  EXPECT_EQ(back.object, "blue_mug");
+  EXPECT_EQ(back.task, "pour");
+  ASSERT_EQ(back.candidates.size(), set.candidates.size());
+  for (size_t i = 0; i < set.candidates.size(); ++i) {
+    EXPECT_EQ(back.candidates[i].id, set.candidates[i].id);
+    EXPECT_TRUE(back.candidates[i].X_OG.isApprox(set.candidates[i].X_OG, 1e-12));
+    EXPECT_EQ(back.candidates[i].width, set.candidates[i].width);
+    EXPECT_EQ(back.candidates[i].score, set.candidates[i].score);
+  }
+}
+
+TEST(Candidates, ContactGraspNetPosesMapToOurFrameWithTheToolOffset) {
+  const CandidateSet set = ReadCandidates(kData + "contact_graspnet_two.txt", CandidateFormat::kContactGraspNet);
+  ASSERT_EQ(set.candidates.size(), 2u);
+  const GraspCandidate& a = set.candidates[0];
+  EXPECT_EQ(a.id, "det3");  // named by line
+  EXPECT_DOUBLE_EQ(a.score, 0.9);
+  EXPECT_DOUBLE_EQ(a.width, 0.04);
+  // closing x_H → y_E, approach z_H → z_E, origin 0.1034 m ahead along the approach
+  EXPECT_TRUE(a.X_OG.linear().col(1).isApprox(Eigen::Vector3d::UnitX(), 1e-12));
+  EXPECT_TRUE(a.X_OG.linear().col(2).isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
+  EXPECT_TRUE(a.X_OG.linear().col(0).isApprox(-Eigen::Vector3d::UnitY(), 1e-12));
+  EXPECT_TRUE(a.X_OG.translation().isApprox(Eigen::Vector3d(0, 0, 0.1034), 1e-12));
+  const GraspCandidate& b = set.candidates[1];
+  EXPECT_TRUE(b.X_OG.linear().col(1).isApprox(Eigen::Vector3d::UnitY(), 1e-12));  // x_H turned to +y
+  // a detector frame and an explicit offset
+  DetectorImport import;
+  import.tool_offset = 0.02;
+  import.X_OD.translation() = Eigen::Vector3d(1, 0, 0);
+  import.id_prefix = "cgn";
+  const CandidateSet moved = ReadCandidates(kData + "contact_graspnet_two.txt", CandidateFormat::kContactGraspNet, import);
+  EXPECT_TRUE(moved.candidates[0].X_OG.translation().isApprox(Eigen::Vector3d(1, 0, 0.02), 1e-12));
+  EXPECT_EQ(moved.candidates[1].id, "cgn5");
+  // closing along y_H keeps the axes
+  import.closing_axis = 'y';
+  const CandidateSet y = ReadCandidates(kData + "contact_graspnet_two.txt", CandidateFormat::kContactGraspNet, import);
+  EXPECT_TRUE(y.candidates[0].X_OG.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-12));
+}
+
+TEST(Candidates, GpdHandsMapToOurFrame) {
+  const CandidateSet set = ReadCandidates(kData + "gpd_two.txt", CandidateFormat::kGpd);
+  ASSERT_EQ(set.candidates.size(), 2u);
+  const GraspCandidate& a = set.candidates[0];
+  EXPECT_TRUE(a.X_OG.linear().col(2).isApprox(Eigen::Vector3d::UnitX(), 1e-12));  // approach
+  EXPECT_TRUE(a.X_OG.linear().col(1).isApprox(Eigen::Vector3d::UnitY(), 1e-12));  // binormal closes
+  EXPECT_TRUE(a.X_OG.translation().isApprox(Eigen::Vector3d::Zero(), 1e-12));
+  EXPECT_DOUBLE_EQ(a.width, 0.05);
+  EXPECT_DOUBLE_EQ(a.score, 12.5);
+  const GraspCandidate& b = set.candidates[1];
+  EXPECT_TRUE(b.X_OG.linear().col(2).isApprox(-Eigen::Vector3d::UnitZ(), 1e-12));
+  EXPECT_TRUE(b.X_OG.translation().isApprox(Eigen::Vector3d(0.01, 0.02, 0.03), 1e-12));
+}
+
+TEST(Candidates, ReadersRejectMalformedFilesNamingFileFieldAndValue) {
+  struct Case {
+    std::string name, text;
+    CandidateFormat format;
+    std::vector<std::string> expected;
+  };
+  const std::string ok_item = R"({"id": "a", "pose": [0, 0, 0, 0, 0, 0, 1], "width": 0.04, "score": 0.5})";
+  const std::vector<Case> cases = {
+      {"syntax.json", "{\"format\": ", CandidateFormat::kSagat, {"syntax.json", "JSON syntax error"}},
+      {"tag.json", R"({"format": "other/2", "candidates": []})", CandidateFormat::kSagat, {"tag.json", "'format'", "other/2"}},
+      {"short_pose.json", R"({"format": "sagat.candidates/1", "candidates": [)" + ok_item + R"(, {"id": "b", "pose": [0, 0, 0, 0, 0, 1]}]})",
+       CandidateFormat::kSagat, {"short_pose.json", "candidates[1].pose", "[0,0,0,0,0,1]"}},
+      {"quat.json", R"({"format": "sagat.candidates/1", "candidates": [{"id": "b", "pose": [0, 0, 0, 0, 0, 0, 3]}]})",
+       CandidateFormat::kSagat, {"quat.json", "candidates[0].pose", "norm 3"}},
+      {"negative.json", R"({"format": "sagat.candidates/1", "candidates": [{"id": "b", "pose": [0, 0, 0, 0, 0, 0, 1], "width": -0.01}]})",
+       CandidateFormat::kSagat, {"negative.json", "candidates[0].width", "-0.01"}},
+      {"unknown.json", R"({"format": "sagat.candidates/1", "candidates": [{"id": "b", "pose": [0, 0, 0, 0, 0, 0, 1], "widht": 0.01}]})",
+       CandidateFormat::kSagat, {"unknown.json", "candidates[0].widht", "unknown field"}},
+      {"missing_id.json", R"({"format": "sagat.candidates/1", "candidates": [{"pose": [0, 0, 0, 0, 0, 0, 1]}]})",
+       CandidateFormat::kSagat, {"missing_id.json", "candidates[0].id"}},
+      {"count.txt", "# ok\n1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 0.9 0.04\n1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 0.9\n",
+       CandidateFormat::kContactGraspNet, {"count.txt", "line 3", "expected 18 numbers, got 17"}},
+      {"word.txt", "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 high 0.04\n", CandidateFormat::kContactGraspNet,
+       {"word.txt", "line 1", "'high'"}},
+      {"skew.txt", "1 0.2 0 0 0 1 0 0 0 0 1 0 0 0 0 1 0.9 0.04\n", CandidateFormat::kContactGraspNet,
+       {"skew.txt", "line 1", "not orthonormal"}},
+      {"row.txt", "1 0 0 0 0 1 0 0 0 0 1 0 0 0 1 1 0.9 0.04\n", CandidateFormat::kContactGraspNet,
+       {"row.txt", "line 1", "last row"}},
+      {"left.txt", "0 0 0 1 0 0 0 1 0 0 0 -1 0.05 1\n", CandidateFormat::kGpd, {"left.txt", "line 1", "right-handed"}},
+      {"width.txt", "0 0 0 1 0 0 0 1 0 0 0 1 -0.05 1\n", CandidateFormat::kGpd, {"width.txt", "line 1", "width", "-0.05"}},
+  };
+  for (const Case& c : cases) {
+    const std::string path = Write(c.name, c.text);
+    const std::string e = ErrorOf([&] { ReadCandidates(path, c.format); });
+    for (const std::string& part : c.expected) EXPECT_NE(e.find(part), std::string::npos) << c.name << ": " << e;
+  }
+  EXPECT_NE(ErrorOf([] { ReadCandidates("/nonexistent/c.json", CandidateFormat::kSagat); }).find("cannot open"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] { ParseCandidateFormat("dexnet"); }).find("dexnet"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sagat::scenarios

@@ -1,0 +1,205 @@
+#include "scenarios/catalogue.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "common/trajectory.h"
+#include "scenarios/candidates.h"
+#include "scenarios/rollout.h"
+
+namespace sagat::scenarios {
+namespace {
+
+const std::string kObjects = std::string(SAGAT_SOURCE_DIR) + "/scenarios/objects";
+
+std::string Write(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::vector<std::string> CatalogueNames() {
+  std::vector<std::string> names;
+  for (const std::string& f : ListObjectFiles(kObjects)) names.push_back(std::filesystem::path(f).stem().string());
+  return names;
+}
+
+TEST(Catalogue, ShipsTheTrainingMugThePapersNovelObjectsAndMore) {
+  const std::vector<std::string> names = CatalogueNames();
+  for (const char* wanted : {"blue_mug", "travel_mug", "measuring_spoon", "glass", "ashtray", "bowl", "cup",
+                             "pitcher", "bottle", "wine_glass", "mujoco_mug"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), wanted), names.end()) << wanted;
+  }
+}
+
+class EveryObject : public ::testing::TestWithParam<std::string> {
+ protected:
+  std::shared_ptr<const ObjectModel> Load() const { return LoadObject(ResolveObjectFile(GetParam(), kObjects)); }
+};
+
+TEST_P(EveryObject, HasPositiveMassAndPositiveDefiniteInertia) {
+  const auto model = Load();
+  EXPECT_GT(model->mass.mass, 0.01);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(model->mass.inertia_O);
+  EXPECT_GT(eig.eigenvalues().minCoeff(), 0);
+  EXPECT_LT((model->mass.inertia_O - model->mass.inertia_O.transpose()).norm(), 1e-12);
+  // the triangle inequality of principal moments
+  const Eigen::Vector3d I = eig.eigenvalues();
+  EXPECT_LE(I.maxCoeff(), I.sum() - I.maxCoeff() + 1e-12);
+}
+
+TEST_P(EveryObject, NamesAnActionRegionPartAndAGStarForEveryTask) {
+  const auto model = Load();
+  const ObjectSpec& s = model->spec;
+  const Eigen::AlignedBox3d bounds = model->geometry.solid.CalcBounds();
+  for (const std::string& task : KnownTasks()) {
+    SCOPED_TRACE(task);
+    EXPECT_NO_THROW(s.ActionRegionPart(task));
+    const OrientedBox& g = s.GraspRegion(task);
+    EXPECT_TRUE((g.half_size.array() > 0).all());
+    // G* overlaps the object's bounds
+    EXPECT_TRUE(bounds.contains(g.X_OB.translation()) ||
+                Eigen::AlignedBox3d(g.X_OB.translation() - g.half_size, g.X_OB.translation() + g.half_size).intersects(bounds));
+  }
+  EXPECT_EQ(s.action_region.at("pour"), "opening");
+}
+
+// Points 3 mm deep in the cavity (less than a particle's 4 mm radius) are in no wall box:
+// the revolved walls are polygons of slanted boxes, which intrude up to ~1.5 mm into the
+// cavity's round boundary on steep flares (the bowl); particles spawn 4.6 mm from it.
+TEST_P(EveryObject, CavityPointsLieOutsideEveryWall) {
+  const auto model = Load();
+  const physics::Cavity& cavity = model->geometry.cavity;
+  ASSERT_FALSE(cavity.empty());
+  std::mt19937_64 rng(1);
+  const Eigen::AlignedBox3d& b = cavity.bounds();
+  std::uniform_real_distribution<double> u(0, 1);
+  int inside = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const Eigen::Vector3d p = b.min() + Eigen::Vector3d(u(rng), u(rng), u(rng)).cwiseProduct(b.sizes());
+    bool deep = cavity.Contains(p);
+    for (int k = 0; k < 3 && deep; ++k) {
+      deep = cavity.Contains(p + 3e-3 * Eigen::Vector3d::Unit(k)) && cavity.Contains(p - 3e-3 * Eigen::Vector3d::Unit(k));
+    }
+    if (!deep) continue;
+    ++inside;
+    for (const physics::BoxPiece& box : model->geometry.collision) {
+      ASSERT_FALSE(box.Contains(p)) << "cavity point in a wall box at " << p.transpose();
+    }
+  }
+  EXPECT_GT(inside, 100);
+}
+
+TEST_P(EveryObject, HasSampledCandidatesInsideGStarForEveryTask) {
+  const auto model = Load();
+  TaskSpec task = DefaultPourTask();
+  CandidateOptions options;
+  options.num_candidates = 40;
+  options.max_surface_points = 8000;  // the spoon is small: most of its surface points are refused
+  const auto candidates = SampleAntipodalCandidates(*model, task, options, 1);
+  ASSERT_FALSE(candidates.empty());
+  for (const std::string& name : KnownTasks()) {
+    EXPECT_TRUE(FindBaseline(candidates, model->spec.GraspRegion(name)).has_value()) << name;
+  }
+}
+
+// Every shipped container holds its liquid at rest for 10 s: RunRollout with the gripper far
+// away and no target. Small cavities get fewer particles (what fits in about half their volume
+// on the spawn lattice), at most 200 to keep the suite near a minute.
+TEST_P(EveryObject, HoldsItsLiquidAtRestFor10Seconds) {
+  const auto model = Load();
+  TaskSpec task = DefaultPourTask();
+  task.has_target = false;
+  const double cell = std::pow(2 * task.liquid.radius + 0.6e-3, 3);
+  task.particles = std::clamp(static_cast<int>(0.35 * model->geometry.cavity.CalcVolume() / cell), 6, 200);
+  task.settle_time = 10.0;
+  task.close_time = 0.01;
+  task.hold_time = 0;
+  GraspCandidate away;
+  away.X_OG.translation() = Eigen::Vector3d(0.5, 0.5, 0.3);
+  const PoseTrajectory still({0.0, 0.01}, {Pose::Identity(), Pose::Identity()});
+  const RolloutRecord r = RunRollout(*model, task, away, still, TrajectoryFrame::kRelative, 2);
+  EXPECT_EQ(r.num_particles, task.particles);
+  for (const RolloutFrame& f : r.frames) {
+    ASSERT_EQ(f.fates[static_cast<int>(physics::ParticleFate::kInSource)], r.num_particles) << "at t = " << f.t;
+  }
+  // the object itself stays put
+  EXPECT_LT((r.final_frame().X_WO.translation() - task.X_WO.translation()).norm(), 2e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, EveryObject, ::testing::ValuesIn(CatalogueNames()),
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+
+const char* kCup = "name: c\nshape: {type: cup, radius: 0.04, height: 0.09}\n";
+
+TEST(Catalogue, ObjectFilesWithBadPartsOrRegionsAreRejected) {
+  struct Case {
+    std::string name, text;
+    std::vector<std::string> expected;
+  };
+  const std::vector<Case> cases = {
+      {"ptype.yaml", std::string(kCup) + "parts: [{name: body, type: sphere, center: [0, 0, 0]}]\n",
+       {"ptype.yaml", "parts[0].type", "sphere"}},
+      {"phalf.yaml", std::string(kCup) + "parts: [{name: body, type: box, center: [0, 0, 0], half_size: [0.1, -1, 0.1]}]\n",
+       {"phalf.yaml", "parts[0].half_size", "-1"}},
+      {"pdup.yaml", std::string(kCup) + "parts: [{name: a, type: cylinder, center: [0, 0, 0], radius: 0.1, half_height: 0.1},"
+                                        " {name: a, type: cylinder, center: [0, 0, 0], radius: 0.1, half_height: 0.1}]\n",
+       {"pdup.yaml", "parts[1].name", "duplicate"}},
+      {"aregion.yaml", std::string(kCup) + "action_region: {pour: spout}\n", {"aregion.yaml", "action_region.pour", "'spout'", "body, opening"}},
+      {"atask.yaml", std::string(kCup) + "action_region: {stir: body}\n", {"atask.yaml", "action_region.stir", "unknown task"}},
+      {"gbox.yaml", std::string(kCup) + "grasp_region: {pour: {center: [0, 0, 0.05], half_size: [0.01, 0, 0.01]}}\n",
+       {"gbox.yaml", "grasp_region.pour.half_size"}},
+      {"gpart.yaml", std::string(kCup) + "grasp_region: {shake: {part: handle}}\n", {"gpart.yaml", "grasp_region.shake.part", "'handle'"}},
+      {"gquat.yaml", std::string(kCup) + "grasp_region: {pour: {center: [0, 0, 0], half_size: [1, 1, 1], orientation: [0, 0, 0, 5]}}\n",
+       {"gquat.yaml", "grasp_region.pour.orientation"}},
+      {"neck.yaml", "name: b\nshape: {type: cup, radius: 0.03, height: 0.1, neck: {radius: 0.05}}\n", {"neck.yaml", "neck", "top_radius"}},
+  };
+  for (const Case& c : cases) {
+    const std::string path = Write(c.name, c.text);
+    const std::string e = ErrorOf([&] { LoadObjectSpec(path); });
+    for (const std::string& part : c.expected) EXPECT_NE(e.find(part), std::string::npos) << c.name << ": " << e;
+  }
+  EXPECT_NE(ErrorOf([] { ResolveObjectFile("teapot", kObjects); }).find("blue_mug"), std::string::npos);
+}
+
+TEST(Catalogue, FileRegionsOverrideTheDerivedOnes) {
+  const std::string path = Write("override.yaml", std::string(kCup) +
+                                                      "action_region: {shake: opening}\n"
+                                                      "grasp_region: {pour: {part: opening, margin: 0.01}}\n");
+  const ObjectSpec s = LoadObjectSpec(path);
+  EXPECT_TRUE(s.parts_derived);
+  EXPECT_EQ(s.action_region.at("shake"), "opening");
+  EXPECT_EQ(s.action_region.at("handover"), "body");  // derived: no handle
+  EXPECT_NEAR(s.GraspRegion("pour").half_size.x(), 0.04 - 0.004 + 0.01, 1e-12);
+}
+
+TEST(Catalogue, DerivedMugPartsCoverTheHandleAndTheRim) {
+  const auto mug = LoadObject(kObjects + "/blue_mug.yaml");
+  const ObjectPart* handle = mug->spec.FindPart("handle");
+  ASSERT_NE(handle, nullptr);
+  EXPECT_TRUE(handle->Contains(Eigen::Vector3d(0.07, 0, 0.0475)));  // the demonstrations' pinch
+  EXPECT_FALSE(handle->Contains(Eigen::Vector3d(0, 0, 0.0475)));
+  EXPECT_TRUE(mug->spec.FindPart("opening")->Contains(Eigen::Vector3d(0, 0, 0.093)));
+  // the pour G* (around the handle) holds the demonstrations' pinch
+  EXPECT_TRUE(mug->spec.GraspRegion("pour").Contains(Eigen::Vector3d(0.07, 0, 0.0475)));
+  EXPECT_FALSE(mug->spec.GraspRegion("handover").Contains(Eigen::Vector3d(0.07, 0, 0.0475)));
+}
+
+}  // namespace
+}  // namespace sagat::scenarios
