@@ -39,9 +39,11 @@ CriterionResult Check(const std::string& name, const std::string& label, double 
   } else if (unit == "rad") {
     scale = 1 / kDegree, shown = " deg";
   }
+  // shown to 3 significant digits, rounding-off noise below a micro-unit shown as 0
+  auto round = [](double v) { return std::round(v * 1e6) / 1e6; };
   char buffer[200];
-  std::snprintf(buffer, sizeof(buffer), "%s %.3g%s %s %.3g%s", label.c_str(), scale * value, shown,
-                op, scale * threshold, shown);
+  std::snprintf(buffer, sizeof(buffer), "%s %.3g%s %s %.3g%s", label.c_str(), round(scale * value),
+                shown, op, round(scale * threshold), shown);
   c.text = buffer;
   return c;
 }

@@ -30,7 +30,7 @@ physics:
   time_step: 0.004166666666666667   # 240 Hz
   solver_iterations: 10
   particle_ccd: true
-  contact_breaking_threshold: 0.002 # m, process-wide
+  contact_breaking_threshold: 0.001 # m, process-wide
 timing:
   settle: 0.5                # s of liquid settling before the gripper arrives
   close: 0.3                 # s for the fingers to close

@@ -1,1 +1,270 @@
+#include "scenarios/success.h"
+
 #include <gtest/gtest.h>
+
+#include "scenarios/grasp.h"
+#include "scenarios/policy_rollout.h"
+
+namespace sagat::scenarios {
+namespace {
+
+const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios/";
+constexpr double kDeg = M_PI / 180;
+
+const ObjectModel& Mug() {
+  static const auto* mug = new std::shared_ptr<const ObjectModel>(LoadObject(kScenarios + "objects/blue_mug.yaml"));
+  return **mug;
+}
+
+TaskSpec Task(const std::string& name) { return LoadTaskSpec(kScenarios + "tasks/" + name + ".yaml"); }
+
+GraspCandidate Grasp(const std::string& name) { return LoadGraspFile(kScenarios + "grasps/" + name + ".yaml"); }
+
+void SetFates(RolloutFrame* f, int source, int target, int table, int floor, int flight = 0) {
+  f->fates = {source, target, table, floor, flight};
+}
+
+// A crafted record: frames at 30 Hz from t = 0 to `end`, the task starting at 0.8 s, the hand
+// holding the object at the grasp pose X_OG; `object_at(t)` gives the object's pose.
+template <typename F>
+RolloutRecord Craft(const TaskSpec& task, const GraspCandidate& grasp, int particles, double end, F object_at) {
+  RolloutRecord r;
+  r.task = task;
+  r.grasp = grasp;
+  r.num_particles = particles;
+  r.task_start_time = 0.8;
+  for (int i = 0; i * (1.0 / 30) <= end + 1e-9; ++i) {
+    RolloutFrame f;
+    f.t = i / 30.0;
+    f.phase = f.t < 0.5 ? Phase::kSettle : f.t < 0.8 ? Phase::kClose : f.t < end - 0.5 ? Phase::kTask : Phase::kHold;
+    f.X_WO = object_at(f.t);
+    f.X_WE = f.X_WO * grasp.X_OG;
+    SetFates(&f, particles, 0, 0, 0);
+    r.frames.push_back(f);
+  }
+  return r;
+}
+
+Pose At(const Eigen::Vector3d& p, const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
+  return MakePose(p, q);
+}
+
+// --- pour ---
+
+TEST(Success, PourPassesWithMostLiquidInTheTarget) {
+  RolloutRecord r = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3, [](double) { return Pose::Identity(); });
+  SetFates(&r.frames.back(), 20, 250, 20, 10);
+  const SuccessReport s = EvaluateSuccess(r, r.task, Mug());
+  EXPECT_TRUE(s.success);
+  EXPECT_TRUE(s.reasons.empty());
+  ASSERT_NE(s.Find("in_target"), nullptr);
+  EXPECT_NEAR(s.Find("in_target")->value, 250.0 / 300, 1e-12);
+  EXPECT_NEAR(s.Find("spilled")->value, 0.1, 1e-12);  // exactly at the threshold passes
+}
+
+TEST(Success, PourFailsWhenTooMuchIsSpilled) {
+  RolloutRecord r = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3, [](double) { return Pose::Identity(); });
+  SetFates(&r.frames.back(), 10, 220, 50, 20);
+  const SuccessReport s = EvaluateSuccess(r, r.task, Mug());
+  EXPECT_FALSE(s.success);
+  ASSERT_EQ(s.reasons.size(), 1u);
+  EXPECT_EQ(s.reasons[0], "spilled 23.3 % > 10 %");
+  EXPECT_TRUE(s.Find("in_target")->passed);  // 73 %
+}
+
+TEST(Success, PourFailsWhenTheObjectDropsWhateverTheLiquid) {
+  RolloutRecord r = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3, [](double) { return Pose::Identity(); });
+  SetFates(&r.frames.back(), 0, 300, 0, 0);
+  r.status = RolloutStatus::kObjectDropped;
+  r.message = "the object left the hand at t = 3.1 s";
+  const SuccessReport s = EvaluateSuccess(r, r.task, Mug());
+  EXPECT_FALSE(s.success);
+  ASSERT_EQ(s.reasons.size(), 1u);
+  EXPECT_EQ(s.reasons[0], "status object_dropped (the object left the hand at t = 3.1 s)");
+}
+
+TEST(Success, RecordWithoutFramesFails) {
+  RolloutRecord r;
+  r.message = "policy: CVODE failed";
+  const SuccessReport s = EvaluateSuccess(r, Task("pour"), Mug());
+  EXPECT_FALSE(s.success);
+  ASSERT_EQ(s.reasons.size(), 1u);
+  EXPECT_EQ(s.reasons[0], "no frames (policy: CVODE failed)");
+}
+
+// --- shake ---
+
+// The object at 12 cm, shaking along y with amplitude `a` at 2 Hz from 1.25 s to 3.5 s of the task.
+auto Shaking(double a) {
+  return [a](double t) {
+    const double s = t - 0.8;
+    const double y = s > 1.0 && s < 3.75 ? a * std::sin(2 * M_PI * 2 * (s - 1.0)) : 0.0;
+    return At(Eigen::Vector3d(0, y, s > 0 ? 0.12 : 0));
+  };
+}
+
+TEST(Success, ShakePassesWithTheDemonstratedAmplitude) {
+  const RolloutRecord r = Craft(Task("shake"), Grasp("blue_mug_handle"), 60, 5.55, Shaking(0.048));
+  const SuccessReport s = EvaluateSuccess(r, r.task, Mug());
+  EXPECT_TRUE(s.success) << (s.reasons.empty() ? "" : s.reasons[0]);
+  EXPECT_NEAR(s.Find("amplitude_ratio")->value, 0.048 / 0.05, 0.01);
+}
+
+TEST(Success, ShakeFailsWithTooSmallAnOscillation) {
+  const RolloutRecord r = Craft(Task("shake"), Grasp("blue_mug_handle"), 60, 5.55, Shaking(0.02));
+  const SuccessReport s = EvaluateSuccess(r, r.task, Mug());
+  EXPECT_FALSE(s.success);
+  ASSERT_EQ(s.reasons.size(), 1u);
+  EXPECT_EQ(s.reasons[0].substr(0, 10), "amplitude ");
+  EXPECT_NEAR(s.Find("amplitude_ratio")->value, 0.4, 0.01);  // 30 Hz frames sample the peaks
+}
+
+TEST(Success, ShakeFailsOnSlipAndSpill) {
+  RolloutRecord r = Craft(Task("shake"), Grasp("blue_mug_handle"), 60, 5.55, Shaking(0.05));
+  r.frames[150].in_hand_angle = 25 * kDeg;
+  r.frames[151].in_hand_offset = 0.004;  // within 10 mm
+  SetFates(&r.frames.back(), 54, 0, 6, 0);
+  const SuccessReport s = EvaluateSuccess(r, r.task, Mug());
+  EXPECT_FALSE(s.success);
+  ASSERT_EQ(s.reasons.size(), 2u);
+  EXPECT_EQ(s.reasons[0], "left the source 10 % > 5 %");
+  EXPECT_EQ(s.reasons[1], "turned in the hand 25 deg > 10 deg");
+  EXPECT_TRUE(s.Find("in_hand_offset")->passed);
+}
+
+// --- handover ---
+
+// The mug lifted from the table to the handover position, turned by `tilt` at the end.
+auto Handing(const Eigen::Vector3d& goal, double tilt) {
+  return [goal, tilt](double t) {
+    const double s = std::clamp((t - 0.8) / 2.2, 0.0, 1.0);
+    return At(s * goal, Eigen::Quaterniond(Eigen::AngleAxisd(s * tilt, Eigen::Vector3d::UnitX())));
+  };
+}
+
+TEST(Success, HandoverPassesUprightWithTheHandleFree) {
+  const TaskSpec task = Task("handover");
+  const RolloutRecord r = Craft(task, Grasp("blue_mug_body_top"), 100, 4.3, Handing(task.handover.p_WO_goal, 0));
+  const SuccessReport s = EvaluateSuccess(r, task, Mug());
+  EXPECT_TRUE(s.success) << (s.reasons.empty() ? "" : s.reasons[0]);
+  // the pads close on the body (radius 4 cm) 3.5 cm from the handle's box; the palm is higher
+  EXPECT_NEAR(s.Find("clearance")->value, 0.0375, 0.002);
+}
+
+TEST(Success, HandoverFailsTiltedOrFarFromThePose) {
+  const TaskSpec task = Task("handover");
+  const RolloutRecord r =
+      Craft(task, Grasp("blue_mug_body_top"), 100, 4.3, Handing(task.handover.p_WO_goal + Eigen::Vector3d(0.1, 0, 0), 30 * kDeg));
+  const SuccessReport s = EvaluateSuccess(r, task, Mug());
+  EXPECT_FALSE(s.success);
+  ASSERT_EQ(s.reasons.size(), 2u);
+  EXPECT_EQ(s.reasons[0], "off the handover position 100 mm > 50 mm");
+  EXPECT_EQ(s.reasons[1], "tilted 30 deg > 15 deg");
+}
+
+TEST(Success, HandoverFailsWhenTheHandIsOnTheHandle) {
+  const TaskSpec task = Task("handover");
+  const RolloutRecord r = Craft(task, Grasp("blue_mug_handle"), 100, 4.3, Handing(task.handover.p_WO_goal, 0));
+  const SuccessReport s = EvaluateSuccess(r, task, Mug());
+  EXPECT_FALSE(s.success);
+  ASSERT_EQ(s.reasons.size(), 1u);
+  EXPECT_EQ(s.reasons[0], "gripper to the handle 0 mm < 10 mm");
+}
+
+TEST(Success, HandoverFailsWhenTheObjectStillMovesInTheHandOrSpills) {
+  const TaskSpec task = Task("handover");
+  RolloutRecord r = Craft(task, Grasp("blue_mug_body_top"), 100, 4.3, Handing(task.handover.p_WO_goal, 0));
+  // the object slides 5 mm down the pads during the last 0.3 s
+  for (RolloutFrame& f : r.frames) {
+    if (f.t > 4.0) f.X_WO.translation().z() -= 0.005 * (f.t - 4.0) / 0.3;
+  }
+  SetFates(&r.frames.back(), 99, 0, 1, 0);
+  const SuccessReport s = EvaluateSuccess(r, task, Mug());
+  EXPECT_FALSE(s.success);
+  ASSERT_EQ(s.reasons.size(), 2u);
+  EXPECT_EQ(s.reasons[0], "moved in the hand at the end 5 mm > 2 mm");
+  EXPECT_EQ(s.reasons[1], "left the source 1 % > 0 %");
+}
+
+TEST(Success, ReceiverOfAHandlelessCupIsItsLowerBody) {
+  const auto cup = LoadObject(kScenarios + "objects/cup.yaml");
+  const ObjectPart part = CalcReceiverPart(*cup);
+  EXPECT_EQ(part.name, "lower body");
+  const ObjectPart* body = cup->spec.FindPart("body");
+  ASSERT_NE(body, nullptr);
+  EXPECT_NEAR(part.half_size.z(), 0.6 * body->half_size.z(), 1e-12);
+  EXPECT_NEAR(part.X_OP.translation().z() - part.half_size.z(),
+              body->X_OP.translation().z() - body->half_size.z(), 1e-12);  // same bottom
+}
+
+TEST(Success, JsonHasTheVerdictReasonsAndMeasurements) {
+  RolloutRecord r = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3, [](double) { return Pose::Identity(); });
+  SetFates(&r.frames.back(), 10, 220, 50, 20);
+  const std::string json = SuccessToJson(EvaluateSuccess(r, r.task, Mug()));
+  EXPECT_NE(json.find("\"success\": false"), std::string::npos) << json;
+  EXPECT_NE(json.find("spilled 23.3 % > 10 %"), std::string::npos);
+  EXPECT_NE(json.find("\"name\": \"in_target\""), std::string::npos);
+}
+
+// --- end to end: each task's policy from the demonstrated grasp and from a bad one ---
+
+struct Runs {
+  TaskRun run;
+  physics::GripperGeometry last_gripper;
+};
+
+Runs RunWith(const std::string& task_name, const GraspCandidate& grasp, TaskSpec* override_task = nullptr) {
+  const TaskSpec task = override_task ? *override_task : Task(task_name);
+  Runs out;
+  RolloutOptions options;
+  options.observer = [&out](const SceneState& s) {
+    if (s.has_gripper) out.last_gripper = s.gripper;
+  };
+  out.run = RunTask(Mug(), task, FitTaskPolicy(task), grasp, 1, options);
+  return out;
+}
+
+// 150 particles: the pour criteria are fractions, and half the liquid halves the cost
+TEST(Success, PourPolicySucceedsFromTheHandlePinchAndFailsFlipped) {
+  TaskSpec task = Task("pour");
+  task.particles = 150;
+  const Runs good = RunWith("pour", Grasp("blue_mug_handle"), &task);
+  EXPECT_TRUE(good.run.success.success) << good.run.record.message;
+  EXPECT_GE(good.run.success.Find("in_target")->value, 0.9);
+  const Runs bad = RunWith("pour", Grasp("blue_mug_handle_flipped"), &task);
+  EXPECT_FALSE(bad.run.success.success);
+  EXPECT_FALSE(bad.run.success.Find("spilled")->passed);
+}
+
+TEST(Success, ShakePolicySucceedsFromTheHandlePinchAndFailsWithAWeakGrip) {
+  const Runs good = RunWith("shake", Grasp("blue_mug_handle"));
+  EXPECT_TRUE(good.run.success.success) << (good.run.success.reasons.empty() ? "" : good.run.success.reasons[0]);
+  EXPECT_NEAR(good.run.success.Find("amplitude_ratio")->value, 1.0, 0.05);
+  TaskSpec weak = Task("shake");
+  weak.gripper.grip_force = 4;
+  weak.gripper.friction = 0.3;
+  const Runs bad = RunWith("shake", Grasp("blue_mug_handle"), &weak);
+  EXPECT_FALSE(bad.run.success.success);
+  EXPECT_FALSE(bad.run.success.Find("in_hand_angle")->passed);
+}
+
+TEST(Success, HandoverPolicySucceedsFromTheTopGraspAndFailsOnTheHandle) {
+  const Runs good = RunWith("handover", Grasp("blue_mug_body_top"));
+  EXPECT_TRUE(good.run.success.success) << (good.run.success.reasons.empty() ? "" : good.run.success.reasons[0]);
+  // the pads rebuilt from the gripper parameters are where the physics put them
+  const RolloutFrame& f = good.run.record.final_frame();
+  const physics::GripperGeometry rebuilt =
+      CalcClosedGripper(Mug(), f.X_WE, f.X_WO, good.run.record.task.gripper, 0.09);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LT((rebuilt.X_W_pad[i].translation() - good.last_gripper.X_W_pad[i].translation()).norm(), 1.5e-3);
+  }
+  EXPECT_LT((rebuilt.X_W_palm.translation() - good.last_gripper.X_W_palm.translation()).norm(), 1e-6);
+  EXPECT_TRUE(rebuilt.palm_half_extents.isApprox(good.last_gripper.palm_half_extents, 1e-6));  // Bullet is float
+  const Runs bad = RunWith("handover", Grasp("blue_mug_handle"));
+  EXPECT_FALSE(bad.run.success.success);
+  EXPECT_FALSE(bad.run.success.Find("clearance")->passed);
+  EXPECT_FALSE(bad.run.success.Find("tilt")->passed);
+}
+
+}  // namespace
+}  // namespace sagat::scenarios
