@@ -218,8 +218,8 @@ void WriteCandidates(const std::string& path, const CandidateSet& set,
 namespace internal {
 /// Interval of travel s ∈ ℝ over which box A moved by s·u overlaps box B grown by `margin`
 /// (exact separating-axis test, 15 axes, both boxes in one frame). Empty (lo > hi) if never.
-/// On return `axis` holds the separating axis that is the last to close (the contact normal
-/// direction, up to sign). Nullable: axis.
+/// On return `axis` holds B's outward normal towards A at the first contact: the separating
+/// axis that is the last to close, signed. Nullable: axis.
 std::pair<double, double> SweepBoxes(const Pose& X_FA, const Eigen::Vector3d& half_a,
                                      const Eigen::Vector3d& u_F, const Pose& X_FB,
                                      const Eigen::Vector3d& half_b, double margin,
