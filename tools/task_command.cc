@@ -41,7 +41,7 @@ void PrintRun(const scenarios::TaskRun& run, const dmp::DmpPolicy& policy, const
     const auto& f = r.final_frame();
     std::printf("  status        %s%s%s\n", scenarios::StatusName(r.status), r.message.empty() ? "" : ": ",
                 r.message.c_str());
-    std::printf("  liquid (%d)    in source %d | in target %d | table %d | floor %d | in flight %d\n",
+    std::printf("  liquid (%d)   in source %d | in target %d | table %d | floor %d | in flight %d\n",
                 r.num_particles, f.fates[0], f.fates[1], f.fates[2], f.fates[3], f.fates[4]);
     std::printf("  time          %.2f s wall for %.2f s simulated\n", r.timing.total, f.t);
   }
