@@ -30,6 +30,7 @@
 
 #include "common/pose.h"
 #include "scenarios/grasp.h"
+#include "scenarios/object.h"
 
 namespace sagat::assessment {
 
@@ -42,6 +43,14 @@ struct GraspRegion {
   /// Whether the grasp frame's origin lies in the box (boundary included).
   bool Contains(const Pose& X_OG) const;
 };
+
+/// The region of an object file's grasp box (scenarios::OrientedBox, X_OB = X_OR).
+inline GraspRegion ToGraspRegion(const scenarios::OrientedBox& box) {
+  GraspRegion region;
+  region.X_OR = box.X_OB;
+  region.half_size = box.half_size;
+  return region;
+}
 
 /// X_RG = X_OR⁻¹ · X_OG.
 Pose CalcRegionTransform(const GraspRegion& region, const Pose& X_OG);

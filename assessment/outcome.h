@@ -30,6 +30,9 @@
 ///   s = (τ, u / width, v / height, θ / π, √area_fraction),
 /// and for a frame where the region is not visible s = (τ, −1, −1, 0, 0), a point away from
 /// every visible state.
+///
+/// Thread-safety: value types and free functions without shared state; safe from any thread.
+/// The same track and parameters give a bit-identical outcome.
 
 #include <string>
 #include <vector>

@@ -127,6 +127,15 @@ TEST(OrderCandidates, BreaksTiesByIdThenInputPosition) {
   EXPECT_EQ(order[2].grasp.id, "b");
 }
 
+TEST(GraspRegion, ComesFromAnObjectFilesBox) {
+  scenarios::OrientedBox box;
+  box.X_OB = At(0.07, 0, 0.05);
+  box.half_size << 0.005, 0.01, 0.02;
+  const GraspRegion region = ToGraspRegion(box);
+  EXPECT_TRUE(region.X_OR.isApprox(box.X_OB, 0));
+  EXPECT_EQ(region.half_size, box.half_size);
+}
+
 TEST(PruneToRegion, KeepsTheCandidatesInsideTheBox) {
   GraspRegion region;
   region.X_OR = At(0.07, 0, 0.05);

@@ -1,6 +1,7 @@
 #include "assessment/transfer.h"
 
 #include <map>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -103,6 +104,36 @@ TEST(SelectBest, BreaksTiesByOrderAndRespectsDelta) {
   EXPECT_EQ(r.choice().grasp.id, "c1");
   EXPECT_TRUE(r.evaluated[0].accepted);
   EXPECT_FALSE(SelectBest(a, 5.0).found);  // C > δ is strict
+}
+
+TEST(SelectBest, ParallelScoringGivesTheSerialResultBitForBit) {
+  const TaskAffordance entry = MakeEntry();
+  CraftedSimulator serial_sim = Simulator();
+  const TransferResult serial =
+      RunExhaustiveTransfer(kOrdered, serial_sim.Callback(entry.outcome_params), entry, 0.0);
+  // two threads, each scoring every other candidate, then one reduction in the given order
+  std::vector<CandidateAssessment> assessments(kOrdered.size());
+  auto work = [&](size_t first) {
+    CraftedSimulator sim = Simulator();
+    const ForwardSimulator simulate = sim.Callback(entry.outcome_params);
+    for (size_t i = first; i < kOrdered.size(); i += 2) {
+      assessments[i].order = static_cast<int>(i);
+      assessments[i].grasp = kOrdered[i];
+      assessments[i].confidence = ScoreOutcome(entry, simulate(kOrdered[i]));
+    }
+  };
+  std::thread a(work, 0), b(work, 1);
+  a.join();
+  b.join();
+  const TransferResult parallel = SelectBest(assessments, 0.0);
+  ASSERT_EQ(parallel.evaluated.size(), serial.evaluated.size());
+  EXPECT_EQ(parallel.chosen, serial.chosen);
+  for (size_t i = 0; i < serial.evaluated.size(); ++i) {
+    EXPECT_EQ(parallel.evaluated[i].confidence.confidence,
+              serial.evaluated[i].confidence.confidence);
+    EXPECT_EQ(parallel.evaluated[i].confidence.kl, serial.evaluated[i].confidence.kl);
+    EXPECT_EQ(parallel.evaluated[i].accepted, serial.evaluated[i].accepted);
+  }
 }
 
 TEST(Transfer, AnOutcomeOfOtherParametersOrNoSimulatorIsAnInputError) {
