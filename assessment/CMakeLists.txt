@@ -13,6 +13,7 @@ sagat_add_module(assessment
     learning.cc
     library.cc
     one_shot.cc
+    scoring.cc
     outcome.cc
     threshold.cc
     transfer.cc

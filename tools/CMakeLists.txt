@@ -7,8 +7,12 @@ add_executable(sagat
   demo_command.cc
   objects_command.cc
   candidates_command.cc
-  show_command.cc)
-target_link_libraries(sagat PRIVATE sagat::rendering sagat::common sagat::dmp sagat::scenarios CLI11::CLI11 spdlog::spdlog)
+  show_command.cc
+  task_command.cc
+  learn_command.cc
+  score_command.cc
+  transfer_command.cc)
+target_link_libraries(sagat PRIVATE sagat::rendering sagat::common sagat::dmp sagat::scenarios sagat::assessment sagat::batch CLI11::CLI11 spdlog::spdlog)
 sagat_set_warnings(sagat)
 # where `sagat objects`, `candidates` and `show` find the shipped catalogue and tasks
 target_compile_definitions(sagat PRIVATE SAGAT_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")

@@ -24,5 +24,10 @@ void AddDemoCommand(CLI::App* app);
 void AddObjectsCommand(CLI::App* app);
 void AddCandidatesCommand(CLI::App* app);
 void AddShowCommand(CLI::App* app);
+void AddTaskCommand(CLI::App* app);
+
+void AddLearnCommand(CLI::App* app);
+void AddScoreCommand(CLI::App* app);
+void AddTransferCommand(CLI::App* app);
 
 }  // namespace sagat::tools

@@ -24,9 +24,13 @@ int main(int argc, char** argv) {
   sagat::tools::AddDmpCommand(&app);
   sagat::tools::AddRolloutCommand(&app);
   sagat::tools::AddDemoCommand(&app);
+  sagat::tools::AddLearnCommand(&app);
+  sagat::tools::AddScoreCommand(&app);
+  sagat::tools::AddTransferCommand(&app);
   sagat::tools::AddObjectsCommand(&app);
   sagat::tools::AddCandidatesCommand(&app);
   sagat::tools::AddShowCommand(&app);
+  sagat::tools::AddTaskCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,94 @@
+#include "assessment/scoring.h"
+
+#include <nlohmann/json.hpp>
+
+#include "common/checksum.h"
+#include "common/error.h"
+#include "common/rng.h"
+#include "scenarios/candidates.h"
+
+namespace sagat::assessment {
+
+uint64_t CandidateSeed(uint64_t seed, const std::string& candidate_id) {
+  return DeriveSeed(seed, Fnv1a64(candidate_id));
+}
+
+CandidateScorer::CandidateScorer(const scenarios::ObjectModel& object,
+                                 const scenarios::TaskSpec& task, const dmp::DmpPolicy& policy,
+                                 const TaskAffordance* entry, rendering::CameraView* view)
+    : object_(object), task_(task), policy_(policy), entry_(entry), view_(view) {
+  SAGAT_DEMAND(view != nullptr);
+  if (entry_) params_ = entry_->outcome_params;
+}
+
+CandidateEvaluation CandidateScorer::Evaluate(const scenarios::GraspCandidate& grasp,
+                                              uint64_t seed,
+                                              const scenarios::CameraOutputs& outputs) const {
+  CandidateEvaluation e;
+  e.grasp = grasp;
+  e.seed = seed;
+  const auto region = object_.spec.grasp_region.find(task_.name);
+  e.in_region = region != object_.spec.grasp_region.end() &&
+                scenarios::InGraspRegion(region->second, grasp);
+  scenarios::RolloutOptions options;
+  options.camera_view = view_;
+  options.camera = entry_ ? entry_->camera : task_.camera;
+  options.camera_outputs = outputs;
+  try {
+    e.run = scenarios::RunTask(object_, task_, policy_, grasp, seed, options);
+  } catch (const InputError& error) {
+    e.error = error.what();
+    return e;
+  }
+  if (e.run.policy_ok && e.run.record.has_camera && !e.run.record.frames.empty()) {
+    e.outcome = CalcOutcome(e.run.record, params_);
+  }
+  if (entry_) {
+    e.confidence = ScoreOutcome(*entry_, e.outcome);
+    e.accepted = e.confidence.confidence > entry_->threshold.delta;
+  }
+  return e;
+}
+
+std::string EvaluationToJson(const CandidateEvaluation& e, bool include_timing) {
+  using nlohmann::json;
+  json j;
+  j["id"] = e.grasp.id;
+  const Vector7d pose = PoseToXyzQxyzw(e.grasp.X_OG);
+  j["pose"] = std::vector<double>(pose.data(), pose.data() + 7);
+  j["width"] = e.grasp.width;
+  j["score"] = e.grasp.score;
+  j["in_region"] = e.in_region;
+  j["confidence"] = e.confidence.confidence;
+  json kl = json::array();
+  for (const double d : e.confidence.kl) kl.push_back(std::isfinite(d) ? json(d) : json(nullptr));
+  j["kl"] = kl;
+  j["accepted"] = e.accepted;
+  const scenarios::RolloutRecord& r = e.run.record;
+  if (!e.error.empty()) {
+    j["status"] = "invalid_candidate";
+    j["message"] = e.error;
+  } else {
+    j["status"] = e.run.policy_ok ? scenarios::StatusName(r.status) : "integrator_failed";
+    j["message"] = e.run.policy_ok ? r.message : e.run.policy_message;
+  }
+  j["success"] = {{"ok", e.run.success.success}, {"reasons", e.run.success.reasons}};
+  json liquid;
+  if (!r.frames.empty()) {
+    const auto& fates = r.final_frame().fates;
+    for (int k = 0; k < physics::kNumParticleFates; ++k) {
+      liquid[physics::FateName(static_cast<physics::ParticleFate>(k))] =
+          r.num_particles ? double(fates[k]) / r.num_particles : 0.0;
+    }
+  }
+  liquid["particles"] = r.num_particles;
+  j["liquid"] = liquid;
+  j["seed"] = e.seed;
+  if (include_timing) {
+    j["timing"] = {{"total_s", r.timing.total}, {"physics_task_s", r.timing.task},
+                   {"camera_s", r.timing.observer}, {"steps", r.timing.steps}};
+  }
+  return j.dump();
+}
+
+}  // namespace sagat::assessment

@@ -1,0 +1,72 @@
+#pragma once
+/// @file
+/// Forward simulation of one grasp candidate for self-assessment: the library's task policy is
+/// run from the candidate's hand pose in the physics, the task's head camera watches it, the
+/// action region's evolution becomes the outcome ᾱ and its confidence C against the entry's A;
+/// the task's ground truth is judged on the same rollout. This is what `sagat learn`,
+/// `sagat score`, `sagat transfer` and `sagat batch` call per candidate.
+
+#include <cstdint>
+#include <string>
+
+#include "assessment/library.h"
+#include "assessment/transfer.h"
+#include "rendering/camera_view.h"
+#include "scenarios/grasp.h"
+#include "scenarios/object.h"
+#include "scenarios/policy_rollout.h"
+#include "scenarios/rollout_camera.h"
+#include "scenarios/task.h"
+
+namespace sagat::assessment {
+
+/// One candidate, forward simulated and judged. Value type.
+struct CandidateEvaluation {
+  scenarios::GraspCandidate grasp;
+  uint64_t seed = 0;
+  bool in_region = false;        ///< inside the object's G* for the task
+  scenarios::TaskRun run;        ///< the rollout record and its ground truth
+  Outcome outcome;               ///< ᾱ (empty if the policy or the camera gave nothing)
+  Confidence confidence;         ///< C and D against every stored α (zero without a library)
+  bool accepted = false;         ///< C > δ
+  std::string error;             ///< why it could not be simulated at all ("" if it was)
+};
+
+/// The seed of a candidate's rollout: derived from the batch seed and the candidate's id, so
+/// it does not depend on the order candidates are run in.
+uint64_t CandidateSeed(uint64_t seed, const std::string& candidate_id);
+
+/// Scores candidates of one object and task against one library entry. Holds immutable
+/// references only; one per thread, each with its own CameraView (OSMesa contexts never change
+/// threads). The entry may be null when learning (no A yet: confidence 0).
+class CandidateScorer {
+ public:
+  /// @param[in] view the calling thread's camera view; outlives the scorer.
+  CandidateScorer(const scenarios::ObjectModel& object, const scenarios::TaskSpec& task,
+                  const dmp::DmpPolicy& policy, const TaskAffordance* entry,
+                  rendering::CameraView* view);
+
+  /// Runs and judges one candidate. Expected failures (a drop, a failed integration) are in
+  /// the result, and so is a candidate that cannot be simulated at all (too wide: `error`);
+  /// pictures and video on request.
+  CandidateEvaluation Evaluate(const scenarios::GraspCandidate& grasp, uint64_t seed,
+                               const scenarios::CameraOutputs& outputs = {}) const;
+
+  /// The entry's outcome parameters (or the defaults when learning).
+  const OutcomeParams& outcome_params() const { return params_; }
+
+ private:
+  const scenarios::ObjectModel& object_;
+  const scenarios::TaskSpec& task_;
+  const dmp::DmpPolicy& policy_;
+  const TaskAffordance* entry_;
+  rendering::CameraView* view_;
+  OutcomeParams params_;
+};
+
+/// One JSON object on one line: id, pose, width, score, in_region, confidence, kl, accepted,
+/// status, success {ok, reasons}, liquid (final fate fractions), seed, and with
+/// `include_timing` the wall-clock seconds (which make the line irreproducible).
+std::string EvaluationToJson(const CandidateEvaluation& evaluation, bool include_timing);
+
+}  // namespace sagat::assessment

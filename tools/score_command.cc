@@ -1,0 +1,108 @@
+// `sagat score`: every candidate forward simulated, seen by the camera and ranked by confidence.
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "assessment/library.h"
+#include "common/atomic_file.h"
+#include "tools/assessment_support.h"
+#include "tools/command.h"
+
+namespace sagat::tools {
+namespace {
+
+struct ScoreArgs {
+  std::string library, task = "pour", object, candidates, out, media;
+  int sample = 0, threads = 0, top = 10;
+  uint64_t seed = 1;
+  bool quiet = false;
+};
+
+void Run(const ScoreArgs& a) {
+  const assessment::Library library = assessment::LoadLibrary(a.library);
+  const auto object = LoadCatalogueObject(a.object);
+  const scenarios::TaskSpec task = LoadCatalogueTask(a.task);
+  const assessment::TaskAffordance& entry = library.task(task.name);
+  const auto candidates = LoadOrSampleCandidates(*object, task, a.candidates, a.sample, a.seed);
+  std::printf("sagat score: %zu candidates of %s for %s against %s (delta %.4g)\n",
+              candidates.size(), object->spec.name.c_str(), task.name.c_str(), a.library.c_str(),
+              entry.threshold.delta);
+  std::fflush(stdout);
+  const auto evaluations =
+      ScoreAll(*object, task, *entry.policy, &entry, candidates, a.seed, a.threads, a.quiet);
+  // one line per candidate, in the candidates' order (reproducible)
+  std::string text;
+  for (const auto& e : evaluations) text += assessment::EvaluationToJson(e, true) + "\n";
+  WriteFileAtomically(a.out, text);
+  // ranked table: confidence first, then the order given
+  std::vector<size_t> order(evaluations.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) {
+    return evaluations[x].confidence.confidence > evaluations[y].confidence.confidence;
+  });
+  int accepted = 0, in_region = 0, succeeded = 0;
+  for (const auto& e : evaluations) {
+    accepted += e.accepted;
+    in_region += e.in_region;
+    succeeded += e.error.empty() && e.run.success.success;
+  }
+  std::printf("  %4s %-14s %6s %12s %8s %8s %-15s %s\n", "rank", "candidate", "in G*", "confidence",
+              "accepted", "success", "status", "in target / spilled");
+  for (size_t r = 0; r < order.size() && static_cast<int>(r) < a.top; ++r) {
+    const auto& e = evaluations[order[r]];
+    const auto& rec = e.run.record;
+    double in_target = 0, spilled = 0;
+    if (!rec.frames.empty() && rec.num_particles > 0) {
+      const auto& f = rec.final_frame().fates;
+      in_target = double(f[1]) / rec.num_particles;
+      spilled = double(f[2] + f[3]) / rec.num_particles;
+    }
+    std::printf("  %4zu %-14s %6s %12.4g %8s %8s %-15s %3.0f %% / %3.0f %%\n", r + 1, e.grasp.id.c_str(),
+                e.in_region ? "yes" : "no", e.confidence.confidence, e.accepted ? "yes" : "no",
+                e.error.empty() && e.run.success.success ? "yes" : "no",
+                e.error.empty() ? scenarios::StatusName(rec.status) : "invalid",
+                100 * in_target, 100 * spilled);
+  }
+  std::printf("  %d of %zu accepted (C > delta), %d in G*, %d succeed by the ground truth\n", accepted,
+              evaluations.size(), in_region, succeeded);
+  if (!a.media.empty() && !evaluations.empty()) {
+    // the best and the worst again, with pictures (the rollouts are deterministic)
+    EnsureDirectory(a.media);
+    rendering::CameraView view;
+    assessment::CandidateScorer scorer(*object, task, *entry.policy, &entry, &view);
+    for (const auto& [name, index] : {std::pair<const char*, size_t>{"best", order.front()},
+                                      std::pair<const char*, size_t>{"worst", order.back()}}) {
+      scenarios::CameraOutputs outputs;
+      outputs.video_path = a.media + "/" + name + ".mp4";
+      outputs.contact_sheet_path = a.media + "/" + name + ".png";
+      const auto& grasp = candidates[index];
+      scorer.Evaluate(grasp, assessment::CandidateSeed(a.seed, grasp.id), outputs);
+    }
+    std::printf("  media: %s/{best,worst}.{png,mp4}\n", a.media.c_str());
+  }
+  std::printf("  results %s\n", a.out.c_str());
+}
+
+}  // namespace
+
+void AddScoreCommand(CLI::App* app) {
+  auto args = std::make_shared<ScoreArgs>();
+  CLI::App* cmd = app->add_subcommand("score", "Rank an object's grasp candidates by their rolled-out confidence");
+  cmd->add_option("--library", args->library, "task-affordance library (sagat learn)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--task", args->task, "task name or task file")->capture_default_str();
+  cmd->add_option("--object", args->object, "object: catalogue name or file")->required();
+  cmd->add_option("--candidates", args->candidates, "candidates file (sagat JSON)")->check(CLI::ExistingFile);
+  cmd->add_option("--sample", args->sample, "sample N antipodal candidates instead");
+  cmd->add_option("--seed", args->seed, "seed of the sampler and the rollouts")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--top", args->top, "rows of the ranked table")->capture_default_str();
+  cmd->add_option("--media", args->media, "write a contact sheet and a video of the best and the worst candidate here");
+  cmd->add_flag("--quiet", args->quiet, "no progress");
+  cmd->add_option("--out", args->out, "results, one JSON line per candidate")->required();
+  cmd->callback([args] { Run(*args); });
+}
+
+}  // namespace sagat::tools

@@ -1,0 +1,126 @@
+// `sagat transfer`: the paper's Algorithm 1. Candidates pruned to G*, ordered by their likeness
+// to the library's best experiences, forward simulated in that order until one passes δ.
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "assessment/library.h"
+#include "assessment/one_shot.h"
+#include "assessment/transfer.h"
+#include "common/atomic_file.h"
+#include "tools/assessment_support.h"
+#include "tools/command.h"
+
+namespace sagat::tools {
+namespace {
+
+struct TransferArgs {
+  std::string library, task = "pour", object, candidates, out;
+  int sample = 0, threads = 0;
+  uint64_t seed = 1;
+  bool exhaustive = false, quiet = false;
+};
+
+void Run(const TransferArgs& a) {
+  const assessment::Library library = assessment::LoadLibrary(a.library);
+  const auto object = LoadCatalogueObject(a.object);
+  const scenarios::TaskSpec task = LoadCatalogueTask(a.task);
+  const assessment::TaskAffordance& entry = library.task(task.name);
+  const auto candidates = LoadOrSampleCandidates(*object, task, a.candidates, a.sample, a.seed);
+  const scenarios::OrientedBox& box = object->spec.GraspRegion(task.name);
+  const assessment::GraspRegion region = assessment::ToGraspRegion(box);
+  const auto pruned = assessment::PruneToRegion(candidates, region);
+  if (pruned.empty()) {
+    ThrowInputError(a.candidates, "candidates",
+                    "none of the " + std::to_string(candidates.size()) + " candidates lies in G* of " +
+                        object->spec.name + " for " + task.name);
+  }
+  const auto baseline = scenarios::FindBaseline(candidates, box);
+  std::printf("sagat transfer: %s on %s, %zu candidates, %zu in G*; %s; delta %.4g\n",
+              task.name.c_str(), object->spec.name.c_str(), candidates.size(), pruned.size(),
+              a.exhaustive ? "exhaustive search" : "one-shot order", entry.threshold.delta);
+  std::fflush(stdout);
+  std::vector<scenarios::GraspCandidate> ordered;
+  for (const auto& o : assessment::OrderCandidates(pruned, region, entry.ranked_grasps)) ordered.push_back(o.grasp);
+
+  assessment::TransferResult result;
+  std::map<std::string, assessment::CandidateEvaluation> evaluations;
+  if (a.exhaustive) {
+    const auto all = ScoreAll(*object, task, *entry.policy, &entry, ordered, a.seed, a.threads, a.quiet);
+    std::vector<assessment::CandidateAssessment> assessments;
+    for (size_t i = 0; i < all.size(); ++i) {
+      assessments.push_back({static_cast<int>(i), all[i].grasp, all[i].confidence, false});
+      evaluations[all[i].grasp.id] = all[i];
+    }
+    result = assessment::SelectBest(assessments, entry.threshold.delta);
+  } else {
+    rendering::CameraView view;
+    const assessment::CandidateScorer scorer(*object, task, *entry.policy, &entry, &view);
+    result = assessment::RunOneShotTransfer(
+        ordered,
+        [&](const scenarios::GraspCandidate& grasp) {
+          const auto e = scorer.Evaluate(grasp, assessment::CandidateSeed(a.seed, grasp.id));
+          evaluations[grasp.id] = e;
+          if (!a.quiet) {
+            std::printf("  tried %-14s C = %-10.4g %s\n", grasp.id.c_str(), e.confidence.confidence,
+                        e.accepted ? "accepted" : "rejected");
+          }
+          return e.outcome;
+        },
+        entry, entry.threshold.delta);
+  }
+  nlohmann::json decision;
+  decision["task"] = task.name;
+  decision["object"] = object->spec.name;
+  decision["mode"] = a.exhaustive ? "exhaustive" : "one_shot";
+  decision["delta"] = entry.threshold.delta;
+  decision["candidates"] = candidates.size();
+  decision["in_region"] = pruned.size();
+  decision["rollouts"] = result.num_rollouts;
+  decision["baseline"] = baseline ? nlohmann::json(candidates[*baseline].id) : nlohmann::json(nullptr);
+  if (result.found) {
+    const auto& choice = result.choice();
+    const auto& e = evaluations.at(choice.grasp.id);
+    const Vector7d pose = PoseToXyzQxyzw(choice.grasp.X_OG);
+    decision["grasp"] = {{"id", choice.grasp.id}, {"pose", std::vector<double>(pose.data(), pose.data() + 7)},
+                         {"width", choice.grasp.width}, {"confidence", choice.confidence.confidence},
+                         {"ground_truth_success", e.run.success.success}};
+    std::printf("  chosen %s: C = %.4g > delta after %d rollout%s; ground truth: %s\n",
+                choice.grasp.id.c_str(), choice.confidence.confidence, result.num_rollouts,
+                result.num_rollouts == 1 ? "" : "s", e.run.success.success ? "success" : "failure");
+    std::printf("  pose (x y z qx qy qz qw) %.4f %.4f %.4f %.4f %.4f %.4f %.4f\n", pose[0], pose[1],
+                pose[2], pose[3], pose[4], pose[5], pose[6]);
+  } else {
+    decision["grasp"] = nullptr;
+    std::printf("  none: no candidate passed delta after %d rollouts\n", result.num_rollouts);
+  }
+  if (baseline) std::printf("  stand-alone baseline (best detector score in G*): %s\n", candidates[*baseline].id.c_str());
+  if (!a.out.empty()) {
+    WriteFileAtomically(a.out, decision.dump(1) + "\n");
+    std::printf("  decision %s\n", a.out.c_str());
+  }
+}
+
+}  // namespace
+
+void AddTransferCommand(CLI::App* app) {
+  auto args = std::make_shared<TransferArgs>();
+  CLI::App* cmd = app->add_subcommand("transfer", "Algorithm 1: the grasp to execute on a new object, or none");
+  cmd->add_option("--library", args->library, "task-affordance library (sagat learn)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--task", args->task, "task name or task file")->capture_default_str();
+  cmd->add_option("--object", args->object, "object: catalogue name or file")->required();
+  cmd->add_option("--candidates", args->candidates, "candidates file (sagat JSON)")->check(CLI::ExistingFile);
+  cmd->add_option("--sample", args->sample, "sample N antipodal candidates instead");
+  cmd->add_flag("--exhaustive", args->exhaustive, "simulate every candidate in G* and take the arg max");
+  cmd->add_option("--seed", args->seed, "seed of the sampler and the rollouts")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "threads for --exhaustive (0: all cores)")->capture_default_str();
+  cmd->add_flag("--quiet", args->quiet, "no progress");
+  cmd->add_option("--out", args->out, "write the decision as JSON");
+  cmd->callback([args] { Run(*args); });
+}
+
+}  // namespace sagat::tools
