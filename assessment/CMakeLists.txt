@@ -26,4 +26,5 @@ sagat_add_module(assessment
     Eigen3::Eigen
   PRIVATE_DEPS
     nlohmann_json::nlohmann_json
-    OpenSSL::Crypto)
+    OpenSSL::Crypto
+    sagat::batch)

@@ -5,6 +5,7 @@
 #include "common/checksum.h"
 #include "common/error.h"
 #include "common/rng.h"
+#include "batch/pool.h"
 #include "scenarios/candidates.h"
 
 namespace sagat::assessment {
@@ -48,6 +49,48 @@ CandidateEvaluation CandidateScorer::Evaluate(const scenarios::GraspCandidate& g
     e.accepted = e.confidence.confidence > entry_->threshold.delta;
   }
   return e;
+}
+
+std::vector<CandidateEvaluation> ScoreCandidates(
+    const scenarios::ObjectModel& object, const scenarios::TaskSpec& task,
+    const dmp::DmpPolicy& policy, const TaskAffordance* entry,
+    const std::vector<scenarios::GraspCandidate>& candidates, uint64_t seed, int num_threads,
+    const std::function<void(size_t)>& on_done) {
+  std::vector<batch::WorkItem> items;
+  for (size_t i = 0; i < candidates.size(); ++i) items.push_back({i, candidates[i].id});
+  std::vector<CandidateEvaluation> evaluations(candidates.size());
+  // one camera view and scorer per thread; each writes only its items' slots
+  struct ScoreWorker : batch::Worker {
+    ScoreWorker(const scenarios::ObjectModel& o, const scenarios::TaskSpec& t, const dmp::DmpPolicy& p,
+                const TaskAffordance* e, const std::vector<scenarios::GraspCandidate>& c, uint64_t s,
+                std::vector<CandidateEvaluation>* out)
+        : scorer(o, t, p, e, &view), candidates(c), seed(s), evaluations(out) {}
+    batch::ItemResult Evaluate(const batch::WorkItem& item) override {
+      const scenarios::GraspCandidate& grasp = candidates[item.index];
+      CandidateEvaluation& evaluation = (*evaluations)[item.index];
+      try {
+        evaluation = scorer.Evaluate(grasp, CandidateSeed(seed, grasp.id));
+      } catch (const std::exception& e) {
+        evaluation.grasp = grasp;
+        evaluation.error = e.what();  // recorded; the others go on
+      }
+      return {item.id, "{}", !evaluation.error.empty()};
+    }
+    rendering::CameraView view;
+    CandidateScorer scorer;
+    const std::vector<scenarios::GraspCandidate>& candidates;
+    uint64_t seed;
+    std::vector<CandidateEvaluation>* evaluations;
+  };
+  size_t done = 0;
+  batch::RunThreadPool(
+      items,
+      [&] { return std::make_unique<ScoreWorker>(object, task, policy, entry, candidates, seed, &evaluations); },
+      num_threads, [&](batch::ItemResult) {
+        ++done;
+        if (on_done) on_done(done);
+      });
+  return evaluations;
 }
 
 std::string EvaluationToJson(const CandidateEvaluation& e, bool include_timing) {

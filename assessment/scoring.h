@@ -7,6 +7,8 @@
 /// `sagat score`, `sagat transfer` and `sagat batch` call per candidate.
 
 #include <cstdint>
+#include <functional>
+#include <vector>
 #include <string>
 
 #include "assessment/library.h"
@@ -63,6 +65,16 @@ class CandidateScorer {
   rendering::CameraView* view_;
   OutcomeParams params_;
 };
+
+/// Scores candidates on `num_threads` threads (0: all cores), each thread with its own
+/// CameraView and scorer; the results come back in the candidates' order whatever the
+/// schedule, bit-identical for any thread count. `on_done` (Nullable) is called after each
+/// candidate, from one thread at a time, with the number done so far.
+std::vector<CandidateEvaluation> ScoreCandidates(
+    const scenarios::ObjectModel& object, const scenarios::TaskSpec& task,
+    const dmp::DmpPolicy& policy, const TaskAffordance* entry,
+    const std::vector<scenarios::GraspCandidate>& candidates, uint64_t seed, int num_threads,
+    const std::function<void(size_t)>& on_done = nullptr);
 
 /// One JSON object on one line: id, pose, width, score, in_region, confidence, kl, accepted,
 /// status, success {ok, reasons}, liquid (final fate fractions), seed, and with

@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "assessment/scoring.h"
-#include "batch/pool.h"
 #include "common/error.h"
 #include "rendering/camera_view.h"
 #include "scenarios/candidates.h"
@@ -47,45 +46,14 @@ inline std::vector<scenarios::GraspCandidate> LoadOrSampleCandidates(
   return scenarios::SampleAntipodalCandidates(object, task, options, seed);
 }
 
-// Scores candidates on `threads` threads; results in the candidates' order, whatever the
-// schedule. Progress goes to stderr.
+// ScoreCandidates with a progress line on stderr.
 inline std::vector<assessment::CandidateEvaluation> ScoreAll(
     const scenarios::ObjectModel& object, const scenarios::TaskSpec& task,
     const dmp::DmpPolicy& policy, const assessment::TaskAffordance* entry,
     const std::vector<scenarios::GraspCandidate>& candidates, uint64_t seed, int threads,
     bool quiet) {
-  std::vector<batch::WorkItem> items;
-  for (size_t i = 0; i < candidates.size(); ++i) items.push_back({i, candidates[i].id});
-  std::vector<assessment::CandidateEvaluation> evaluations(candidates.size());
-  struct ScoreWorker : batch::Worker {
-    ScoreWorker(const scenarios::ObjectModel& o, const scenarios::TaskSpec& t,
-                const dmp::DmpPolicy& p, const assessment::TaskAffordance* e,
-                const std::vector<scenarios::GraspCandidate>& c, uint64_t s,
-                std::vector<assessment::CandidateEvaluation>* out)
-        : scorer(o, t, p, e, &view), candidates(c), seed(s), evaluations(out) {}
-    batch::ItemResult Evaluate(const batch::WorkItem& item) override {
-      const auto& grasp = candidates[item.index];
-      auto& evaluation = (*evaluations)[item.index];
-      try {
-        evaluation = scorer.Evaluate(grasp, assessment::CandidateSeed(seed, grasp.id));
-      } catch (const std::exception& e) {
-        evaluation.grasp = grasp;
-        evaluation.error = e.what();  // recorded, and the batch goes on
-      }
-      return {item.id, "{}", !evaluation.error.empty()};
-    }
-    rendering::CameraView view;
-    assessment::CandidateScorer scorer;
-    const std::vector<scenarios::GraspCandidate>& candidates;
-    uint64_t seed;
-    std::vector<assessment::CandidateEvaluation>* evaluations;
-  };
-  size_t done = 0;
-  batch::RunThreadPool(
-      items,
-      [&] { return std::make_unique<ScoreWorker>(object, task, policy, entry, candidates, seed, &evaluations); },
-      threads, [&](batch::ItemResult) {
-        ++done;
+  auto evaluations = assessment::ScoreCandidates(
+      object, task, policy, entry, candidates, seed, threads, [&](size_t done) {
         if (!quiet) std::fprintf(stderr, "\r  simulated %zu/%zu candidates", done, candidates.size());
       });
   if (!quiet) std::fprintf(stderr, "\n");

@@ -1,4 +1,5 @@
 // `sagat learn`: a task-affordance library from one demonstration on one object.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -38,25 +39,63 @@ void Run(const LearnArgs& a) {
   if (a.replicates < 3) ThrowInputError("", "--replicates", "need at least 3, got " + std::to_string(a.replicates));
   // π from the demonstration
   const dmp::DmpPolicy policy = scenarios::FitTaskPolicy(task);
-  // the replays: the demonstrator's grasp first, then sampled candidates spread over the object
+  // the replays (the paper's 9): the demonstrator's grasp, a third of them small deviations of
+  // it (likely successes), the rest sampled candidates spread over the object (likely some
+  // failures), so that A has outcomes to remember and δ has both classes to separate
   std::vector<scenarios::GraspCandidate> grasps;
-  if (!task.policy.grasp.empty()) grasps.push_back(scenarios::LoadGraspFile(task.policy.grasp));
-  scenarios::CandidateOptions options;
-  options.num_candidates = 6 * a.replicates;
-  const auto sampled = scenarios::SampleAntipodalCandidates(*object, task, options, a.seed);
-  const size_t wanted = static_cast<size_t>(a.replicates) - grasps.size();
-  for (size_t k = 0; k < wanted && k < sampled.size(); ++k) {
-    grasps.push_back(sampled[k * sampled.size() / wanted]);
+  if (!task.policy.grasp.empty()) {
+    const scenarios::GraspCandidate demo = scenarios::LoadGraspFile(task.policy.grasp);
+    grasps.push_back(demo);
+    const int deviations = (a.replicates - 1) / 3;
+    for (int k = 0; k < deviations; ++k) {
+      // alternate ±6 mm, ±12 mm … along x_E and ±5°, ±10° … about the closing axis y_E
+      const double sign = k % 2 == 0 ? 1.0 : -1.0;
+      const double step = 1 + k / 2;
+      scenarios::GraspCandidate g = demo;
+      g.id = demo.id + "_dev" + std::to_string(k + 1);
+      Pose X_GD = Pose::Identity();
+      X_GD.translation() = Eigen::Vector3d(sign * 0.006 * step, 0, 0);
+      X_GD.linear() = Eigen::AngleAxisd(sign * 5 * step * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+      g.X_OG = demo.X_OG * X_GD;
+      grasps.push_back(g);
+    }
   }
+  scenarios::CandidateOptions options;
+  options.num_candidates = 8 * a.replicates;
+  const auto sampled = scenarios::SampleAntipodalCandidates(*object, task, options, a.seed);
+  size_t wanted = static_cast<size_t>(std::max(0, a.replicates - static_cast<int>(grasps.size())));
+  for (size_t k = 0; k < wanted && k < sampled.size(); ++k) grasps.push_back(sampled[k * sampled.size() / wanted]);
+  const auto region = object->spec.grasp_region.find(task.name);
   std::printf("sagat learn: %s on %s, %zu replays of a %s DMP fitted to %s\n", task.name.c_str(),
               object->spec.name.c_str(), grasps.size(), dmp::DmpKindName(policy.kind()),
               task.policy.demo.c_str());
   std::fflush(stdout);
   assessment::OutcomeParams params;
   params.kind = assessment::ParseOutcomeKind(a.outcome, "--outcome");
-  // run every replay with the camera; no library yet, so no confidence
-  const auto evaluations = ScoreAll(*object, task, policy, nullptr, grasps, a.seed, a.threads, a.quiet);
+  // run every replay with the camera (no library yet, so no confidence); δ needs both
+  // classes, so while every replay agrees, replay further sampled candidates (up to 3K)
+  std::vector<assessment::CandidateEvaluation> evaluations;
   std::vector<assessment::LabelledReplay> replays;
+  size_t next_sample = wanted;
+  for (;;) {
+    const std::vector<scenarios::GraspCandidate> batch(grasps.begin() + evaluations.size(), grasps.end());
+    const auto more = ScoreAll(*object, task, policy, nullptr, batch, a.seed, a.threads, a.quiet);
+    evaluations.insert(evaluations.end(), more.begin(), more.end());
+    int successes = 0;
+    for (const auto& e : evaluations) successes += e.error.empty() && e.run.success.success;
+    const bool mixed = successes > 0 && successes < static_cast<int>(evaluations.size());
+    if (mixed || grasps.size() >= 3 * static_cast<size_t>(a.replicates) || next_sample >= sampled.size()) break;
+    std::printf("  all %zu replays %s: replaying %d more sampled candidates\n", evaluations.size(),
+                successes ? "succeeded" : "failed", (a.replicates + 2) / 3);
+    for (int k = 0; k < (a.replicates + 2) / 3 && next_sample < sampled.size(); ++next_sample) {
+      const auto& candidate = sampled[next_sample];
+      const bool used = std::any_of(grasps.begin(), grasps.end(),
+                                    [&](const scenarios::GraspCandidate& g) { return g.id == candidate.id; });
+      if (used) continue;
+      grasps.push_back(candidate);
+      ++k;
+    }
+  }
   for (const auto& e : evaluations) {
     assessment::LabelledReplay r;
     r.grasp = e.grasp;
@@ -69,7 +108,6 @@ void Run(const LearnArgs& a) {
   assessment::LearningInputs inputs(task.name, policy);
   inputs.outcome_params = params;
   inputs.camera = task.camera;
-  const auto region = object->spec.grasp_region.find(task.name);
   if (region != object->spec.grasp_region.end()) {
     inputs.training_region.X_OR = region->second.X_OB;
     inputs.training_region.half_size = region->second.half_size;

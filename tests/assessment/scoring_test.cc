@@ -1,0 +1,80 @@
+// The shipped library against held-out candidates of the training mug, with real rollouts.
+#include "assessment/scoring.h"
+
+#include <gtest/gtest.h>
+
+#include "assessment/library.h"
+#include "assessment/threshold.h"
+#include "scenarios/candidates.h"
+#include "scenarios/catalogue.h"
+
+namespace sagat::assessment {
+namespace {
+
+const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios/";
+
+struct Shared {
+  Library library = LoadLibrary(kScenarios + "libraries/blue_mug.json");
+  std::shared_ptr<const scenarios::ObjectModel> mug = scenarios::LoadObject(kScenarios + "objects/blue_mug.yaml");
+};
+const Shared& Get() {
+  static const Shared* shared = new Shared();
+  return *shared;
+}
+
+std::vector<scenarios::GraspCandidate> HeldOut(const scenarios::TaskSpec& task, int n) {
+  scenarios::CandidateOptions options;
+  options.num_candidates = n;
+  // the library was learnt from seed 1: seed 2 gives other candidates
+  return scenarios::SampleAntipodalCandidates(*Get().mug, task, options, 2);
+}
+
+TEST(Scoring, PourConfidenceSeparatesSuccessFromFailureOnHeldOutCandidates) {
+  const scenarios::TaskSpec task = scenarios::ResolveTask("pour", kScenarios + "tasks");
+  const TaskAffordance& entry = Get().library.task("pour");
+  const auto candidates = HeldOut(task, 24);
+  const auto evaluations = ScoreCandidates(*Get().mug, task, *entry.policy, &entry, candidates, 1, 2);
+  std::vector<double> confidence;
+  std::vector<bool> success;
+  for (const auto& e : evaluations) {
+    ASSERT_TRUE(e.error.empty()) << e.error;
+    confidence.push_back(e.confidence.confidence);
+    success.push_back(e.run.success.success);
+  }
+  const int successes = static_cast<int>(std::count(success.begin(), success.end(), true));
+  ASSERT_GT(successes, 0);
+  ASSERT_LT(successes, static_cast<int>(success.size()));
+  const double auc = CalcRocAuc(confidence, success);
+  RecordProperty("pour_heldout_auc", std::to_string(auc));
+  EXPECT_GE(auc, 0.9);
+}
+
+TEST(Scoring, HandleGraspOutscoresTheFlippedGraspForPour) {
+  const scenarios::TaskSpec task = scenarios::ResolveTask("pour", kScenarios + "tasks");
+  const TaskAffordance& entry = Get().library.task("pour");
+  const std::vector<scenarios::GraspCandidate> pair = {
+      scenarios::LoadGraspFile(kScenarios + "grasps/blue_mug_handle.yaml"),
+      scenarios::LoadGraspFile(kScenarios + "grasps/blue_mug_handle_flipped.yaml")};
+  const auto e = ScoreCandidates(*Get().mug, task, *entry.policy, &entry, pair, 5, 2);
+  EXPECT_GT(e[0].confidence.confidence, e[1].confidence.confidence);
+  EXPECT_TRUE(e[0].accepted);
+  EXPECT_FALSE(e[1].accepted);
+  EXPECT_TRUE(e[0].run.success.success);
+  EXPECT_FALSE(e[1].run.success.success);
+}
+
+TEST(Scoring, ResultsDoNotDependOnTheThreadCount) {
+  scenarios::TaskSpec task = scenarios::ResolveTask("pour", kScenarios + "tasks");
+  task.particles = 60;
+  const TaskAffordance& entry = Get().library.task("pour");
+  const auto candidates = HeldOut(task, 3);
+  const auto one = ScoreCandidates(*Get().mug, task, *entry.policy, &entry, candidates, 9, 1);
+  const auto two = ScoreCandidates(*Get().mug, task, *entry.policy, &entry, candidates, 9, 2);
+  ASSERT_EQ(one.size(), two.size());
+  for (size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(EvaluationToJson(one[i], false), EvaluationToJson(two[i], false));
+  }
+}
+
+}  // namespace
+}  // namespace sagat::assessment
