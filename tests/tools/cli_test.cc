@@ -98,3 +98,43 @@ TEST(Cli, ExistingRecordSurvivesAFailedRun) {
 }
 
 }  // namespace
+
+namespace {
+
+const std::string kLibrary = kScenarios + "libraries/blue_mug.json";
+
+TEST(Cli, TransferFindsAPourGraspOnTheTravelMug) {
+  const std::string out = ::testing::TempDir() + "decision.json";
+  std::filesystem::remove(out);
+  const Result r = RunSagat("transfer --library " + kLibrary + " --task pour --object travel_mug --sample 30 --quiet --out " + out);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("chosen"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ground truth: success"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(out));
+}
+
+TEST(Cli, CandidatesForAnotherObjectAreRefused) {
+  const std::string candidates = Write("glass_candidates.json",
+      R"({"format": "sagat.candidates/1", "object": "glass", "candidates": [{"id": "g1", "pose": [0, 0, 0.05, 0, 0, 0, 1], "width": 0.05, "score": 0.5}]})");
+  const Result r = RunSagat("score --library " + kLibrary + " --task pour --object blue_mug --candidates " + candidates + " --out /tmp/never.jsonl");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("'glass'"), std::string::npos) << r.output;
+}
+
+TEST(Cli, NoCandidateInTheRegionIsExitCode2) {
+  const std::string candidates = Write("far_candidates.json",
+      R"({"format": "sagat.candidates/1", "object": "blue_mug", "candidates": [{"id": "far", "pose": [1.0, 1.0, 1.0, 0, 0, 0, 1], "width": 0.05, "score": 0.5}]})");
+  const Result r = RunSagat("transfer --library " + kLibrary + " --task pour --object blue_mug --candidates " + candidates);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("G*"), std::string::npos) << r.output;
+}
+
+TEST(Cli, LearnScoreAndTransferHaveHelp) {
+  for (const char* command : {"learn", "score", "transfer"}) {
+    const Result r = RunSagat(std::string(command) + " --help");
+    EXPECT_EQ(r.code, 0) << command;
+    EXPECT_NE(r.output.find(std::string(command) == "learn" ? "--demo" : "--library"), std::string::npos) << command;
+  }
+}
+
+}  // namespace
