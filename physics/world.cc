@@ -40,6 +40,23 @@ constexpr int kParticleGroup = 1 << 6;
 
 }  // namespace
 
+GripperGeometry CalcGripperGeometry(const GripperParams& gripper, const Pose& X_WE, double opening) {
+  GripperGeometry g;
+  g.pad_half_extents = 0.5 * gripper.pad_size;
+  const Eigen::Vector3d& pad_half = g.pad_half_extents;
+  g.palm_half_extents = Eigen::Vector3d(pad_half.x() + 0.005,
+                                        0.5 * gripper.max_opening + gripper.pad_size.y() + 0.004, 0.01);
+  Pose X_EP = Pose::Identity();
+  X_EP.translation() = Eigen::Vector3d(0, 0, -(pad_half.z() + 0.015 + 0.01));
+  g.X_W_palm = X_WE * X_EP;
+  for (int i = 0; i < 2; ++i) {
+    Pose X_EPad = Pose::Identity();
+    X_EPad.translation() = Eigen::Vector3d(0, (i == 0 ? 1 : -1) * (0.5 * opening + pad_half.y()), 0);
+    g.X_W_pad[i] = X_WE * X_EPad;
+  }
+  return g;
+}
+
 bool GripperParams::IsValid(std::string* error) const {
   std::ostringstream s;
   if (!(grip_force > 0 && std::isfinite(grip_force)))
@@ -313,10 +330,9 @@ void World::AddGripper(const GripperParams& gripper, const Pose& X_WE, double in
   const btScalar margin = btScalar(m.settings.collision_margin);
   const Eigen::Vector3d pad_half = 0.5 * gripper.pad_size;
   // palm: a kinematic plate behind the pads, spanning the largest opening
-  m.palm_half_extents =
-      btVector3(btScalar(pad_half.x() + 0.005),
-                btScalar(0.5 * gripper.max_opening + gripper.pad_size.y() + 0.004), btScalar(0.01));
-  m.p_E_palm = btVector3(0, 0, btScalar(-(pad_half.z() + 0.015 + 0.01)));
+  const GripperGeometry layout = CalcGripperGeometry(gripper, Pose::Identity(), initial_opening);
+  m.palm_half_extents = ToBt(layout.palm_half_extents);
+  m.p_E_palm = ToBt(layout.X_W_palm.translation());
   auto palm_shape = std::make_unique<btCompoundShape>(true, 1);
   auto palm_box = std::make_unique<btBoxShape>(m.palm_half_extents);
   palm_box->setMargin(margin);

@@ -86,6 +86,11 @@ struct GripperGeometry {
   Eigen::Vector3d pad_half_extents;
 };
 
+/// The gripper's boxes for a hand pose and an opening (the distance between the pad faces,
+/// m), laid out as World builds them: the pads at ±(opening + pad thickness)/2 along y_E, the
+/// palm plate behind them along −z_E.
+GripperGeometry CalcGripperGeometry(const GripperParams& gripper, const Pose& X_WE, double opening);
+
 /// A Bullet world for one rollout. Owns every Bullet object. Not thread-safe: one world per
 /// thread at a time; separate worlds may run concurrently (Bullet's globals are set once by
 /// InitializeBulletGlobals before the first world). Bodies must be added in a canonical order

@@ -171,6 +171,7 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
       f.X_WE = world.gripper_pose();
       const physics::GraspState g = world.grasp_state();
       f.grip_force = g.normal_force;
+      f.opening = g.opening;
       f.slip_distance = g.slip_distance;
       f.slip_angle = g.slip_angle;
       if (grasped) {
@@ -353,7 +354,7 @@ std::string RecordToJson(const RolloutRecord& r, bool include_timing) {
       {"target_pose", t.has_target ? PoseJson(t.X_WT) : json(nullptr)},
   };
   json frames;
-  std::vector<double> times, force, slip_mm, slip_deg, offset_mm, angle_deg;
+  std::vector<double> times, force, opening_mm, slip_mm, slip_deg, offset_mm, angle_deg;
   std::vector<std::string> phases;
   json object_poses = json::array(), hand_poses = json::array();
   std::array<std::vector<int>, physics::kNumParticleFates> fate_series;
@@ -363,6 +364,7 @@ std::string RecordToJson(const RolloutRecord& r, bool include_timing) {
     object_poses.push_back(PoseJson(f.X_WO));
     hand_poses.push_back(PoseJson(f.X_WE));
     force.push_back(f.grip_force);
+    opening_mm.push_back(1e3 * f.opening);
     slip_mm.push_back(1e3 * f.slip_distance);
     slip_deg.push_back(f.slip_angle * 180 / M_PI);
     offset_mm.push_back(1e3 * f.in_hand_offset);
@@ -374,6 +376,7 @@ std::string RecordToJson(const RolloutRecord& r, bool include_timing) {
   frames["object_pose"] = object_poses;
   frames["gripper_pose"] = hand_poses;
   frames["grip_force_N"] = force;
+  frames["opening_mm"] = opening_mm;
   frames["slip_mm"] = slip_mm;
   frames["slip_deg"] = slip_deg;
   frames["in_hand_offset_mm"] = offset_mm;

@@ -56,6 +56,7 @@ struct RolloutFrame {
   Pose X_WO = Pose::Identity();
   Pose X_WE = Pose::Identity();  ///< identity before the gripper exists
   double grip_force = 0;         ///< pads' normal force (N)
+  double opening = 0;            ///< distance between the pad faces (m)
   double slip_distance = 0;      ///< accumulated slip (m)
   double slip_angle = 0;         ///< accumulated slip (rad)
   double in_hand_offset = 0;     ///< object displacement in the hand since the grasp closed (m)

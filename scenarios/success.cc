@@ -167,9 +167,11 @@ void EvaluateHandover(const RolloutRecord& r, const HandoverCriteria& c, const O
   report->criteria.push_back(Check("window_angle", "turned in the hand at the end", angle,
                                    c.max_window_angle, true, "rad"));
   // the receiver's part clear of the gripper
+  // the pads where the physics had them (the record's opening), else closed onto the object
   const double opening = r.grasp.width > 0 ? r.grasp.width : r.task.gripper.max_opening;
   const physics::GripperGeometry gripper =
-      CalcClosedGripper(object, f.X_WE, f.X_WO, r.task.gripper, opening);
+      f.opening > 0 ? physics::CalcGripperGeometry(r.task.gripper, f.X_WE, f.opening)
+                    : CalcClosedGripper(object, f.X_WE, f.X_WO, r.task.gripper, opening);
   const ObjectPart receiver = CalcReceiverPart(object);
   CriterionResult clearance = Check("clearance", "gripper to the " + receiver.name,
                                     CalcClearance(gripper, receiver, f.X_WO), c.min_clearance,
@@ -315,19 +317,7 @@ physics::GripperGeometry CalcClosedGripper(const ObjectModel& object, const Pose
   }
   const double half_opening = std::max(plus, minus);
   // the boxes as physics::World::AddGripper builds them
-  physics::GripperGeometry g;
-  g.pad_half_extents = pad_half;
-  for (int i = 0; i < 2; ++i) {
-    Pose X_EP = Pose::Identity();
-    X_EP.translation().y() = (i == 0 ? 1.0 : -1.0) * (half_opening + pad_half.y());
-    g.X_W_pad[i] = X_WE * X_EP;
-  }
-  Pose X_E_palm = Pose::Identity();
-  X_E_palm.translation().z() = -(pad_half.z() + 0.015 + 0.01);
-  g.X_W_palm = X_WE * X_E_palm;
-  g.palm_half_extents = Eigen::Vector3d(pad_half.x() + 0.005,
-                                        0.5 * gripper.max_opening + gripper.pad_size.y() + 0.004, 0.01);
-  return g;
+  return physics::CalcGripperGeometry(gripper, X_WE, 2 * half_opening);
 }
 
 double CalcClearance(const physics::GripperGeometry& gripper, const ObjectPart& part,
