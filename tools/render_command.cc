@@ -12,13 +12,21 @@
 #include "rendering/renderer.h"
 #include "rendering/segmentation.h"
 #include "scenarios/camera_file.h"
+#include "physics/world.h"
+#include "rendering/camera_view.h"
+#include "scenarios/record_file.h"
 #include "scenarios/render_scene_file.h"
+#include "scenarios/rollout.h"
+#include "scenarios/rollout_camera.h"
+#include "scenarios/task.h"
 #include "tools/command.h"
 
 namespace sagat::tools {
 namespace {
 
 struct RenderArgs {
+  std::string record;  // rollout record
+  double time = 0;     // s, the record's frame to draw
   std::string scene;   // render scene file
   std::string camera;  // camera file; overrides the scene's camera
   std::string out;     // output PNG
@@ -26,10 +34,8 @@ struct RenderArgs {
 
 // Renders `snapshot`, writes the panels to `out` and prints what the camera saw. Shared by
 // every source of a snapshot (a scene file now; a rollout record at a time later).
-void RenderToPng(const rendering::Camera& camera, const rendering::SceneSnapshot& snapshot,
-                 rendering::Renderer* renderer, const std::string& out) {
-  rendering::RenderedFrame frame;
-  renderer->Render(camera, snapshot, &frame);
+void WritePanels(const rendering::Camera& camera, const rendering::RenderedFrame& frame,
+                 const std::string& out) {
   rendering::MaskImage mask;
   rendering::LabelSegmenter().Segment(frame, &mask);
   const rendering::ActionRegionState state = rendering::CalcActionRegionState(mask);
@@ -60,8 +66,42 @@ void RenderToPng(const rendering::Camera& camera, const rendering::SceneSnapshot
   std::printf("\n");
 }
 
+void RenderToPng(const rendering::Camera& camera, const rendering::SceneSnapshot& snapshot,
+                 rendering::Renderer* renderer, const std::string& out) {
+  rendering::RenderedFrame frame;
+  renderer->Render(camera, snapshot, &frame);
+  WritePanels(camera, frame, out);
+}
+
+// A rollout record's frame, drawn as the rollout's camera saw it.
+void RenderRecord(const RenderArgs& args) {
+  const scenarios::RecordedFrame f = scenarios::ReadRecordFrame(args.record, args.time);
+  const auto object = scenarios::LoadObject(f.object_file);
+  const scenarios::TaskSpec task =
+      f.task_file.empty() ? scenarios::DefaultPourTask() : scenarios::LoadTaskSpec(f.task_file);
+  const rendering::Camera camera = !args.camera.empty() ? scenarios::ReadCameraFile(args.camera)
+                                   : f.camera           ? *f.camera
+                                                        : task.camera;
+  rendering::CameraView view;
+  scenarios::RolloutCamera rollout_camera(&view, camera, *object, task, {});
+  scenarios::RolloutFrame frame;
+  frame.t = f.t;
+  frame.X_WO = f.X_WO;
+  frame.X_WE = f.X_WE;
+  scenarios::SceneState state;
+  state.frame = &frame;
+  state.has_gripper = f.has_gripper;
+  if (f.has_gripper) state.gripper = physics::CalcGripperGeometry(task.gripper, f.X_WE, f.opening);
+  state.particles = &f.particles;
+  rollout_camera.Observe(state);
+  std::printf("sagat render: %s at t = %.3f s (frame %d)%s\n", args.record.c_str(), f.t, f.index,
+              f.particles.empty() ? "; no liquid in the record (rollout --record-particles keeps it)" : "");
+  WritePanels(camera, view.frame(), args.out);
+}
+
 void RunRender(const RenderArgs& args) {
-  if (args.scene.empty()) ThrowInputError("", "--scene", "give a render scene file");
+  if (!args.record.empty()) return RenderRecord(args);
+  if (args.scene.empty()) ThrowInputError("", "--scene", "give a render scene file or --record");
   const scenarios::RenderScene scene = scenarios::ReadRenderSceneFile(args.scene);
   const rendering::Camera camera = !args.camera.empty() ? scenarios::ReadCameraFile(args.camera)
                                    : scene.camera       ? *scene.camera
@@ -78,7 +118,10 @@ void AddRenderCommand(CLI::App* app) {
       "render", "Draw one scene snapshot to a PNG: colour | labels | depth side by side");
   // shared with the callback, which runs after this function has returned
   auto args = std::make_shared<RenderArgs>();
-  command->add_option("--scene", args->scene, "render scene file (YAML)")->required();
+  auto* scene = command->add_option("--scene", args->scene, "render scene file (YAML)");
+  auto* record = command->add_option("--record", args->record, "a rollout record (JSON) instead of a scene")->check(CLI::ExistingFile);
+  scene->excludes(record);
+  command->add_option("--time", args->time, "with --record: the time to draw (s; the nearest frame)");
   command->add_option("--camera", args->camera,
                       "camera file (YAML); default: the scene's camera, else the default head "
                       "camera");

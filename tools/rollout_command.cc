@@ -73,7 +73,7 @@ void Run(const RolloutArgs& a) {
   options.record_particles = a.record_particles;
   std::unique_ptr<rendering::CameraView> view;
   if (!a.no_camera) {
-    options.camera = a.camera.empty() ? rendering::Camera{} : scenarios::ReadCameraFile(a.camera);
+    options.camera = a.camera.empty() ? task.camera : scenarios::ReadCameraFile(a.camera);
     view = std::make_unique<rendering::CameraView>();
     options.camera_view = view.get();
     options.camera_outputs.frames_dir = a.frames;
@@ -124,7 +124,7 @@ void AddRolloutCommand(CLI::App* app) {
   cmd->add_flag("--record-particles", args->record_particles,
                 "store every particle position at every frame");
   cmd->add_option("--camera", args->camera,
-                  "camera file (YAML); default: the PR2-like head camera, 320 x 240")
+                  "camera file (YAML); default: the task's head camera")
       ->check(CLI::ExistingFile);
   cmd->add_option("--frames", args->frames, "write every camera frame as PNG into this folder");
   cmd->add_option("--video", args->video, "write an MP4 video of the camera view");

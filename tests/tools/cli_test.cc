@@ -138,3 +138,28 @@ TEST(Cli, LearnScoreAndTransferHaveHelp) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, RenderDrawsARecordAtAChosenTime) {
+  const std::string record = ::testing::TempDir() + "render_record.json";
+  const Result r = RunSagat("rollout --object " + kScenarios + "objects/blue_mug.yaml --grasp " + kScenarios +
+                            "grasps/blue_mug_handle.yaml --trajectory " + kScenarios +
+                            "demos/pour.csv --particles 40 --record-particles --out " + record);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string png = ::testing::TempDir() + "record_at_1s.png";
+  std::filesystem::remove(png);
+  const Result drawn = RunSagat("render --record " + record + " --time 1.0 --out " + png);
+  EXPECT_EQ(drawn.code, 0) << drawn.output;
+  EXPECT_NE(drawn.output.find("t = 1.000 s"), std::string::npos) << drawn.output;
+  EXPECT_NE(drawn.output.find("action region: visible"), std::string::npos) << drawn.output;
+  EXPECT_TRUE(std::filesystem::exists(png));
+  // later, the liquid lies in the target bowl, in view
+  const Result later = RunSagat("render --record " + record + " --time 4.5 --out " + png);
+  EXPECT_EQ(later.code, 0) << later.output;
+  EXPECT_NE(later.output.find("liquid"), std::string::npos) << later.output;
+  const Result bad = RunSagat("render --record " + kScenarios + "tasks/pour.yaml --out " + png);
+  EXPECT_EQ(bad.code, 2) << bad.output;
+}
+
+}  // namespace

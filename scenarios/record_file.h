@@ -1,0 +1,36 @@
+#pragma once
+/// @file
+/// Reading back one frame of a rollout record (format sagat.rollout/1), to draw it again.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/pose.h"
+#include "rendering/camera.h"
+
+namespace sagat::scenarios {
+
+/// One recorded frame and what is needed to rebuild its scene. Value type.
+struct RecordedFrame {
+  std::string object_file;   ///< the object the rollout ran (as recorded)
+  std::string task_file;     ///< "" for the built-in pour
+  double t = 0;              ///< s, the frame's time (the nearest to the one asked for)
+  int index = 0;             ///< of the frame
+  Pose X_WO = Pose::Identity();
+  bool has_gripper = false;
+  Pose X_WE = Pose::Identity();
+  double opening = 0;        ///< m between the pads
+  /// World positions of the particles at that frame; empty if the record has none
+  /// (`sagat rollout --record-particles` stores them).
+  std::vector<Eigen::Vector3d> particles;
+  std::optional<rendering::Camera> camera;  ///< the rollout's camera, if it had one
+};
+
+/// Reads the frame of a record nearest to time `t` (s since the world was built).
+/// @throws InputError naming the file and the field for a file that is not a rollout record.
+RecordedFrame ReadRecordFrame(const std::string& path, double t);
+
+}  // namespace sagat::scenarios
