@@ -24,6 +24,7 @@ struct LearnArgs {
   int replicates = 9, threads = 0;
   uint64_t seed = 1;
   std::string outcome = "state_histogram";
+  std::string divergence = "discrete";
   bool quiet = false;
 };
 
@@ -107,6 +108,7 @@ void Run(const LearnArgs& a) {
   }
   assessment::LearningInputs inputs(task.name, policy);
   inputs.outcome_params = params;
+  inputs.confidence_options.divergence = assessment::ParseDivergenceKind(a.divergence, "--divergence");
   inputs.camera = task.camera;
   if (region != object->spec.grasp_region.end()) {
     inputs.training_region.X_OR = region->second.X_OB;
@@ -150,6 +152,7 @@ void AddLearnCommand(CLI::App* app) {
   cmd->add_option("--demo", args->demo, "demonstration CSV (default: the task's)")->check(CLI::ExistingFile);
   cmd->add_option("--replicates", args->replicates, "replays of the policy from different grasps")->capture_default_str();
   cmd->add_option("--outcome", args->outcome, "outcome representation: state_histogram or occupancy")->capture_default_str();
+  cmd->add_option("--divergence", args->divergence, "D: discrete (KL over the bins) or knn (k-NN estimate on per-frame states)")->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed of the sampler and the rollouts")->capture_default_str();
   cmd->add_option("--threads", args->threads, "threads (0: all cores)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress");
