@@ -10,6 +10,7 @@
 #include "scenarios/grasp.h"
 #include "scenarios/object.h"
 #include "scenarios/task.h"
+#include "tests/test_util.h"
 
 namespace sagat::scenarios {
 namespace {
@@ -17,20 +18,8 @@ namespace {
 const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios/";
 const std::string kData = std::string(SAGAT_TEST_DATA_DIR) + "/scenarios/";
 
-std::string Write(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
-  std::ofstream(path) << text;
-  return path;
-}
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::ErrorOf;
+using test::Write;
 
 struct Fixture {
   std::shared_ptr<const ObjectModel> mug = LoadObject(kScenarios + "objects/blue_mug.yaml");

@@ -13,26 +13,15 @@
 #include "common/trajectory.h"
 #include "scenarios/candidates.h"
 #include "scenarios/rollout.h"
+#include "tests/test_util.h"
 
 namespace sagat::scenarios {
 namespace {
 
 const std::string kObjects = std::string(SAGAT_SOURCE_DIR) + "/scenarios/objects";
 
-std::string Write(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
-  std::ofstream(path) << text;
-  return path;
-}
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::ErrorOf;
+using test::Write;
 
 std::vector<std::string> CatalogueNames() {
   std::vector<std::string> names;

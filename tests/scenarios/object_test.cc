@@ -9,24 +9,13 @@
 #include "common/error.h"
 #include "scenarios/grasp.h"
 #include "scenarios/task.h"
+#include "tests/test_util.h"
 
 namespace sagat::scenarios {
 namespace {
 
-std::string Write(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
-  std::ofstream(path) << text;
-  return path;
-}
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::ErrorOf;
+using test::Write;
 
 const char* kMug = R"(name: mug
 shape: {type: cup, radius: 0.04, height: 0.09, wall: 0.004, base: 0.006}

@@ -9,26 +9,15 @@
 #include "common/trajectory.h"
 #include "scenarios/grasp.h"
 #include "scenarios/policy_rollout.h"
+#include "tests/test_util.h"
 
 namespace sagat::scenarios {
 namespace {
 
 const std::string kTasks = std::string(SAGAT_SOURCE_DIR) + "/scenarios/tasks/";
 
-std::string Write(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
-  std::ofstream(path) << text;
-  return path;
-}
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::ErrorOf;
+using test::Write;
 
 TEST(Task, ShippedFilesHaveTheirKindCameraAndDemonstration) {
   for (const auto& [name, kind] : {std::pair{"pour", TaskKind::kPour}, {"shake", TaskKind::kShake},
