@@ -51,6 +51,8 @@ void InitializeBulletGlobals(const PhysicsSettings& settings) {
                settings.broadphase_margin == g_applied.broadphase_margin);
 }
 
+const char* BulletPrecision() { return sizeof(btScalar) == sizeof(double) ? "double" : "float"; }
+
 BulletGlobals ReadBulletGlobals() {
   return {gContactBreakingThreshold, gDbvtMargin, gDeactivationTime};
 }

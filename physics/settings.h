@@ -32,6 +32,9 @@ struct PhysicsSettings {
 /// differ between concurrent rollouts.
 void InitializeBulletGlobals(const PhysicsSettings& settings = {});
 
+/// "float" or "double": the precision of the Bullet build in use, for records.
+const char* BulletPrecision();
+
 /// The current values of Bullet's globals, for tests and records.
 struct BulletGlobals {
   double contact_breaking_threshold;

@@ -331,7 +331,7 @@ std::string RecordToJson(const RolloutRecord& r, bool include_timing) {
         {"contact_breaking_threshold", t.physics.contact_breaking_threshold},
         {"broadphase", "btAxisSweep3"},
         {"particle_ccd", t.physics.particle_ccd},
-        {"precision", sizeof(float) == 4 ? "float" : "double"}}},
+        {"precision", physics::BulletPrecision()}}},
       {"gripper",
        {{"grip_force", t.gripper.grip_force},
         {"friction", t.gripper.friction},
