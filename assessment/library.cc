@@ -9,6 +9,7 @@
 #include "assessment/internal/sha256.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/internal/json_reader.h"
 #include "dmp/policy_io.h"
 
 namespace sagat::assessment {
@@ -18,9 +19,7 @@ using nlohmann::json;
 
 const char* const kChecksumPrefix = "sha256:";
 
-std::string Join(const std::string& parent, const std::string& key) {
-  return parent.empty() ? key : parent + "." + key;
-}
+using ::sagat::internal::JoinField;
 
 // ---- writing ----------------------------------------------------------------------------------
 
@@ -171,94 +170,11 @@ json TaskJson(const TaskAffordance& e, const std::string& field) {
 // ---- reading ----------------------------------------------------------------------------------
 
 // Reads fields with errors that name the file and the dotted field path.
-class Reader {
+// the generic field reading is shared (common/internal/json_reader.h); poses are this
+// format's own
+class Reader : public ::sagat::internal::JsonReader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void Fail(const std::string& field, const std::string& detail) const {
-    ThrowInputError(file_, field, detail);
-  }
-
-  const json& Field(const json& parent, const std::string& parent_name,
-                    const std::string& key) const {
-    if (!parent.is_object()) Fail(parent_name, "expected an object");
-    const auto it = parent.find(key);
-    if (it == parent.end()) Fail(Join(parent_name, key), "missing");
-    return *it;
-  }
-
-  const json& Object(const json& parent, const std::string& parent_name,
-                     const std::string& key) const {
-    const json& v = Field(parent, parent_name, key);
-    if (!v.is_object()) Fail(Join(parent_name, key), "expected an object, got " + Short(v));
-    return v;
-  }
-
-  const json& Array(const json& parent, const std::string& parent_name,
-                    const std::string& key) const {
-    const json& v = Field(parent, parent_name, key);
-    if (!v.is_array()) Fail(Join(parent_name, key), "expected an array, got " + Short(v));
-    return v;
-  }
-
-  double Number(const json& parent, const std::string& parent_name, const std::string& key) const {
-    const json& v = Field(parent, parent_name, key);
-    return NumberValue(v, Join(parent_name, key));
-  }
-
-  double NumberValue(const json& v, const std::string& name) const {
-    if (!v.is_number()) Fail(name, "expected a number, got " + Short(v));
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) Fail(name, "not finite");
-    return d;
-  }
-
-  int Integer(const json& parent, const std::string& parent_name, const std::string& key) const {
-    const json& v = Field(parent, parent_name, key);
-    if (!v.is_number_integer())
-      Fail(Join(parent_name, key), "expected an integer, got " + Short(v));
-    const int64_t i = v.get<int64_t>();
-    if (i < -1000000000 || i > 1000000000) Fail(Join(parent_name, key), "out of range");
-    return static_cast<int>(i);
-  }
-
-  uint64_t Unsigned(const json& parent, const std::string& parent_name,
-                    const std::string& key) const {
-    const json& v = Field(parent, parent_name, key);
-    return UnsignedValue(v, Join(parent_name, key));
-  }
-
-  uint64_t UnsignedValue(const json& v, const std::string& name) const {
-    if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<int64_t>() >= 0))
-      Fail(name, "expected an unsigned integer, got " + Short(v));
-    return v.get<uint64_t>();
-  }
-
-  bool Bool(const json& parent, const std::string& parent_name, const std::string& key) const {
-    const json& v = Field(parent, parent_name, key);
-    if (!v.is_boolean()) Fail(Join(parent_name, key), "expected true or false, got " + Short(v));
-    return v.get<bool>();
-  }
-
-  std::string String(const json& parent, const std::string& parent_name,
-                     const std::string& key) const {
-    const json& v = Field(parent, parent_name, key);
-    if (!v.is_string()) Fail(Join(parent_name, key), "expected a string, got " + Short(v));
-    return v.get<std::string>();
-  }
-
-  Eigen::VectorXd Vector(const json& parent, const std::string& parent_name,
-                         const std::string& key, int size) const {
-    const json& v = Array(parent, parent_name, key);
-    const std::string name = Join(parent_name, key);
-    if (size >= 0 && static_cast<int>(v.size()) != size) {
-      Fail(name, "expected " + std::to_string(size) + " numbers, got " + std::to_string(v.size()));
-    }
-    Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
-    for (size_t i = 0; i < v.size(); ++i)
-      out[static_cast<Eigen::Index>(i)] = NumberValue(v[i], name + "[" + std::to_string(i) + "]");
-    return out;
-  }
+  using JsonReader::JsonReader;
 
   Pose ReadPose(const json& parent, const std::string& parent_name) const {
     const Eigen::VectorXd p = Vector(parent, parent_name, "position", 3);
@@ -272,21 +188,10 @@ class Reader {
     const Eigen::Matrix3d R = X.linear();
     if ((R * R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-9 ||
         R.determinant() < 0) {
-      Fail(Join(parent_name, "rotation"), "is not a rotation matrix");
+      Fail(JoinField(parent_name, "rotation"), "is not a rotation matrix");
     }
     return X;
   }
-
-  const std::string& file() const { return file_; }
-
- private:
-  static std::string Short(const json& v) {
-    std::string s = v.dump();
-    if (s.size() > 40) s = s.substr(0, 37) + "...";
-    return s;
-  }
-
-  std::string file_;
 };
 
 OutcomeParams ReadOutcomeParams(const Reader& in, const json& j, const std::string& f) {
@@ -294,7 +199,7 @@ OutcomeParams ReadOutcomeParams(const Reader& in, const json& j, const std::stri
   try {
     p.kind = ParseOutcomeKind(in.String(j, f, "kind"), "");
   } catch (const InputError& e) {
-    in.Fail(Join(f, "kind"), e.what());
+    in.Fail(JoinField(f, "kind"), e.what());
   }
   p.time_bins = in.Integer(j, f, "time_bins");
   p.occupancy_rows = in.Integer(j, f, "occupancy_rows");
@@ -315,7 +220,7 @@ ConfidenceOptions ReadConfidence(const Reader& in, const json& j, const std::str
   try {
     c.divergence = ParseDivergenceKind(in.String(j, f, "divergence"), "");
   } catch (const InputError& e) {
-    in.Fail(Join(f, "divergence"), e.what());
+    in.Fail(JoinField(f, "divergence"), e.what());
   }
   c.knn.k = in.Integer(j, f, "knn_k");
   c.knn.min_distance = in.Number(j, f, "knn_min_distance");
@@ -339,8 +244,8 @@ ConfidenceThreshold ReadThreshold(const Reader& in, const json& j, const std::st
   t.num_success = in.Integer(j, f, "num_success");
   t.num_failure = in.Integer(j, f, "num_failure");
   t.iterations = in.Integer(j, f, "iterations");
-  if (!(t.log_c_scale > 0)) in.Fail(Join(f, "log_c_scale"), "must be positive");
-  if (!(t.delta >= 0)) in.Fail(Join(f, "delta"), "must be ≥ 0");
+  if (!(t.log_c_scale > 0)) in.Fail(JoinField(f, "log_c_scale"), "must be positive");
+  if (!(t.delta >= 0)) in.Fail(JoinField(f, "delta"), "must be ≥ 0");
   return t;
 }
 
@@ -364,21 +269,21 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
                         const std::string& key) {
   TaskAffordance e;
   e.task = in.String(j, f, "task");
-  if (e.task != key) in.Fail(Join(f, "task"), "is '" + e.task + "' under the key '" + key + "'");
+  if (e.task != key) in.Fail(JoinField(f, "task"), "is '" + e.task + "' under the key '" + key + "'");
   // π
   const json& policy = in.Object(j, f, "policy");
   try {
     e.policy = dmp::PolicyFromJson(policy.dump(), "");
   } catch (const InputError& err) {
-    in.Fail(Join(f, "policy"), err.what());
+    in.Fail(JoinField(f, "policy"), err.what());
   }
-  e.outcome_params = ReadOutcomeParams(in, in.Object(j, f, "outcome"), Join(f, "outcome"));
+  e.outcome_params = ReadOutcomeParams(in, in.Object(j, f, "outcome"), JoinField(f, "outcome"));
   e.confidence_options =
-      ReadConfidence(in, in.Object(j, f, "confidence"), Join(f, "confidence"));
+      ReadConfidence(in, in.Object(j, f, "confidence"), JoinField(f, "confidence"));
   // A
   const json& successes = in.Array(j, f, "successes");
   for (size_t i = 0; i < successes.size(); ++i) {
-    const std::string g = Join(f, "successes") + "[" + std::to_string(i) + "]";
+    const std::string g = JoinField(f, "successes") + "[" + std::to_string(i) + "]";
     const json& s = successes[i];
     StoredOutcome stored;
     stored.grasp_id = in.String(s, g, "grasp_id");
@@ -387,14 +292,14 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
         in.Vector(s, g, "distribution", e.outcome_params.num_bins());
     for (Eigen::Index k = 0; k < stored.outcome.distribution.size(); ++k) {
       if (!(stored.outcome.distribution[k] > 0))
-        in.Fail(Join(g, "distribution"), "entry " + std::to_string(k) + " is not positive");
+        in.Fail(JoinField(g, "distribution"), "entry " + std::to_string(k) + " is not positive");
     }
     const int d = in.Integer(s, g, "state_dimension");
     if (d != kStateDimension)
-      in.Fail(Join(g, "state_dimension"), "expected " + std::to_string(kStateDimension));
+      in.Fail(JoinField(g, "state_dimension"), "expected " + std::to_string(kStateDimension));
     const Eigen::VectorXd flat = in.Vector(s, g, "states", -1);
     if (flat.size() % d != 0)
-      in.Fail(Join(g, "states"), "its length is not a multiple of " + std::to_string(d));
+      in.Fail(JoinField(g, "states"), "its length is not a multiple of " + std::to_string(d));
     stored.outcome.states.resize(flat.size() / d, d);
     for (Eigen::Index r = 0; r < stored.outcome.states.rows(); ++r)
       stored.outcome.states.row(r) = flat.segment(r * d, d).transpose();
@@ -403,7 +308,7 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
   // R
   const json& ranked = in.Array(j, f, "ranked_grasps");
   for (size_t i = 0; i < ranked.size(); ++i) {
-    const std::string g = Join(f, "ranked_grasps") + "[" + std::to_string(i) + "]";
+    const std::string g = JoinField(f, "ranked_grasps") + "[" + std::to_string(i) + "]";
     ExperiencedGrasp r;
     r.id = in.String(ranked[i], g, "id");
     r.X_RG = in.ReadPose(ranked[i], g);
@@ -412,20 +317,20 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
     e.ranked_grasps.push_back(std::move(r));
   }
   // G*, δ, camera, object, replays, provenance
-  const std::string rf = Join(f, "training_region");
+  const std::string rf = JoinField(f, "training_region");
   const json& region = in.Object(j, f, "training_region");
   e.training_region.X_OR = in.ReadPose(region, rf);
   e.training_region.half_size = in.Vector(region, rf, "half_size", 3);
   std::string error;
   if (!e.training_region.IsValid(&error)) in.Fail(rf, error);
-  e.threshold = ReadThreshold(in, in.Object(j, f, "threshold"), Join(f, "threshold"));
-  e.camera = ReadCamera(in, in.Object(j, f, "camera"), Join(f, "camera"));
+  e.threshold = ReadThreshold(in, in.Object(j, f, "threshold"), JoinField(f, "threshold"));
+  e.camera = ReadCamera(in, in.Object(j, f, "camera"), JoinField(f, "camera"));
   const json& object = in.Object(j, f, "training_object");
-  e.training_object.name = in.String(object, Join(f, "training_object"), "name");
-  e.training_object.file = in.String(object, Join(f, "training_object"), "file");
+  e.training_object.name = in.String(object, JoinField(f, "training_object"), "name");
+  e.training_object.file = in.String(object, JoinField(f, "training_object"), "file");
   const json& replays = in.Array(j, f, "replays");
   for (size_t i = 0; i < replays.size(); ++i) {
-    const std::string g = Join(f, "replays") + "[" + std::to_string(i) + "]";
+    const std::string g = JoinField(f, "replays") + "[" + std::to_string(i) + "]";
     ReplaySummary r;
     r.grasp_id = in.String(replays[i], g, "grasp_id");
     r.seed = in.Unsigned(replays[i], g, "seed");
@@ -434,14 +339,14 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
     r.status = in.String(replays[i], g, "status");
     e.replays.push_back(std::move(r));
   }
-  const std::string pf = Join(f, "provenance");
+  const std::string pf = JoinField(f, "provenance");
   const json& provenance = in.Object(j, f, "provenance");
   e.provenance.demo_file = in.String(provenance, pf, "demo_file");
   e.provenance.demo_checksum = in.String(provenance, pf, "demo_checksum");
   const json& seeds = in.Array(provenance, pf, "seeds");
   for (size_t i = 0; i < seeds.size(); ++i)
     e.provenance.seeds.push_back(
-        in.UnsignedValue(seeds[i], Join(pf, "seeds") + "[" + std::to_string(i) + "]"));
+        in.UnsignedValue(seeds[i], JoinField(pf, "seeds") + "[" + std::to_string(i) + "]"));
   e.provenance.generator = in.String(provenance, pf, "generator");
   e.provenance.notes = in.String(provenance, pf, "notes");
   return e;

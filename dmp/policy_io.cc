@@ -8,6 +8,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/internal/json_reader.h"
 
 namespace sagat::dmp {
 namespace {
@@ -22,62 +23,11 @@ json PoseJson(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
 }
 
 // Reads fields with errors that name the file and the dotted field path.
-class Reader {
+// the generic field reading is shared (common/internal/json_reader.h); poses are this
+// format's own
+class Reader : public ::sagat::internal::JsonReader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void Fail(const std::string& field, const std::string& detail) const {
-    ThrowInputError(file_, field, detail);
-  }
-
-  const json& Field(const json& parent, const std::string& parent_name,
-                    const std::string& key) const {
-    const std::string name = parent_name.empty() ? key : parent_name + "." + key;
-    if (!parent.is_object()) Fail(parent_name, "expected an object");
-    const auto it = parent.find(key);
-    if (it == parent.end()) Fail(name, "missing");
-    return *it;
-  }
-
-  double Number(const json& parent, const std::string& parent_name, const std::string& key) const {
-    const json& v = Field(parent, parent_name, key);
-    const std::string name = Name(parent_name, key);
-    if (!v.is_number()) Fail(name, "expected a number, got " + v.dump());
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) Fail(name, "not finite");
-    return d;
-  }
-
-  int Integer(const json& parent, const std::string& parent_name, const std::string& key) const {
-    const json& v = Field(parent, parent_name, key);
-    if (!v.is_number_integer())
-      Fail(Name(parent_name, key), "expected an integer, got " + v.dump());
-    return v.get<int>();
-  }
-
-  std::string String(const json& parent, const std::string& parent_name,
-                     const std::string& key) const {
-    const json& v = Field(parent, parent_name, key);
-    if (!v.is_string()) Fail(Name(parent_name, key), "expected a string, got " + v.dump());
-    return v.get<std::string>();
-  }
-
-  Eigen::VectorXd Vector(const json& parent, const std::string& parent_name, const std::string& key,
-                         int size) const {
-    const json& v = Field(parent, parent_name, key);
-    const std::string name = Name(parent_name, key);
-    if (!v.is_array()) Fail(name, "expected an array of " + std::to_string(size) + " numbers");
-    if (static_cast<int>(v.size()) != size) {
-      Fail(name, "expected " + std::to_string(size) + " numbers, got " + std::to_string(v.size()));
-    }
-    Eigen::VectorXd out(size);
-    for (int i = 0; i < size; ++i) {
-      if (!v[i].is_number()) Fail(name, "element " + std::to_string(i) + " is not a number");
-      out[i] = v[i].get<double>();
-      if (!std::isfinite(out[i])) Fail(name, "element " + std::to_string(i) + " is not finite");
-    }
-    return out;
-  }
+  using JsonReader::JsonReader;
 
   void ReadPose(const json& root, const std::string& key, Eigen::Vector3d* p,
                 Eigen::Quaterniond* q) const {
@@ -95,12 +45,6 @@ class Reader {
     }
     *q = raw;
   }
-
- private:
-  static std::string Name(const std::string& parent, const std::string& key) {
-    return parent.empty() ? key : parent + "." + key;
-  }
-  std::string file_;
 };
 
 }  // namespace

@@ -1,0 +1,125 @@
+#pragma once
+// Reading typed fields from parsed JSON with errors that name the file, the field path and the
+// value (e.g. "lib.json: field 'tasks.pour.threshold.delta': expected a number, got \"x\"").
+// Shared by the policy (dmp) and library (assessment) readers; not API.
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "common/error.h"
+
+namespace sagat::internal {
+
+using json = nlohmann::json;
+
+// "parent.key", or "key" at the top.
+inline std::string JoinField(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+class JsonReader {
+ public:
+  explicit JsonReader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const std::string& field, const std::string& detail) const {
+    ThrowInputError(file_, field, detail);
+  }
+
+  const json& Field(const json& parent, const std::string& parent_name,
+                    const std::string& key) const {
+    if (!parent.is_object()) Fail(parent_name, "expected an object");
+    const auto it = parent.find(key);
+    if (it == parent.end()) Fail(JoinField(parent_name, key), "missing");
+    return *it;
+  }
+
+  const json& Object(const json& parent, const std::string& parent_name,
+                     const std::string& key) const {
+    const json& v = Field(parent, parent_name, key);
+    if (!v.is_object()) Fail(JoinField(parent_name, key), "expected an object, got " + Short(v));
+    return v;
+  }
+
+  const json& Array(const json& parent, const std::string& parent_name,
+                    const std::string& key) const {
+    const json& v = Field(parent, parent_name, key);
+    if (!v.is_array()) Fail(JoinField(parent_name, key), "expected an array, got " + Short(v));
+    return v;
+  }
+
+  double Number(const json& parent, const std::string& parent_name, const std::string& key) const {
+    const json& v = Field(parent, parent_name, key);
+    return NumberValue(v, JoinField(parent_name, key));
+  }
+
+  double NumberValue(const json& v, const std::string& name) const {
+    if (!v.is_number()) Fail(name, "expected a number, got " + Short(v));
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) Fail(name, "not finite");
+    return d;
+  }
+
+  int Integer(const json& parent, const std::string& parent_name, const std::string& key) const {
+    const json& v = Field(parent, parent_name, key);
+    if (!v.is_number_integer())
+      Fail(JoinField(parent_name, key), "expected an integer, got " + Short(v));
+    const int64_t i = v.get<int64_t>();
+    if (i < -1000000000 || i > 1000000000) Fail(JoinField(parent_name, key), "out of range");
+    return static_cast<int>(i);
+  }
+
+  uint64_t Unsigned(const json& parent, const std::string& parent_name,
+                    const std::string& key) const {
+    const json& v = Field(parent, parent_name, key);
+    return UnsignedValue(v, JoinField(parent_name, key));
+  }
+
+  uint64_t UnsignedValue(const json& v, const std::string& name) const {
+    if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<int64_t>() >= 0))
+      Fail(name, "expected an unsigned integer, got " + Short(v));
+    return v.get<uint64_t>();
+  }
+
+  bool Bool(const json& parent, const std::string& parent_name, const std::string& key) const {
+    const json& v = Field(parent, parent_name, key);
+    if (!v.is_boolean()) Fail(JoinField(parent_name, key), "expected true or false, got " + Short(v));
+    return v.get<bool>();
+  }
+
+  std::string String(const json& parent, const std::string& parent_name,
+                     const std::string& key) const {
+    const json& v = Field(parent, parent_name, key);
+    if (!v.is_string()) Fail(JoinField(parent_name, key), "expected a string, got " + Short(v));
+    return v.get<std::string>();
+  }
+
+  Eigen::VectorXd Vector(const json& parent, const std::string& parent_name,
+                         const std::string& key, int size) const {
+    const json& v = Array(parent, parent_name, key);
+    const std::string name = JoinField(parent_name, key);
+    if (size >= 0 && static_cast<int>(v.size()) != size) {
+      Fail(name, "expected " + std::to_string(size) + " numbers, got " + std::to_string(v.size()));
+    }
+    Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
+    for (size_t i = 0; i < v.size(); ++i)
+      out[static_cast<Eigen::Index>(i)] = NumberValue(v[i], name + "[" + std::to_string(i) + "]");
+    return out;
+  }
+
+  const std::string& file() const { return file_; }
+
+ protected:
+  static std::string Short(const json& v) {
+    std::string s = v.dump();
+    if (s.size() > 40) s = s.substr(0, 37) + "...";
+    return s;
+  }
+
+  std::string file_;
+};
+
+}  // namespace sagat::internal
