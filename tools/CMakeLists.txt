@@ -11,7 +11,8 @@ add_executable(sagat
   task_command.cc
   learn_command.cc
   score_command.cc
-  transfer_command.cc)
+  transfer_command.cc
+  bench_command.cc)
 target_link_libraries(sagat PRIVATE sagat::rendering sagat::common sagat::dmp sagat::scenarios sagat::assessment sagat::batch CLI11::CLI11 spdlog::spdlog)
 sagat_set_warnings(sagat)
 # where `sagat objects`, `candidates` and `show` find the shipped catalogue and tasks

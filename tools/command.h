@@ -29,5 +29,6 @@ void AddTaskCommand(CLI::App* app);
 void AddLearnCommand(CLI::App* app);
 void AddScoreCommand(CLI::App* app);
 void AddTransferCommand(CLI::App* app);
+void AddBenchCommand(CLI::App* app);
 
 }  // namespace sagat::tools

@@ -163,3 +163,17 @@ TEST(Cli, RenderDrawsARecordAtAChosenTime) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, BenchReportsRatesEfficiencyAndPhases) {
+  const std::string out = ::testing::TempDir() + "bench.json";
+  const Result r = RunSagat("bench --rollouts 2 --particles 40 --out " + out);
+  EXPECT_EQ(r.code, 0) << r.output;
+  for (const char* what : {"1 thread", "2 threads", "parallel efficiency", "physics", "render", "DMP", "scoring"}) {
+    EXPECT_NE(r.output.find(what), std::string::npos) << what << "\n" << r.output;
+  }
+  EXPECT_TRUE(std::filesystem::exists(out));
+}
+
+}  // namespace
