@@ -23,13 +23,15 @@ std::string Duration(double seconds) {
 
 }  // namespace
 
-Progress::Progress(size_t total, size_t already_done, std::FILE* out, double log_interval_s)
+Progress::Progress(size_t total, size_t already_done, std::FILE* out, double log_interval_s,
+                   std::string label)
     : total_(total),
       done_(already_done),
       done_at_start_(already_done),
       out_(out),
       terminal_(out != nullptr && ::isatty(::fileno(out))),
       log_interval_s_(log_interval_s),
+      label_(std::move(label)),
       start_(Clock::now()),
       last_draw_(start_) {}
 
@@ -52,7 +54,7 @@ void Progress::Draw(bool final) {
                  std::string(width - filled, ' ').c_str(), Line().c_str());
     if (final) std::fprintf(out_, "\n");
   } else {
-    std::fprintf(out_, "sagat batch: %s\n", Line().c_str());
+    std::fprintf(out_, "%s: %s\n", label_.c_str(), Line().c_str());
   }
   std::fflush(out_);
 }

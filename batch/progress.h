@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <mutex>
 #include <string>
+#include <string>
 
 namespace sagat::batch {
 
@@ -14,7 +15,9 @@ class Progress {
  public:
   /// @param[in] total items in the batch; `already_done` of them were finished before (resume).
   /// @param[in] out where to draw (stderr); a terminal gets the bar. Nullable: quiet.
-  Progress(size_t total, size_t already_done, std::FILE* out, double log_interval_s = 10.0);
+  /// @param[in] label starts each log line, e.g. "sagat score".
+  Progress(size_t total, size_t already_done, std::FILE* out, double log_interval_s = 10.0,
+           std::string label = "sagat batch");
   /// Counts one finished item.
   void Add(bool failed);
   /// Draws the final state and ends the line.
@@ -29,6 +32,7 @@ class Progress {
   std::FILE* out_;
   bool terminal_;
   double log_interval_s_;
+  std::string label_;
   Clock::time_point start_, last_draw_;
   mutable std::mutex mutex_;
 };

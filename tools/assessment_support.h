@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "assessment/scoring.h"
+#include "batch/progress.h"
 #include "common/error.h"
 #include "rendering/camera_view.h"
 #include "scenarios/candidates.h"
@@ -46,17 +47,17 @@ inline std::vector<scenarios::GraspCandidate> LoadOrSampleCandidates(
   return scenarios::SampleAntipodalCandidates(object, task, options, seed);
 }
 
-// ScoreCandidates with a progress line on stderr.
+// ScoreCandidates with the batch progress display on stderr (a bar with rate and ETA on a
+// terminal, periodic lines otherwise).
 inline std::vector<assessment::CandidateEvaluation> ScoreAll(
     const scenarios::ObjectModel& object, const scenarios::TaskSpec& task,
     const dmp::DmpPolicy& policy, const assessment::TaskAffordance* entry,
     const std::vector<scenarios::GraspCandidate>& candidates, uint64_t seed, int threads,
     bool quiet) {
-  auto evaluations = assessment::ScoreCandidates(
-      object, task, policy, entry, candidates, seed, threads, [&](size_t done) {
-        if (!quiet) std::fprintf(stderr, "\r  simulated %zu/%zu candidates", done, candidates.size());
-      });
-  if (!quiet) std::fprintf(stderr, "\n");
+  batch::Progress progress(candidates.size(), 0, quiet ? nullptr : stderr, 10.0, "  simulated");
+  auto evaluations = assessment::ScoreCandidates(object, task, policy, entry, candidates, seed,
+                                                 threads, [&](size_t) { progress.Add(false); });
+  progress.Finish();
   return evaluations;
 }
 
