@@ -30,5 +30,6 @@ void AddLearnCommand(CLI::App* app);
 void AddScoreCommand(CLI::App* app);
 void AddTransferCommand(CLI::App* app);
 void AddBenchCommand(CLI::App* app);
+void AddExperimentCommand(CLI::App* app);
 
 }  // namespace sagat::tools

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   sagat::tools::AddScoreCommand(&app);
   sagat::tools::AddTransferCommand(&app);
   sagat::tools::AddBenchCommand(&app);
+  sagat::tools::AddExperimentCommand(&app);
   sagat::tools::AddObjectsCommand(&app);
   sagat::tools::AddCandidatesCommand(&app);
   sagat::tools::AddShowCommand(&app);

@@ -1,0 +1,17 @@
+# Experiments: the paper's evaluation in simulation (configuration, runner, report).
+sagat_add_module(experiments
+  SOURCES
+    config.cc
+    plots.cc
+    report.cc
+    runner.cc
+  PUBLIC_DEPS
+    sagat::assessment
+    sagat::scenarios
+    sagat::common
+    Eigen3::Eigen
+  PRIVATE_DEPS
+    sagat::batch
+    sagat::rendering
+    nlohmann_json::nlohmann_json
+    yaml-cpp)

@@ -1,0 +1,671 @@
+#include "experiments/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "assessment/threshold.h"
+#include "common/atomic_file.h"
+#include "common/error.h"
+#include "common/pose.h"
+
+#include "experiments/plots.h"
+
+namespace sagat::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string Format(const char* format, ...) __attribute__((format(printf, 1, 2)));
+std::string Format(const char* format, ...) {
+  char buffer[512];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buffer, sizeof(buffer), format, args);
+  va_end(args);
+  return buffer;
+}
+
+std::string Percent(double fraction) { return Format("%.1f %%", 100 * fraction); }
+
+const ArmResult& Arm(const CellResult& cell, int arm) {
+  return arm == 0 ? cell.stand_alone : cell.sagat;
+}
+const char* kArmNames[2] = {"stand-alone", "+sagat"};
+
+// the cells' task names in the configuration's order
+std::vector<std::string> TaskNames(const ExperimentResult& r) {
+  std::vector<std::string> names;
+  for (const CellResult& c : r.cells) {
+    if (std::find(names.begin(), names.end(), c.task) == names.end()) names.push_back(c.task);
+  }
+  return names;
+}
+
+Rate TaskRate(const ExperimentResult& r, const std::string& task, int arm) {
+  int s = 0, n = 0;
+  for (const CellResult& c : r.cells) {
+    if (c.task != task) continue;
+    s += Arm(c, arm).successes();
+    n += static_cast<int>(Arm(c, arm).trials.size());
+  }
+  return CalcWilsonRate(s, n);
+}
+
+Rate AllRate(const ExperimentResult& r, int arm) {
+  int s = 0, n = 0;
+  for (const CellResult& c : r.cells) {
+    s += Arm(c, arm).successes();
+    n += static_cast<int>(Arm(c, arm).trials.size());
+  }
+  return CalcWilsonRate(s, n);
+}
+
+double MeanOverTasks(const ExperimentResult& r, int arm) {
+  const auto tasks = TaskNames(r);
+  double sum = 0;
+  for (const auto& t : tasks) sum += TaskRate(r, t, arm).rate;
+  return tasks.empty() ? 0 : sum / tasks.size();
+}
+
+double Mean(const std::vector<int>& v) {
+  return v.empty() ? 0 : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+}
+
+double Median(std::vector<int> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// failed criteria of an arm's trials: name → count, and one example text each
+std::map<std::string, std::pair<int, std::string>> FailureCounts(
+    const std::vector<const ArmResult*>& arms) {
+  std::map<std::string, std::pair<int, std::string>> counts;
+  for (const ArmResult* arm : arms) {
+    for (const TrialResult& t : arm->trials) {
+      for (size_t i = 0; i < t.failed.size(); ++i) {
+        auto& entry = counts[t.failed[i]];
+        ++entry.first;
+        if (entry.second.empty() && i < t.reasons.size()) entry.second = t.reasons[i];
+      }
+    }
+  }
+  return counts;
+}
+
+std::string FailureText(const std::map<std::string, std::pair<int, std::string>>& counts) {
+  if (counts.empty()) return "–";
+  std::vector<std::pair<int, std::string>> sorted;
+  for (const auto& [name, entry] : counts) sorted.push_back({-entry.first, name});
+  std::sort(sorted.begin(), sorted.end());
+  std::string text;
+  for (const auto& [negative, name] : sorted) {
+    if (!text.empty()) text += ", ";
+    text += name + " " + std::to_string(-negative) + " (e.g. " + counts.at(name).second + ")";
+  }
+  return text;
+}
+
+std::string Csv(const std::vector<std::vector<std::string>>& rows) {
+  std::string out;
+  for (const auto& row : rows) {
+    for (size_t i = 0; i < row.size(); ++i) {
+      if (i) out += ',';
+      const bool quote = row[i].find_first_of(",\"\n") != std::string::npos;
+      if (!quote) {
+        out += row[i];
+        continue;
+      }
+      out += '"';
+      for (const char ch : row[i]) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+      out += '"';
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string Num(double v, int digits = 6) { return Format("%.*g", digits, v); }
+
+std::vector<double> ToVector(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+// ----- raw records -----
+
+std::string SelectionLines(const ExperimentResult& r) {
+  std::string out;
+  for (const CellResult& c : r.cells) {
+    std::vector<int> position(c.candidates.size(), -1);
+    for (size_t p = 0; p < c.one_shot_order.size(); ++p)
+      position[static_cast<size_t>(c.one_shot_order[p])] = static_cast<int>(p);
+    for (size_t i = 0; i < c.candidates.size(); ++i) {
+      json line = json::parse(assessment::EvaluationToJson(c.candidates[i], false));
+      json head = {{"object", c.object}, {"task", c.task},
+                   {"index", i},         {"one_shot_position", position[i]},
+                   {"delta", c.delta},   {"particles", c.particles}};
+      head.update(line);
+      out += head.dump() + "\n";
+    }
+  }
+  return out;
+}
+
+json TrialJson(const CellResult& c, const ArmResult& arm, const TrialResult& t) {
+  const TrialParams& p = t.params;
+  const double angle = p.rotation_offset.norm();
+  json j = {
+      {"object", c.object},
+      {"task", c.task},
+      {"arm", arm.arm},
+      {"grasp", arm.grasp_id},
+      {"shared_with_other_arm", c.same_pick},
+      {"trial", p.index},
+      {"seed", p.seed},
+      {"selection_seed", c.candidates[static_cast<size_t>(arm.candidate)].seed},
+      {"friction", p.friction},
+      {"fill", p.fill},
+      {"particles", p.particles},
+      {"position_offset_mm", ToVector(p.position_offset * 1e3)},
+      {"rotation_offset_deg", angle * 180 / M_PI},
+      {"rotation_axis",
+       angle > 0 ? ToVector(p.rotation_offset / angle) : std::vector<double>{0, 0, 0}},
+      {"target_offset_mm", p.moves_target ? json(ToVector(p.target_offset * 1e3)) : json(nullptr)},
+      {"status", t.status},
+      {"success", t.success},
+      {"failed", t.failed},
+      {"reasons", t.reasons},
+      {"liquid", {{"in_source", t.in_source}, {"in_target", t.in_target}, {"spilled", t.spilled}}}};
+  return j;
+}
+
+std::string TrialLines(const ExperimentResult& r) {
+  std::string out;
+  for (const CellResult& c : r.cells) {
+    for (int a = 0; a < 2; ++a) {
+      for (const TrialResult& t : Arm(c, a).trials) out += TrialJson(c, Arm(c, a), t).dump() + "\n";
+    }
+  }
+  return out;
+}
+
+json ArmJson(const ArmResult& arm) {
+  return {{"grasp", arm.grasp_id},
+          {"candidate", arm.candidate},
+          {"confidence", arm.confidence},
+          {"accepted", arm.accepted},
+          {"selection_success", arm.selection_success},
+          {"fallback", arm.fallback},
+          {"d_h_m", arm.d_h},
+          {"successes", arm.successes()},
+          {"trials", arm.trials.size()},
+          {"contact_sheet", arm.contact_sheet}};
+}
+
+std::string CellLines(const ExperimentResult& r) {
+  std::string out;
+  for (const CellResult& c : r.cells) {
+    std::vector<std::string> order;
+    for (const int i : c.one_shot_order)
+      order.push_back(c.candidates[static_cast<size_t>(i)].grasp.id);
+    json j = {{"object", c.object},
+              {"task", c.task},
+              {"capacity", c.capacity},
+              {"particles", c.particles},
+              {"sampled", c.sampled},
+              {"in_region_found", c.in_region_found},
+              {"candidates", c.candidates.size()},
+              {"delta", c.delta},
+              {"rejected", c.rejected},
+              {"selection_successes", c.selection_successes},
+              {"one_shot",
+               {{"found", c.one_shot_found},
+                {"rollouts", c.one_shot_rollouts},
+                {"choice_succeeded", c.one_shot_first_success},
+                {"order", order}}},
+              {"random_order",
+               {{"permutations", c.random_order_rollouts.size()},
+                {"mean_rollouts", Mean(c.random_order_rollouts)},
+                {"median_rollouts", Median(c.random_order_rollouts)}}},
+              {"exhaustive_rollouts", c.exhaustive_rollouts},
+              {"same_pick", c.same_pick},
+              {"stand_alone", ArmJson(c.stand_alone)},
+              {"sagat", ArmJson(c.sagat)}};
+    out += j.dump() + "\n";
+  }
+  return out;
+}
+
+// ----- ROC -----
+
+struct RocData {
+  std::vector<double> confidence;
+  std::vector<bool> success;
+  std::vector<double> fpr, tpr, thresholds;  // one point per distinct threshold, from (0, 0)
+  double auc = -1;                           // −1: one class only
+  double delta = 0, delta_fpr = 0, delta_tpr = 0;
+  int positives = 0, negatives = 0;
+};
+
+RocData CalcRoc(const ExperimentResult& r, const std::string& task) {
+  RocData roc;
+  for (const CellResult& c : r.cells) {
+    if (c.task != task) continue;
+    roc.delta = c.delta;
+    for (const auto& e : c.candidates) {
+      roc.confidence.push_back(e.confidence.confidence);
+      roc.success.push_back(e.error.empty() && e.run.success.success);
+    }
+  }
+  for (const bool s : roc.success) (s ? roc.positives : roc.negatives)++;
+  if (roc.positives > 0 && roc.negatives > 0)
+    roc.auc = assessment::CalcRocAuc(roc.confidence, roc.success);
+  std::vector<size_t> order(roc.confidence.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return roc.confidence[a] > roc.confidence[b]; });
+  const double p = std::max(1, roc.positives), n = std::max(1, roc.negatives);
+  int tp = 0, fp = 0;
+  roc.fpr.push_back(0);
+  roc.tpr.push_back(0);
+  roc.thresholds.push_back(std::numeric_limits<double>::infinity());
+  for (size_t i = 0; i < order.size(); ++i) {
+    (roc.success[order[i]] ? tp : fp)++;
+    if (i + 1 < order.size() && roc.confidence[order[i + 1]] == roc.confidence[order[i]]) continue;
+    roc.fpr.push_back(fp / n);
+    roc.tpr.push_back(tp / p);
+    roc.thresholds.push_back(roc.confidence[order[i]]);
+  }
+  int tp_delta = 0, fp_delta = 0;
+  for (size_t i = 0; i < roc.confidence.size(); ++i) {
+    if (roc.confidence[i] > roc.delta) (roc.success[i] ? tp_delta : fp_delta)++;
+  }
+  roc.delta_fpr = fp_delta / n;
+  roc.delta_tpr = tp_delta / p;
+  return roc;
+}
+
+}  // namespace
+
+Rate CalcWilsonRate(int successes, int trials) {
+  Rate r;
+  r.successes = successes;
+  r.trials = trials;
+  if (trials <= 0) return r;
+  const double z = 1.96, n = trials, p = double(successes) / n;
+  r.rate = p;
+  const double denominator = 1 + z * z / n;
+  const double centre = (p + z * z / (2 * n)) / denominator;
+  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denominator;
+  r.low = std::max(0.0, centre - half);
+  r.high = std::min(1.0, centre + half);
+  return r;
+}
+
+std::string FormatRate(const Rate& r) {
+  return Format("%d/%d = %.1f %% [%.1f, %.1f]", r.successes, r.trials, 100 * r.rate, 100 * r.low,
+                100 * r.high);
+}
+
+std::string FormatTableOne(const ExperimentResult& r) {
+  std::string out =
+      Format("  %-10s %-30s %-30s %s\n", "task", "stand-alone", "+sagat", "difference");
+  for (const std::string& task : TaskNames(r)) {
+    const Rate a = TaskRate(r, task, 0), b = TaskRate(r, task, 1);
+    out += Format("  %-10s %-30s %-30s %+.1f points\n", task.c_str(), FormatRate(a).c_str(),
+                  FormatRate(b).c_str(), 100 * (b.rate - a.rate));
+  }
+  const double a = MeanOverTasks(r, 0), b = MeanOverTasks(r, 1);
+  out += Format("  %-10s %-30s %-30s %+.1f points\n", "mean", Percent(a).c_str(),
+                Percent(b).c_str(), 100 * (b - a));
+  return out;
+}
+
+std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const std::string& dir) {
+  fs::create_directories(dir);
+  std::vector<std::string> written;
+  auto write = [&](const std::string& name, const std::string& text) {
+    WriteFileAtomically(dir + "/" + name, text);
+    written.push_back(dir + "/" + name);
+  };
+  const ExperimentConfig& cf = r.config;
+  const std::vector<std::string> tasks = TaskNames(r);
+  std::vector<std::string> objects;
+  for (const CellResult& c : r.cells) {
+    if (std::find(objects.begin(), objects.end(), c.object) == objects.end())
+      objects.push_back(c.object);
+  }
+
+  // CSV tables
+  std::vector<std::vector<std::string>> table1 = {{"task", "object", "arm", "grasp", "successes",
+                                                   "trials", "rate", "wilson_low", "wilson_high"}};
+  for (const CellResult& c : r.cells) {
+    for (int a = 0; a < 2; ++a) {
+      const ArmResult& arm = Arm(c, a);
+      const Rate rate = CalcWilsonRate(arm.successes(), static_cast<int>(arm.trials.size()));
+      table1.push_back({c.task, c.object, arm.arm, arm.grasp_id, std::to_string(rate.successes),
+                        std::to_string(rate.trials), Num(rate.rate), Num(rate.low),
+                        Num(rate.high)});
+    }
+  }
+  for (const std::string& task : tasks) {
+    for (int a = 0; a < 2; ++a) {
+      const Rate rate = TaskRate(r, task, a);
+      table1.push_back({task, "all", a == 0 ? "stand_alone" : "sagat", "",
+                        std::to_string(rate.successes), std::to_string(rate.trials), Num(rate.rate),
+                        Num(rate.low), Num(rate.high)});
+    }
+  }
+  std::vector<std::vector<std::string>> rejection = {{"task", "object", "candidates", "rejected",
+                                                      "rejection_rate", "selection_failures",
+                                                      "delta"}};
+  std::vector<std::vector<std::string>> spatial = {
+      {"task", "object", "arm", "grasp", "d_h_cm", "demo_mean_cm"}};
+  std::vector<std::vector<std::string>> efficiency = {
+      {"task", "object", "candidates", "one_shot_found", "one_shot_rollouts",
+       "random_mean_rollouts", "random_median_rollouts", "exhaustive_rollouts"}};
+  std::map<std::string, double> demo_mean;
+  for (const DemoSpatial& d : r.demo_spatial) demo_mean[d.task] = d.mean;
+  for (const CellResult& c : r.cells) {
+    const int n = static_cast<int>(c.candidates.size());
+    rejection.push_back({c.task, c.object, std::to_string(n), std::to_string(c.rejected),
+                         Num(double(c.rejected) / n), std::to_string(n - c.selection_successes),
+                         Num(c.delta)});
+    for (int a = 0; a < 2; ++a) {
+      spatial.push_back({c.task, c.object, Arm(c, a).arm, Arm(c, a).grasp_id,
+                         Num(100 * Arm(c, a).d_h), Num(100 * demo_mean[c.task])});
+    }
+    efficiency.push_back({c.task, c.object, std::to_string(n), c.one_shot_found ? "true" : "false",
+                          std::to_string(c.one_shot_rollouts), Num(Mean(c.random_order_rollouts)),
+                          Num(Median(c.random_order_rollouts)),
+                          std::to_string(c.exhaustive_rollouts)});
+  }
+
+  // ROC per task
+  std::map<std::string, RocData> rocs;
+  for (const std::string& task : tasks) {
+    rocs[task] = CalcRoc(r, task);
+    const RocData& roc = rocs[task];
+    std::vector<std::vector<std::string>> rows = {
+        {"threshold", "false_positive_rate", "true_positive_rate"}};
+    for (size_t i = 0; i < roc.fpr.size(); ++i)
+      rows.push_back({Num(roc.thresholds[i], 10), Num(roc.fpr[i]), Num(roc.tpr[i])});
+    write("roc_" + task + ".csv", Csv(rows));
+  }
+  write("table1.csv", Csv(table1));
+  write("rejection.csv", Csv(rejection));
+  write("spatial.csv", Csv(spatial));
+  write("efficiency.csv", Csv(efficiency));
+  write("selection.jsonl", SelectionLines(r));
+  write("trials.jsonl", TrialLines(r));
+  write("cells.jsonl", CellLines(r));
+
+  // plots
+  std::vector<std::string> plot_files;
+  for (const std::string& task : tasks) {
+    const RocData& roc = rocs[task];
+    const std::string name = "roc_" + task + ".png";
+    WriteRocPlot(dir + "/" + name, task, roc.fpr, roc.tpr, roc.auc, roc.delta, roc.delta_fpr,
+                 roc.delta_tpr);
+    written.push_back(dir + "/" + name);
+  }
+  {
+    std::vector<double> rates[2], low[2], high[2];
+    for (const std::string& task : tasks) {
+      for (int a = 0; a < 2; ++a) {
+        const Rate rate = TaskRate(r, task, a);
+        rates[a].push_back(100 * rate.rate);
+        low[a].push_back(100 * rate.low);
+        high[a].push_back(100 * rate.high);
+      }
+    }
+    WriteSuccessPlot(dir + "/table1.png", tasks, rates, low, high);
+    written.push_back(dir + "/table1.png");
+  }
+
+  // report.md
+  std::ostringstream md;
+  md << "# sagat experiment: " << cf.name << "\n\n";
+  md << "Configuration `" << fs::path(cf.file).filename().string() << "`"
+     << (cf.quick ? " (`--quick`)" : "") << ", library `"
+     << fs::path(cf.library).filename().string() << "`, seed " << cf.seed << ". " << objects.size()
+     << " object" << (objects.size() == 1 ? "" : "s") << " × " << tasks.size() << " task"
+     << (tasks.size() == 1 ? "" : "s") << "; per object and task up to " << cf.candidates_in_region
+     << " candidates in G* (antipodal sampler, the detector score standing in for DeepGrasp), each "
+        "forward simulated "
+        "once with the camera (the selection rollouts); each arm's pick then runs in "
+     << cf.trials << " perturbed trials judged by the task's ground truth.\n\n";
+  const PerturbationRanges& p = cf.perturbations;
+  md << "**Perturbations** (drawn per trial, the same draw for both arms of an object and task): "
+        "gripper friction μ "
+     << Format("uniform in [%.2f, %.2f]", p.friction.lo, p.friction.hi) << " (nominal 0.8); fill "
+     << Format("× [%.2f, %.2f]", p.fill.lo, p.fill.hi)
+     << " of the object's nominal particle count; a fresh seed (particle "
+     << "lattice jitter and solver); grasp pose error " << Format("%.1f mm", p.position_noise * 1e3)
+     << " (uniform in a ball) and " << Format("%.1f°", p.rotation_noise * 180 / M_PI)
+     << " (uniform angle, uniform axis) in the grasp frame; the pour target moved "
+     << Format("%.0f mm", p.target_offset * 1e3)
+     << " (uniform in a disc; the policy's goal follows the target). Trial seeds are never the "
+        "selection rollout's "
+        "(both are in `trials.jsonl`).\n\n";
+  md << "**The arms.** *Stand-alone*: the candidate in G* with the highest detector score. "
+        "*+sagat*: Algorithm 1 "
+        "(one-shot order, the first candidate with C > δ). When no candidate passes δ, +sagat "
+        "executes the "
+        "candidate with the highest confidence (a fallback, counted below).\n\n";
+
+  md << "## Table I: task success\n\n";
+  md << "Success over the perturbed trials, pooled over the objects; Wilson 95 % intervals in "
+        "brackets.\n\n";
+  md << "| task | stand-alone | +sagat | difference | +sagat fallbacks |\n|---|---|---|---|---|\n";
+  for (const std::string& task : tasks) {
+    const Rate a = TaskRate(r, task, 0), b = TaskRate(r, task, 1);
+    int fallbacks = 0, cells = 0;
+    for (const CellResult& c : r.cells) {
+      if (c.task != task) continue;
+      ++cells;
+      fallbacks += c.sagat.fallback;
+    }
+    md << "| " << task << " | " << FormatRate(a) << " | " << FormatRate(b) << " | "
+       << Format("%+.1f points", 100 * (b.rate - a.rate)) << " | " << fallbacks << " of " << cells
+       << " objects |\n";
+  }
+  md << "| mean over tasks | " << Percent(MeanOverTasks(r, 0)) << " | "
+     << Percent(MeanOverTasks(r, 1)) << " | "
+     << Format("%+.1f points", 100 * (MeanOverTasks(r, 1) - MeanOverTasks(r, 0))) << " | |\n";
+  md << "| all trials | " << FormatRate(AllRate(r, 0)) << " | " << FormatRate(AllRate(r, 1))
+     << " | | |\n\n";
+  md << "The paper (real and simulated PR2, three detectors) reports 79.2 % → 85.4 % mean success "
+        "and +11.7 points on "
+        "pour. The numbers above are this simulation's, measured as described; they are not tuned "
+        "towards the paper's.\n\n";
+  md << "![Table I](table1.png)\n\n";
+
+  md << "### Per object\n\n";
+  md << "| task | object | stand-alone pick | stand-alone | +sagat pick | +sagat | difference "
+        "|\n|---|---|---|---|---|---|---|\n";
+  for (const CellResult& c : r.cells) {
+    const Rate a =
+        CalcWilsonRate(c.stand_alone.successes(), static_cast<int>(c.stand_alone.trials.size()));
+    const Rate b = CalcWilsonRate(c.sagat.successes(), static_cast<int>(c.sagat.trials.size()));
+    md << "| " << c.task << " | " << c.object << " | `" << c.stand_alone.grasp_id << "` | "
+       << FormatRate(a) << " | `" << c.sagat.grasp_id << "`"
+       << (c.sagat.fallback ? " (fallback)" : "") << (c.same_pick ? " (same)" : "") << " | "
+       << FormatRate(b) << " | " << Format("%+d", b.successes - a.successes) << " |\n";
+  }
+  md << "\n### Why trials failed (ground truth)\n\n";
+  md << "Failed criteria over all trials of each arm (a trial can fail several), with an example "
+        "of each.\n\n";
+  md << "| task | arm | failures | failed criteria |\n|---|---|---|---|\n";
+  for (const std::string& task : tasks) {
+    for (int a = 0; a < 2; ++a) {
+      std::vector<const ArmResult*> arms;
+      for (const CellResult& c : r.cells) {
+        if (c.task == task) arms.push_back(&Arm(c, a));
+      }
+      const Rate rate = TaskRate(r, task, a);
+      md << "| " << task << " | " << kArmNames[a] << " | " << rate.trials - rate.successes << " of "
+         << rate.trials << " | " << FailureText(FailureCounts(arms)) << " |\n";
+    }
+  }
+  md << "\nWhere the arms differ (successes of +sagat minus stand-alone, per object):\n\n";
+  bool any_difference = false;
+  for (const CellResult& c : r.cells) {
+    const int d = c.sagat.successes() - c.stand_alone.successes();
+    if (d == 0) continue;
+    any_difference = true;
+    const ArmResult& loser = d > 0 ? c.stand_alone : c.sagat;
+    md << "- " << c.task << " on " << c.object << ": " << Format("%+d", d) << " ("
+       << (d > 0 ? "+sagat won" : "+sagat lost") << "); the " << (d > 0 ? "stand-alone" : "+sagat")
+       << " pick `" << loser.grasp_id << "` failed by " << FailureText(FailureCounts({&loser}))
+       << ".\n";
+  }
+  if (!any_difference) md << "- none: on every object both arms succeeded equally often.\n";
+
+  md << "\n## Rejection rate\n\n";
+  md << "The fraction of the G* candidates with C ≤ δ in their selection rollout (the paper's "
+        "rejection figure), "
+        "beside the fraction that failed by the ground truth in that same rollout.\n\n";
+  md << "| task | δ | object | candidates | rejected (C ≤ δ) | failed (ground truth) "
+        "|\n|---|---|---|---|---|---|\n";
+  for (const CellResult& c : r.cells) {
+    const int n = static_cast<int>(c.candidates.size());
+    md << "| " << c.task << " | " << Format("%.4g", c.delta) << " | " << c.object << " | " << n
+       << " | " << c.rejected << " (" << Percent(double(c.rejected) / n) << ") | "
+       << n - c.selection_successes << " (" << Percent(double(n - c.selection_successes) / n)
+       << ") |\n";
+  }
+  md << "\n| task | rejected, all objects | failed, all objects |\n|---|---|---|\n";
+  for (const std::string& task : tasks) {
+    int n = 0, rejected = 0, failed = 0;
+    for (const CellResult& c : r.cells) {
+      if (c.task != task) continue;
+      n += static_cast<int>(c.candidates.size());
+      rejected += c.rejected;
+      failed += static_cast<int>(c.candidates.size()) - c.selection_successes;
+    }
+    md << "| " << task << " | " << FormatRate(CalcWilsonRate(rejected, n)) << " | "
+       << FormatRate(CalcWilsonRate(failed, n)) << " |\n";
+  }
+
+  md << "\n## Spatial similarity d_h\n\n";
+  md << "The paper's d_h(S_O, g*) is the Euclidean distance between the segmented action region "
+        "and the chosen grasp. "
+        "Here: the distance in the object frame from the grasp centre (the origin of the gripper "
+        "frame, between the "
+        "pads) to the centre of the object's action-region part for the task (the opening for "
+        "pour, the body for shake, "
+        "the receiver's part for handover), in cm. The reference is the mean over the library's "
+        "successful replays on "
+        "the training object (its A): ";
+  for (size_t i = 0; i < r.demo_spatial.size(); ++i) {
+    md << (i ? ", " : "") << r.demo_spatial[i].task
+       << Format(" %.2f cm (%zu replays)", 100 * r.demo_spatial[i].mean,
+                 r.demo_spatial[i].d_h.size());
+  }
+  md << ".\n\n| task | object | d_h stand-alone (cm) | d_h +sagat (cm) | demonstrations' mean (cm) "
+        "|\n|---|---|---|---|---|\n";
+  for (const CellResult& c : r.cells) {
+    md << "| " << c.task << " | " << c.object << " | " << Format("%.2f", 100 * c.stand_alone.d_h)
+       << " | " << Format("%.2f", 100 * c.sagat.d_h) << " | "
+       << Format("%.2f", 100 * demo_mean[c.task]) << " |\n";
+  }
+
+  md << "\n## One-shot efficiency\n\n";
+  md << "Rollouts spent until a candidate is accepted (C > δ), replayed on the selection rollouts: "
+        "one-shot order "
+        "(Algorithm 1), random order (mean and median over "
+     << cf.random_orders
+     << " seeded permutations) and exhaustive search (every candidate). When nothing passes, "
+        "every order spends all candidates.\n\n";
+  md << "| task | object | candidates | one-shot | random (mean / median) | exhaustive | one-shot "
+        "choice succeeded |\n|---|---|---|---|---|---|---|\n";
+  for (const CellResult& c : r.cells) {
+    md << "| " << c.task << " | " << c.object << " | " << c.candidates.size() << " | "
+       << c.one_shot_rollouts << (c.one_shot_found ? "" : " (none)") << " | "
+       << Format("%.2f / %.1f", Mean(c.random_order_rollouts), Median(c.random_order_rollouts))
+       << " | " << c.exhaustive_rollouts << " | "
+       << (c.one_shot_found ? (c.one_shot_first_success ? "yes" : "no") : "–") << " |\n";
+  }
+  md << "\n| task | one-shot, total | random, total of the means | exhaustive, total "
+        "|\n|---|---|---|---|\n";
+  for (const std::string& task : tasks) {
+    int one_shot = 0, exhaustive = 0;
+    double random = 0;
+    for (const CellResult& c : r.cells) {
+      if (c.task != task) continue;
+      one_shot += c.one_shot_rollouts;
+      random += Mean(c.random_order_rollouts);
+      exhaustive += c.exhaustive_rollouts;
+    }
+    md << "| " << task << " | " << one_shot << " | " << Format("%.1f", random) << " | "
+       << exhaustive << " |\n";
+  }
+
+  md << "\n## ROC of confidence against success\n\n";
+  md << "Every selection rollout of the task (all objects): C against the ground truth of the same "
+        "rollout; δ is "
+        "the library's operating point (accept when C > δ).\n\n";
+  md << "| task | successes / failures | AUC | at δ: true-positive rate | false-positive rate "
+        "|\n|---|---|---|---|---|\n";
+  for (const std::string& task : tasks) {
+    const RocData& roc = rocs[task];
+    md << "| " << task << " | " << roc.positives << " / " << roc.negatives << " | "
+       << (roc.auc < 0 ? std::string("– (one class)") : Format("%.3f", roc.auc)) << " | "
+       << Format("%.3f", roc.delta_tpr) << " | " << Format("%.3f", roc.delta_fpr) << " |\n";
+  }
+  md << "\n";
+  for (const std::string& task : tasks) md << "![ROC " << task << "](roc_" << task << ".png) ";
+  md << "\n";
+
+  if (cf.pictures) {
+    md << "\n## Pictures\n\n";
+    md << "The selection rollout of each pick, as the robot's camera saw it (contact sheets; the "
+          "action region outlined).\n\n";
+    md << "| task | object | stand-alone | +sagat |\n|---|---|---|---|\n";
+    for (const CellResult& c : r.cells) {
+      if (c.stand_alone.contact_sheet.empty()) continue;
+      md << "| " << c.task << " | " << c.object << " | ![](pictures/" << c.stand_alone.contact_sheet
+         << ") `" << c.stand_alone.grasp_id << "` | ![](pictures/" << c.sagat.contact_sheet << ") `"
+         << c.sagat.grasp_id << "` |\n";
+    }
+  }
+
+  md << "\n## Records\n\n";
+  md << "`selection.jsonl` (one line per candidate and its selection rollout), `trials.jsonl` (one "
+        "line per perturbed "
+        "trial of each arm, with its seed and parameters), `cells.jsonl` (per object and task: "
+        "picks, counts and "
+        "costs); the CSV tables `table1.csv`, `rejection.csv`, `spatial.csv`, `efficiency.csv`, "
+        "`roc_<task>.csv`. "
+        "Particles per object (the training fill carried over by cavity capacity";
+  if (cf.particle_scale != 1) md << Format(", × %.2f", cf.particle_scale);
+  md << "): ";
+  for (size_t i = 0; i < r.cells.size(); ++i) {
+    md << (i ? ", " : "") << r.cells[i].object << "/" << r.cells[i].task << " "
+       << r.cells[i].particles;
+  }
+  md << ". Run times are in `timing.json`.\n";
+  written.insert(written.begin(), dir + "/report.md");
+  WriteFileAtomically(dir + "/report.md", md.str());
+
+  json timing = {{"sampling_s", r.timing.sampling}, {"selection_s", r.timing.selection},
+                 {"trials_s", r.timing.trials},     {"pictures_s", r.timing.pictures},
+                 {"total_s", r.timing.total},       {"threads", r.timing.threads},
+                 {"rollouts", r.timing.rollouts}};
+  write("timing.json", timing.dump(1) + "\n");
+  return written;
+}
+
+}  // namespace sagat::experiments

@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// The experiment's report: `report.md` with Table I, the rejection rates, the spatial
+/// similarity d_h, the one-shot efficiency, the ROC curves and the pictures; CSV tables beside
+/// it; and the raw records every number comes from (JSON Lines):
+///  - `selection.jsonl`: every candidate's selection rollout (object, task, one-shot position,
+///    and assessment::EvaluationToJson's fields without timing);
+///  - `trials.jsonl`: every perturbed trial of every pick (arm, grasp, trial index, seed,
+///    the selection seed, friction, fill, particles, pose error, target offset, status,
+///    success, the failed criteria and their texts, final liquid fractions);
+///  - `cells.jsonl`: per object and task, the picks, costs and counts derived from the above.
+/// Wall-clock figures go to `timing.json` only, so the rest is bit-identical for the same
+/// configuration whatever the thread count.
+
+#include <string>
+#include <vector>
+
+#include "experiments/runner.h"
+
+namespace sagat::experiments {
+
+/// A success rate with its Wilson score interval. Value type.
+struct Rate {
+  int successes = 0;
+  int trials = 0;
+  double rate = 0;           ///< successes / trials (0 when there are none)
+  double low = 0, high = 0;  ///< the 95 % Wilson interval
+};
+
+/// The rate of `successes` in `trials` with the Wilson 95 % interval (z = 1.96).
+Rate CalcWilsonRate(int successes, int trials);
+
+/// "5/20 = 25.0 % [11.2, 46.9]": how the report writes a rate.
+std::string FormatRate(const Rate& rate);
+
+/// Writes every output into `dir` (created if needed; each file atomically).
+/// @return the files written, report.md first.
+/// @throws InputError if a file cannot be written.
+std::vector<std::string> WriteExperimentReport(const ExperimentResult& result,
+                                               const std::string& dir);
+
+/// Table I as text for the terminal: per task and the mean, both arms.
+std::string FormatTableOne(const ExperimentResult& result);
+
+}  // namespace sagat::experiments

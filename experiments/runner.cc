@@ -1,0 +1,494 @@
+#include "experiments/runner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <random>
+#include <thread>
+
+#include "assessment/library.h"
+#include "assessment/one_shot.h"
+#include "common/checksum.h"
+#include "common/error.h"
+#include "common/rng.h"
+#include "physics/liquid.h"
+#include "scenarios/candidates.h"
+#include "scenarios/catalogue.h"
+#include "scenarios/policy_rollout.h"
+
+#include "batch/pool.h"
+#include "batch/progress.h"
+
+namespace sagat::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// the spawn lattice's parameters of scenarios::RunRollout
+constexpr double kSpawnGap = 0.6e-3;
+constexpr double kSpawnJitter = 0.3e-3;
+
+uint64_t CellStream(const ExperimentConfig& config, const std::string& object,
+                    const std::string& task, const std::string& what) {
+  return DeriveSeed(config.seed, Fnv1a64(what + "/" + object + "/" + task));
+}
+
+// a uniform unit vector
+Eigen::Vector3d UnitVector(std::mt19937_64* rng) {
+  std::normal_distribution<double> normal(0, 1);
+  Eigen::Vector3d v;
+  do {
+    v = Eigen::Vector3d(normal(*rng), normal(*rng), normal(*rng));
+  } while (v.norm() < 1e-9);
+  return v.normalized();
+}
+
+// the configuration's task, with the object's particles
+scenarios::TaskSpec CellTask(const scenarios::TaskSpec& task, int particles) {
+  scenarios::TaskSpec t = task;
+  t.particles = particles;
+  return t;
+}
+
+// the pick with its trials' perturbations applied
+scenarios::GraspCandidate PerturbGrasp(const scenarios::GraspCandidate& grasp,
+                                       const TrialParams& p) {
+  scenarios::GraspCandidate g = grasp;
+  Pose delta = Pose::Identity();
+  delta.translation() = p.position_offset;
+  const double angle = p.rotation_offset.norm();
+  if (angle > 0)
+    delta.linear() = Eigen::AngleAxisd(angle, p.rotation_offset / angle).toRotationMatrix();
+  g.X_OG = grasp.X_OG * delta;
+  return g;
+}
+
+scenarios::TaskSpec PerturbTask(const scenarios::TaskSpec& task, const TrialParams& p) {
+  scenarios::TaskSpec t = task;
+  t.gripper.friction = p.friction;
+  t.particles = p.particles;
+  if (p.moves_target) t.X_WT.translation().head<2>() += p.target_offset;
+  return t;
+}
+
+TrialResult JudgeTrial(const scenarios::ObjectModel& object, const scenarios::TaskSpec& task,
+                       const dmp::DmpPolicy& policy, const scenarios::GraspCandidate& pick,
+                       const TrialParams& params) {
+  TrialResult r;
+  r.params = params;
+  try {
+    const scenarios::TaskRun run = scenarios::RunTask(object, PerturbTask(task, params), policy,
+                                                      PerturbGrasp(pick, params), params.seed);
+    r.status = run.policy_ok ? scenarios::StatusName(run.record.status) : "integrator_failed";
+    r.success = run.success.success;
+    for (const auto& c : run.success.criteria) {
+      if (!c.passed) r.failed.push_back(c.name);
+    }
+    r.reasons = run.success.reasons;
+    if (!run.record.frames.empty() && run.record.num_particles > 0) {
+      const auto& fates = run.record.final_frame().fates;
+      const double n = run.record.num_particles;
+      r.in_source = fates[static_cast<int>(physics::ParticleFate::kInSource)] / n;
+      r.in_target = fates[static_cast<int>(physics::ParticleFate::kInTarget)] / n;
+      r.spilled = (fates[static_cast<int>(physics::ParticleFate::kSpilledTable)] +
+                   fates[static_cast<int>(physics::ParticleFate::kSpilledFloor)]) /
+                  n;
+    }
+  } catch (const InputError& e) {
+    r.status = "invalid_candidate";
+    r.failed = {"invalid_candidate"};
+    r.reasons = {e.what()};
+  }
+  return r;
+}
+
+double CalcSpatialDistance(const scenarios::ObjectModel& object, const std::string& task,
+                           const Pose& X_OG) {
+  const scenarios::ObjectPart& part = object.spec.ActionRegionPart(task);
+  return (X_OG.translation() - part.X_OP.translation()).norm();
+}
+
+// the arm's fields from its candidate's selection rollout
+ArmResult MakeArm(const std::string& name, const CellResult& cell, int candidate,
+                  const scenarios::ObjectModel& object) {
+  ArmResult arm;
+  arm.arm = name;
+  arm.candidate = candidate;
+  const assessment::CandidateEvaluation& e = cell.candidates[static_cast<size_t>(candidate)];
+  arm.grasp_id = e.grasp.id;
+  arm.confidence = e.confidence.confidence;
+  arm.accepted = e.accepted;
+  arm.selection_success = e.error.empty() && e.run.success.success;
+  arm.d_h = CalcSpatialDistance(object, cell.task, e.grasp.X_OG);
+  return arm;
+}
+
+// one trial of one pick, run on the pool
+struct TrialItem {
+  size_t cell = 0;
+  int arm = 0;  // 0 stand-alone, 1 +sagat
+  int k = 0;
+};
+
+}  // namespace
+
+int ArmResult::successes() const {
+  return static_cast<int>(
+      std::count_if(trials.begin(), trials.end(), [](const TrialResult& t) { return t.success; }));
+}
+
+int CalcParticleCapacity(const scenarios::ObjectModel& object, const scenarios::TaskSpec& task) {
+  if (object.geometry.cavity.empty()) return 0;
+  // the lattice does not depend on the jitter's draws: bisect on the count that fits
+  auto fits = [&](int count) {
+    std::mt19937_64 rng(0);
+    try {
+      physics::SpawnInCavity(object.geometry.cavity, count, task.liquid.radius, kSpawnGap,
+                             kSpawnJitter, &rng);
+      return true;
+    } catch (const InputError&) {
+      return false;
+    }
+  };
+  int lo = 0, hi = 1;
+  while (fits(hi)) {
+    lo = hi;
+    hi *= 2;
+    if (hi > (1 << 20)) return lo;
+  }
+  while (hi - lo > 1) {
+    const int mid = lo + (hi - lo) / 2;
+    (fits(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+TrialParams DrawTrialParams(const ExperimentConfig& config, const std::string& object,
+                            const std::string& task, int k, int nominal_particles, int capacity,
+                            bool has_target) {
+  const PerturbationRanges& r = config.perturbations;
+  std::mt19937_64 rng =
+      MakeGenerator(CellStream(config, object, task, "trial"), static_cast<uint64_t>(k));
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto uniform = [&](const Range& range) { return range.lo + (range.hi - range.lo) * unit(rng); };
+  TrialParams p;
+  p.index = k;
+  p.seed = rng();
+  p.friction = uniform(r.friction);
+  p.fill = uniform(r.fill);
+  p.particles = std::clamp(static_cast<int>(std::lround(p.fill * nominal_particles)), 1,
+                           std::max(1, capacity));
+  // uniform in the ball and in the disc: radius ∝ u^(1/3) and u^(1/2)
+  p.position_offset = r.position_noise * std::cbrt(unit(rng)) * UnitVector(&rng);
+  p.rotation_offset = r.rotation_noise * unit(rng) * UnitVector(&rng);
+  const double radius = r.target_offset * std::sqrt(unit(rng));
+  const double phase = 2 * M_PI * unit(rng);
+  p.moves_target = has_target;
+  if (has_target) p.target_offset = radius * Eigen::Vector2d(std::cos(phase), std::sin(phase));
+  return p;
+}
+
+ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions& options) {
+  const auto start = Clock::now();
+  std::string error;
+  if (!config.IsValid(&error)) ThrowInputError(config.file, "", error);
+  ExperimentResult result;
+  result.config = config;
+  result.timing.threads = options.threads > 0
+                              ? options.threads
+                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const assessment::Library library = assessment::LoadLibrary(config.library);
+  std::vector<std::shared_ptr<const scenarios::ObjectModel>> objects;
+  for (const std::string& file : config.object_files)
+    objects.push_back(scenarios::LoadObject(file));
+  std::vector<scenarios::TaskSpec> tasks;
+  for (const std::string& name : config.tasks)
+    tasks.push_back(scenarios::ResolveTask(name, config.tasks_dir));
+
+  // the training object's capacity and the demonstrations' d_h, per task
+  std::map<std::string, int> training_capacity;
+  for (const scenarios::TaskSpec& task : tasks) {
+    const assessment::TaskAffordance& entry = library.task(task.name);
+    const std::string file =
+        fs::exists(entry.training_object.file)
+            ? entry.training_object.file
+            : scenarios::ResolveObjectFile(entry.training_object.name, config.objects_dir);
+    const auto training = scenarios::LoadObject(file);
+    training_capacity[task.name] = CalcParticleCapacity(*training, task);
+    DemoSpatial demo;
+    demo.task = task.name;
+    for (const assessment::StoredOutcome& a : entry.successes) {
+      for (const assessment::ExperiencedGrasp& g : entry.ranked_grasps) {
+        if (g.id != a.grasp_id) continue;
+        demo.d_h.push_back(
+            CalcSpatialDistance(*training, task.name, entry.training_region.X_OR * g.X_RG));
+        break;
+      }
+    }
+    if (!demo.d_h.empty())
+      demo.mean = std::accumulate(demo.d_h.begin(), demo.d_h.end(), 0.0) / demo.d_h.size();
+    result.demo_spatial.push_back(demo);
+  }
+
+  // 1. candidates per cell
+  for (size_t o = 0; o < objects.size(); ++o) {
+    for (const scenarios::TaskSpec& task : tasks) {
+      CellResult cell;
+      cell.object = objects[o]->spec.name;
+      cell.object_file = config.object_files[o];
+      cell.task = task.name;
+      cell.capacity = CalcParticleCapacity(*objects[o], task);
+      if (cell.capacity < 1) ThrowInputError(cell.object_file, "cavity", "holds no particle");
+      const int cap_train = std::max(1, training_capacity[task.name]);
+      const int carried =
+          static_cast<int>(std::lround(double(task.particles) * cell.capacity / cap_train));
+      const int nominal = std::min(task.particles, carried);
+      cell.particles = std::clamp(static_cast<int>(std::lround(nominal * config.particle_scale)), 4,
+                                  cell.capacity);
+      const scenarios::OrientedBox& box = objects[o]->spec.GraspRegion(task.name);
+      std::vector<scenarios::GraspCandidate> in_region;
+      for (int n = std::min(config.max_sample, 4 * config.candidates_in_region);;
+           n = std::min(config.max_sample, 2 * n)) {
+        scenarios::CandidateOptions sampler;
+        sampler.num_candidates = n;
+        const auto sampled =
+            scenarios::SampleAntipodalCandidates(*objects[o], task, sampler, config.seed);
+        cell.sampled = static_cast<int>(sampled.size());
+        in_region = scenarios::PruneToRegion(sampled, box);
+        cell.in_region_found = static_cast<int>(in_region.size());
+        if (static_cast<int>(in_region.size()) >= config.candidates_in_region ||
+            n >= config.max_sample || static_cast<int>(sampled.size()) < n) {
+          break;
+        }
+      }
+      if (in_region.empty()) {
+        ThrowInputError(cell.object_file, "grasp_region." + task.name,
+                        "no candidate of " + std::to_string(cell.sampled) + " sampled lies in G*");
+      }
+      if (static_cast<int>(in_region.size()) > config.candidates_in_region)
+        in_region.resize(config.candidates_in_region);
+      for (const auto& g : in_region) {
+        assessment::CandidateEvaluation e;
+        e.grasp = g;
+        cell.candidates.push_back(e);
+      }
+      result.cells.push_back(std::move(cell));
+    }
+  }
+  result.timing.sampling = Since(start);
+
+  // one progress display over every rollout
+  size_t total = 0;
+  for (const CellResult& cell : result.cells) {
+    total += cell.candidates.size() + 2 * static_cast<size_t>(config.trials) +
+             (config.pictures && !options.pictures_dir.empty() ? 2 : 0);
+  }
+  batch::Progress progress(total, 0, options.progress, 10.0, "sagat experiment");
+
+  // 2. selection: every candidate of each cell, scored once
+  const auto selection_start = Clock::now();
+  for (size_t c = 0; c < result.cells.size(); ++c) {
+    CellResult& cell = result.cells[c];
+    const size_t o = c / tasks.size();
+    const scenarios::TaskSpec task = CellTask(tasks[c % tasks.size()], cell.particles);
+    const assessment::TaskAffordance& entry = library.task(task.name);
+    cell.delta = entry.threshold.delta;
+    std::vector<scenarios::GraspCandidate> grasps;
+    for (const auto& e : cell.candidates) grasps.push_back(e.grasp);
+    cell.candidates =
+        assessment::ScoreCandidates(*objects[o], task, *entry.policy, &entry, grasps, config.seed,
+                                    options.threads, [&](size_t) { progress.Add(false); });
+    result.timing.rollouts += static_cast<int>(grasps.size());
+    const int n = static_cast<int>(cell.candidates.size());
+    cell.exhaustive_rollouts = n;
+    std::map<std::string, int> index_of;
+    for (int i = 0; i < n; ++i) {
+      const auto& e = cell.candidates[static_cast<size_t>(i)];
+      index_of[e.grasp.id] = i;
+      if (!e.accepted) ++cell.rejected;
+      if (e.error.empty() && e.run.success.success) ++cell.selection_successes;
+    }
+
+    // Algorithm 1 replayed on the stored rollouts
+    const assessment::GraspRegion region =
+        assessment::ToGraspRegion(objects[o]->spec.GraspRegion(task.name));
+    std::vector<scenarios::GraspCandidate> ordered;
+    for (const auto& oc : assessment::OrderCandidates(grasps, region, entry.ranked_grasps)) {
+      ordered.push_back(oc.grasp);
+      cell.one_shot_order.push_back(index_of.at(oc.grasp.id));
+    }
+    const assessment::TransferResult one_shot = assessment::RunOneShotTransfer(
+        ordered,
+        [&](const scenarios::GraspCandidate& g) {
+          return cell.candidates[static_cast<size_t>(index_of.at(g.id))].outcome;
+        },
+        entry, cell.delta);
+    cell.one_shot_found = one_shot.found;
+    cell.one_shot_rollouts = one_shot.num_rollouts;
+
+    // random orders: rollouts until the first accepted candidate
+    std::mt19937_64 rng = MakeGenerator(CellStream(config, cell.object, cell.task, "random_order"));
+    std::vector<int> permutation(static_cast<size_t>(n));
+    for (int p = 0; p < config.random_orders; ++p) {
+      std::iota(permutation.begin(), permutation.end(), 0);
+      for (int i = n - 1; i > 0;
+           --i) {  // Fisher–Yates with our own draws (std::shuffle is unspecified)
+        std::swap(permutation[static_cast<size_t>(i)],
+                  permutation[static_cast<size_t>(rng() % static_cast<uint64_t>(i + 1))]);
+      }
+      int spent = n;
+      for (int i = 0; i < n; ++i) {
+        if (cell.candidates[static_cast<size_t>(permutation[static_cast<size_t>(i)])].accepted) {
+          spent = i + 1;
+          break;
+        }
+      }
+      cell.random_order_rollouts.push_back(spent);
+    }
+
+    // the picks
+    const auto baseline = scenarios::FindBaseline(grasps, objects[o]->spec.GraspRegion(task.name));
+    SAGAT_DEMAND(baseline.has_value());
+    cell.stand_alone = MakeArm("stand_alone", cell, static_cast<int>(*baseline), *objects[o]);
+    int chosen = -1;
+    if (one_shot.found) {
+      chosen = index_of.at(one_shot.choice().grasp.id);
+      cell.one_shot_first_success =
+          cell.candidates[static_cast<size_t>(chosen)].run.success.success;
+    } else {
+      for (const int i :
+           cell.one_shot_order) {  // fallback: the highest confidence, earlier in order on ties
+        if (chosen < 0 || cell.candidates[static_cast<size_t>(i)].confidence.confidence >
+                              cell.candidates[static_cast<size_t>(chosen)].confidence.confidence) {
+          chosen = i;
+        }
+      }
+    }
+    cell.sagat = MakeArm("sagat", cell, chosen, *objects[o]);
+    cell.sagat.fallback = !one_shot.found;
+    cell.same_pick = cell.sagat.candidate == cell.stand_alone.candidate;
+  }
+  result.timing.selection = Since(selection_start);
+
+  // 3. perturbed trials of both picks (a shared pick runs once and counts for both arms)
+  const auto trials_start = Clock::now();
+  std::vector<TrialItem> items;
+  std::vector<batch::WorkItem> work;
+  for (size_t c = 0; c < result.cells.size(); ++c) {
+    CellResult& cell = result.cells[c];
+    cell.stand_alone.trials.resize(static_cast<size_t>(config.trials));
+    cell.sagat.trials.resize(static_cast<size_t>(config.trials));
+    for (int arm = 0; arm < (cell.same_pick ? 1 : 2); ++arm) {
+      for (int k = 0; k < config.trials; ++k) {
+        work.push_back({items.size(), cell.object + "/" + cell.task + "/" + std::to_string(arm) +
+                                          "/" + std::to_string(k)});
+        items.push_back({c, arm, k});
+      }
+    }
+  }
+  struct TrialWorker : batch::Worker {
+    TrialWorker(const ExperimentConfig& cf, const assessment::Library& l,
+                const std::vector<std::shared_ptr<const scenarios::ObjectModel>>& o,
+                const std::vector<scenarios::TaskSpec>& t, std::vector<CellResult>* c,
+                const std::vector<TrialItem>& i)
+        : config(cf), library(l), objects(o), tasks(t), cells(c), items(i) {}
+    batch::ItemResult Evaluate(const batch::WorkItem& w) override {
+      const TrialItem& item = items[w.index];
+      CellResult& cell = (*cells)[item.cell];
+      const scenarios::ObjectModel& object = *objects[item.cell / tasks.size()];
+      const scenarios::TaskSpec task = CellTask(tasks[item.cell % tasks.size()], cell.particles);
+      ArmResult& arm = item.arm == 0 ? cell.stand_alone : cell.sagat;
+      TrialParams params = DrawTrialParams(config, cell.object, cell.task, item.k, cell.particles,
+                                           cell.capacity, task.has_target);
+      const assessment::CandidateEvaluation& pick =
+          cell.candidates[static_cast<size_t>(arm.candidate)];
+      while (params.seed == pick.seed)
+        params.seed = DeriveSeed(params.seed, 1);  // never the selection's
+      arm.trials[static_cast<size_t>(item.k)] =
+          JudgeTrial(object, task, *library.task(task.name).policy, pick.grasp, params);
+      return {w.id, "{}", false};
+    }
+    const ExperimentConfig& config;
+    const assessment::Library& library;
+    const std::vector<std::shared_ptr<const scenarios::ObjectModel>>& objects;
+    const std::vector<scenarios::TaskSpec>& tasks;
+    std::vector<CellResult>* cells;
+    const std::vector<TrialItem>& items;
+  };
+  batch::RunThreadPool(
+      work,
+      [&] {
+        return std::make_unique<TrialWorker>(config, library, objects, tasks, &result.cells, items);
+      },
+      options.threads, [&](batch::ItemResult) { progress.Add(false); });
+  result.timing.rollouts += static_cast<int>(work.size());
+  for (CellResult& cell : result.cells) {
+    if (cell.same_pick) {
+      cell.sagat.trials = cell.stand_alone.trials;
+      for (int k = 0; k < config.trials; ++k) progress.Add(false);
+    }
+  }
+  result.timing.trials = Since(trials_start);
+
+  // 4. pictures: each pick's selection rollout again (same seed, same rollout) with a contact sheet
+  const auto pictures_start = Clock::now();
+  if (config.pictures && !options.pictures_dir.empty()) {
+    fs::create_directories(options.pictures_dir);
+    std::vector<batch::WorkItem> sheets;
+    for (size_t c = 0; c < result.cells.size(); ++c) {
+      for (int arm = 0; arm < 2; ++arm)
+        sheets.push_back({2 * c + static_cast<size_t>(arm), std::to_string(2 * c + arm)});
+    }
+    struct SheetWorker : batch::Worker {
+      SheetWorker(const assessment::Library& l,
+                  const std::vector<std::shared_ptr<const scenarios::ObjectModel>>& o,
+                  const std::vector<scenarios::TaskSpec>& t, std::vector<CellResult>* c,
+                  std::string d)
+          : library(l), objects(o), tasks(t), cells(c), dir(std::move(d)) {}
+      batch::ItemResult Evaluate(const batch::WorkItem& w) override {
+        CellResult& cell = (*cells)[w.index / 2];
+        ArmResult& arm = w.index % 2 == 0 ? cell.stand_alone : cell.sagat;
+        arm.contact_sheet = cell.object + "_" + cell.task + "_" + arm.arm + ".png";
+        const scenarios::TaskSpec task =
+            CellTask(tasks[(w.index / 2) % tasks.size()], cell.particles);
+        const assessment::TaskAffordance& entry = library.task(task.name);
+        const assessment::CandidateScorer scorer(*objects[(w.index / 2) / tasks.size()], task,
+                                                 *entry.policy, &entry, &view);
+        scenarios::CameraOutputs outputs;
+        outputs.contact_sheet_path = dir + "/" + arm.contact_sheet;
+        const auto& pick = cell.candidates[static_cast<size_t>(arm.candidate)];
+        scorer.Evaluate(pick.grasp, pick.seed, outputs);
+        return {w.id, "{}", false};
+      }
+      rendering::CameraView view;
+      const assessment::Library& library;
+      const std::vector<std::shared_ptr<const scenarios::ObjectModel>>& objects;
+      const std::vector<scenarios::TaskSpec>& tasks;
+      std::vector<CellResult>* cells;
+      std::string dir;
+    };
+    batch::RunThreadPool(
+        sheets,
+        [&] {
+          return std::make_unique<SheetWorker>(library, objects, tasks, &result.cells,
+                                               options.pictures_dir);
+        },
+        options.threads, [&](batch::ItemResult) { progress.Add(false); });
+    result.timing.rollouts += static_cast<int>(sheets.size());
+  }
+  result.timing.pictures = Since(pictures_start);
+  progress.Finish();
+  result.timing.total = Since(start);
+  return result;
+}
+
+}  // namespace sagat::experiments

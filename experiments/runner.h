@@ -1,0 +1,154 @@
+#pragma once
+/// @file
+/// Runs an experiment: per object and task, the two arms of the paper's Table I from one
+/// candidate set, each judged in perturbed trials.
+///
+/// Per object o and task τ (a "cell"):
+///  1. Candidates: the antipodal sampler (seed = the config's) until `candidates_in_region`
+///     lie in G* (or `max_sample` were drawn); the first ones in G*, in sampler order, are the
+///     candidate set.
+///  2. Selection: every candidate is forward simulated once with the camera and scored
+///     against the library (assessment::ScoreCandidates, seed CandidateSeed(seed, id)). This
+///     one pass gives the rejection rate (C ≤ δ), the ROC data (C against the ground truth of
+///     that rollout), the one-shot cost (Algorithm 1, assessment::RunOneShotTransfer, replayed
+///     on these rollouts: its callback returns the stored outcome, which is what simulating
+///     again with the same seed would give), the random-order cost (seeded permutations) and
+///     the exhaustive cost (all of them).
+///  3. The picks. Stand-alone: the highest detector score (scenarios::FindBaseline). +sagat:
+///     the grasp Algorithm 1 returns; when no candidate passes δ, the highest-confidence
+///     candidate (ties: the earlier in the one-shot order), flagged as a fallback.
+///  4. Judging: each pick runs in `trials` perturbed trials, without the camera, judged by the
+///     task's ground truth. Trial k of a cell has the same perturbation for both arms (paired):
+///     gripper friction μ, fill (× the nominal particle count), the trial seed (particle
+///     jitter and solver), a grasp pose error (a translation and a rotation in the grasp frame)
+///     and, for tasks with a target, the target moved on the table. Trial seeds are derived
+///     from the config seed, the object, the task and k, and never equal the pick's selection
+///     seed.
+///
+/// Particles: the nominal count of an object is the task's fill of the training object
+/// carried over by capacity, N_o = min(N_τ, round(N_τ · cap_o / cap_train)), with cap the
+/// particles the spawn lattice fits below the rim, times the config's particle_scale; at
+/// least 4 and at most cap_o.
+///
+/// Deterministic: the same configuration gives bit-identical results (timing aside) for any
+/// thread count.
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "assessment/scoring.h"
+#include "assessment/transfer.h"
+
+#include "experiments/config.h"
+
+namespace sagat::experiments {
+
+/// The perturbation of one trial. Value type.
+struct TrialParams {
+  int index = 0;
+  uint64_t seed = 0;    ///< the rollout's seed (particle jitter, solver)
+  double friction = 0;  ///< μ between the pads and the object
+  double fill = 1;      ///< factor on the nominal particle count
+  int particles = 0;    ///< particles spawned
+  Eigen::Vector3d position_offset = Eigen::Vector3d::Zero();  ///< m, in the grasp frame E
+  Eigen::Vector3d rotation_offset = Eigen::Vector3d::Zero();  ///< rad, axis × angle in E
+  bool moves_target = false;                                  ///< the task has a target
+  Eigen::Vector2d target_offset = Eigen::Vector2d::Zero();    ///< m, in the world's x, y
+};
+
+/// One perturbed trial of a pick. Value type.
+struct TrialResult {
+  TrialParams params;
+  std::string status;  ///< the rollout's status ("invalid_candidate" if it could not run)
+  bool success = false;
+  std::vector<std::string> failed;                   ///< names of the failed ground-truth criteria
+  std::vector<std::string> reasons;                  ///< their texts
+  double in_target = 0, in_source = 0, spilled = 0;  ///< final fractions of the particles
+};
+
+/// One arm of a cell. Value type.
+struct ArmResult {
+  std::string arm;     ///< "stand_alone" or "sagat"
+  int candidate = -1;  ///< index into CellResult::candidates
+  std::string grasp_id;
+  double confidence = 0;           ///< C of its selection rollout
+  bool accepted = false;           ///< C > δ
+  bool selection_success = false;  ///< the ground truth of its selection rollout
+  bool fallback = false;           ///< +sagat only: no candidate passed δ
+  double d_h = 0;                  ///< m, grasp centre to the action region's centre (object frame)
+  std::vector<TrialResult> trials;
+  std::string contact_sheet;  ///< file name in the pictures folder ("" none)
+
+  int successes() const;
+};
+
+/// One object and task. Value type.
+struct CellResult {
+  std::string object, object_file, task;
+  int capacity = 0;         ///< particles the object's cavity holds on the spawn lattice
+  int particles = 0;        ///< nominal particles of its rollouts
+  int sampled = 0;          ///< candidates drawn by the sampler
+  int in_region_found = 0;  ///< of them in G*
+  double delta = 0;
+  std::vector<assessment::CandidateEvaluation> candidates;  ///< the set, scored, sampler order
+  std::vector<int> one_shot_order;  ///< indices into candidates, best prospect first
+  bool one_shot_found = false;
+  int one_shot_rollouts = 0;            ///< Algorithm 1's rollouts (all when none passes)
+  bool one_shot_first_success = false;  ///< its choice succeeded in its selection rollout
+  std::vector<int>
+      random_order_rollouts;  ///< rollouts to acceptance per permutation (all when none)
+  int exhaustive_rollouts = 0;
+  int rejected = 0;             ///< candidates with C ≤ δ
+  int selection_successes = 0;  ///< candidates whose selection rollout succeeded
+  ArmResult stand_alone, sagat;
+  bool same_pick = false;  ///< both arms chose the same candidate
+};
+
+/// Per task, the training object's reference for d_h. Value type.
+struct DemoSpatial {
+  std::string task;
+  std::vector<double> d_h;  ///< m, one per successful library replay (A)
+  double mean = 0;
+};
+
+/// What RunExperiment did, besides the results. Not reproducible (wall-clock).
+struct ExperimentTiming {
+  double sampling = 0, selection = 0, trials = 0, pictures = 0, total = 0;  ///< s
+  int threads = 0;
+  int rollouts = 0;  ///< forward simulations run
+};
+
+/// Everything an experiment produced. Value type.
+struct ExperimentResult {
+  ExperimentConfig config;
+  std::vector<CellResult> cells;  ///< objects × tasks, in the config's order
+  std::vector<DemoSpatial> demo_spatial;
+  ExperimentTiming timing;
+};
+
+/// Options of RunExperiment. Defaults inline.
+struct RunOptions {
+  int threads = 0;                ///< 0: all cores
+  std::FILE* progress = nullptr;  ///< Nullable: where the progress display goes
+  std::string pictures_dir;       ///< contact sheets go here when the config asks ("" none)
+};
+
+/// Runs the experiment (see the file comment).
+/// @throws InputError for inputs that cannot be used (an object without a cavity, a task
+///   missing from the library, no candidate in G*).
+ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions& options);
+
+/// The particles the spawn lattice fits in the object's cavity below its rim for `task`'s
+/// liquid (0 without a cavity).
+int CalcParticleCapacity(const scenarios::ObjectModel& object, const scenarios::TaskSpec& task);
+
+/// The perturbation of trial k of a cell (see the file comment).
+TrialParams DrawTrialParams(const ExperimentConfig& config, const std::string& object,
+                            const std::string& task, int k, int nominal_particles, int capacity,
+                            bool has_target);
+
+}  // namespace sagat::experiments

@@ -1,0 +1,285 @@
+// `sagat experiment` end to end on the quick configuration (real rollouts), the report against
+// its raw records, the perturbed trials' seeds and parameters, reproducibility, and config errors.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include "tests/test_util.h"
+
+#include "experiments/config.h"
+#include "experiments/report.h"
+#include "experiments/runner.h"
+
+namespace sagat::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios";
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<json> ReadLines(const std::string& path) {
+  std::vector<json> lines;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) lines.push_back(json::parse(line));
+  return lines;
+}
+
+struct CommandRun {
+  int code;
+  std::string output;
+};
+
+CommandRun RunSagat(const std::string& args) {
+  const std::string log = ::testing::TempDir() + "experiment_output.txt";
+  const int status =
+      std::system((std::string(SAGAT_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
+  return {WEXITSTATUS(status), Read(log)};
+}
+
+// the quick experiment, run once for the tests that read its output
+const std::string& QuickDir() {
+  static const std::string dir = [] {
+    const std::string out = ::testing::TempDir() + "experiment_quick";
+    fs::remove_all(out);
+    const CommandRun r = RunSagat("experiment --config " + kScenarios +
+                                  "/experiments/quick.yaml --out " + out + " --quiet");
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("Table I"), std::string::npos) << r.output;
+    return out;
+  }();
+  return dir;
+}
+
+TEST(Experiment, QuickRunsEndToEndAndWritesEveryOutput) {
+  const std::string& dir = QuickDir();
+  for (const char* name : {"report.md", "table1.csv", "rejection.csv", "spatial.csv",
+                           "efficiency.csv", "roc_pour.csv", "roc_pour.png", "table1.png",
+                           "selection.jsonl", "trials.jsonl", "cells.jsonl", "timing.json"}) {
+    EXPECT_TRUE(fs::exists(dir + "/" + name)) << name;
+  }
+  const std::string report = Read(dir + "/report.md");
+  for (const char* section : {"## Table I", "## Rejection rate", "## Spatial similarity d_h",
+                              "## One-shot efficiency", "## ROC", "## Pictures"}) {
+    EXPECT_NE(report.find(section), std::string::npos) << section;
+  }
+  for (const json& cell : ReadLines(dir + "/cells.jsonl")) {
+    for (const char* arm : {"stand_alone", "sagat"}) {
+      const std::string sheet = cell[arm]["contact_sheet"];
+      EXPECT_TRUE(fs::exists(dir + "/pictures/" + sheet)) << sheet;
+      EXPECT_NE(report.find("pictures/" + sheet), std::string::npos);
+    }
+  }
+}
+
+TEST(Experiment, TablesAgreeWithTheRawRecords) {
+  const std::string& dir = QuickDir();
+  const auto trials = ReadLines(dir + "/trials.jsonl");
+  const auto cells = ReadLines(dir + "/cells.jsonl");
+  const auto selection = ReadLines(dir + "/selection.jsonl");
+  ASSERT_EQ(cells.size(), 2u);  // two objects, one task
+  // successes per (task, object, arm) and per (task, arm), from the trials
+  std::map<std::string, std::pair<int, int>> counts;
+  for (const json& t : trials) {
+    for (const std::string& key :
+         {t["task"].get<std::string>() + "/" + t["object"].get<std::string>() + "/" +
+              t["arm"].get<std::string>(),
+          t["task"].get<std::string>() + "/all/" + t["arm"].get<std::string>()}) {
+      counts[key].first += t["success"].get<bool>();
+      counts[key].second += 1;
+    }
+  }
+  const std::string table1 = Read(dir + "/table1.csv");
+  std::istringstream rows(table1);
+  std::string row;
+  std::getline(rows, row);  // header
+  int checked = 0;
+  while (std::getline(rows, row)) {
+    std::vector<std::string> f;
+    std::stringstream s(row);
+    for (std::string field; std::getline(s, field, ',');) f.push_back(field);
+    ASSERT_EQ(f.size(), 9u) << row;
+    const auto& [successes, n] = counts.at(f[0] + "/" + f[1] + "/" + f[2]);
+    EXPECT_EQ(std::stoi(f[4]), successes) << row;
+    EXPECT_EQ(std::stoi(f[5]), n) << row;
+    const double rate = std::stod(f[6]);
+    EXPECT_NEAR(rate, double(successes) / n, 1e-5) << row;
+    EXPECT_GE(rate, std::stod(f[7]) - 1e-9);
+    EXPECT_LE(rate, std::stod(f[8]) + 1e-9);
+    EXPECT_GE(std::stod(f[7]), 0);
+    EXPECT_LE(std::stod(f[8]), 1);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2 * 2 + 2);
+  // the report's Table I rows are those rates
+  const std::string report = Read(dir + "/report.md");
+  for (const char* arm : {"stand_alone", "sagat"}) {
+    const auto& [s, n] = counts.at(std::string("pour/all/") + arm);
+    EXPECT_EQ(n, 2 * 3);  // two objects × 3 trials
+    EXPECT_NE(report.find(FormatRate(CalcWilsonRate(s, n))), std::string::npos) << arm;
+  }
+  // rejection and one-shot counts from the selection rollouts
+  for (const json& cell : cells) {
+    int n = 0, rejected = 0, first_accepted = -1;
+    for (const json& e : selection) {
+      if (e["object"] != cell["object"]) continue;
+      ++n;
+      rejected += !e["accepted"].get<bool>();
+      const int position = e["one_shot_position"];
+      if (e["accepted"].get<bool>() && (first_accepted < 0 || position < first_accepted))
+        first_accepted = position;
+    }
+    EXPECT_EQ(cell["candidates"].get<int>(), n);
+    EXPECT_EQ(cell["rejected"].get<int>(), rejected);
+    EXPECT_EQ(cell["one_shot"]["rollouts"].get<int>(), first_accepted < 0 ? n : first_accepted + 1);
+    EXPECT_EQ(cell["one_shot"]["found"].get<bool>(), first_accepted >= 0);
+    EXPECT_EQ(cell["exhaustive_rollouts"].get<int>(), n);
+    EXPECT_GE(cell["random_order"]["mean_rollouts"].get<double>(), 1);
+    EXPECT_LE(cell["random_order"]["mean_rollouts"].get<double>(), n);
+    EXPECT_EQ(cell["stand_alone"]["trials"].get<int>(), 3);
+    EXPECT_EQ(cell["sagat"]["trials"].get<int>(), 3);
+  }
+}
+
+TEST(Experiment, TrialsRecordSeedsAndParametersThatDifferFromTheSelection) {
+  const auto trials = ReadLines(QuickDir() + "/trials.jsonl");
+  const auto selection = ReadLines(QuickDir() + "/selection.jsonl");
+  std::map<std::string, uint64_t> selection_seed;
+  for (const json& e : selection)
+    selection_seed[e["object"].get<std::string>() + "/" + e["id"].get<std::string>()] = e["seed"];
+  std::set<uint64_t> seeds;
+  std::set<double> frictions;
+  for (const json& t : trials) {
+    const uint64_t seed = t["seed"];
+    EXPECT_EQ(
+        t["selection_seed"].get<uint64_t>(),
+        selection_seed.at(t["object"].get<std::string>() + "/" + t["grasp"].get<std::string>()));
+    EXPECT_NE(seed, t["selection_seed"].get<uint64_t>());
+    seeds.insert(seed);
+    const double mu = t["friction"];
+    EXPECT_GE(mu, 0.6);
+    EXPECT_LE(mu, 1.0);
+    frictions.insert(mu);
+    EXPECT_GT(t["particles"].get<int>(), 0);
+    double offset = 0;
+    for (const double v : t["position_offset_mm"]) offset += v * v;
+    EXPECT_LE(std::sqrt(offset), 3.0 + 1e-9);
+    EXPECT_LE(t["rotation_offset_deg"].get<double>(), 3.0 + 1e-9);
+    ASSERT_FALSE(t["target_offset_mm"].is_null());  // pour has a target
+  }
+  // 2 objects × 3 trials, each drawn afresh; the arms of one trial share it (paired)
+  EXPECT_EQ(seeds.size(), 6u);
+  EXPECT_EQ(frictions.size(), 6u);
+}
+
+TEST(Experiment, SameConfigurationGivesTheSameReportOnAnyThreadCount) {
+  const std::string config =
+      test::Write("tiny_experiment.yaml",
+                  "name: tiny\nlibrary: " + kScenarios +
+                      "/libraries/blue_mug.json\n"
+                      "objects: [travel_mug]\ntasks: [handover]\nseed: 3\n"
+                      "candidates: {in_region: 3, max_sample: 100}\ntrials: 2\nrandom_orders: 20\n"
+                      "particle_scale: 0.3\npictures: false\n");
+  std::string reports[2];
+  for (int threads = 1; threads <= 2; ++threads) {
+    const std::string out = ::testing::TempDir() + "experiment_tiny_" + std::to_string(threads);
+    fs::remove_all(out);
+    const CommandRun r = RunSagat("experiment --config " + config + " --out " + out +
+                                  " --quiet --threads " + std::to_string(threads));
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (const char* name : {"report.md", "table1.csv", "efficiency.csv", "selection.jsonl",
+                             "trials.jsonl", "cells.jsonl"}) {
+      reports[threads - 1] += Read(out + "/" + name);
+    }
+  }
+  EXPECT_FALSE(reports[0].empty());
+  EXPECT_EQ(reports[0], reports[1]);
+}
+
+TEST(ExperimentConfig, ErrorsNameTheFileTheFieldAndTheValue) {
+  const std::string head = "library: " + kScenarios + "/libraries/blue_mug.json\ntasks: [pour]\n";
+  struct Case {
+    std::string text, field, value;
+  };
+  const std::vector<Case> cases = {
+      {head + "objects: [travel_mug]\ntrials: -2\n", "'trials'", "-2"},
+      {head + "objects: [travel_mug]\nperturbations: {friction: [1.0, 0.5]}\n",
+       "'perturbations.friction'", "[1, 0.5]"},
+      {head + "objects: [no_such_mug]\n", "'objects[0]'", "no_such_mug"},
+      {head + "objects: [travel_mug]\ntrails: 3\n", "trails", "trails"},
+      {"library: " + kScenarios + "/libraries/blue_mug.json\nobjects: novel\ntasks: [pour, stir]\n",
+       "'tasks[1]'", "stir"},
+      {"library: nowhere.json\nobjects: novel\ntasks: [pour]\n", "'library'", "nowhere.json"},
+      {head + "objects: [travel_mug]\nperturbations: {position_noise_mm: 50}\n",
+       "'perturbations.position_noise_mm'", "50"},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const std::string file =
+        test::Write("bad_experiment_" + std::to_string(i) + ".yaml", cases[i].text);
+    const std::string message = test::ErrorOf([&] { LoadExperimentConfig(file, kScenarios); });
+    EXPECT_NE(message.find(file), std::string::npos) << message;
+    EXPECT_NE(message.find(cases[i].field), std::string::npos) << message;
+    EXPECT_NE(message.find(cases[i].value), std::string::npos) << message;
+  }
+  // through the command: exit code 2, nothing written
+  const std::string out = ::testing::TempDir() + "experiment_never";
+  fs::remove_all(out);
+  const CommandRun r = RunSagat(
+      "experiment --config " +
+      test::Write("bad.yaml", head + "objects: [travel_mug]\ntrials: 0\n") + " --out " + out);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("'trials'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(ExperimentConfig, NovelIsEveryCatalogueObjectButTheTrainingMug) {
+  const ExperimentConfig c =
+      LoadExperimentConfig(kScenarios + "/experiments/paper.yaml", kScenarios);
+  EXPECT_EQ(c.objects.size(), 10u);
+  for (const std::string& name : c.objects) EXPECT_NE(name, "blue_mug");
+  EXPECT_EQ(c.tasks, (std::vector<std::string>{"pour", "shake", "handover"}));
+  const ExperimentConfig q = MakeQuick(c);
+  EXPECT_EQ(q.objects.size(), 2u);
+  EXPECT_EQ(q.tasks.size(), 1u);
+  EXPECT_LE(q.trials, 3);
+}
+
+TEST(ExperimentStatistics, WilsonIntervalAndTrialDraws) {
+  const Rate r = CalcWilsonRate(5, 20);
+  EXPECT_NEAR(r.low, 0.1119, 1e-4);
+  EXPECT_NEAR(r.high, 0.4687, 1e-4);
+  EXPECT_EQ(FormatRate(r), "5/20 = 25.0 % [11.2, 46.9]");
+  EXPECT_EQ(CalcWilsonRate(0, 10).low, 0);
+  EXPECT_NEAR(CalcWilsonRate(10, 10).high, 1, 1e-12);
+  ExperimentConfig c;
+  c.objects = {"a"};
+  c.tasks = {"pour"};
+  const TrialParams a = DrawTrialParams(c, "glass", "pour", 4, 100, 120, true);
+  const TrialParams b = DrawTrialParams(c, "glass", "pour", 4, 100, 120, true);
+  const TrialParams other = DrawTrialParams(c, "glass", "pour", 5, 100, 120, true);
+  EXPECT_EQ(a.seed, b.seed);
+  EXPECT_EQ(a.position_offset, b.position_offset);
+  EXPECT_NE(a.seed, other.seed);
+  EXPECT_GE(a.particles, 80);
+  EXPECT_LE(a.particles, 100);
+  EXPECT_FALSE(DrawTrialParams(c, "glass", "shake", 4, 100, 120, false).moves_target);
+}
+
+}  // namespace
+}  // namespace sagat::experiments
