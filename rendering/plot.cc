@@ -195,7 +195,9 @@ void FitAxis(const PlotAxis& axis, Range data, double margin, bool from_zero, in
   }
   const double pad = margin * (data.max - data.min);
   double lo = data.min - pad, hi = data.max + pad;
-  if (from_zero && data.min >= 0) lo = std::max(0.0, lo);
+  // the margin never crosses zero (non-negative data keep a zero baseline)
+  if (data.min >= 0) lo = std::max(0.0, lo);
+  if (data.max <= 0) hi = std::min(0.0, hi);
   const double step = NiceStep(hi - lo, wanted);
   *min = std::floor(lo / step + 1e-9) * step;
   *max = std::ceil(hi / step - 1e-9) * step;
@@ -688,19 +690,37 @@ RgbImage DrawPlot(const Plot& plot, int width, int height, PlotLayout* layout_ou
   }
   data(area).copyTo(image(area));
 
-  // labels of the reference lines and the notes (not clipped)
+  // labels of the reference lines on a white box, moved down a row while they would overlap
+  // one placed before; then the notes (not clipped)
+  std::vector<cv::Rect> placed;
   for (const ReferenceLine& r : plot.reference_lines) {
     if (r.label.empty()) continue;
     const cv::Size size = text.Measure(r.label, font);
+    const int box_pad = static_cast<int>(std::ceil(2 * s));
+    double x = 0, y = 0;  // baseline start
     if (r.orientation == ReferenceLine::kVertical) {
       const double col = px(r.value, y_min).x();
       const bool room_right = col + 4 * s + size.width < layout.right;
-      text.Draw(&image, r.label, room_right ? col + 4 * s : col - 4 * s - size.width,
-                layout.top + size.height + 4 * s, font, r.color);
+      x = room_right ? col + 4 * s : col - 4 * s - size.width;
+      y = layout.top + size.height + 6 * s;
     } else {
       const double row = px(x_min, r.value).y();
-      text.Draw(&image, r.label, layout.right - 4 * s - size.width, row - 4 * s, font, r.color);
+      x = layout.right - 6 * s - size.width;
+      y = row - 5 * s;
     }
+    cv::Rect box;
+    for (int attempt = 0; attempt < 20; ++attempt) {
+      box = cv::Rect(static_cast<int>(x) - box_pad, static_cast<int>(y - size.height) - box_pad,
+                     size.width + 2 * box_pad,
+                     static_cast<int>(size.height + 0.3 * font) + 2 * box_pad);
+      bool overlaps = false;
+      for (const cv::Rect& other : placed) overlaps = overlaps || (box & other).area() > 0;
+      if (!overlaps) break;
+      y += box.height + box_pad;
+    }
+    placed.push_back(box);
+    cv::rectangle(image, box, cv::Scalar(255, 255, 255), cv::FILLED);
+    text.Draw(&image, r.label, x, y, font, r.color);
   }
   for (const BarChart& chart : plot.bars) {
     if (chart.value_format.empty()) continue;
@@ -770,9 +790,17 @@ RgbImage DrawPlot(const Plot& plot, int width, int height, PlotLayout* layout_ou
                      style.axis_color);
   }
   if (!plot.title.empty()) {
-    const cv::Size size = text.Measure(plot.title, title_font, true);
-    text.Draw(&image, plot.title, 0.5 * (layout.left + layout.right) - 0.5 * size.width,
-              pad + size.height + 0.1 * title_font, title_font, style.axis_color, true);
+    // centred over the plotting area, or over the picture if it is wider; smaller if needed
+    double title_px = title_font;
+    cv::Size size = text.Measure(plot.title, title_px, true);
+    if (size.width > width - 2 * pad) {
+      title_px *= (width - 2 * pad) / size.width;
+      size = text.Measure(plot.title, title_px, true);
+    }
+    double x = 0.5 * (layout.left + layout.right) - 0.5 * size.width;
+    x = std::max(pad, std::min(x, width - pad - size.width));
+    text.Draw(&image, plot.title, x, pad + 0.75 * title_font + 0.1 * title_font, title_px,
+              style.axis_color, true);
   }
 
   // legend

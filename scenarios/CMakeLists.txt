@@ -18,9 +18,12 @@ set(SAGAT_SCENARIOS_SOURCES
   # tasks: ground truth and the policy-driven rollout (issue 5)
   policy_rollout.cc
   success.cc
+  # the pouring-spill analysis (issue 8)
+  spill.cc
 )
 # floor-2 modules that exist in this tree
-set(scenario_deps sagat::common yaml-cpp nlohmann_json::nlohmann_json)
+# batch (floor 2, added after this folder) runs the spill analysis's pours on threads
+set(scenario_deps sagat::common sagat::batch yaml-cpp nlohmann_json::nlohmann_json)
 foreach(module dmp physics rendering)
   if(TARGET sagat_${module})
     list(APPEND scenario_deps sagat::${module})

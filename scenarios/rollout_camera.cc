@@ -104,11 +104,27 @@ void RolloutCamera::Observe(const SceneState& state) {
       snapshot.meshes.push_back(pad);
     }
   }
-  rendering::ParticleSet liquid;
-  liquid.positions_W = *state.particles;
-  liquid.radius = liquid_radius_;
-  liquid.color = liquid_color_;
-  snapshot.particles.push_back(std::move(liquid));
+  if (outputs_.liquid_fate_colors.empty() || state.fates == nullptr) {
+    rendering::ParticleSet liquid;
+    liquid.positions_W = *state.particles;
+    liquid.radius = liquid_radius_;
+    liquid.color = liquid_color_;
+    snapshot.particles.push_back(std::move(liquid));
+  } else {
+    // one set per fate, each in its colour
+    std::vector<rendering::ParticleSet> by_fate(outputs_.liquid_fate_colors.size());
+    for (size_t k = 0; k < by_fate.size(); ++k) {
+      by_fate[k].radius = liquid_radius_;
+      by_fate[k].color = outputs_.liquid_fate_colors[k];
+    }
+    for (size_t i = 0; i < state.particles->size(); ++i) {
+      const size_t fate = static_cast<size_t>((*state.fates)[i]);
+      by_fate[std::min(fate, by_fate.size() - 1)].positions_W.push_back((*state.particles)[i]);
+    }
+    for (auto& set : by_fate) {
+      if (!set.positions_W.empty()) snapshot.particles.push_back(std::move(set));
+    }
+  }
   const rendering::ActionRegionState& region = view_->Observe(camera_, snapshot);
   states_.push_back(region);
   times_.push_back(state.frame->t);

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "rendering/camera.h"
 #include "rendering/camera_view.h"
 #include "rendering/image.h"
@@ -32,6 +34,9 @@ struct CameraOutputs {
   std::string contact_sheet_path;  ///< a grid of evenly spaced frames in one PNG
   int contact_sheet_frames = 12;
   int contact_sheet_columns = 4;
+  /// Colours of the liquid by fate (linear RGB, indexed by physics::ParticleFate); empty: one
+  /// liquid colour. The label image is the same either way.
+  std::vector<Eigen::Vector3f> liquid_fate_colors;
 };
 
 /// Builds the scene of a rollout for a CameraView: table, target, the object with its action

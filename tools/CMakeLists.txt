@@ -9,6 +9,7 @@ add_executable(sagat
   candidates_command.cc
   show_command.cc
   task_command.cc
+  spill_command.cc
   learn_command.cc
   score_command.cc
   transfer_command.cc

@@ -30,6 +30,7 @@ void AddLearnCommand(CLI::App* app);
 void AddScoreCommand(CLI::App* app);
 void AddTransferCommand(CLI::App* app);
 void AddBenchCommand(CLI::App* app);
+void AddSpillCommand(CLI::App* app);
 void AddExperimentCommand(CLI::App* app);
 
 }  // namespace sagat::tools

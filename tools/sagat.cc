@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   sagat::tools::AddCandidatesCommand(&app);
   sagat::tools::AddShowCommand(&app);
   sagat::tools::AddTaskCommand(&app);
+  sagat::tools::AddSpillCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

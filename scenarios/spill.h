@@ -1,0 +1,238 @@
+#pragma once
+/// @file
+/// Pouring-spill analysis: how much liquid a pour moved where, when, and from which side of
+/// the rim it left, from the particles of a real rollout; with the report's JSON, its plots
+/// (rendering/plot.h) and the runs across grasp candidates and across a parameter.
+///
+/// Volumes. A particle stands for the liquid around it: the cavity holds `capacity` particles
+/// below its rim as the rollout spawns them (a jittered lattice of spacing 2r + 1.2 mm), so
+/// one particle is V_cavity / capacity of liquid and N particles fill the cavity to
+/// N / capacity (the *fill*). Every volume in mL is a particle count times that share. (The
+/// physics gives each particle the mass of its sphere of water, less than the liquid it stands
+/// for: at r = 4 mm 0.27 g against about 1.1 mL in the blue mug.)
+///
+/// Times. The pour starts when the liquid that has left the source reaches `start_share` of
+/// what left it by the end, and ends when it reaches `end_share`; the outflow rate is the
+/// drop of the source's count per second, averaged over `rate_window`.
+///
+/// Thread-safety: the functions share no state; a SpillRecorder belongs to one rollout.
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/pose.h"
+#include "common/trajectory.h"
+#include "dmp/dmp_policy.h"
+#include "physics/liquid.h"
+#include "rendering/camera_view.h"
+#include "rendering/plot.h"
+#include "scenarios/grasp.h"
+#include "scenarios/object.h"
+#include "scenarios/rollout.h"
+#include "scenarios/task.h"
+
+namespace sagat::scenarios {
+
+/// The liquid's volume model (see the file comment).
+struct LiquidVolume {
+  double cavity_ml = 0;        ///< the source's cavity volume
+  int capacity = 0;            ///< particles the cavity holds below its rim
+  double ml_per_particle = 0;  ///< cavity_ml / capacity
+  int particles = 0;           ///< the task's particle count
+  double fill = 0;             ///< particles / capacity
+  double fill_ml = 0;          ///< particles · ml_per_particle
+  double particle_mass_g = 0;  ///< what one particle weighs in the physics (a sphere of water)
+};
+
+/// The volume model of `task.particles` in the object's cavity.
+/// @throws InputError if the object has no cavity or it holds no particle of the liquid's radius.
+LiquidVolume CalcLiquidVolume(const ObjectModel& object, const TaskSpec& task);
+
+/// The particle count that fills the cavity to `fill` (a fraction in (0, 1]).
+/// @throws InputError naming "fill" for a value outside (0, 1], or as CalcLiquidVolume.
+int ParticlesForFill(const ObjectModel& object, const TaskSpec& task, double fill);
+
+/// Where the rim was crossed, by the side of the object (object frame O: z up, the handle
+/// along +x): kHandle |azimuth| < 45°, kOpposite |azimuth| > 135°, kPlusY and kMinusY between.
+enum class RimSide { kHandle, kPlusY, kOpposite, kMinusY };
+inline constexpr int kNumRimSides = 4;
+const char* RimSideName(RimSide side);
+RimSide RimSideOf(double azimuth);
+
+/// Per-frame figures of the liquid.
+struct SpillFrame {
+  double t = 0;                 ///< s since the world was built
+  physics::FateCounts fates{};  ///< particles per fate (sum = N)
+  int left_source = 0;          ///< particles that had left the source by this frame
+  double tilt = 0;              ///< rad, the object's z axis from the world's vertical
+  Eigen::Vector3d p_WO = Eigen::Vector3d::Zero();  ///< the object's origin (m)
+  double outflow_ml_s = 0;  ///< mL/s leaving the source (averaged, see the file comment)
+};
+
+/// The last time a particle left the source.
+struct ParticleExit {
+  int particle = 0;
+  double t = 0;                                   ///< s, the first frame it was outside
+  Eigen::Vector3d p_O = Eigen::Vector3d::Zero();  ///< there, in the object frame of that frame (m)
+  double azimuth = 0;                             ///< rad, atan2(y_O, x_O)
+  RimSide side = RimSide::kHandle;
+  physics::ParticleFate final_fate = physics::ParticleFate::kInSource;
+};
+
+/// Settings of the analysis. Defaults inline.
+struct SpillOptions {
+  double start_share = 0.02;  ///< of the liquid that left the source, when the pour starts
+  double end_share = 0.98;    ///< of the liquid that left the source, when the pour ends
+  double rate_window = 0.1;   ///< s, moving average of the outflow rate
+};
+
+/// Everything the analysis found about one pour. Value type.
+struct SpillReport {
+  std::string object, grasp_id, label;  ///< label: the candidate or the sweep point
+  uint64_t seed = 0;
+  std::string status = "ok";  ///< a RolloutStatus name, "integrator_failed" or "invalid_input"
+  std::string message;
+  LiquidVolume volume;
+  Pose X_WT = Pose::Identity();  ///< the target (for the maps)
+  double target_radius = 0;      ///< its rim radius (m); 0 without a target
+  double task_start = 0;         ///< s, when the trajectory began
+  std::vector<SpillFrame> frames;
+  std::vector<Eigen::Vector3d> final_p_W;  ///< every particle at the end (m)
+  std::vector<physics::ParticleFate> final_fates;
+  std::vector<ParticleExit> exits;  ///< particles outside the source at the end, each last exit
+  // the figures
+  std::array<double, physics::kNumParticleFates> final_fractions{};  ///< sum 1 (0 if no frame)
+  double poured_ml = 0;                                              ///< in the target at the end
+  double spilled_ml = 0;  ///< on the table or the floor at the end
+  double spilled_table_ml = 0, spilled_floor_ml = 0;
+  double in_flight_ml = 0;                ///< elsewhere at the end (on the gripper, a rim)
+  double left_source_ml = 0;              ///< not in the source at the end
+  double spilled_share = 0;               ///< spilled / left the source (0 if nothing left)
+  double pour_start = -1, pour_end = -1;  ///< s since the world was built; −1: no pour
+  double peak_outflow_ml_s = 0, peak_outflow_time = -1;
+  double max_tilt = 0;                              ///< rad
+  double rate_window = 0;                           ///< s, of the outflow rate's average
+  std::array<int, kNumRimSides> spilled_by_side{};  ///< spilled particles by exit side
+  std::array<int, kNumRimSides> left_by_side{};     ///< every exit by side
+  bool ok() const { return status == "ok"; }
+};
+
+/// Collects the liquid's history through the rollout's observer
+/// (RolloutOptions::observer = recorder.observer()).
+class SpillRecorder {
+ public:
+  void Observe(const SceneState& state);
+  /// A FrameObserver calling Observe(); the recorder must outlive the rollout.
+  FrameObserver observer();
+  /// The report of the finished rollout (its status, times and final state).
+  SpillReport Finish(const RolloutRecord& record, const LiquidVolume& volume,
+                     const SpillOptions& options = {}) const;
+
+ private:
+  struct Frame {
+    double t = 0;
+    physics::FateCounts fates{};
+    double tilt = 0;
+    Eigen::Vector3d p_WO = Eigen::Vector3d::Zero();
+  };
+  std::vector<Frame> frames_;
+  std::vector<physics::ParticleFate> previous_;
+  std::vector<int> last_exit_;  // index into exits_ per particle (−1: never left)
+  std::vector<ParticleExit> exits_;
+  std::vector<Eigen::Vector3d> final_p_W_;
+  std::vector<physics::ParticleFate> final_fates_;
+};
+
+/// How the hand moves: the task's DMP policy from the grasp, or a trajectory file's poses.
+struct SpillMotion {
+  const dmp::DmpPolicy* policy = nullptr;  ///< Nullable: then `trajectory`
+  PoseTrajectory trajectory;
+  TrajectoryFrame frame = TrajectoryFrame::kWorld;
+};
+
+/// What to draw while running one pour. Empty video path: no camera.
+struct SpillMedia {
+  rendering::CameraView* view = nullptr;  ///< the calling thread's view (needed for a video)
+  std::string video_path;                 ///< MP4, the liquid coloured by fate
+  int video_scale = 2;                    ///< the task camera's resolution times this
+};
+
+/// Runs one pour and analyses it. Expected failures (a drop, an unstable simulation, a failed
+/// integration, a grasp the gripper cannot take) are the report's status, not exceptions.
+SpillReport RunSpill(const ObjectModel& object, const TaskSpec& task, const GraspCandidate& grasp,
+                     const SpillMotion& motion, uint64_t seed, const SpillOptions& options = {},
+                     const SpillMedia& media = {});
+
+/// Pours from each candidate on `num_threads` threads (0: all cores), each with the seed
+/// CandidateSeed-style derived from `seed` and its id; reports in the candidates' order,
+/// identical whatever the thread count. `on_done` (nullable) is called after each.
+std::vector<SpillReport> RunSpillCandidates(const ObjectModel& object, const TaskSpec& task,
+                                            const std::vector<GraspCandidate>& candidates,
+                                            const SpillMotion& motion, uint64_t seed,
+                                            const SpillOptions& options, int num_threads,
+                                            const std::function<void()>& on_done = nullptr);
+
+/// A parameter swept over values: fill (fraction of the cavity), speed (the motion played
+/// `speed` times faster), target_dx / target_dy (m, the target moved while the pour keeps
+/// its aim), grip_force (N), friction.
+struct SpillSweep {
+  std::string parameter;
+  std::vector<double> values;
+};
+/// Parses "NAME=FROM:TO:STEP" (TO included when a whole step lands on it) or "NAME=a,b,c".
+/// @throws InputError naming "--sweep" for an unknown name, a malformed range or > 200 values.
+SpillSweep ParseSpillSweep(const std::string& text);
+
+/// The task (and motion) with the swept parameter set to `value`. Nullable: motion, except
+/// for speed.
+/// @throws InputError as ParticlesForFill, or for a non-positive speed.
+void ApplySweepValue(const std::string& parameter, double value, const ObjectModel& object,
+                     TaskSpec* task, SpillMotion* motion);
+
+/// Runs one grasp at every value of the sweep on `num_threads` threads; the same seed for all
+/// (only the parameter changes). Reports in the values' order, labelled "NAME=VALUE".
+std::vector<SpillReport> RunSpillSweep(const ObjectModel& object, const TaskSpec& task,
+                                       const GraspCandidate& grasp, const SpillMotion& motion,
+                                       const SpillSweep& sweep, uint64_t seed,
+                                       const SpillOptions& options, int num_threads,
+                                       const std::function<void()>& on_done = nullptr);
+
+/// The report as JSON (format "sagat.spill/1"); `with_series` adds the per-frame series, the
+/// exits and the final positions.
+std::string SpillReportToJson(const SpillReport& report, bool with_series = true);
+
+/// One CSV row per report (label, status, volumes, shares, times, peak rate, tilt, sides).
+std::string SpillTableCsv(const std::vector<SpillReport>& reports);
+
+/// The colour of each fate in the plots and the video (index: physics::ParticleFate).
+rendering::PlotColor FateColor(physics::ParticleFate fate);
+
+/// The plots of one pour: the fate fractions over time stacked, the outflow rate, the top view
+/// of where the spilled liquid landed, the rim exits in the object frame, the tilt over time.
+rendering::Plot MakeFatePlot(const SpillReport& report);
+rendering::Plot MakeOutflowPlot(const SpillReport& report);
+rendering::Plot MakeLandingPlot(const SpillReport& report, const TaskSpec& task);
+rendering::Plot MakeRimExitPlot(const SpillReport& report, const ObjectModel& object);
+rendering::Plot MakeTiltPlot(const SpillReport& report);
+/// Spilled and poured share per report (candidates, or sweep points as categories).
+rendering::Plot MakeSpillBarPlot(const std::vector<SpillReport>& reports, const std::string& title);
+/// Spilled and poured (% of the fill) against the swept parameter.
+rendering::Plot MakeSweepPlot(const std::vector<SpillReport>& reports, const SpillSweep& sweep);
+
+/// The PNG files WriteSpillPlots() writes into a folder, in order.
+inline const std::vector<std::string>& SpillPlotFiles() {
+  static const std::vector<std::string> files = {"fates.png", "outflow.png", "landing_map.png",
+                                                 "rim_exits.png", "tilt.png"};
+  return files;
+}
+/// Writes the five plots of one pour into `dir` (created if missing).
+/// @throws InputError if a file cannot be written.
+void WriteSpillPlots(const SpillReport& report, const ObjectModel& object, const TaskSpec& task,
+                     const std::string& dir);
+
+}  // namespace sagat::scenarios
