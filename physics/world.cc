@@ -451,6 +451,12 @@ Eigen::Vector3d World::object_linear_velocity() const {
   return FromBt(impl_->object->getLinearVelocity());
 }
 
+void World::SetObjectLinearVelocity(const Eigen::Vector3d& v_WO) {
+  SAGAT_DEMAND(impl_->object != nullptr);
+  impl_->object->activate(true);
+  impl_->object->setLinearVelocity(ToBt(v_WO));
+}
+
 Pose World::gripper_pose() const {
   SAGAT_DEMAND(impl_->palm != nullptr);
   return FromBt(impl_->palm->getWorldTransform());

@@ -128,6 +128,8 @@ class World {
 
   Pose object_pose() const;  ///< X_WO
   Eigen::Vector3d object_linear_velocity() const;
+  /// Sets the object's linear velocity (m/s) and wakes it (e.g. to test instability handling).
+  void SetObjectLinearVelocity(const Eigen::Vector3d& v_WO);
   Pose gripper_pose() const;  ///< X_WE
   GripperGeometry gripper_geometry() const;
   GraspState grasp_state() const;

@@ -40,8 +40,18 @@ TaskRun RunTask(const ObjectModel& object, const TaskSpec& task, const dmp::DmpP
   // the policy's motion at the physics rate
   const double rate = 1.0 / task.physics.time_step;
   std::string error;
-  run.trajectory = dmp::GeneratePoseTrajectory(policy, run.X_WE_start, run.X_WE_goal,
-                                               task.policy.duration, rate, &error);
+  if (options.fault == InjectedFault::kIntegratorFailure) {
+    dmp::GenerateOptions generate;
+    generate.duration = task.policy.duration;
+    generate.rate = rate;
+    generate.max_num_steps = 1;  // CVODE gives up on the first output interval
+    dmp::DmpRollout rollout = dmp::GenerateRollout(policy, run.X_WE_start, run.X_WE_goal, generate);
+    if (rollout.ok()) run.trajectory = std::move(rollout.trajectory);
+    error = rollout.message;
+  } else {
+    run.trajectory = dmp::GeneratePoseTrajectory(policy, run.X_WE_start, run.X_WE_goal,
+                                                 task.policy.duration, rate, &error);
+  }
   if (run.trajectory.size() < 2) {
     run.policy_ok = false;
     run.policy_message = error.empty() ? "the policy produced no motion" : error;

@@ -68,8 +68,33 @@ const char* StatusName(RolloutStatus status) {
       return "object_dropped";
     case RolloutStatus::kSimUnstable:
       return "sim_unstable";
+    case RolloutStatus::kTimedOut:
+      return "timed_out";
   }
   return "unknown";
+}
+
+const char* InjectedFaultName(InjectedFault fault) {
+  switch (fault) {
+    case InjectedFault::kNone:
+      return "none";
+    case InjectedFault::kUnstable:
+      return "unstable";
+    case InjectedFault::kIntegratorFailure:
+      return "integrator";
+    case InjectedFault::kTimeout:
+      return "timeout";
+  }
+  return "unknown";
+}
+
+InjectedFault ParseInjectedFault(const std::string& name) {
+  for (InjectedFault f : {InjectedFault::kNone, InjectedFault::kUnstable,
+                          InjectedFault::kIntegratorFailure, InjectedFault::kTimeout}) {
+    if (name == InjectedFaultName(f)) return f;
+  }
+  ThrowInputError("", "fault",
+                  "expected 'none', 'unstable', 'integrator' or 'timeout', got '" + name + "'");
 }
 
 const char* PhaseName(Phase phase) {
@@ -207,12 +232,21 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
     }
   };
   // steps once; false if the world went unstable (the record says why)
+  const auto deadline =
+      options.fault == InjectedFault::kTimeout ? Clock::now() : options.deadline;
   auto step = [&]() {
     world.Step();
+    if (world.num_steps() % steps_per_frame != 0) return true;
     std::string reason;
-    if (world.num_steps() % steps_per_frame == 0 && !world.CheckStable(&reason)) {
+    if (!world.CheckStable(&reason)) {
       record.status = RolloutStatus::kSimUnstable;
       record.message = reason;
+      return false;
+    }
+    if (Clock::now() >= deadline) {
+      record.status = RolloutStatus::kTimedOut;
+      record.message = "the rollout passed its deadline at t = " + std::to_string(world.time()) +
+                       " s of simulated time";
       return false;
     }
     return true;
@@ -270,6 +304,9 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
     X_last = CommandedPose(trajectory, frame, X_WG, task.blend_time,
                            std::min(i * h, trajectory.duration()));
     world.SetGripperTarget(X_last);
+    if (i == 1 && options.fault == InjectedFault::kUnstable) {
+      world.SetObjectLinearVelocity(Eigen::Vector3d(0, 0, 1e3 * task.physics.max_speed));
+    }
     stable = step();
     watch_grasp();
     if (stable && world.num_steps() % steps_per_frame == 0) record_frame(Phase::kTask);

@@ -3,6 +3,7 @@
 /// The rollout: one grasp candidate executing a task trajectory in a fresh physics world.
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -43,6 +44,7 @@ enum class RolloutStatus {
   kGraspMissed,    ///< the pads closed on nothing
   kObjectDropped,  ///< the object left the hand
   kSimUnstable,    ///< a non-finite or exploding state; the rollout stopped there
+  kTimedOut,       ///< the wall-clock deadline passed; the rollout stopped there
 };
 const char* StatusName(RolloutStatus status);
 
@@ -75,6 +77,18 @@ struct SceneState {
 };
 using FrameObserver = std::function<void(const SceneState&)>;
 
+/// Faults injected on purpose, to test that a batch records them and goes on. Each one
+/// drives the real failure path: the stability check, CVODE's step limit, the deadline.
+enum class InjectedFault {
+  kNone,
+  kUnstable,          ///< the object is thrown at 1000× the speed limit at the first task step
+  kIntegratorFailure, ///< the policy is integrated with a CVODE step limit of 1 (RunTask)
+  kTimeout,           ///< the deadline is the start time
+};
+const char* InjectedFaultName(InjectedFault fault);
+/// @throws InputError for a name other than "none", "unstable", "integrator", "timeout".
+InjectedFault ParseInjectedFault(const std::string& name);
+
 struct RolloutOptions {
   bool record_particles = false;  ///< keep every particle's position at every frame
   FrameObserver observer;         ///< Nullable: called at every recorded frame
@@ -83,6 +97,10 @@ struct RolloutOptions {
   rendering::CameraView* camera_view = nullptr;
   rendering::Camera camera;      ///< the robot's head camera
   CameraOutputs camera_outputs;  ///< pictures and video, on request
+  /// The rollout stops as kTimedOut at the first frame after this time (checked once per
+  /// recorded frame). The default never expires.
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  InjectedFault fault = InjectedFault::kNone;  ///< for fault-isolation tests only
 };
 
 /// Wall-clock time spent per phase (s). Not part of the reproducible result.
