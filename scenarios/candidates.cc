@@ -18,30 +18,48 @@ namespace sagat::scenarios {
 
 const char* CandidateCheckName(CandidateCheck check) {
   switch (check) {
-    case CandidateCheck::kOk: return "ok";
-    case CandidateCheck::kNoOppositeContact: return "no_opposite_contact";
-    case CandidateCheck::kTooWide: return "too_wide";
-    case CandidateCheck::kOutsideFrictionCone: return "outside_friction_cone";
-    case CandidateCheck::kPadsCollide: return "pads_collide";
-    case CandidateCheck::kClosingBlocked: return "closing_blocked";
-    case CandidateCheck::kPalmCollides: return "palm_collides";
-    case CandidateCheck::kTableCollision: return "table_collision";
+    case CandidateCheck::kOk:
+      return "ok";
+    case CandidateCheck::kNoOppositeContact:
+      return "no_opposite_contact";
+    case CandidateCheck::kTooWide:
+      return "too_wide";
+    case CandidateCheck::kOutsideFrictionCone:
+      return "outside_friction_cone";
+    case CandidateCheck::kPadsCollide:
+      return "pads_collide";
+    case CandidateCheck::kClosingBlocked:
+      return "closing_blocked";
+    case CandidateCheck::kPalmCollides:
+      return "palm_collides";
+    case CandidateCheck::kTableCollision:
+      return "table_collision";
   }
   return "?";
 }
 
 bool CandidateOptions::IsValid(std::string* error) const {
   std::ostringstream s;
-  if (num_candidates < 0) s << "num_candidates must be ≥ 0, got " << num_candidates;
-  else if (max_surface_points < 0) s << "max_surface_points must be ≥ 0, got " << max_surface_points;
-  else if (approaches_per_pair < 1 || approaches_per_pair > 64) s << "approaches_per_pair must be in [1, 64], got " << approaches_per_pair;
-  else if (!(axis_spread >= 0 && axis_spread <= 1)) s << "axis_spread must be in [0, 1], got " << axis_spread;
-  else if (!(preshape_clearance > 0 && preshape_clearance < 0.05)) s << "preshape_clearance must be in (0, 0.05) m, got " << preshape_clearance;
-  else if (!(contact_tolerance > 0)) s << "contact_tolerance must be positive, got " << contact_tolerance;
-  else if (!(palm_clearance >= 0)) s << "palm_clearance must be ≥ 0, got " << palm_clearance;
-  else if (!(table_clearance >= 0)) s << "table_clearance must be ≥ 0, got " << table_clearance;
-  else if (!(com_scale > 0) || !(clearance_scale > 0)) s << "com_scale and clearance_scale must be positive";
-  else if (!(friction < 0 || std::isfinite(friction))) s << "friction must be finite, got " << friction;
+  if (num_candidates < 0)
+    s << "num_candidates must be ≥ 0, got " << num_candidates;
+  else if (max_surface_points < 0)
+    s << "max_surface_points must be ≥ 0, got " << max_surface_points;
+  else if (approaches_per_pair < 1 || approaches_per_pair > 64)
+    s << "approaches_per_pair must be in [1, 64], got " << approaches_per_pair;
+  else if (!(axis_spread >= 0 && axis_spread <= 1))
+    s << "axis_spread must be in [0, 1], got " << axis_spread;
+  else if (!(preshape_clearance > 0 && preshape_clearance < 0.05))
+    s << "preshape_clearance must be in (0, 0.05) m, got " << preshape_clearance;
+  else if (!(contact_tolerance > 0))
+    s << "contact_tolerance must be positive, got " << contact_tolerance;
+  else if (!(palm_clearance >= 0))
+    s << "palm_clearance must be ≥ 0, got " << palm_clearance;
+  else if (!(table_clearance >= 0))
+    s << "table_clearance must be ≥ 0, got " << table_clearance;
+  else if (!(com_scale > 0) || !(clearance_scale > 0))
+    s << "com_scale and clearance_scale must be positive";
+  else if (!(friction < 0 || std::isfinite(friction)))
+    s << "friction must be finite, got " << friction;
   if (error) *error = s.str();
   return s.str().empty();
 }
@@ -60,9 +78,10 @@ std::pair<double, double> SweepBoxes(const Pose& X_FA, const Eigen::Vector3d& ha
   double best_side = 1;
   // the 15 separating axes of two boxes: 3 + 3 face normals and 9 edge cross products
   auto test = [&](const Eigen::Vector3d& L) {
-    const double r = half_a.x() * std::abs(A.col(0).dot(L)) + half_a.y() * std::abs(A.col(1).dot(L)) +
-                     half_a.z() * std::abs(A.col(2).dot(L)) + half_b.x() * std::abs(B.col(0).dot(L)) +
-                     half_b.y() * std::abs(B.col(1).dot(L)) + half_b.z() * std::abs(B.col(2).dot(L)) + margin;
+    const double r =
+        half_a.x() * std::abs(A.col(0).dot(L)) + half_a.y() * std::abs(A.col(1).dot(L)) +
+        half_a.z() * std::abs(A.col(2).dot(L)) + half_b.x() * std::abs(B.col(0).dot(L)) +
+        half_b.y() * std::abs(B.col(1).dot(L)) + half_b.z() * std::abs(B.col(2).dot(L)) + margin;
     const double D0 = d0.dot(L);
     const double k = u_F.dot(L);
     // overlap on L while |D0 − s k| < r
@@ -121,7 +140,8 @@ GripperBoxes MakeGripperBoxes(const physics::GripperParams& g) {
   GripperBoxes b;
   b.pad_half = 0.5 * g.pad_size;
   // as physics::World::AddGripper builds them
-  b.palm_half = Eigen::Vector3d(b.pad_half.x() + 0.005, 0.5 * g.max_opening + g.pad_size.y() + 0.004, 0.01);
+  b.palm_half =
+      Eigen::Vector3d(b.pad_half.x() + 0.005, 0.5 * g.max_opening + g.pad_size.y() + 0.004, 0.01);
   b.p_E_palm = Eigen::Vector3d(0, 0, -(b.pad_half.z() + 0.015 + 0.01));
   return b;
 }
@@ -130,7 +150,8 @@ Box TableBoxInObject(const TaskSpec& task) {
   Pose X_WT = Pose::Identity();
   X_WT.translation() << task.table.center, -0.5 * task.table.thickness;
   return {task.X_WO.inverse() * X_WT,
-          Eigen::Vector3d(task.table.half_size.x(), task.table.half_size.y(), 0.5 * task.table.thickness)};
+          Eigen::Vector3d(task.table.half_size.x(), task.table.half_size.y(),
+                          0.5 * task.table.thickness)};
 }
 
 double FrictionOf(const TaskSpec& task, const CandidateOptions& options) {
@@ -139,12 +160,14 @@ double FrictionOf(const TaskSpec& task, const CandidateOptions& options) {
 
 // Whether a static box overlaps `other` grown by margin.
 bool Overlaps(const Pose& X_A, const Eigen::Vector3d& half_a, const Box& other, double margin) {
-  const auto [lo, hi] = SweepBoxes(X_A, half_a, Eigen::Vector3d::Zero(), other.X, other.half, margin, nullptr);
+  const auto [lo, hi] =
+      SweepBoxes(X_A, half_a, Eigen::Vector3d::Zero(), other.X, other.half, margin, nullptr);
   return lo < hi;
 }
 
 // Entry and exit of a ray through a box (slab method), t along the ray.
-bool RayBox(const Eigen::Vector3d& p, const Eigen::Vector3d& d, const Box& b, double* t0, double* t1) {
+bool RayBox(const Eigen::Vector3d& p, const Eigen::Vector3d& d, const Box& b, double* t0,
+            double* t1) {
   const Eigen::Vector3d q = b.X.inverse() * p;
   const Eigen::Vector3d v = b.X.linear().transpose() * d;
   double lo = -kInf, hi = kInf;
@@ -163,11 +186,10 @@ bool RayBox(const Eigen::Vector3d& p, const Eigen::Vector3d& d, const Box& b, do
   return lo < hi;
 }
 
-
 // Where a ray from p along d first enters the union of boxes (t ≥ 0) and the outward normal of
 // the face it enters through; false if it enters none within t_max.
-bool FirstEntry(const std::vector<Box>& boxes, const Eigen::Vector3d& p, const Eigen::Vector3d& d, double t_max,
-                double* t_hit, Eigen::Vector3d* normal) {
+bool FirstEntry(const std::vector<Box>& boxes, const Eigen::Vector3d& p, const Eigen::Vector3d& d,
+                double t_max, double* t_hit, Eigen::Vector3d* normal) {
   double best = kInf;
   for (const Box& b : boxes) {
     const Eigen::Vector3d q = b.X.inverse() * p;
@@ -197,8 +219,9 @@ bool FirstEntry(const std::vector<Box>& boxes, const Eigen::Vector3d& p, const E
   return std::isfinite(best);
 }
 
-GraspEvaluation Evaluate(const std::vector<Box>& object_boxes, const Box& table, const ObjectModel& object,
-                         const TaskSpec& task, const Pose& X_OG, double width, const CandidateOptions& options) {
+GraspEvaluation Evaluate(const std::vector<Box>& object_boxes, const Box& table,
+                         const ObjectModel& object, const TaskSpec& task, const Pose& X_OG,
+                         double width, const CandidateOptions& options) {
   GraspEvaluation e;
   const physics::GripperParams& gripper = task.gripper;
   const double w = width > 0 ? width : gripper.max_opening;
@@ -239,7 +262,8 @@ GraspEvaluation Evaluate(const std::vector<Box>& object_boxes, const Box& table,
     e.p_O_contact[side] = X_OG.translation() + sign * (0.5 * w - first) * y;
     e.n_O_contact[side] = normal;
     // the table must stay clear of the pad's swept volume
-    const auto [tlo, thi] = SweepBoxes(X_OPad, g.pad_half, u, table.X, table.half, options.table_clearance, nullptr);
+    const auto [tlo, thi] =
+        SweepBoxes(X_OPad, g.pad_half, u, table.X, table.half, options.table_clearance, nullptr);
     if (tlo < thi && thi > 0 && tlo < first) {
       e.check = CandidateCheck::kTableCollision;
       return e;
@@ -274,7 +298,8 @@ GraspEvaluation Evaluate(const std::vector<Box>& object_boxes, const Box& table,
     const double sign = side == 0 ? 1.0 : -1.0;
     double t_hit;
     Eigen::Vector3d n = Eigen::Vector3d::Zero();
-    if (!FirstEntry(object_boxes, X_OG.translation() + sign * 0.5 * w * y, -sign * y, 0.5 * w, &t_hit, &n)) {
+    if (!FirstEntry(object_boxes, X_OG.translation() + sign * 0.5 * w * y, -sign * y, 0.5 * w,
+                    &t_hit, &n)) {
       e.check = CandidateCheck::kNoOppositeContact;
       return e;
     }
@@ -309,13 +334,15 @@ GraspEvaluation Evaluate(const std::vector<Box>& object_boxes, const Box& table,
 
 std::vector<Box> ObjectBoxes(const ObjectModel& object) {
   std::vector<Box> boxes;
-  for (const physics::BoxPiece& b : object.geometry.collision) boxes.push_back({b.X_OB, b.half_extents});
+  for (const physics::BoxPiece& b : object.geometry.collision)
+    boxes.push_back({b.X_OB, b.half_extents});
   return boxes;
 }
 
 // Two unit vectors completing n to a right-handed orthonormal basis.
 void Complete(const Eigen::Vector3d& n, Eigen::Vector3d* t1, Eigen::Vector3d* t2) {
-  const Eigen::Vector3d a = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d a =
+      std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   *t1 = n.cross(a).normalized();
   *t2 = n.cross(*t1);
 }
@@ -329,13 +356,15 @@ GraspEvaluation EvaluateGrasp(const ObjectModel& object, const TaskSpec& task, c
   return Evaluate(ObjectBoxes(object), TableBoxInObject(task), object, task, X_OG, width, options);
 }
 
-std::vector<GraspCandidate> SampleAntipodalCandidates(const ObjectModel& object, const TaskSpec& task,
-                                                      const CandidateOptions& options, uint64_t seed,
-                                                      SamplingReport* report) {
+std::vector<GraspCandidate> SampleAntipodalCandidates(const ObjectModel& object,
+                                                      const TaskSpec& task,
+                                                      const CandidateOptions& options,
+                                                      uint64_t seed, SamplingReport* report) {
   std::string error;
   if (!options.IsValid(&error)) ThrowInputError("", "candidate options", error);
   const std::vector<Box> boxes = ObjectBoxes(object);
-  if (boxes.empty()) ThrowInputError(object.spec.file, "", "the object has no collision boxes to sample on");
+  if (boxes.empty())
+    ThrowInputError(object.spec.file, "", "the object has no collision boxes to sample on");
   const Box table = TableBoxInObject(task);
   SamplingReport r;
   r.seed = seed;
@@ -377,14 +406,16 @@ std::vector<GraspCandidate> SampleAntipodalCandidates(const ObjectModel& object,
   };
   std::vector<GraspCandidate> accepted;
   const int wanted = options.num_candidates;
-  const int max_points = options.max_surface_points > 0 ? options.max_surface_points : 40 * std::max(wanted, 1);
+  const int max_points =
+      options.max_surface_points > 0 ? options.max_surface_points : 40 * std::max(wanted, 1);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int i = 0; i < max_points && static_cast<int>(accepted.size()) < wanted; ++i) {
     std::mt19937_64 rng = MakeGenerator(seed, static_cast<uint64_t>(i));
     // a point on a face, by area
     const double pick = unit(rng) * total;
     const size_t f_index = std::min<size_t>(
-        std::upper_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin(), faces.size() - 1);
+        std::upper_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin(),
+        faces.size() - 1);
     const Face& face = faces[f_index];
     const double a = 2 * unit(rng) - 1, b = 2 * unit(rng) - 1;
     const Eigen::Vector3d p1 = face.center + a * face.t1 + b * face.t2;
@@ -398,12 +429,14 @@ std::vector<GraspCandidate> SampleAntipodalCandidates(const ObjectModel& object,
     Eigen::Vector3d t1, t2;
     Complete(n1, &t1, &t2);
     const Eigen::Vector3d y =
-        (std::cos(tilt) * n1 + std::sin(tilt) * (std::cos(azimuth) * t1 + std::sin(azimuth) * t2)).normalized();
+        (std::cos(tilt) * n1 + std::sin(tilt) * (std::cos(azimuth) * t1 + std::sin(azimuth) * t2))
+            .normalized();
     // the solid spans along the closing line from p1 inwards
     std::vector<std::pair<double, double>> spans;
     for (const Box& box : boxes) {
       double t0, t1r;
-      if (RayBox(p1 + 1e-6 * y, -y, box, &t0, &t1r) && t1r > 0) spans.emplace_back(std::max(t0, 0.0), t1r);
+      if (RayBox(p1 + 1e-6 * y, -y, box, &t0, &t1r) && t1r > 0)
+        spans.emplace_back(std::max(t0, 0.0), t1r);
     }
     std::sort(spans.begin(), spans.end());
     std::vector<double> exits;
@@ -489,9 +522,12 @@ std::optional<size_t> FindBaseline(const std::vector<GraspCandidate>& candidates
 
 const char* CandidateFormatName(CandidateFormat format) {
   switch (format) {
-    case CandidateFormat::kSagat: return "sagat";
-    case CandidateFormat::kContactGraspNet: return "contact_graspnet";
-    case CandidateFormat::kGpd: return "gpd";
+    case CandidateFormat::kSagat:
+      return "sagat";
+    case CandidateFormat::kContactGraspNet:
+      return "contact_graspnet";
+    case CandidateFormat::kGpd:
+      return "gpd";
   }
   return "?";
 }
@@ -500,7 +536,8 @@ CandidateFormat ParseCandidateFormat(const std::string& name, const std::string&
   if (name == "sagat") return CandidateFormat::kSagat;
   if (name == "contact_graspnet") return CandidateFormat::kContactGraspNet;
   if (name == "gpd") return CandidateFormat::kGpd;
-  ThrowInputError("", what, "unknown candidate format '" + name + "' (known: sagat, contact_graspnet, gpd)");
+  ThrowInputError("", what,
+                  "unknown candidate format '" + name + "' (known: sagat, contact_graspnet, gpd)");
 }
 
 double ToolOffsetFor(CandidateFormat format, const DetectorImport& import) {
@@ -519,7 +556,22 @@ std::string Num(double v) {
   return s.str();
 }
 
-CandidateSet ReadSagatJson(const std::string& path) {
+// Reads one entry; with a collector, the entry's InputError rejects it instead of the file.
+template <typename ReadFn>
+void ReadEntry(std::vector<RejectedCandidate>* rejected, const std::string& id, size_t position,
+               ReadFn&& read) {
+  if (rejected == nullptr) {
+    read();
+    return;
+  }
+  try {
+    read();
+  } catch (const InputError& e) {
+    rejected->push_back({id, position, e.what()});
+  }
+}
+
+CandidateSet ReadSagatJson(const std::string& path, std::vector<RejectedCandidate>* rejected) {
   std::ifstream in(path);
   if (!in) ThrowInputError(path, "", "cannot open file");
   nlohmann::json j;
@@ -530,13 +582,17 @@ CandidateSet ReadSagatJson(const std::string& path) {
   }
   if (!j.is_object()) ThrowInputError(path, "", "expected a JSON object at the top level");
   for (const auto& [key, value] : j.items()) {
-    if (key != "format" && key != "object" && key != "task" && key != "source" && key != "candidates") {
+    if (key != "format" && key != "object" && key != "task" && key != "source" &&
+        key != "candidates") {
       ThrowInputError(path, key, "unknown field (known: format, object, task, source, candidates)");
     }
   }
-  if (!j.contains("format") || !j["format"].is_string()) ThrowInputError(path, "format", "missing; expected \"" + std::string(kFormatTag) + "\"");
+  if (!j.contains("format") || !j["format"].is_string())
+    ThrowInputError(path, "format", "missing; expected \"" + std::string(kFormatTag) + "\"");
   if (j["format"].get<std::string>() != kFormatTag) {
-    ThrowInputError(path, "format", "expected \"" + std::string(kFormatTag) + "\", got \"" + j["format"].get<std::string>() + "\"");
+    ThrowInputError(path, "format",
+                    "expected \"" + std::string(kFormatTag) + "\", got \"" +
+                        j["format"].get<std::string>() + "\"");
   }
   CandidateSet set;
   auto text = [&](const char* key) -> std::string {
@@ -547,53 +603,75 @@ CandidateSet ReadSagatJson(const std::string& path) {
   set.object = text("object");
   set.task = text("task");
   set.source = text("source");
-  if (!j.contains("candidates") || !j["candidates"].is_array()) ThrowInputError(path, "candidates", "missing or not a list");
+  if (!j.contains("candidates") || !j["candidates"].is_array())
+    ThrowInputError(path, "candidates", "missing or not a list");
   const auto& list = j["candidates"];
   for (size_t i = 0; i < list.size(); ++i) {
     const std::string field = "candidates[" + std::to_string(i) + "]";
     const auto& c = list[i];
-    if (!c.is_object()) ThrowInputError(path, field, "expected an object, got " + c.dump());
-    for (const auto& [key, value] : c.items()) {
-      if (key != "id" && key != "pose" && key != "width" && key != "score" && key != "in_region") {
-        ThrowInputError(path, field + "." + key, "unknown field (known: id, pose, width, score, in_region)");
+    const bool named = c.is_object() && c.contains("id") && c["id"].is_string();
+    ReadEntry(rejected, named ? c["id"].get<std::string>() : field, i, [&] {
+      if (!c.is_object()) ThrowInputError(path, field, "expected an object, got " + c.dump());
+      for (const auto& [key, value] : c.items()) {
+        if (key != "id" && key != "pose" && key != "width" && key != "score" &&
+            key != "in_region") {
+          ThrowInputError(path, field + "." + key,
+                          "unknown field (known: id, pose, width, score, in_region)");
+        }
       }
-    }
-    GraspCandidate g;
-    if (!c.contains("id") || !c["id"].is_string()) ThrowInputError(path, field + ".id", "missing or not a string");
-    g.id = c["id"].get<std::string>();
-    if (!c.contains("pose") || !c["pose"].is_array() || c["pose"].size() != 7) {
-      ThrowInputError(path, field + ".pose", "expected [x, y, z, qx, qy, qz, qw], got " + (c.contains("pose") ? c["pose"].dump() : std::string("nothing")));
-    }
-    Vector7d v;
-    for (int k = 0; k < 7; ++k) {
-      if (!c["pose"][k].is_number()) ThrowInputError(path, field + ".pose", "element " + std::to_string(k) + " is not a number: " + c["pose"][k].dump());
-      v[k] = c["pose"][k].get<double>();
-    }
-    try {
-      g.X_OG = PoseFromXyzQxyzw(v, "");
-    } catch (const InputError& e) {
-      ThrowInputError(path, field + ".pose", e.what());
-    }
-    auto number = [&](const char* key, double fallback) {
-      if (!c.contains(key)) return fallback;
-      if (!c[key].is_number()) ThrowInputError(path, field + "." + key, "expected a number, got " + c[key].dump());
-      const double value = c[key].get<double>();
-      if (!std::isfinite(value)) ThrowInputError(path, field + "." + key, "expected a finite number");
-      return value;
-    };
-    g.width = number("width", 0.0);
-    if (g.width < 0) ThrowInputError(path, field + ".width", "must be ≥ 0, got " + Num(g.width));
-    g.score = number("score", 0.0);
-    set.candidates.push_back(g);
+      GraspCandidate g;
+      if (!c.contains("id") || !c["id"].is_string())
+        ThrowInputError(path, field + ".id", "missing or not a string");
+      g.id = c["id"].get<std::string>();
+      if (!c.contains("pose") || !c["pose"].is_array() || c["pose"].size() != 7) {
+        ThrowInputError(path, field + ".pose",
+                        "expected [x, y, z, qx, qy, qz, qw], got " +
+                            (c.contains("pose") ? c["pose"].dump() : std::string("nothing")));
+      }
+      Vector7d v;
+      for (int k = 0; k < 7; ++k) {
+        if (!c["pose"][k].is_number())
+          ThrowInputError(
+              path, field + ".pose",
+              "element " + std::to_string(k) + " is not a number: " + c["pose"][k].dump());
+        v[k] = c["pose"][k].get<double>();
+      }
+      try {
+        g.X_OG = PoseFromXyzQxyzw(v, "");
+      } catch (const InputError& e) {
+        ThrowInputError(path, field + ".pose", e.what());
+      }
+      auto number = [&](const char* key, double fallback) {
+        if (!c.contains(key)) return fallback;
+        if (!c[key].is_number())
+          ThrowInputError(path, field + "." + key, "expected a number, got " + c[key].dump());
+        const double value = c[key].get<double>();
+        if (!std::isfinite(value))
+          ThrowInputError(path, field + "." + key, "expected a finite number");
+        return value;
+      };
+      g.width = number("width", 0.0);
+      if (g.width < 0) ThrowInputError(path, field + ".width", "must be ≥ 0, got " + Num(g.width));
+      g.score = number("score", 0.0);
+      set.candidates.push_back(g);
+    });
   }
   return set;
 }
 
 // Numbers of each non-empty line (after '#' comments), with their line numbers.
-std::vector<std::pair<int, std::vector<double>>> ReadNumberLines(const std::string& path, size_t count) {
+// One non-empty line of a detector file: its numbers, or why it could not be read.
+struct NumberLine {
+  int line = 0;
+  std::vector<double> values;
+  std::string error;  ///< "" if the line holds `count` finite numbers
+};
+
+// The numbers of each non-empty line (after '#' comments), bad lines with their error.
+std::vector<NumberLine> ReadNumberLines(const std::string& path, size_t count) {
   std::ifstream in(path);
   if (!in) ThrowInputError(path, "", "cannot open file");
-  std::vector<std::pair<int, std::vector<double>>> rows;
+  std::vector<NumberLine> rows;
   std::string line;
   int number = 0;
   while (std::getline(in, line)) {
@@ -602,23 +680,24 @@ std::vector<std::pair<int, std::vector<double>>> ReadNumberLines(const std::stri
     if (hash != std::string::npos) line.resize(hash);
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream tokens(line);
-    std::vector<double> values;
+    NumberLine row;
+    row.line = number;
     std::string token;
+    size_t read = 0;
     while (tokens >> token) {
+      ++read;
       char* end = nullptr;
       const double v = std::strtod(token.c_str(), &end);
-      if (end == token.c_str() || *end != '\0' || !std::isfinite(v)) {
-        ThrowInputError(path, "line " + std::to_string(number),
-                        "value " + std::to_string(values.size() + 1) + " '" + token + "' is not a finite number");
+      if (row.error.empty() && (end == token.c_str() || *end != '\0' || !std::isfinite(v))) {
+        row.error = "value " + std::to_string(read) + " '" + token + "' is not a finite number";
       }
-      values.push_back(v);
+      row.values.push_back(v);
     }
-    if (values.empty()) continue;
-    if (values.size() != count) {
-      ThrowInputError(path, "line " + std::to_string(number),
-                      "expected " + std::to_string(count) + " numbers, got " + std::to_string(values.size()));
+    if (read == 0) continue;
+    if (row.error.empty() && read != count) {
+      row.error = "expected " + std::to_string(count) + " numbers, got " + std::to_string(read);
     }
-    rows.emplace_back(number, std::move(values));
+    rows.push_back(std::move(row));
   }
   return rows;
 }
@@ -628,7 +707,8 @@ void CheckRotation(const Eigen::Matrix3d& R, const std::string& path, const std:
   const double off = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (off > 1e-3 || R.determinant() < 0) {
     std::ostringstream s;
-    s << "rotation is not orthonormal and right-handed (|RᵀR − I| = " << off << ", det = " << R.determinant() << ")";
+    s << "rotation is not orthonormal and right-handed (|RᵀR − I| = " << off
+      << ", det = " << R.determinant() << ")";
     ThrowInputError(path, field, s.str());
   }
 }
@@ -638,8 +718,9 @@ Eigen::Matrix3d Orthonormalised(const Eigen::Matrix3d& R) {
   return q.normalized().toRotationMatrix();
 }
 
-GraspCandidate FromDetector(const Eigen::Matrix3d& R_DH, const Eigen::Vector3d& p_DH, const Eigen::Matrix3d& R_HE,
-                            const Eigen::Vector3d& approach_H, double tool_offset, const DetectorImport& import) {
+GraspCandidate FromDetector(const Eigen::Matrix3d& R_DH, const Eigen::Vector3d& p_DH,
+                            const Eigen::Matrix3d& R_HE, const Eigen::Vector3d& approach_H,
+                            double tool_offset, const DetectorImport& import) {
   Pose X_DH = Pose::Identity();
   X_DH.linear() = Orthonormalised(R_DH);
   X_DH.translation() = p_DH;
@@ -652,13 +733,16 @@ GraspCandidate FromDetector(const Eigen::Matrix3d& R_DH, const Eigen::Vector3d& 
 }
 
 void CheckWidthScore(const std::string& path, int line, double width, double score) {
-  if (width < 0) ThrowInputError(path, "line " + std::to_string(line), "width must be ≥ 0, got " + Num(width));
+  if (width < 0)
+    ThrowInputError(path, "line " + std::to_string(line), "width must be ≥ 0, got " + Num(width));
   (void)score;
 }
 
-CandidateSet ReadContactGraspNet(const std::string& path, const DetectorImport& import) {
+CandidateSet ReadContactGraspNet(const std::string& path, const DetectorImport& import,
+                                 std::vector<RejectedCandidate>* rejected) {
   if (import.closing_axis != 'x' && import.closing_axis != 'y') {
-    ThrowInputError(path, "closing axis", std::string("must be 'x' or 'y', got '") + import.closing_axis + "'");
+    ThrowInputError(path, "closing axis",
+                    std::string("must be 'x' or 'y', got '") + import.closing_axis + "'");
   }
   CandidateSet set;
   set.source = std::string("contact_graspnet ") + path;
@@ -673,26 +757,34 @@ CandidateSet ReadContactGraspNet(const std::string& path, const DetectorImport& 
     R_HE.col(1) = Eigen::Vector3d::UnitY();
   }
   R_HE.col(2) = Eigen::Vector3d::UnitZ();
-  for (const auto& [line, v] : ReadNumberLines(path, 18)) {
+  const std::vector<NumberLine> rows = ReadNumberLines(path, 18);
+  for (size_t position = 0; position < rows.size(); ++position) {
+    const int line = rows[position].line;
+    const std::vector<double>& v = rows[position].values;
     const std::string field = "line " + std::to_string(line);
-    Eigen::Matrix4d T;
-    for (int k = 0; k < 16; ++k) T(k / 4, k % 4) = v[k];
-    if ((T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6) {
-      ThrowInputError(path, field, "the pose's last row must be 0 0 0 1");
-    }
-    const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
-    CheckRotation(R, path, field);
-    CheckWidthScore(path, line, v[17], v[16]);
-    GraspCandidate g = FromDetector(R, T.topRightCorner<3, 1>(), R_HE, Eigen::Vector3d::UnitZ(), offset, import);
-    g.id = import.id_prefix + std::to_string(line);
-    g.score = v[16];
-    g.width = v[17];
-    set.candidates.push_back(g);
+    ReadEntry(rejected, import.id_prefix + std::to_string(line), position, [&] {
+      if (!rows[position].error.empty()) ThrowInputError(path, field, rows[position].error);
+      Eigen::Matrix4d T;
+      for (int k = 0; k < 16; ++k) T(k / 4, k % 4) = v[k];
+      if ((T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6) {
+        ThrowInputError(path, field, "the pose's last row must be 0 0 0 1");
+      }
+      const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+      CheckRotation(R, path, field);
+      CheckWidthScore(path, line, v[17], v[16]);
+      GraspCandidate g =
+          FromDetector(R, T.topRightCorner<3, 1>(), R_HE, Eigen::Vector3d::UnitZ(), offset, import);
+      g.id = import.id_prefix + std::to_string(line);
+      g.score = v[16];
+      g.width = v[17];
+      set.candidates.push_back(g);
+    });
   }
   return set;
 }
 
-CandidateSet ReadGpd(const std::string& path, const DetectorImport& import) {
+CandidateSet ReadGpd(const std::string& path, const DetectorImport& import,
+                     std::vector<RejectedCandidate>* rejected) {
   CandidateSet set;
   set.source = std::string("gpd ") + path;
   const double offset = ToolOffsetFor(CandidateFormat::kGpd, import);
@@ -701,33 +793,45 @@ CandidateSet ReadGpd(const std::string& path, const DetectorImport& import) {
   R_HE.col(0) = -Eigen::Vector3d::UnitZ();
   R_HE.col(1) = Eigen::Vector3d::UnitY();
   R_HE.col(2) = Eigen::Vector3d::UnitX();
-  for (const auto& [line, v] : ReadNumberLines(path, 14)) {
+  const std::vector<NumberLine> rows = ReadNumberLines(path, 14);
+  for (size_t position = 0; position < rows.size(); ++position) {
+    const int line = rows[position].line;
+    const std::vector<double>& v = rows[position].values;
     const std::string field = "line " + std::to_string(line);
-    Eigen::Matrix3d R;
-    R.col(0) = Eigen::Vector3d(v[3], v[4], v[5]);
-    R.col(1) = Eigen::Vector3d(v[6], v[7], v[8]);
-    R.col(2) = Eigen::Vector3d(v[9], v[10], v[11]);
-    CheckRotation(R, path, field + " (approach, binormal, axis)");
-    CheckWidthScore(path, line, v[12], v[13]);
-    GraspCandidate g = FromDetector(R, Eigen::Vector3d(v[0], v[1], v[2]), R_HE, Eigen::Vector3d::UnitX(), offset, import);
-    g.id = import.id_prefix + std::to_string(line);
-    g.width = v[12];
-    g.score = v[13];
-    set.candidates.push_back(g);
+    ReadEntry(rejected, import.id_prefix + std::to_string(line), position, [&] {
+      if (!rows[position].error.empty()) ThrowInputError(path, field, rows[position].error);
+      Eigen::Matrix3d R;
+      R.col(0) = Eigen::Vector3d(v[3], v[4], v[5]);
+      R.col(1) = Eigen::Vector3d(v[6], v[7], v[8]);
+      R.col(2) = Eigen::Vector3d(v[9], v[10], v[11]);
+      CheckRotation(R, path, field + " (approach, binormal, axis)");
+      CheckWidthScore(path, line, v[12], v[13]);
+      GraspCandidate g = FromDetector(R, Eigen::Vector3d(v[0], v[1], v[2]), R_HE,
+                                      Eigen::Vector3d::UnitX(), offset, import);
+      g.id = import.id_prefix + std::to_string(line);
+      g.width = v[12];
+      g.score = v[13];
+      set.candidates.push_back(g);
+    });
   }
   return set;
 }
 
 }  // namespace
 
-CandidateSet ReadCandidates(const std::string& path, CandidateFormat format, const DetectorImport& import) {
+CandidateSet ReadCandidates(const std::string& path, CandidateFormat format,
+                            const DetectorImport& import,
+                            std::vector<RejectedCandidate>* rejected) {
   if (!std::isnan(import.tool_offset) && !std::isfinite(import.tool_offset)) {
     ThrowInputError(path, "tool offset", "must be finite");
   }
   switch (format) {
-    case CandidateFormat::kSagat: return ReadSagatJson(path);
-    case CandidateFormat::kContactGraspNet: return ReadContactGraspNet(path, import);
-    case CandidateFormat::kGpd: return ReadGpd(path, import);
+    case CandidateFormat::kSagat:
+      return ReadSagatJson(path, rejected);
+    case CandidateFormat::kContactGraspNet:
+      return ReadContactGraspNet(path, import, rejected);
+    case CandidateFormat::kGpd:
+      return ReadGpd(path, import, rejected);
   }
   SAGAT_DEMAND(false);
   return {};

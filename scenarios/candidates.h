@@ -200,12 +200,23 @@ struct DetectorImport {
 /// The tool offset a DetectorImport uses for a format.
 double ToolOffsetFor(CandidateFormat format, const DetectorImport& import);
 
+/// A candidate entry that could not be read, kept by a lenient ReadCandidates.
+struct RejectedCandidate {
+  std::string id;       ///< its id if it had one, else "candidates[i]" or "<prefix><line>"
+  size_t position = 0;  ///< its place among all entries of the file (read and rejected)
+  std::string message;  ///< the InputError text (file, field, value)
+};
+
 /// Reads a candidate file of any format (detector formats through `import`).
+/// @param[out] rejected Nullable. When given, a malformed candidate entry (a non-finite pose,
+///   a bad rotation, a negative width, ...) is listed here and the others are read; faults of
+///   the file as a whole still throw. When null, the first fault throws.
 /// @throws InputError naming the file, the field or line, and the value for anything
 ///   malformed: bad JSON, a wrong format tag, a missing field, a non-finite or wrong-count
 ///   number, a rotation that is not orthonormal and right-handed, a negative width.
 CandidateSet ReadCandidates(const std::string& path, CandidateFormat format,
-                            const DetectorImport& import = {});
+                            const DetectorImport& import = {},
+                            std::vector<RejectedCandidate>* rejected = nullptr);
 
 /// Our JSON text of a set (pretty-printed); with a region, each candidate gets "in_region".
 /// Nullable: region.

@@ -323,3 +323,41 @@ TEST(Candidates, ReadersRejectMalformedFilesNamingFileFieldAndValue) {
 
 }  // namespace
 }  // namespace sagat::scenarios
+
+namespace sagat::scenarios {
+namespace {
+
+TEST(CandidatesLenient, MalformedEntriesAreRejectedOneByOne) {
+  const std::string json = test::Write("lenient.json", R"({"format": "sagat.candidates/1", "object": "mug",
+    "candidates": [
+      {"id": "good", "pose": [0, 0, 0.1, 0, 0, 0, 1]},
+      {"id": "nan_pose", "pose": [0, null, 0.1, 0, 0, 0, 1]},
+      {"id": "wide", "pose": [0, 0, 0.1, 0, 0, 0, 1], "width": -1},
+      {"id": "also_good", "pose": [0.01, 0, 0.1, 0, 0, 0, 1]}]})");
+  std::vector<RejectedCandidate> rejected;
+  const CandidateSet set = ReadCandidates(json, CandidateFormat::kSagat, {}, &rejected);
+  ASSERT_EQ(set.candidates.size(), 2u);
+  EXPECT_EQ(set.candidates[1].id, "also_good");
+  ASSERT_EQ(rejected.size(), 2u);
+  EXPECT_EQ(rejected[0].id, "nan_pose");
+  EXPECT_EQ(rejected[0].position, 1u);
+  EXPECT_NE(rejected[0].message.find("candidates[1].pose"), std::string::npos) << rejected[0].message;
+  EXPECT_EQ(rejected[1].id, "wide");
+  // strict reading still refuses the file at its first fault
+  EXPECT_NE(test::ErrorOf([&] { ReadCandidates(json, CandidateFormat::kSagat); }).find("candidates[1]"),
+            std::string::npos);
+
+  const std::string gpd = test::Write("lenient.gpd",
+                                      "0 0 0.1  0 0 -1  0 1 0  1 0 0  0.05 0.9\n"
+                                      "0 0 nan  0 0 -1  0 1 0  1 0 0  0.05 0.8\n");
+  rejected.clear();
+  const CandidateSet from_gpd = ReadCandidates(gpd, CandidateFormat::kGpd, {}, &rejected);
+  EXPECT_EQ(from_gpd.candidates.size(), 1u);
+  ASSERT_EQ(rejected.size(), 1u);
+  EXPECT_EQ(rejected[0].id, "det2");
+  EXPECT_NE(rejected[0].message.find("line 2"), std::string::npos) << rejected[0].message;
+  EXPECT_NE(rejected[0].message.find("'nan'"), std::string::npos) << rejected[0].message;
+}
+
+}  // namespace
+}  // namespace sagat::scenarios
