@@ -90,12 +90,27 @@ LiquidVolume CalcLiquidVolume(const ObjectModel& object, const TaskSpec& task) {
     ThrowInputError(object.spec.name, "cavity",
                     "holds no particle of radius " + std::to_string(task.liquid.radius) + " m");
   }
-  v.ml_per_particle = v.cavity_ml / v.capacity;
   v.particles = task.particles;
   v.fill = double(task.particles) / v.capacity;
-  v.fill_ml = task.particles * v.ml_per_particle;
   v.particle_mass_g = 1e3 * task.liquid.particle_mass();
   return v;
+}
+
+double CalcCavityVolumeBelow(const physics::Cavity& cavity, double z) {
+  if (cavity.empty()) return 0;
+  const Eigen::AlignedBox3d& b = cavity.bounds();
+  constexpr double kStep = 1e-3;
+  long inside = 0, below = 0;
+  for (double pz = b.min().z() + 0.5 * kStep; pz < b.max().z(); pz += kStep) {
+    for (double py = b.min().y() + 0.5 * kStep; py < b.max().y(); py += kStep) {
+      for (double px = b.min().x() + 0.5 * kStep; px < b.max().x(); px += kStep) {
+        if (!cavity.Contains(Eigen::Vector3d(px, py, pz))) continue;
+        ++inside;
+        below += pz <= z;
+      }
+    }
+  }
+  return inside ? cavity.CalcVolume() * 1e6 * below / inside : 0;
 }
 
 int ParticlesForFill(const ObjectModel& object, const TaskSpec& task, double fill) {
@@ -160,6 +175,13 @@ void SpillRecorder::Observe(const SceneState& state) {
   frame.tilt = Tilt(state.frame->X_WO);
   frame.p_WO = state.frame->X_WO.translation();
   frames_.push_back(frame);
+  // the liquid at rest, up to the task's start
+  if (state.frame->phase == Phase::kSettle || state.frame->phase == Phase::kClose) {
+    settled_p_O_.clear();
+    for (size_t i = 0; i < fates.size(); ++i) {
+      if (fates[i] == ParticleFate::kInSource) settled_p_O_.push_back(X_OW * p_W[i]);
+    }
+  }
   final_p_W_ = p_W;
   final_fates_ = fates;
 }
@@ -168,8 +190,19 @@ FrameObserver SpillRecorder::observer() {
   return [this](const SceneState& state) { Observe(state); };
 }
 
-SpillReport SpillRecorder::Finish(const RolloutRecord& record, const LiquidVolume& volume,
-                                  const SpillOptions& options) const {
+SpillReport SpillRecorder::Finish(const RolloutRecord& record, const ObjectModel& object,
+                                  LiquidVolume volume, const SpillOptions& options) const {
+  // the settled level and the volume below it
+  if (!settled_p_O_.empty()) {
+    std::vector<double> z;
+    for (const Eigen::Vector3d& p : settled_p_O_) z.push_back(p.z());
+    std::sort(z.begin(), z.end());
+    const size_t k =
+        std::min(z.size() - 1, static_cast<size_t>(std::floor(0.95 * (z.size() - 1) + 0.5)));
+    volume.level = z[k] + record.task.liquid.radius;
+    volume.fill_ml = CalcCavityVolumeBelow(object.geometry.cavity, volume.level);
+    volume.ml_per_particle = volume.particles > 0 ? volume.fill_ml / volume.particles : 0;
+  }
   SpillReport r;
   r.object = record.object_name;
   r.grasp_id = record.grasp.id;
@@ -280,14 +313,14 @@ SpillReport RunSpill(const ObjectModel& object, const TaskSpec& task, const Gras
       TaskRun run = RunTask(object, task, *motion.policy, grasp, seed, rollout);
       record = std::move(run.record);
       if (!run.policy_ok) {
-        report = recorder.Finish(record, volume, options);
+        report = recorder.Finish(record, object, volume, options);
         report.status = "integrator_failed";
         report.message = run.policy_message;
       }
     } else {
       record = RunRollout(object, task, grasp, motion.trajectory, motion.frame, seed, rollout);
     }
-    if (report.status == "ok") report = recorder.Finish(record, volume, options);
+    if (report.status == "ok") report = recorder.Finish(record, object, volume, options);
   } catch (const InputError& e) {
     report.status = "invalid_input";
     report.message = e.what();
@@ -489,6 +522,7 @@ std::string SpillReportToJson(const SpillReport& r, bool with_series) {
                  {"ml_per_particle", r.volume.ml_per_particle},
                  {"particles", r.volume.particles},
                  {"fill", r.volume.fill},
+                 {"level_m", r.volume.level},
                  {"fill_ml", r.volume.fill_ml},
                  {"particle_mass_g", r.volume.particle_mass_g}};
   json fractions;
@@ -616,6 +650,29 @@ void FitTime(const SpillReport& r, rendering::Plot* plot) {
 
 std::string Subtitle(const SpillReport& r) { return r.object + ", grasp " + r.grasp_id; }
 
+// one quantity of the frames over time, with the pour's start and end
+rendering::Plot TimeSeriesPlot(const SpillReport& r, const std::string& title,
+                               const std::string& y_label, const std::string& label,
+                               const rendering::PlotColor& color,
+                               const std::function<double(const SpillFrame&)>& value) {
+  rendering::Plot plot;
+  plot.title = title + Subtitle(r);
+  plot.x_axis.label = "time (s)";
+  plot.y_axis.label = y_label;
+  rendering::LineSeries series;
+  series.label = label;
+  series.color = color;
+  for (const SpillFrame& f : r.frames) {
+    series.x.push_back(f.t);
+    series.y.push_back(value(f));
+  }
+  plot.lines.push_back(series);
+  plot.legend = rendering::LegendPosition::kUpperLeft;
+  AddPourMarks(r, &plot);
+  FitTime(r, &plot);
+  return plot;
+}
+
 }  // namespace
 
 rendering::Plot MakeFatePlot(const SpillReport& r) {
@@ -648,25 +705,12 @@ rendering::Plot MakeFatePlot(const SpillReport& r) {
 }
 
 rendering::Plot MakeOutflowPlot(const SpillReport& r) {
-  rendering::Plot plot;
-  plot.title = "Outflow from the source: " + Subtitle(r);
-  plot.x_axis.label = "time (s)";
-  plot.y_axis.label = "outflow (mL/s)";
-  rendering::LineSeries rate;
   char label[96];
   std::snprintf(label, sizeof(label), "%.2f s average (peak %.0f mL/s)", r.rate_window,
                 r.peak_outflow_ml_s);
-  rate.label = label;
-  rate.color = FateColor(ParticleFate::kInSource);
-  for (const SpillFrame& f : r.frames) {
-    rate.x.push_back(f.t);
-    rate.y.push_back(f.outflow_ml_s);
-  }
-  plot.lines.push_back(rate);
-  plot.legend = rendering::LegendPosition::kUpperLeft;
-  AddPourMarks(r, &plot);
-  FitTime(r, &plot);
-  return plot;
+  return TimeSeriesPlot(r, "Outflow from the source: ", "outflow (mL/s)", label,
+                        FateColor(ParticleFate::kInSource),
+                        [](const SpillFrame& f) { return f.outflow_ml_s; });
 }
 
 rendering::Plot MakeLandingPlot(const SpillReport& r, const TaskSpec& task) {
@@ -781,23 +825,11 @@ rendering::Plot MakeRimExitPlot(const SpillReport& r, const ObjectModel& object)
 }
 
 rendering::Plot MakeTiltPlot(const SpillReport& r) {
-  rendering::Plot plot;
-  plot.title = "Tilt of the container: " + Subtitle(r);
-  plot.x_axis.label = "time (s)";
-  plot.y_axis.label = "tilt from upright (°)";
-  rendering::LineSeries tilt;
-  tilt.label =
+  const std::string label =
       "tilt (max " + std::to_string(static_cast<int>(std::lround(r.max_tilt * kDeg))) + "°)";
-  tilt.color = rendering::PaletteColor(7);
-  for (const SpillFrame& f : r.frames) {
-    tilt.x.push_back(f.t);
-    tilt.y.push_back(f.tilt * kDeg);
-  }
-  plot.lines.push_back(tilt);
-  plot.legend = rendering::LegendPosition::kUpperLeft;
-  AddPourMarks(r, &plot);
-  FitTime(r, &plot);
-  return plot;
+  return TimeSeriesPlot(r, "Tilt of the container: ", "tilt from upright (°)", label,
+                        rendering::PaletteColor(7),
+                        [](const SpillFrame& f) { return f.tilt * kDeg; });
 }
 
 rendering::Plot MakeSpillBarPlot(const std::vector<SpillReport>& reports,
@@ -818,6 +850,7 @@ rendering::Plot MakeSpillBarPlot(const std::vector<SpillReport>& reports,
   }
   chart.series = {spilled, poured};
   plot.bars.push_back(chart);
+  plot.legend = rendering::LegendPosition::kOutsideRight;
   plot.y_axis.min = 0;
   plot.y_axis.max = 100;
   return plot;

@@ -4,12 +4,14 @@
 /// the rim it left, from the particles of a real rollout; with the report's JSON, its plots
 /// (rendering/plot.h) and the runs across grasp candidates and across a parameter.
 ///
-/// Volumes. A particle stands for the liquid around it: the cavity holds `capacity` particles
-/// below its rim as the rollout spawns them (a jittered lattice of spacing 2r + 1.2 mm), so
-/// one particle is V_cavity / capacity of liquid and N particles fill the cavity to
-/// N / capacity (the *fill*). Every volume in mL is a particle count times that share. (The
-/// physics gives each particle the mass of its sphere of water, less than the liquid it stands
-/// for: at r = 4 mm 0.27 g against about 1.1 mL in the blue mug.)
+/// Volumes. The liquid's volume is what it fills of the source at rest: at the start of the
+/// task (after settling and the grasp) the level is the 95th percentile of the particle
+/// centres' heights in the object frame plus their radius, and the fill volume is the cavity's
+/// volume below that level. Each particle stands for fill volume / N, and every volume in mL
+/// is a particle count times that share. The physics gives a particle the mass of its sphere
+/// of water, so N · sphere / fill volume is the settled packing fraction (about 0.55).
+/// The *fill* of the sweeps and of --fill is the share of the spawn lattice used: the cavity
+/// holds `capacity` particles below its rim as the rollout spawns them (spacing 2r + 1.2 mm).
 ///
 /// Times. The pour starts when the liquid that has left the source reaches `start_share` of
 /// what left it by the end, and ends when it reaches `end_share`; the outflow rate is the
@@ -41,19 +43,25 @@ namespace sagat::scenarios {
 /// The liquid's volume model (see the file comment).
 struct LiquidVolume {
   double cavity_ml = 0;        ///< the source's cavity volume
-  int capacity = 0;            ///< particles the cavity holds below its rim
-  double ml_per_particle = 0;  ///< cavity_ml / capacity
+  int capacity = 0;            ///< particles the cavity holds below its rim as spawned
   int particles = 0;           ///< the task's particle count
   double fill = 0;             ///< particles / capacity
-  double fill_ml = 0;          ///< particles · ml_per_particle
-  double particle_mass_g = 0;  ///< what one particle weighs in the physics (a sphere of water)
+  double level = 0;            ///< m, the settled liquid's surface in the object frame
+  double fill_ml = 0;          ///< the cavity's volume below the level
+  double ml_per_particle = 0;  ///< fill_ml / particles
+  double particle_mass_g = 0;  ///< what one particle weighs in the physics
 };
 
-/// The volume model of `task.particles` in the object's cavity.
+/// The cavity, capacity and particle count of `task.particles` in the object (no level yet:
+/// SpillRecorder::Finish measures it).
 /// @throws InputError if the object has no cavity or it holds no particle of the liquid's radius.
 LiquidVolume CalcLiquidVolume(const ObjectModel& object, const TaskSpec& task);
 
-/// The particle count that fills the cavity to `fill` (a fraction in (0, 1]).
+/// The volume of the cavity below height `z` of the object frame (mL), from a 1 mm grid scaled
+/// to the cavity's own volume.
+double CalcCavityVolumeBelow(const physics::Cavity& cavity, double z);
+
+/// The particle count that uses `fill` (in (0, 1]) of the cavity's spawn capacity.
 /// @throws InputError naming "fill" for a value outside (0, 1], or as CalcLiquidVolume.
 int ParticlesForFill(const ObjectModel& object, const TaskSpec& task, double fill);
 
@@ -129,8 +137,9 @@ class SpillRecorder {
   void Observe(const SceneState& state);
   /// A FrameObserver calling Observe(); the recorder must outlive the rollout.
   FrameObserver observer();
-  /// The report of the finished rollout (its status, times and final state).
-  SpillReport Finish(const RolloutRecord& record, const LiquidVolume& volume,
+  /// The report of the finished rollout (its status, times and final state); measures the
+  /// settled level in `object`'s cavity and completes the volume.
+  SpillReport Finish(const RolloutRecord& record, const ObjectModel& object, LiquidVolume volume,
                      const SpillOptions& options = {}) const;
 
  private:
@@ -146,6 +155,7 @@ class SpillRecorder {
   std::vector<ParticleExit> exits_;
   std::vector<Eigen::Vector3d> final_p_W_;
   std::vector<physics::ParticleFate> final_fates_;
+  std::vector<Eigen::Vector3d> settled_p_O_;  // before the task: in the object frame
 };
 
 /// How the hand moves: the task's DMP policy from the grasp, or a trajectory file's poses.

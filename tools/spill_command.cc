@@ -57,6 +57,9 @@ void PrintReport(const scenarios::SpillReport& r) {
   std::printf("  status        %s%s%s\n", r.status.c_str(), r.message.empty() ? "" : ": ",
               r.message.c_str());
   if (r.frames.empty()) return;
+  std::printf("  fill          %s settled to %.1f cm (%.0f %% of the cavity; %.3f mL a particle)\n",
+              Ml(v.fill_ml).c_str(), 100 * v.level, 100 * v.fill_ml / v.cavity_ml,
+              v.ml_per_particle);
   std::printf("  poured        %s into the target (%.1f %% of the fill)\n", Ml(r.poured_ml).c_str(),
               100 * r.poured_ml / fill);
   std::printf(
@@ -85,15 +88,16 @@ void PrintReport(const scenarios::SpillReport& r) {
 }
 
 void PrintTable(const std::vector<scenarios::SpillReport>& reports, const char* first_column) {
-  std::printf("  %-16s %-17s %9s %10s %10s %9s %8s %8s %9s\n", first_column, "status", "particles",
-              "poured mL", "spilled mL", "spilled %", "start s", "end s", "peak mL/s");
+  std::printf("  %-16s %-15s %9s %8s %9s %10s %9s %7s %7s %9s\n", first_column, "status",
+              "particles", "fill mL", "poured mL", "spilled mL", "spilled %", "start s", "end s",
+              "peak mL/s");
   for (const scenarios::SpillReport& r : reports) {
     if (r.frames.empty()) {
-      std::printf("  %-16s %-17s %s\n", r.label.c_str(), r.status.c_str(), r.message.c_str());
+      std::printf("  %-16s %-15s %s\n", r.label.c_str(), r.status.c_str(), r.message.c_str());
       continue;
     }
-    std::printf("  %-16s %-17s %9d %10.1f %10.1f %9.1f %8.2f %8.2f %9.0f\n", r.label.c_str(),
-                r.status.c_str(), r.volume.particles, r.poured_ml, r.spilled_ml,
+    std::printf("  %-16s %-15s %9d %8.1f %9.1f %10.1f %9.1f %7.2f %7.2f %9.0f\n", r.label.c_str(),
+                r.status.c_str(), r.volume.particles, r.volume.fill_ml, r.poured_ml, r.spilled_ml,
                 100 * (r.final_fractions[2] + r.final_fractions[3]), r.pour_start, r.pour_end,
                 r.peak_outflow_ml_s);
   }
@@ -152,9 +156,8 @@ void Run(const SpillArgs& a) {
   std::printf("sagat spill: %s, task %s, %s, seed %llu\n", object->spec.name.c_str(),
               task.name.c_str(), motion_source.c_str(), static_cast<unsigned long long>(a.seed));
   std::printf(
-      "  liquid        %d particles = %s (fill %.0f %% of the %.0f mL cavity, %.3f mL each)\n",
-      volume.particles, Ml(volume.fill_ml).c_str(), 100 * volume.fill, volume.cavity_ml,
-      volume.ml_per_particle);
+      "  liquid        %d particles (%.0f %% of the %d the %.0f mL cavity holds as spawned)\n",
+      volume.particles, 100 * volume.fill, volume.capacity, volume.cavity_ml);
   std::fflush(stdout);
   const std::string dir = a.out + "/";
 

@@ -78,9 +78,19 @@ TEST_F(SpillTest, VolumesMatchTheCounts) {
   const SpillReport& r = *report_;
   const LiquidVolume& v = r.volume;
   EXPECT_GT(v.capacity, kParticles);
-  EXPECT_NEAR(v.ml_per_particle, v.cavity_ml / v.capacity, 1e-12);
-  EXPECT_NEAR(v.fill_ml, kParticles * v.ml_per_particle, 1e-9);
   EXPECT_NEAR(v.fill, double(kParticles) / v.capacity, 1e-12);
+  // the settled liquid fills the cavity below its level; its spheres pack it like a granular
+  // bed (packing fraction 0.35-0.7; a thin bed of 100 has a rough top)
+  const physics::Cavity& cavity = pour_->object->geometry.cavity;
+  EXPECT_GT(v.level, cavity.floor_z());
+  EXPECT_LT(v.level, cavity.rim_z());
+  EXPECT_NEAR(v.fill_ml, CalcCavityVolumeBelow(cavity, v.level), 1e-9);
+  EXPECT_LT(v.fill_ml, v.cavity_ml);
+  const double sphere_ml = 4.0 / 3.0 * M_PI * std::pow(pour_->task.liquid.radius, 3) * 1e6;
+  EXPECT_GT(kParticles * sphere_ml / v.fill_ml, 0.35);
+  EXPECT_LT(kParticles * sphere_ml / v.fill_ml, 0.7);
+  EXPECT_NEAR(v.ml_per_particle * kParticles, v.fill_ml, 1e-9);
+  EXPECT_NEAR(CalcCavityVolumeBelow(cavity, cavity.rim_z() + 0.01), v.cavity_ml, 1e-9);
   const physics::FateCounts& last = r.frames.back().fates;
   EXPECT_NEAR(r.poured_ml, last[1] * v.ml_per_particle, 1e-9);
   EXPECT_NEAR(r.spilled_table_ml, last[2] * v.ml_per_particle, 1e-9);

@@ -7,27 +7,16 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 
 #include "rendering/media.h"
+#include "tests/test_util.h"
 
 namespace {
 
 const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios/";
 
-struct Result {
-  int code;
-  std::string output;
-};
-
-Result RunSagat(const std::string& args) {
-  const std::string log = ::testing::TempDir() + "spill_cli_output.txt";
-  const std::string command = std::string(SAGAT_BINARY) + " " + args + " > " + log + " 2>&1";
-  const int status = std::system(command.c_str());
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  return {WEXITSTATUS(status), text.str()};
+sagat::test::CommandResult RunSagat(const std::string& args) {
+  return sagat::test::RunCommand(std::string(SAGAT_BINARY) + " " + args);
 }
 
 std::string Read(const std::string& path) {
@@ -44,7 +33,7 @@ int Lines(const std::string& text) {
 }
 
 TEST(SpillCli, HelpNamesTheOptions) {
-  const Result r = RunSagat("spill --help");
+  const auto r = RunSagat("spill --help");
   EXPECT_EQ(r.code, 0);
   for (const char* option : {"--object", "--candidates", "--sweep", "--trajectory", "--out"}) {
     EXPECT_NE(r.output.find(option), std::string::npos) << option;
@@ -54,10 +43,10 @@ TEST(SpillCli, HelpNamesTheOptions) {
 TEST(SpillCli, OnePourWritesTheReportPlotsVideoAndASweep) {
   const std::string out = ::testing::TempDir() + "spill_one";
   std::filesystem::remove_all(out);
-  const Result r = RunSagat("spill --object blue_mug --grasp " + kScenarios +
-                            "grasps/blue_mug_handle.yaml --particles 50 --sweep target_dx=0,0.3 "
-                            "--threads 2 --quiet --out " +
-                            out);
+  const auto r = RunSagat("spill --object blue_mug --grasp " + kScenarios +
+                          "grasps/blue_mug_handle.yaml --particles 50 --sweep target_dx=0,0.3 "
+                          "--threads 2 --quiet --out " +
+                          out);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("status        ok"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("poured        "), std::string::npos) << r.output;
@@ -102,8 +91,8 @@ TEST(SpillCli, CandidatesGiveATableAndABarChartWithFailuresAsRows) {
        "width": 0.5, "score": 0.1}]})";
   const std::string out = ::testing::TempDir() + "spill_candidates";
   std::filesystem::remove_all(out);
-  const Result r = RunSagat("spill --object blue_mug --candidates " + file +
-                            " --particles 40 --quiet --out " + out);
+  const auto r = RunSagat("spill --object blue_mug --candidates " + file +
+                          " --particles 40 --quiet --out " + out);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("invalid_input"), std::string::npos) << r.output;
   const std::string csv = Read(out + "/candidates.csv");
@@ -118,13 +107,13 @@ TEST(SpillCli, CandidatesGiveATableAndABarChartWithFailuresAsRows) {
 TEST(SpillCli, BadSweepIsExitCode2AndWritesNothing) {
   const std::string out = ::testing::TempDir() + "spill_never";
   std::filesystem::remove_all(out);
-  const Result r = RunSagat("spill --object blue_mug --grasp " + kScenarios +
-                            "grasps/blue_mug_handle.yaml --sweep volume=1:2:1 --out " + out);
+  const auto r = RunSagat("spill --object blue_mug --grasp " + kScenarios +
+                          "grasps/blue_mug_handle.yaml --sweep volume=1:2:1 --out " + out);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--sweep"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));
-  const Result fill = RunSagat("spill --object blue_mug --grasp " + kScenarios +
-                               "grasps/blue_mug_handle.yaml --fill 1.5 --out " + out);
+  const auto fill = RunSagat("spill --object blue_mug --grasp " + kScenarios +
+                             "grasps/blue_mug_handle.yaml --fill 1.5 --out " + out);
   EXPECT_EQ(fill.code, 2) << fill.output;
   EXPECT_NE(fill.output.find("fill"), std::string::npos) << fill.output;
   EXPECT_FALSE(std::filesystem::exists(out));
