@@ -9,6 +9,7 @@ set_target_properties(OpenSSL::Crypto PROPERTIES IMPORTED_GLOBAL TRUE)
 
 sagat_add_module(assessment
   SOURCES
+    batch_jobs.cc
     divergence.cc
     learning.cc
     library.cc
@@ -23,8 +24,8 @@ sagat_add_module(assessment
     sagat::dmp
     sagat::rendering
     sagat::common
+    sagat::batch
     Eigen3::Eigen
   PRIVATE_DEPS
     nlohmann_json::nlohmann_json
-    OpenSSL::Crypto
-    sagat::batch)
+    OpenSSL::Crypto)

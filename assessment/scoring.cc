@@ -1,5 +1,7 @@
 #include "assessment/scoring.h"
 
+#include <chrono>
+
 #include <nlohmann/json.hpp>
 
 #include "common/checksum.h"
@@ -24,7 +26,8 @@ CandidateScorer::CandidateScorer(const scenarios::ObjectModel& object,
 
 CandidateEvaluation CandidateScorer::Evaluate(const scenarios::GraspCandidate& grasp,
                                               uint64_t seed,
-                                              const scenarios::CameraOutputs& outputs) const {
+                                              const scenarios::CameraOutputs& outputs,
+                                              const EvaluationLimits& limits) const {
   CandidateEvaluation e;
   e.grasp = grasp;
   e.seed = seed;
@@ -35,6 +38,12 @@ CandidateEvaluation CandidateScorer::Evaluate(const scenarios::GraspCandidate& g
   options.camera_view = view_;
   options.camera = entry_ ? entry_->camera : task_.camera;
   options.camera_outputs = outputs;
+  options.fault = limits.fault;
+  if (limits.timeout_s > 0) {
+    options.deadline = std::chrono::steady_clock::now() +
+                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::duration<double>(limits.timeout_s));
+  }
   try {
     e.run = scenarios::RunTask(object_, task_, policy_, grasp, seed, options);
   } catch (const InputError& error) {

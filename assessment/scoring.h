@@ -38,6 +38,12 @@ struct CandidateEvaluation {
 /// it does not depend on the order candidates are run in.
 uint64_t CandidateSeed(uint64_t seed, const std::string& candidate_id);
 
+/// Limits on one candidate's rollout.
+struct EvaluationLimits {
+  double timeout_s = 0;  ///< wall-clock seconds before the rollout stops as timed_out; 0: none
+  scenarios::InjectedFault fault = scenarios::InjectedFault::kNone;  ///< for tests only
+};
+
 /// Scores candidates of one object and task against one library entry. Holds immutable
 /// references only; one per thread, each with its own CameraView (OSMesa contexts never change
 /// threads). The entry may be null when learning (no A yet: confidence 0).
@@ -52,7 +58,8 @@ class CandidateScorer {
   /// the result, and so is a candidate that cannot be simulated at all (too wide: `error`);
   /// pictures and video on request.
   CandidateEvaluation Evaluate(const scenarios::GraspCandidate& grasp, uint64_t seed,
-                               const scenarios::CameraOutputs& outputs = {}) const;
+                               const scenarios::CameraOutputs& outputs = {},
+                               const EvaluationLimits& limits = {}) const;
 
   /// The entry's outcome parameters (or the defaults when learning).
   const OutcomeParams& outcome_params() const { return params_; }

@@ -4,6 +4,8 @@ set(batch_deps)
 if(MPI_CXX_FOUND)
   list(APPEND batch_sources mpi_pool.cc)
   list(APPEND batch_deps MPI::MPI_CXX)
+else()
+  list(APPEND batch_sources mpi_pool_none.cc)
 endif()
 sagat_add_module(batch
   SOURCES ${batch_sources}

@@ -2,9 +2,13 @@
 
 #include <mpi.h>
 
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <thread>
 
 #include "common/error.h"
 
@@ -39,6 +43,8 @@ bool Unpack(const std::string& bytes, ItemResult* result) {
 
 }  // namespace
 
+bool HaveMpi() { return true; }
+
 bool LaunchedUnderMpi() {
   for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}) {
     const char* value = std::getenv(name);
@@ -53,6 +59,12 @@ MpiSession::MpiSession(int* argc, char*** argv) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
   active_ = true;
+}
+
+void MpiSession::Abort(int code) const {
+  std::fflush(nullptr);
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::abort();  // MPI_Abort does not return
 }
 
 MpiSession::~MpiSession() {
@@ -72,8 +84,13 @@ PoolSummary RunMpiPool(const MpiSession& session, const std::vector<WorkItem>& i
     int finished_workers = 0;
     std::string error;
     while (finished_workers < session.size() - 1) {
+      // poll rather than block: Open MPI's blocking probe spins, taking a core from a worker
       MPI_Status status;
-      MPI_Probe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &status);
+      for (int arrived = 0;;) {
+        MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &arrived, &status);
+        if (arrived) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
       int size = 0;
       MPI_Get_count(&status, MPI_CHAR, &size);
       std::string bytes(static_cast<size_t>(size), '\0');
@@ -88,10 +105,18 @@ PoolSummary RunMpiPool(const MpiSession& session, const std::vector<WorkItem>& i
           error = e.what();  // stop handing out work; drain the workers
         }
       }
-      long long index = -1;
-      if (error.empty() && next < items.size()) index = static_cast<long long>(next++);
-      if (index < 0) ++finished_workers;
-      MPI_Send(&index, 1, MPI_LONG_LONG, status.MPI_SOURCE, kTagWork, MPI_COMM_WORLD);
+      // the next item as [index, 8 bytes][id], or nothing for "done"
+      std::string work;
+      if (error.empty() && next < items.size()) {
+        const WorkItem& item = items[next++];
+        const uint64_t index = item.index;
+        work.assign(reinterpret_cast<const char*>(&index), sizeof index);
+        work += item.id;
+      } else {
+        ++finished_workers;
+      }
+      MPI_Send(work.data(), static_cast<int>(work.size()), MPI_CHAR, status.MPI_SOURCE, kTagWork,
+               MPI_COMM_WORLD);
     }
     if (!error.empty()) throw InputError(error);
     return summary;
@@ -101,10 +126,17 @@ PoolSummary RunMpiPool(const MpiSession& session, const std::vector<WorkItem>& i
   std::string message = Pack(nullptr);
   for (;;) {
     MPI_Send(message.data(), static_cast<int>(message.size()), MPI_CHAR, 0, kTagResult, MPI_COMM_WORLD);
-    long long index = -1;
-    MPI_Recv(&index, 1, MPI_LONG_LONG, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    if (index < 0) break;
-    const WorkItem& item = items[static_cast<size_t>(index)];
+    MPI_Status status;
+    MPI_Probe(0, kTagWork, MPI_COMM_WORLD, &status);
+    int size = 0;
+    MPI_Get_count(&status, MPI_CHAR, &size);
+    std::string work(static_cast<size_t>(size), '\0');
+    MPI_Recv(work.data(), size, MPI_CHAR, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (work.empty()) break;
+    SAGAT_DEMAND(work.size() >= sizeof(uint64_t));
+    uint64_t index = 0;
+    std::memcpy(&index, work.data(), sizeof index);
+    const WorkItem item{static_cast<size_t>(index), work.substr(sizeof index)};
     ItemResult result;
     try {
       result = worker->Evaluate(item);

@@ -2,7 +2,8 @@
 /// @file
 /// The same pool past one machine: under `mpirun -np K`, rank 0 hands out items one at a time
 /// (a dynamic queue) and writes every result; ranks 1…K−1 each run one Worker. The results
-/// are those of a single-process run (each depends on its item only).
+/// are those of a single-process run (each depends on its item only). Without MPI at build
+/// time (SAGAT_HAVE_MPI unset) the session is never active and RunMpiPool refuses to run.
 
 #include <functional>
 
@@ -13,7 +14,11 @@ namespace sagat::batch {
 /// True when this process was started by mpirun with more than one rank.
 bool LaunchedUnderMpi();
 
+/// True if this build can run over MPI ranks.
+bool HaveMpi();
+
 /// Initialises MPI for the lifetime of the object (only when LaunchedUnderMpi()).
+/// @throws InputError if launched under mpirun but built without MPI.
 class MpiSession {
  public:
   MpiSession(int* argc, char*** argv);
@@ -23,13 +28,18 @@ class MpiSession {
   bool active() const { return active_; }
   int rank() const { return rank_; }
   int size() const { return size_; }
+  /// Ends every rank of the job with `code` (for an error on one rank that the others, waiting
+  /// for work, would never learn of).
+  [[noreturn]] void Abort(int code) const;
 
  private:
   bool active_ = false;
   int rank_ = 0, size_ = 1;
 };
 
-/// Runs the items over the ranks of an active session. `on_result` runs on rank 0 only.
+/// Runs the items over the ranks of an active session. Only rank 0's `items` are used: it
+/// sends each item (index and id) to the next free worker, whose Worker evaluates it; the
+/// other ranks may pass an empty list. `on_result` runs on rank 0 only.
 /// @pre session.active() and session.size() ≥ 2.
 PoolSummary RunMpiPool(const MpiSession& session, const std::vector<WorkItem>& items,
                        const WorkerFactory& make_worker,

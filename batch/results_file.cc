@@ -1,6 +1,7 @@
 #include "batch/results_file.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -50,8 +51,10 @@ ResultsContent ReadResults(const std::string& path) {
   ResultsContent content;
   std::ifstream in(path);
   if (!in) return content;
-  content.exists = true;
   std::string line;
+  // an empty file is a batch killed before its header was written: nothing is lost
+  if (in.peek() == std::ifstream::traits_type::eof()) return content;
+  content.exists = true;
   if (!std::getline(in, line)) ThrowInputError(path, "", "results file has no header line");
   try {
     const nlohmann::json header = nlohmann::json::parse(line);
@@ -81,10 +84,11 @@ ResultsContent ReadResults(const std::string& path) {
 }
 
 ResultsAppender::ResultsAppender(const std::string& path, const std::string& header_json) : path_(path) {
-  const bool exists = ::access(path.c_str(), F_OK) == 0;
   fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) ThrowInputError(path, "", std::string("cannot open the results file: ") + std::strerror(errno));
-  if (!exists) {
+  struct stat info {};
+  if (::fstat(fd_, &info) != 0) ThrowInputError(path, "", std::string("cannot stat: ") + std::strerror(errno));
+  if (info.st_size == 0) {
     WriteAll(fd_, header_json + "\n", path_);
     ::fsync(fd_);
   } else {

@@ -13,6 +13,7 @@ add_executable(sagat
   learn_command.cc
   score_command.cc
   transfer_command.cc
+  batch_command.cc
   bench_command.cc
   experiment_command.cc)
 target_link_libraries(sagat PRIVATE sagat::rendering sagat::common sagat::dmp sagat::scenarios sagat::assessment sagat::experiments sagat::batch CLI11::CLI11 spdlog::spdlog)

@@ -29,6 +29,7 @@ void AddTaskCommand(CLI::App* app);
 void AddLearnCommand(CLI::App* app);
 void AddScoreCommand(CLI::App* app);
 void AddTransferCommand(CLI::App* app);
+void AddBatchCommand(CLI::App* app);  // batch and merge
 void AddBenchCommand(CLI::App* app);
 void AddSpillCommand(CLI::App* app);
 void AddExperimentCommand(CLI::App* app);

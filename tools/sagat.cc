@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   sagat::tools::AddLearnCommand(&app);
   sagat::tools::AddScoreCommand(&app);
   sagat::tools::AddTransferCommand(&app);
+  sagat::tools::AddBatchCommand(&app);
   sagat::tools::AddBenchCommand(&app);
   sagat::tools::AddExperimentCommand(&app);
   sagat::tools::AddObjectsCommand(&app);

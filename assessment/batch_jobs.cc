@@ -1,0 +1,346 @@
+#include "assessment/batch_jobs.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "assessment/internal/sha256.h"
+#include "assessment/scoring.h"
+#include "common/error.h"
+#include "rendering/camera_view.h"
+#include "scenarios/catalogue.h"
+
+namespace sagat::assessment {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+BatchFault ParseBatchFault(const std::string& name, const std::string& file,
+                           const std::string& field) {
+  if (name == "unstable") return BatchFault::kUnstable;
+  if (name == "integrator") return BatchFault::kIntegratorFailure;
+  if (name == "timeout") return BatchFault::kTimeout;
+  if (name == "exception") return BatchFault::kException;
+  ThrowInputError(
+      file, field,
+      "expected 'unstable', 'integrator', 'timeout' or 'exception', got '" + name + "'");
+}
+
+scenarios::InjectedFault ToInjectedFault(BatchFault fault) {
+  switch (fault) {
+    case BatchFault::kUnstable:
+      return scenarios::InjectedFault::kUnstable;
+    case BatchFault::kIntegratorFailure:
+      return scenarios::InjectedFault::kIntegratorFailure;
+    case BatchFault::kTimeout:
+      return scenarios::InjectedFault::kTimeout;
+    case BatchFault::kNone:
+    case BatchFault::kException:
+      break;
+  }
+  return scenarios::InjectedFault::kNone;
+}
+
+std::string ReadBytes(const std::string& path, const std::string& named_by) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) ThrowInputError(named_by, "", "cannot read '" + path + "'");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Reads the fields of one job line.
+class JobReader {
+ public:
+  JobReader(const std::string& path, int line, const json& j, const CatalogueDirs& catalogue)
+      : path_(path),
+        line_(line),
+        j_(j),
+        catalogue_(catalogue),
+        folder_(fs::path(path).parent_path()) {}
+
+  std::string Field(const std::string& key) const {
+    return "line " + std::to_string(line_) + ": " + key;
+  }
+  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
+    ThrowInputError(path_, Field(key), what);
+  }
+
+  void CheckKnown(const json& object, const std::string& prefix,
+                  const std::vector<std::string>& known) const {
+    for (const auto& [key, value] : object.items()) {
+      if (std::find(known.begin(), known.end(), key) == known.end()) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        Fail(prefix + key, "unknown field (known: " + list + ")");
+      }
+    }
+  }
+
+  std::string Text(const json& object, const std::string& key, const std::string& field) const {
+    if (!object.contains(key)) Fail(field, "missing");
+    if (!object[key].is_string() || object[key].get<std::string>().empty()) {
+      Fail(field, "expected a non-empty string, got " + object[key].dump());
+    }
+    return object[key].get<std::string>();
+  }
+
+  int64_t Integer(const json& object, const std::string& key, const std::string& field,
+                  int64_t fallback, int64_t min) const {
+    if (!object.contains(key)) return fallback;
+    if (!object[key].is_number_integer())
+      Fail(field, "expected an integer, got " + object[key].dump());
+    const int64_t value = object[key].get<int64_t>();
+    if (value < min)
+      Fail(field, "must be ≥ " + std::to_string(min) + ", got " + std::to_string(value));
+    return value;
+  }
+
+  // A path relative to the jobs file's folder; with `catalogue_dir`, a name looks there too.
+  std::string ResolveFile(const std::string& key, const std::string& value,
+                          const std::string& catalogue_dir) const {
+    fs::path p(value);
+    if (p.is_relative()) p = folder_ / p;
+    if (fs::is_regular_file(p)) return p.lexically_normal().string();
+    if (!catalogue_dir.empty()) {
+      const fs::path named = fs::path(catalogue_dir) / (value + ".yaml");
+      if (fs::is_regular_file(named)) return named.string();
+      Fail(key, "'" + value + "' is neither a file nor a name in " + catalogue_dir);
+    }
+    Fail(key, "no such file '" + p.string() + "'");
+  }
+
+  BatchJob Read() const {
+    if (!j_.is_object()) Fail("", "expected a JSON object, got " + j_.dump());
+    CheckKnown(j_, "",
+               {"id", "object", "task", "library", "candidates", "seed", "particles", "faults"});
+    BatchJob job;
+    job.line = line_;
+    job.id = Text(j_, "id", "id");
+    if (job.id.find('/') != std::string::npos)
+      Fail("id", "must not contain '/', got '" + job.id + "'");
+    job.object = ResolveFile("object", Text(j_, "object", "object"), catalogue_.objects);
+    job.task = ResolveFile("task", Text(j_, "task", "task"), catalogue_.tasks);
+    job.library = ResolveFile("library", Text(j_, "library", "library"), "");
+    job.seed = static_cast<uint64_t>(Integer(j_, "seed", "seed", 1, 0));
+    job.particles = static_cast<int>(Integer(j_, "particles", "particles", -1, 0));
+    if (!j_.contains("candidates") || !j_["candidates"].is_object()) {
+      Fail("candidates",
+           "missing or not an object ({\"file\": F} or {\"sample\": N, \"seed\": S})");
+    }
+    const json& c = j_["candidates"];
+    CheckKnown(c, "candidates.", {"file", "format", "sample", "seed"});
+    if (c.contains("file")) {
+      if (c.contains("sample")) Fail("candidates", "give either 'file' or 'sample', not both");
+      job.candidates.file = ResolveFile("candidates.file", Text(c, "file", "candidates.file"), "");
+      if (c.contains("format")) {
+        try {
+          job.candidates.format = scenarios::ParseCandidateFormat(
+              Text(c, "format", "candidates.format"), Field("candidates.format"));
+        } catch (const InputError& e) {
+          ThrowInputError(path_, Field("candidates.format"), e.what());
+        }
+      }
+    } else {
+      job.candidates.sample = static_cast<int>(Integer(c, "sample", "candidates.sample", 0, 1));
+      if (job.candidates.sample == 0) Fail("candidates", "give 'file' or 'sample' (≥ 1)");
+      job.candidates.sample_seed =
+          static_cast<uint64_t>(Integer(c, "seed", "candidates.seed", 1, 0));
+    }
+    if (j_.contains("faults")) {
+      if (!j_["faults"].is_object())
+        Fail("faults", "expected {candidate id: fault}, got " + j_["faults"].dump());
+      for (const auto& [id, value] : j_["faults"].items()) {
+        if (!value.is_string()) Fail("faults." + id, "expected a string, got " + value.dump());
+        job.faults[id] = ParseBatchFault(value.get<std::string>(), path_, Field("faults." + id));
+      }
+    }
+    return job;
+  }
+
+ private:
+  const std::string& path_;
+  int line_;
+  const json& j_;
+  const CatalogueDirs& catalogue_;
+  fs::path folder_;
+};
+
+}  // namespace
+
+std::vector<BatchJob> ReadJobs(const std::string& path, const CatalogueDirs& catalogue) {
+  std::ifstream in(path);
+  if (!in) ThrowInputError(path, "", "cannot open the jobs file");
+  std::vector<BatchJob> jobs;
+  std::set<std::string> ids;
+  std::string text;
+  int line = 0;
+  while (std::getline(in, text)) {
+    ++line;
+    const size_t first = text.find_first_not_of(" \t\r");
+    if (first == std::string::npos || text[first] == '#') continue;
+    json j;
+    try {
+      j = json::parse(text);
+    } catch (const json::parse_error& e) {
+      ThrowInputError(path, "line " + std::to_string(line), std::string("not JSON: ") + e.what());
+    }
+    BatchJob job = JobReader(path, line, j, catalogue).Read();
+    if (!ids.insert(job.id).second) {
+      ThrowInputError(path, "line " + std::to_string(line) + ": id",
+                      "duplicate job id '" + job.id + "'");
+    }
+    jobs.push_back(std::move(job));
+  }
+  if (jobs.empty()) ThrowInputError(path, "", "no job in the file");
+  return jobs;
+}
+
+BatchPlan PlanBatch(const std::string& jobs_path, const std::vector<BatchJob>& jobs) {
+  BatchPlan plan;
+  std::string hashed = "sagat.batch/1\n" + ReadBytes(jobs_path, jobs_path);
+  auto hash_file = [&](const std::string& path) {
+    hashed += "\n--- " + fs::path(path).filename().string() + "\n" + ReadBytes(path, jobs_path);
+  };
+  for (const BatchJob& spec : jobs) {
+    const std::string where = "line " + std::to_string(spec.line) + " (job '" + spec.id + "')";
+    BatchPlan::Job job;
+    job.spec = spec;
+    try {
+      job.object = scenarios::LoadObject(spec.object);
+      job.task = scenarios::LoadTaskSpec(spec.task);
+      if (spec.particles >= 0) job.task.particles = spec.particles;
+      job.library = std::make_shared<const Library>(LoadLibrary(spec.library));
+      job.entry = &job.library->task(job.task.name);
+      if (!spec.candidates.file.empty()) {
+        const scenarios::CandidateSet set = scenarios::ReadCandidates(
+            spec.candidates.file, spec.candidates.format, {}, &job.rejected);
+        if (!set.object.empty() && set.object != job.object->spec.name) {
+          ThrowInputError(
+              spec.candidates.file, "object",
+              "the candidates are for '" + set.object + "', not '" + job.object->spec.name + "'");
+        }
+        job.candidates = set.candidates;
+      } else {
+        scenarios::CandidateOptions options;
+        options.num_candidates = spec.candidates.sample;
+        job.candidates = scenarios::SampleAntipodalCandidates(*job.object, job.task, options,
+                                                              spec.candidates.sample_seed);
+      }
+    } catch (const InputError& e) {
+      ThrowInputError(jobs_path, where, e.what());
+    }
+    hash_file(spec.object);
+    if (!job.object->spec.mesh_path.empty()) hash_file(job.object->spec.mesh_path);
+    hash_file(spec.task);
+    hash_file(spec.library);
+    if (!spec.candidates.file.empty()) hash_file(spec.candidates.file);
+    const size_t j = plan.jobs.size();
+    std::set<std::string> ids;
+    auto add = [&](bool rejected, size_t index, const std::string& candidate) {
+      if (!ids.insert(candidate).second) {
+        ThrowInputError(jobs_path, where, "duplicate candidate id '" + candidate + "'");
+      }
+      plan.items.push_back({j, rejected, index, spec.id + "/" + candidate});
+    };
+    for (size_t i = 0; i < job.candidates.size(); ++i) add(false, i, job.candidates[i].id);
+    for (size_t i = 0; i < job.rejected.size(); ++i) add(true, i, job.rejected[i].id);
+    plan.jobs.push_back(std::move(job));
+  }
+  // the library entries point into the libraries, which the shared_ptrs keep in place
+  std::sort(plan.items.begin(), plan.items.end(),
+            [](const BatchPlan::Item& a, const BatchPlan::Item& b) { return a.id < b.id; });
+  plan.input_hash = "sha256:" + internal::Sha256Hex(hashed);
+  return plan;
+}
+
+bool IsFailureStatus(const std::string& status) {
+  return status == "sim_unstable" || status == "timed_out" || status == "integrator_failed" ||
+         status == "invalid_candidate" || status == "error";
+}
+
+namespace {
+
+class BatchWorker : public batch::Worker {
+ public:
+  BatchWorker(const BatchPlan& plan, const BatchOptions& options)
+      : plan_(plan), options_(options) {}
+
+  batch::ItemResult Evaluate(const batch::WorkItem& work) override {
+    const BatchPlan::Item& item = plan_.items.at(work.index);
+    const BatchPlan::Job& job = plan_.jobs[item.job];
+    json j;
+    std::string candidate;
+    if (item.rejected) {
+      const scenarios::RejectedCandidate& r = job.rejected[item.index];
+      candidate = r.id;
+      j["status"] = "invalid_candidate";
+      j["message"] = r.message;
+    } else {
+      const scenarios::GraspCandidate& grasp = job.candidates[item.index];
+      candidate = grasp.id;
+      const auto fault = job.spec.faults.find(grasp.id);
+      const BatchFault injected =
+          fault == job.spec.faults.end() ? BatchFault::kNone : fault->second;
+      const uint64_t seed = CandidateSeed(job.spec.seed, grasp.id);
+      try {
+        if (injected == BatchFault::kException) throw std::runtime_error("injected exception");
+        EvaluationLimits limits;
+        limits.timeout_s = options_.timeout_s;
+        limits.fault = ToInjectedFault(injected);
+        j = json::parse(
+            EvaluationToJson(Scorer(item.job).Evaluate(grasp, seed, {}, limits), false));
+      } catch (const std::exception& e) {
+        j = json::object();
+        j["status"] = "error";
+        j["message"] = e.what();
+        j["seed"] = seed;
+      }
+    }
+    j["id"] = item.id;
+    j["job"] = job.spec.id;
+    j["candidate"] = candidate;
+    return {item.id, j.dump(), IsFailureStatus(j["status"].get<std::string>())};
+  }
+
+ private:
+  const CandidateScorer& Scorer(size_t job_index) {
+    auto& scorer = scorers_[job_index];
+    if (!scorer) {
+      const BatchPlan::Job& job = plan_.jobs[job_index];
+      scorer = std::make_unique<CandidateScorer>(*job.object, job.task, *job.entry->policy,
+                                                 job.entry, &view_);
+    }
+    return *scorer;
+  }
+
+  const BatchPlan& plan_;
+  BatchOptions options_;
+  rendering::CameraView view_;  // this thread's OSMesa context
+  std::map<size_t, std::unique_ptr<CandidateScorer>> scorers_;
+};
+
+}  // namespace
+
+batch::WorkerFactory MakeBatchWorkerFactory(const BatchPlan& plan, const BatchOptions& options) {
+  return [&plan, options] { return std::make_unique<BatchWorker>(plan, options); };
+}
+
+std::vector<batch::WorkItem> SelectWork(const BatchPlan& plan, int shard, int num_shards,
+                                        const std::set<std::string>& done) {
+  SAGAT_DEMAND(num_shards >= 1 && shard >= 0 && shard < num_shards);
+  std::vector<batch::WorkItem> work;
+  for (size_t k = 0; k < plan.items.size(); ++k) {
+    if (static_cast<int>(k % static_cast<size_t>(num_shards)) != shard) continue;
+    if (done.count(plan.items[k].id)) continue;
+    work.push_back({k, plan.items[k].id});
+  }
+  return work;
+}
+
+}  // namespace sagat::assessment

@@ -1,0 +1,121 @@
+#pragma once
+/// @file
+/// Batch scoring: a jobs file names objects, tasks, libraries, candidates and seeds; every
+/// candidate of every job becomes one work item, forward simulated and judged on the thread or
+/// MPI pool of batch/, and recorded as one line of a results file (batch/results_file.h).
+///
+/// Jobs file: JSON Lines, one job per line ('#' lines and blank lines are skipped):
+///
+///     {"id": "travel-pour", "object": "travel_mug", "task": "pour",
+///      "library": "../libraries/blue_mug.json",
+///      "candidates": {"sample": 200, "seed": 7},            (or {"file": F, "format": "gpd"})
+///      "seed": 1, "particles": 300, "faults": {"s0003-0-0": "unstable"}}
+///
+/// Relative paths are relative to the jobs file's folder; "object" and "task" may also be names
+/// from the catalogue. "seed" seeds the rollouts (CandidateSeed(seed, candidate id)),
+/// "particles" overrides the task's liquid count, "faults" injects failures by candidate id
+/// ("unstable", "integrator", "timeout", "exception"; for testing fault isolation).
+///
+/// A result's id is "<job id>/<candidate id>". Every result depends on its item only, so the
+/// results do not depend on the thread count, the ranks, the schedule or the shard.
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "assessment/library.h"
+#include "scenarios/candidates.h"
+#include "scenarios/object.h"
+#include "scenarios/rollout.h"
+#include "scenarios/task.h"
+
+#include "batch/pool.h"
+
+namespace sagat::assessment {
+
+/// Where a job's candidates come from.
+struct CandidateSource {
+  std::string file;  ///< a candidates file; "" to sample
+  scenarios::CandidateFormat format = scenarios::CandidateFormat::kSagat;
+  int sample = 0;            ///< how many to sample (when file is "")
+  uint64_t sample_seed = 1;  ///< the sampler's seed
+};
+
+/// A fault a job injects into one candidate.
+enum class BatchFault { kNone, kUnstable, kIntegratorFailure, kTimeout, kException };
+
+/// One line of a jobs file, with its paths resolved. Value type.
+struct BatchJob {
+  std::string id;
+  int line = 0;         ///< in the jobs file
+  std::string object;   ///< object file
+  std::string task;     ///< task file, or a task name the catalogue resolves
+  std::string library;  ///< library file
+  CandidateSource candidates;
+  uint64_t seed = 1;
+  int particles = -1;                        ///< the task's liquid particle count when ≥ 0
+  std::map<std::string, BatchFault> faults;  ///< by candidate id
+};
+
+/// The catalogue folders that object and task names are looked up in.
+struct CatalogueDirs {
+  std::string objects;
+  std::string tasks;
+};
+
+/// Reads a jobs file. @throws InputError naming the file, "line N: field" and the value, for
+/// malformed JSON, a missing or unknown field, a duplicate job id, a missing file.
+std::vector<BatchJob> ReadJobs(const std::string& path, const CatalogueDirs& catalogue);
+
+/// Everything a batch needs, loaded once and shared read-only by every worker.
+struct BatchPlan {
+  struct Job {
+    BatchJob spec;
+    std::shared_ptr<const scenarios::ObjectModel> object;
+    scenarios::TaskSpec task;
+    std::shared_ptr<const Library> library;
+    const TaskAffordance* entry = nullptr;  ///< library->task(task.name)
+    std::vector<scenarios::GraspCandidate> candidates;
+    std::vector<scenarios::RejectedCandidate> rejected;  ///< malformed entries of its file
+  };
+  /// One candidate of one job (read or rejected).
+  struct Item {
+    size_t job = 0;
+    bool rejected = false;
+    size_t index = 0;  ///< into the job's candidates or rejected
+    std::string id;    ///< "<job id>/<candidate id>"
+  };
+  std::vector<Job> jobs;
+  std::vector<Item> items;  ///< sorted by id
+  /// SHA-256 over the jobs file and every file its jobs name (object, mesh, task,
+  /// library, candidates): a batch resumes only into results of the same inputs.
+  std::string input_hash;
+};
+
+/// Loads every job. @throws InputError naming the jobs file, the job and the cause; a
+/// malformed candidate entry is not an error (it becomes a rejected item).
+BatchPlan PlanBatch(const std::string& jobs_path, const std::vector<BatchJob>& jobs);
+
+struct BatchOptions {
+  double timeout_s = 0;  ///< per rollout, wall clock; 0: none
+};
+
+/// Workers for the pool: each owns a CameraView (so it must be created in the thread that
+/// uses it) and evaluates plan.items[item.index]. A result is the candidate's evaluation
+/// (EvaluationToJson without timing) with "id", "job" and "candidate"; rejected candidates,
+/// failed rollouts and exceptions are results with their status and message.
+batch::WorkerFactory MakeBatchWorkerFactory(const BatchPlan& plan, const BatchOptions& options);
+
+/// The statuses that count as a failed rollout (not a task outcome such as a drop):
+/// sim_unstable, timed_out, integrator_failed, invalid_candidate, error.
+bool IsFailureStatus(const std::string& status);
+
+/// The work items of shard `shard` of `num_shards` (item k when k mod num_shards == shard),
+/// without those already in `done`. Their index points into plan.items.
+std::vector<batch::WorkItem> SelectWork(const BatchPlan& plan, int shard, int num_shards,
+                                        const std::set<std::string>& done);
+
+}  // namespace sagat::assessment

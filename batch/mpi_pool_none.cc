@@ -1,0 +1,37 @@
+// The MPI pool of a build without MPI: never active; refuses to run under mpirun.
+#include <cstdlib>
+
+#include "common/error.h"
+
+#include "batch/mpi_pool.h"
+
+namespace sagat::batch {
+
+bool HaveMpi() { return false; }
+
+bool LaunchedUnderMpi() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}) {
+    const char* value = std::getenv(name);
+    if (value && std::atoi(value) > 1) return true;
+  }
+  return false;
+}
+
+MpiSession::MpiSession(int*, char***) {
+  if (LaunchedUnderMpi()) {
+    throw InputError(
+        "this sagat was built without MPI (install libopenmpi-dev and rebuild); "
+        "run it without mpirun, or use --shard");
+  }
+}
+
+MpiSession::~MpiSession() = default;
+
+void MpiSession::Abort(int code) const { std::exit(code); }
+
+PoolSummary RunMpiPool(const MpiSession&, const std::vector<WorkItem>&, const WorkerFactory&,
+                       const std::function<void(ItemResult)>&) {
+  throw InputError("this sagat was built without MPI");
+}
+
+}  // namespace sagat::batch

@@ -1,0 +1,347 @@
+// `sagat batch` and `sagat merge` as a user runs them: identical results for any thread count,
+// MPI rank count and sharding; kill -9 and resume; injected faults; bad input; a read-only
+// folder and a full disk. Every run does real rollouts (30 particles to keep them short).
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios/";
+
+struct Result {
+  int code;
+  std::string output;
+};
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void WriteText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+// Runs a shell command line (output captured); `prefix` goes before the binary (env, mpirun).
+Result Shell(const std::string& command) {
+  const std::string log = ::testing::TempDir() + "batch_cli_output.txt";
+  const int status = std::system((command + " > " + log + " 2>&1").c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Read(log)};
+}
+
+Result Sagat(const std::string& args, const std::string& prefix = "") {
+  return Shell(prefix + " " + SAGAT_BINARY + " " + args);
+}
+
+// The result lines of a results file (the header dropped).
+std::vector<std::string> ResultLines(const std::string& path) {
+  std::vector<std::string> lines;
+  std::istringstream in(Read(path));
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
+}
+
+std::string Dir() {
+  static const std::string dir = [] {
+    const std::string d = ::testing::TempDir() + "batch_cli/";
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+// Two jobs: four sampled candidates of the blue mug, and a candidates file for the travel mug
+// with one malformed entry (a pose element that is not a number).
+std::string JobsText(const std::string& faults_a = "", const std::string& faults_b = "") {
+  const std::string candidates = Dir() + "travel.json";
+  WriteText(candidates, R"({"format": "sagat.candidates/1", "object": "travel_mug", "candidates": [
+    {"id": "side", "pose": [0.0, -0.045, 0.07, 0.7071068, 0, 0, 0.7071068], "width": 0.09},
+    {"id": "nan_pose", "pose": [0.0, null, 0.07, 0.7071068, 0, 0, 0.7071068], "width": 0.09},
+    {"id": "top", "pose": [0.0, 0.0, 0.16, 1, 0, 0, 0], "width": 0.08}]})");
+  std::string text = "# two jobs\n";
+  text += R"({"id": "mug", "object": "blue_mug", "task": "pour", "library": ")" + kScenarios +
+          R"(libraries/blue_mug.json", "candidates": {"sample": 4, "seed": 3}, "seed": 5, "particles": 30)" +
+          (faults_a.empty() ? "" : ", \"faults\": {" + faults_a + "}") + "}\n";
+  text += R"({"id": "travel", "object": "travel_mug", "task": "pour", "library": ")" + kScenarios +
+          R"(libraries/blue_mug.json", "candidates": {"file": "travel.json"}, "particles": 30)" +
+          (faults_b.empty() ? "" : ", \"faults\": {" + faults_b + "}") + "}\n";
+  return text;
+}
+
+std::string JobsFile() {
+  static const std::string path = [] {
+    const std::string p = Dir() + "jobs.jsonl";
+    WriteText(p, JobsText());
+    return p;
+  }();
+  return path;
+}
+
+// Exit code of a batch whose work ran with failed rollouts (here: the malformed candidate).
+constexpr int kRanWithFailures = 1;
+
+// The uninterrupted single-thread run every other run is compared with.
+const std::string& Reference() {
+  static const std::string path = [] {
+    const std::string out = Dir() + "reference.jsonl";
+    const Result r = Sagat("batch --jobs " + JobsFile() + " --out " + out + " --threads 1 --log-interval 1");
+    EXPECT_EQ(r.code, kRanWithFailures) << r.output;
+    return out;
+  }();
+  return path;
+}
+
+TEST(BatchCli, HelpNamesTheOptions) {
+  const Result r = Sagat("batch --help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* option : {"--jobs", "--out", "--threads", "--resume", "--shard", "--timeout", "--quiet"}) {
+    EXPECT_NE(r.output.find(option), std::string::npos) << option;
+  }
+  EXPECT_EQ(Sagat("merge --help").code, 0);
+}
+
+TEST(BatchCli, ReferenceRunRecordsEveryCandidateWithChecksums) {
+  const auto lines = ResultLines(Reference());
+  ASSERT_EQ(lines.size(), 7u);  // 4 sampled + 3 in the file
+  std::vector<std::string> ids;
+  for (const std::string& line : lines) {
+    const auto j = nlohmann::json::parse(line);
+    ids.push_back(j["id"]);
+    EXPECT_TRUE(j.contains("checksum"));
+    if (j["candidate"] == "nan_pose") {
+      EXPECT_EQ(j["status"], "invalid_candidate");
+      EXPECT_NE(j["message"].get<std::string>().find("travel.json"), std::string::npos) << line;
+      EXPECT_NE(j["message"].get<std::string>().find("candidates[1].pose"), std::string::npos) << line;
+    } else {
+      EXPECT_NE(j["status"], "error") << line;
+      EXPECT_EQ(j["liquid"]["particles"], 30) << line;
+    }
+  }
+  EXPECT_TRUE(std::is_sorted(ids.begin(), ids.end()));
+  EXPECT_EQ(ids.front().rfind("mug/", 0), 0u);
+}
+
+TEST(BatchCli, ThreadCountsAndMpiRanksGiveIdenticalFiles) {
+  const std::string reference = Read(Reference());
+  for (const int threads : {2, 4}) {
+    const std::string out = Dir() + "threads" + std::to_string(threads) + ".jsonl";
+    const Result r = Sagat("batch --quiet --jobs " + JobsFile() + " --out " + out + " --threads " + std::to_string(threads));
+    ASSERT_EQ(r.code, kRanWithFailures) << r.output;
+    EXPECT_EQ(Read(out), reference) << threads << " threads";
+  }
+  for (const int ranks : {2, 3}) {
+    const std::string out = Dir() + "ranks" + std::to_string(ranks) + ".jsonl";
+    const Result r = Sagat("batch --quiet --jobs " + JobsFile() + " --out " + out,
+                           "mpirun --allow-run-as-root --oversubscribe -np " + std::to_string(ranks));
+    ASSERT_EQ(r.code, kRanWithFailures) << r.output;
+    EXPECT_NE(r.output.find(std::to_string(ranks) + " MPI ranks"), std::string::npos) << r.output;
+    EXPECT_EQ(Read(out), reference) << ranks << " ranks";
+  }
+}
+
+TEST(BatchCli, ShardsMergeIntoTheSameFile) {
+  const std::string out = Dir() + "sharded.jsonl";
+  const Result first = Sagat("batch --quiet --jobs " + JobsFile() + " --out " + out + " --shard 0/2");
+  ASSERT_LE(first.code, kRanWithFailures) << first.output;
+  // the second shard from a Slurm job array's variables
+  const Result slurm = Sagat("batch --quiet --jobs " + JobsFile() + " --out " + out,
+                             "SLURM_ARRAY_TASK_ID=4 SLURM_ARRAY_TASK_MIN=3 SLURM_ARRAY_TASK_COUNT=2");
+  ASSERT_LE(slurm.code, kRanWithFailures) << slurm.output;
+  EXPECT_NE(slurm.output.find("shard 1/2 (SLURM"), std::string::npos) << slurm.output;
+  const std::string a = Dir() + "sharded.shard-0-of-2.jsonl", b = Dir() + "sharded.shard-1-of-2.jsonl";
+  EXPECT_EQ(ResultLines(a).size() + ResultLines(b).size(), 7u);
+  const std::string merged = Dir() + "merged.jsonl";
+  const Result m = Sagat("merge " + a + " " + b + " --out " + merged);
+  ASSERT_EQ(m.code, kRanWithFailures) << m.output;
+  EXPECT_EQ(Read(merged), Read(Reference()));
+  // shards of another batch (another input hash) do not merge
+  std::string other = Read(b);
+  other.replace(other.find("sha256:") + 7, 4, "0000");
+  WriteText(Dir() + "other.jsonl", other);
+  const Result mixed = Sagat("merge " + a + " " + Dir() + "other.jsonl --out " + Dir() + "bad.jsonl");
+  EXPECT_EQ(mixed.code, 2) << mixed.output;
+  EXPECT_NE(mixed.output.find("input_hash"), std::string::npos) << mixed.output;
+  EXPECT_FALSE(fs::exists(Dir() + "bad.jsonl"));
+}
+
+// Starts a batch, kills it with SIGKILL after `delay`, and waits for it.
+void RunAndKill(const std::string& args, std::chrono::milliseconds delay) {
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string command = std::string("exec ") + SAGAT_BINARY + " " + args + " > /dev/null 2>&1";
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(delay);
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+}
+
+TEST(BatchCli, KillNineAtRandomMomentsThenResumeEqualsAnUninterruptedRun) {
+  const std::string out = Dir() + "killed.jsonl";
+  fs::remove(out);
+  const std::string args = "batch --quiet --resume --threads 2 --jobs " + JobsFile() + " --out " + out;
+  std::mt19937 random(20261213);
+  std::uniform_int_distribution<int> delay_ms(200, 2500);
+  int interrupted = 0;
+  std::string progress;
+  for (int kill = 0; kill < 6; ++kill) {
+    RunAndKill(args, std::chrono::milliseconds(delay_ms(random)));
+    const size_t lines = fs::exists(out) ? ResultLines(out).size() : 0;
+    progress += std::to_string(lines) + " ";
+    interrupted += lines < 7;
+  }
+  EXPECT_GE(interrupted, 5) << "result lines after each kill: " << progress;
+  const Result r = Sagat(args);
+  ASSERT_EQ(r.code, kRanWithFailures) << r.output;
+  EXPECT_EQ(Read(out), Read(Reference()));
+  // a finished batch runs nothing again
+  const Result again = Sagat(args);
+  ASSERT_EQ(again.code, kRanWithFailures) << again.output;
+  EXPECT_NE(again.output.find("7 done before, 0 to run"), std::string::npos) << again.output;
+  EXPECT_EQ(Read(out), Read(Reference()));
+}
+
+TEST(BatchCli, ExistingResultsAreKeptUnlessResumedAndChangedInputsRefuse) {
+  const std::string out = Dir() + "existing.jsonl";
+  fs::copy_file(Reference(), out, fs::copy_options::overwrite_existing);
+  const Result plain = Sagat("batch --quiet --jobs " + JobsFile() + " --out " + out);
+  EXPECT_EQ(plain.code, 2);
+  EXPECT_NE(plain.output.find("--resume"), std::string::npos) << plain.output;
+  const std::string changed = Dir() + "changed.jsonl";
+  std::string text = JobsText();
+  text.replace(text.find("\"seed\": 5"), 9, "\"seed\": 6");
+  WriteText(changed, text);
+  const Result resumed = Sagat("batch --quiet --resume --jobs " + changed + " --out " + out);
+  EXPECT_EQ(resumed.code, 2);
+  EXPECT_NE(resumed.output.find("input_hash"), std::string::npos) << resumed.output;
+  EXPECT_NE(resumed.output.find("--allow-changed-inputs"), std::string::npos) << resumed.output;
+  EXPECT_EQ(Read(out), Read(Reference()));
+}
+
+TEST(BatchCli, InjectedFaultsAreRecordedAndEveryOtherResultIsUnchanged) {
+  // the ids of the first three sampled candidates of the blue mug
+  std::vector<std::string> sampled;
+  for (const std::string& line : ResultLines(Reference())) {
+    const auto j = nlohmann::json::parse(line);
+    if (j["job"] == "mug") sampled.push_back(j["candidate"]);
+  }
+  ASSERT_GE(sampled.size(), 3u);
+  const std::string jobs = Dir() + "faults.jsonl";
+  WriteText(jobs, JobsText("\"" + sampled[0] + "\": \"unstable\", \"" + sampled[1] + "\": \"timeout\", \"" +
+                               sampled[2] + "\": \"integrator\"",
+                           "\"top\": \"exception\""));
+  const std::string out = Dir() + "faults_hash.jsonl";
+  const Result r = Sagat("batch --quiet --threads 2 --jobs " + jobs + " --out " + out);
+  EXPECT_EQ(r.code, kRanWithFailures) << r.output;
+  int failed_before = 0;
+  for (const std::string& line : ResultLines(Reference())) {
+    const std::string status = nlohmann::json::parse(line)["status"];
+    failed_before += status == "invalid_candidate" || status == "sim_unstable" || status == "error";
+  }
+  EXPECT_NE(r.output.find(std::to_string(failed_before + 4) + " failed rollouts"), std::string::npos) << r.output;
+  const std::map<std::string, std::string> expected = {{"mug/" + sampled[0], "sim_unstable"},
+                                                       {"mug/" + sampled[1], "timed_out"},
+                                                       {"mug/" + sampled[2], "integrator_failed"},
+                                                       {"travel/top", "error"},
+                                                       {"travel/nan_pose", "invalid_candidate"}};
+  const auto faulty = ResultLines(out), clean = ResultLines(Reference());
+  ASSERT_EQ(faulty.size(), clean.size());
+  for (size_t i = 0; i < clean.size(); ++i) {
+    const auto j = nlohmann::json::parse(faulty[i]);
+    const auto it = expected.find(j["id"]);
+    if (it == expected.end() || it->second == "invalid_candidate") {
+      EXPECT_EQ(faulty[i], clean[i]);  // bit-identical to the clean run
+    } else {
+      EXPECT_EQ(j["status"], it->second) << faulty[i];
+      EXPECT_FALSE(j["message"].get<std::string>().empty()) << faulty[i];
+    }
+  }
+}
+
+TEST(BatchCli, BadJobsNameTheFileLineFieldAndValue) {
+  struct Case {
+    std::string line, expect;
+  };
+  const std::string library = kScenarios + "libraries/blue_mug.json";
+  const std::vector<Case> cases = {
+      {R"({"id": "a", "task": "pour", "library": ")" + library + R"(", "candidates": {"sample": 2}})", "line 1: object"},
+      {R"({"id": "a", "object": "blue_mug", "task": "pour", "library": ")" + library +
+           R"(", "candidates": {"sample": 2}, "colour": 1})",
+       "line 1: colour"},
+      {R"({"id": "a", "object": "no_such_mug", "task": "pour", "library": ")" + library +
+           R"(", "candidates": {"sample": 2}})",
+       "'no_such_mug'"},
+      {R"({"id": "a", "object": "blue_mug", "task": "pour", "library": ")" + library +
+           R"(", "candidates": {"sample": 2}, "faults": {"x": "crash"}})",
+       "'crash'"},
+      {R"({"id": "a", "object": "blue_mug", "task": "pour", "library": ")" + library +
+           R"(", "candidates": {"sample": 0}})",
+       "candidates.sample"},
+      {"{not json", "line 1"},
+  };
+  for (const Case& c : cases) {
+    const std::string jobs = Dir() + "bad.jsonl";
+    WriteText(jobs, c.line + "\n");
+    const std::string out = Dir() + "bad_out.jsonl";
+    fs::remove(out);
+    const Result r = Sagat("batch --quiet --jobs " + jobs + " --out " + out);
+    EXPECT_EQ(r.code, 2) << c.line << "\n" << r.output;
+    EXPECT_NE(r.output.find("bad.jsonl"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.expect << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+// A read-only folder and a full disk, on a small tmpfs in a private mount namespace.
+TEST(BatchCli, ReadOnlyFolderAndFullDiskGiveClearErrorsAndKeepEarlierResults) {
+  if (Shell("unshare -rm true").code != 0) GTEST_SKIP() << "no user namespaces for a private tmpfs";
+  // earlier results: the reference's header and first two results
+  const auto lines = ResultLines(Reference());
+  const std::string header = Read(Reference()).substr(0, Read(Reference()).find('\n') + 1);
+  const std::string partial = Dir() + "partial.jsonl";
+  WriteText(partial, header + lines[0] + "\n" + lines[1] + "\n");
+  const std::string mnt = Dir() + "mnt";
+  fs::create_directories(mnt);
+  const std::string batch = std::string(SAGAT_BINARY) + " batch --quiet --resume --threads 1 --jobs " + JobsFile() +
+                            " --out " + mnt + "/results.jsonl";
+  const std::string keep = " ; code=$? ; cp " + mnt + "/results.jsonl " + Dir() + "after.jsonl ; exit $code";
+  // read-only
+  Result r = Shell("unshare -rm sh -c 'mount -t tmpfs -o size=1m tmpfs " + mnt + " && cp " + partial + " " + mnt +
+                   "/results.jsonl && mount -o remount,ro " + mnt + " && " + batch + keep + "'");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("results.jsonl"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Read-only file system"), std::string::npos) << r.output;
+  EXPECT_EQ(Read(Dir() + "after.jsonl"), Read(partial));
+  // full: the filler takes every byte left
+  r = Shell("unshare -rm sh -c 'mount -t tmpfs -o size=64k tmpfs " + mnt + " && cp " + partial + " " + mnt +
+            "/results.jsonl && (dd if=/dev/zero of=" + mnt + "/filler bs=1k 2>/dev/null; true) && " + batch + keep + "'");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("No space left on device"), std::string::npos) << r.output;
+  const auto after = ResultLines(Dir() + "after.jsonl");
+  ASSERT_GE(after.size(), 2u);
+  EXPECT_EQ(after[0], lines[0]);
+  EXPECT_EQ(after[1], lines[1]);
+}
+
+}  // namespace

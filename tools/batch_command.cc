@@ -1,0 +1,244 @@
+// `sagat batch`: every candidate of every job scored on all cores (or MPI ranks), one
+// checksummed result line per candidate, resumable after a crash. `sagat merge` joins shards.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "assessment/batch_jobs.h"
+#include "common/error.h"
+#include "tools/catalogue_paths.h"
+#include "tools/command.h"
+
+#include "batch/mpi_pool.h"
+#include "batch/pool.h"
+#include "batch/progress.h"
+#include "batch/results_file.h"
+
+namespace sagat::tools {
+namespace {
+
+struct BatchArgs {
+  std::string jobs, out, shard;
+  int threads = 0;
+  double timeout_s = 0;
+  double log_interval_s = 10;
+  bool resume = false, allow_changed_inputs = false, quiet = false;
+};
+
+struct Shard {
+  int index = 0, count = 1;
+  std::string origin;  ///< "--shard", "SLURM_ARRAY_*" or "" (unsharded)
+};
+
+Shard ParseShard(const std::string& text) {
+  Shard s;
+  s.origin = "--shard";
+  const size_t slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no '/'");
+    size_t used = 0;
+    s.index = std::stoi(text.substr(0, slash), &used);
+    if (used != slash) throw std::invalid_argument("index");
+    const std::string count = text.substr(slash + 1);
+    s.count = std::stoi(count, &used);
+    if (used != count.size()) throw std::invalid_argument("count");
+  } catch (const std::exception&) {
+    ThrowInputError("", "--shard", "expected i/n (e.g. 0/8), got '" + text + "'");
+  }
+  if (s.count < 1 || s.index < 0 || s.index >= s.count) {
+    ThrowInputError("", "--shard", "need 0 ≤ i < n, got '" + text + "'");
+  }
+  return s;
+}
+
+// --shard, else a Slurm job array's variables, else the whole batch.
+Shard FindShard(const std::string& option) {
+  if (!option.empty()) return ParseShard(option);
+  const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
+  const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
+  if (id == nullptr || count == nullptr) return {};
+  const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
+  const std::string text = std::to_string(std::atoi(id) - (min ? std::atoi(min) : 0)) + "/" + count;
+  Shard s = ParseShard(text);
+  s.origin = "SLURM_ARRAY_TASK_ID/COUNT";
+  return s;
+}
+
+// results.jsonl → results.shard-2-of-8.jsonl
+std::string ShardPath(const std::string& out, const Shard& shard) {
+  if (shard.count == 1) return out;
+  const std::filesystem::path p(out);
+  const std::string name = p.stem().string() + ".shard-" + std::to_string(shard.index) + "-of-" +
+                           std::to_string(shard.count) + p.extension().string();
+  return (p.parent_path() / name).string();
+}
+
+std::string HeaderJson(const assessment::BatchPlan& plan) {
+  nlohmann::json header;
+  header["format"] = batch::kResultsFormat;
+  header["input_hash"] = plan.input_hash;
+  header["meta"] = {{"jobs", plan.jobs.size()}, {"candidates", plan.items.size()}};
+  return header.dump();
+}
+
+// Counts of each status among the results, and how many are failures.
+void PrintSummary(const batch::ResultsContent& content, const std::string& path, size_t expected) {
+  std::map<std::string, size_t> by_status;
+  size_t failed = 0, succeeded = 0;
+  for (const auto& [id, line] : content.by_id) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    const std::string status = j.value("status", "?");
+    ++by_status[status];
+    failed += assessment::IsFailureStatus(status);
+    if (j.contains("success") && j["success"].value("ok", false)) ++succeeded;
+  }
+  std::printf("  %zu of %zu results in %s; %zu succeed by the ground truth, %zu failed rollouts\n",
+              content.by_id.size(), expected, path.c_str(), succeeded, failed);
+  for (const auto& [status, n] : by_status) std::printf("    %-18s %zu\n", status.c_str(), n);
+  if (failed > 0) SetExitCode(kExitFailure);
+}
+
+void RunBatch(const BatchArgs& a, const batch::MpiSession* mpi);
+
+void Run(const BatchArgs& a) {
+  if (!batch::LaunchedUnderMpi()) return RunBatch(a, nullptr);
+  const batch::MpiSession mpi(nullptr, nullptr);
+  try {
+    RunBatch(a, &mpi);
+  } catch (const std::exception& e) {
+    // the other ranks wait for work that will never come: end them all
+    std::fprintf(stderr, "sagat: error (rank %d): %s\n", mpi.rank(), e.what());
+    mpi.Abort(dynamic_cast<const InputError*>(&e) ? kExitBadInput : kExitFailure);
+  }
+}
+
+void RunBatch(const BatchArgs& a, const batch::MpiSession* mpi) {
+  const bool is_worker_rank = mpi != nullptr && mpi->rank() != 0;
+  const assessment::CatalogueDirs catalogue{ScenariosDir() + "/objects", ScenariosDir() + "/tasks"};
+  const auto jobs = assessment::ReadJobs(a.jobs, catalogue);
+  const assessment::BatchPlan plan = assessment::PlanBatch(a.jobs, jobs);
+  assessment::BatchOptions options;
+  options.timeout_s = a.timeout_s;
+  const auto make_worker = assessment::MakeBatchWorkerFactory(plan, options);
+  if (is_worker_rank) {
+    batch::RunMpiPool(*mpi, {}, make_worker, nullptr);
+    return;
+  }
+  const Shard shard = FindShard(a.shard);
+  const std::string out = ShardPath(a.out, shard);
+  // what is already done
+  std::set<std::string> done;
+  const batch::ResultsContent existing = batch::ReadResults(out);
+  if (existing.exists) {
+    if (!a.resume) {
+      ThrowInputError(out, "",
+                      "results exist; pass --resume to continue them, or choose another --out");
+    }
+    if (existing.input_hash != plan.input_hash && !a.allow_changed_inputs) {
+      ThrowInputError(out, "input_hash",
+                      "'" + existing.input_hash + "' differs from the inputs' '" + plan.input_hash +
+                          "': the jobs or a file they name changed; pass --allow-changed-inputs "
+                          "to resume anyway");
+    }
+    for (const auto& [id, line] : existing.by_id) done.insert(id);
+  }
+  const auto work = assessment::SelectWork(plan, shard.index, shard.count, {});
+  size_t already = 0;
+  std::vector<batch::WorkItem> todo;
+  for (const auto& item : work) {
+    if (done.count(item.id))
+      ++already;
+    else
+      todo.push_back(item);
+  }
+  std::printf("sagat batch: %zu jobs, %zu candidates", plan.jobs.size(), plan.items.size());
+  if (shard.count > 1)
+    std::printf("; shard %d/%d (%s): %zu", shard.index, shard.count, shard.origin.c_str(),
+                work.size());
+  if (already > 0) std::printf("; %zu done before, %zu to run", already, todo.size());
+  if (existing.invalid_lines > 0)
+    std::printf("; %zu torn or invalid lines skipped", existing.invalid_lines);
+  std::printf("\n");
+  std::fflush(stdout);
+
+  if (!todo.empty()) {
+    batch::ResultsAppender appender(out, HeaderJson(plan));
+    batch::Progress progress(work.size(), already, a.quiet ? nullptr : stderr, a.log_interval_s);
+    auto on_result = [&](batch::ItemResult result) {
+      appender.Append(result.json);
+      progress.Add(result.failed);
+    };
+    if (mpi != nullptr) {
+      std::printf("  %d MPI ranks: rank 0 hands out the work and writes, %d run rollouts\n",
+                  mpi->size(), mpi->size() - 1);
+      std::fflush(stdout);
+      batch::RunMpiPool(*mpi, todo, make_worker, on_result);
+    } else {
+      batch::RunThreadPool(todo, make_worker, a.threads, on_result);
+    }
+    progress.Finish();
+  } else if (!existing.exists) {
+    batch::ResultsAppender appender(out, HeaderJson(plan));  // an empty shard: header only
+  }
+  batch::SortResultsFile(out);
+  PrintSummary(batch::ReadResults(out), out, work.size());
+}
+
+struct MergeArgs {
+  std::vector<std::string> inputs;
+  std::string out;
+};
+
+void RunMerge(const MergeArgs& a) {
+  const size_t n = batch::MergeResultsFiles(a.inputs, a.out);
+  std::printf("sagat merge: %zu results from %zu files into %s\n", n, a.inputs.size(),
+              a.out.c_str());
+  PrintSummary(batch::ReadResults(a.out), a.out, n);
+}
+
+}  // namespace
+
+void AddBatchCommand(CLI::App* app) {
+  auto args = std::make_shared<BatchArgs>();
+  CLI::App* cmd = app->add_subcommand(
+      "batch", "Score every candidate of every job (threads or MPI ranks), resumable");
+  cmd->add_option("--jobs", args->jobs, "jobs file, JSON Lines (see README)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", args->out, "results file, JSON Lines with a checksum per line")
+      ->required();
+  cmd->add_option("--threads", args->threads, "worker threads (0: all cores)")
+      ->capture_default_str();
+  cmd->add_flag("--resume", args->resume,
+                "continue an existing results file, skipping finished candidates");
+  cmd->add_flag("--allow-changed-inputs", args->allow_changed_inputs,
+                "resume even though the inputs' hash changed");
+  cmd->add_option("--shard", args->shard,
+                  "run shard i of n (i/n); default: SLURM_ARRAY_TASK_ID/COUNT when set");
+  cmd->add_option("--timeout", args->timeout_s,
+                  "seconds per rollout before it is stopped (0: none)")
+      ->capture_default_str();
+  cmd->add_option("--log-interval", args->log_interval_s,
+                  "seconds between progress lines when not on a terminal")
+      ->capture_default_str();
+  cmd->add_flag("--quiet", args->quiet, "no progress display");
+  cmd->callback([args] { Run(*args); });
+
+  auto merge = std::make_shared<MergeArgs>();
+  CLI::App* m =
+      app->add_subcommand("merge", "Join the results of a batch's shards into one sorted file");
+  m->add_option("inputs", merge->inputs, "shard results files")
+      ->required()
+      ->check(CLI::ExistingFile);
+  m->add_option("--out", merge->out, "merged results file")->required();
+  m->callback([merge] { RunMerge(*merge); });
+}
+
+}  // namespace sagat::tools
