@@ -198,9 +198,12 @@ void FitAxis(const PlotAxis& axis, Range data, double margin, bool from_zero, in
   // the margin never crosses zero (non-negative data keep a zero baseline)
   if (data.min >= 0) lo = std::max(0.0, lo);
   if (data.max <= 0) hi = std::min(0.0, hi);
+  // widened to whole tick steps unless that adds more than 12 % of the range
   const double step = NiceStep(hi - lo, wanted);
-  *min = std::floor(lo / step + 1e-9) * step;
-  *max = std::ceil(hi / step - 1e-9) * step;
+  const double lo_tick = std::floor(lo / step + 1e-9) * step;
+  const double hi_tick = std::ceil(hi / step - 1e-9) * step;
+  *min = lo - lo_tick <= 0.12 * (hi - lo) ? lo_tick : lo;
+  *max = hi_tick - hi <= 0.12 * (hi - lo) ? hi_tick : hi;
 }
 
 // dash pattern along a polyline in pixels (on, off)
@@ -533,7 +536,11 @@ RgbImage DrawPlot(const Plot& plot, int width, int height, PlotLayout* layout_ou
           (show_legend && plot.legend == LegendPosition::kOutsideRight ? legend_width + pad : 0)));
   const int wanted_x = std::max(
       3, std::min(10, (layout.right - layout.left) / static_cast<int>(std::max(1.0, 90 * s))));
-  if (!bar_x) FitAxis(plot.x_axis, xr, 0.0, false, wanted_x, &x_min, &x_max);
+  // markers at the ends need a margin; lines over time fill the width
+  bool has_markers = false;
+  for (const LineSeries& l : plot.lines)
+    has_markers = has_markers || l.marker != MarkerShape::kNone;
+  if (!bar_x) FitAxis(plot.x_axis, xr, has_markers ? 0.03 : 0.0, false, wanted_x, &x_min, &x_max);
   // with equal aspect, widen the range that is short in pixels per unit
   if (plot.equal_aspect) {
     const double pw = layout.right - layout.left, ph = layout.bottom - layout.top;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -859,8 +860,16 @@ rendering::Plot MakeSpillBarPlot(const std::vector<SpillReport>& reports,
 rendering::Plot MakeSweepPlot(const std::vector<SpillReport>& reports, const SpillSweep& sweep) {
   rendering::Plot plot;
   plot.title = "Spill against " + sweep.parameter;
-  plot.x_axis.label = sweep.parameter;
-  plot.y_axis = {"share of the liquid (%)", 0, 100};
+  const std::map<std::string, std::string> axis_names = {
+      {"fill", "fill (share of the particles the cavity holds as spawned)"},
+      {"speed", "speed (times the demonstrated motion)"},
+      {"target_dx", "target moved along x (m), the pour's aim kept"},
+      {"target_dy", "target moved along y (m), the pour's aim kept"},
+      {"grip_force", "grip force (N)"},
+      {"friction", "pad friction coefficient"}};
+  const auto name = axis_names.find(sweep.parameter);
+  plot.x_axis.label = name != axis_names.end() ? name->second : sweep.parameter;
+  plot.y_axis = {"share of the liquid (%)", -2, 102};  // room for the 0 and 100 % lines
   rendering::LineSeries spilled, poured, left;
   spilled.label = "spilled (table + floor)";
   spilled.color = FateColor(ParticleFate::kSpilledFloor);
