@@ -88,8 +88,15 @@ std::string HeaderJson(const assessment::BatchPlan& plan) {
   return header.dump();
 }
 
-// Counts of each status among the results, and how many are failures.
+// Per job: candidates, accepted, successes and the most confident; then counts per status.
 void PrintSummary(const batch::ResultsContent& content, const std::string& path, size_t expected) {
+  struct JobSummary {
+    size_t candidates = 0, accepted = 0, succeeded = 0;
+    std::string best;
+    double best_confidence = -1;
+    bool best_succeeded = false;
+  };
+  std::map<std::string, JobSummary> jobs;
   std::map<std::string, size_t> by_status;
   size_t failed = 0, succeeded = 0;
   for (const auto& [id, line] : content.by_id) {
@@ -97,7 +104,23 @@ void PrintSummary(const batch::ResultsContent& content, const std::string& path,
     const std::string status = j.value("status", "?");
     ++by_status[status];
     failed += assessment::IsFailureStatus(status);
-    if (j.contains("success") && j["success"].value("ok", false)) ++succeeded;
+    const bool ok = j.contains("success") && j["success"].value("ok", false);
+    succeeded += ok;
+    JobSummary& job = jobs[j.value("job", "?")];
+    ++job.candidates;
+    job.accepted += j.value("accepted", false);
+    job.succeeded += ok;
+    const double confidence = j.value("confidence", 0.0);
+    if (confidence > job.best_confidence) {
+      job.best_confidence = confidence;
+      job.best = j.value("candidate", "?");
+      job.best_succeeded = ok;
+    }
+  }
+  std::printf("  %-22s %10s %9s %8s  %s\n", "job", "candidates", "accepted", "success", "most confident");
+  for (const auto& [name, job] : jobs) {
+    std::printf("  %-22s %10zu %9zu %8zu  %s (C = %.4g, %s)\n", name.c_str(), job.candidates, job.accepted,
+                job.succeeded, job.best.c_str(), job.best_confidence, job.best_succeeded ? "success" : "failure");
   }
   std::printf("  %zu of %zu results in %s; %zu succeed by the ground truth, %zu failed rollouts\n",
               content.by_id.size(), expected, path.c_str(), succeeded, failed);
