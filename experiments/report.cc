@@ -486,6 +486,10 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
      << Format("%+.1f points", 100 * (MeanOverTasks(r, 1) - MeanOverTasks(r, 0))) << " | |\n";
   md << "| all trials | " << FormatRate(AllRate(r, 0)) << " | " << FormatRate(AllRate(r, 1))
      << " | | |\n\n";
+  for (const SkippedCell& skip : r.skipped) {
+    md << "Not evaluated: " << skip.task << " on " << skip.object << " (" << skip.reason
+       << ").\n\n";
+  }
   md << "The paper (real and simulated PR2, three detectors) reports 79.2 % → 85.4 % mean success "
         "and +11.7 points on "
         "pour. The numbers above are this simulation's, measured as described; they are not tuned "

@@ -241,8 +241,11 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions&
 
   // 1. candidates per cell
   for (size_t o = 0; o < objects.size(); ++o) {
-    for (const scenarios::TaskSpec& task : tasks) {
+    for (size_t t = 0; t < tasks.size(); ++t) {
+      const scenarios::TaskSpec& task = tasks[t];
       CellResult cell;
+      cell.object_index = o;
+      cell.task_index = t;
       cell.object = objects[o]->spec.name;
       cell.object_file = config.object_files[o];
       cell.task = task.name;
@@ -270,9 +273,11 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions&
           break;
         }
       }
-      if (in_region.empty()) {
-        ThrowInputError(cell.object_file, "grasp_region." + task.name,
-                        "no candidate of " + std::to_string(cell.sampled) + " sampled lies in G*");
+      if (in_region.empty()) {  // nothing to choose from: not evaluated, and said so
+        result.skipped.push_back({cell.object, cell.task,
+                                  "no candidate in G* among the " + std::to_string(cell.sampled) +
+                                      " the sampler found"});
+        continue;
       }
       if (static_cast<int>(in_region.size()) > config.candidates_in_region)
         in_region.resize(config.candidates_in_region);
@@ -298,8 +303,8 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions&
   const auto selection_start = Clock::now();
   for (size_t c = 0; c < result.cells.size(); ++c) {
     CellResult& cell = result.cells[c];
-    const size_t o = c / tasks.size();
-    const scenarios::TaskSpec task = CellTask(tasks[c % tasks.size()], cell.particles);
+    const size_t o = cell.object_index;
+    const scenarios::TaskSpec task = CellTask(tasks[cell.task_index], cell.particles);
     const assessment::TaskAffordance& entry = library.task(task.name);
     cell.delta = entry.threshold.delta;
     std::vector<scenarios::GraspCandidate> grasps;
@@ -404,8 +409,8 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions&
     batch::ItemResult Evaluate(const batch::WorkItem& w) override {
       const TrialItem& item = items[w.index];
       CellResult& cell = (*cells)[item.cell];
-      const scenarios::ObjectModel& object = *objects[item.cell / tasks.size()];
-      const scenarios::TaskSpec task = CellTask(tasks[item.cell % tasks.size()], cell.particles);
+      const scenarios::ObjectModel& object = *objects[cell.object_index];
+      const scenarios::TaskSpec task = CellTask(tasks[cell.task_index], cell.particles);
       ArmResult& arm = item.arm == 0 ? cell.stand_alone : cell.sagat;
       TrialParams params = DrawTrialParams(config, cell.object, cell.task, item.k, cell.particles,
                                            cell.capacity, task.has_target);
@@ -458,11 +463,10 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions&
         CellResult& cell = (*cells)[w.index / 2];
         ArmResult& arm = w.index % 2 == 0 ? cell.stand_alone : cell.sagat;
         arm.contact_sheet = cell.object + "_" + cell.task + "_" + arm.arm + ".png";
-        const scenarios::TaskSpec task =
-            CellTask(tasks[(w.index / 2) % tasks.size()], cell.particles);
+        const scenarios::TaskSpec task = CellTask(tasks[cell.task_index], cell.particles);
         const assessment::TaskAffordance& entry = library.task(task.name);
-        const assessment::CandidateScorer scorer(*objects[(w.index / 2) / tasks.size()], task,
-                                                 *entry.policy, &entry, &view);
+        const assessment::CandidateScorer scorer(*objects[cell.object_index], task, *entry.policy,
+                                                 &entry, &view);
         scenarios::CameraOutputs outputs;
         outputs.contact_sheet_path = dir + "/" + arm.contact_sheet;
         const auto& pick = cell.candidates[static_cast<size_t>(arm.candidate)];

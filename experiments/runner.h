@@ -89,6 +89,7 @@ struct ArmResult {
 /// One object and task. Value type.
 struct CellResult {
   std::string object, object_file, task;
+  size_t object_index = 0, task_index = 0;  ///< in the configuration's lists
   int capacity = 0;         ///< particles the object's cavity holds on the spawn lattice
   int particles = 0;        ///< nominal particles of its rollouts
   int sampled = 0;          ///< candidates drawn by the sampler
@@ -115,6 +116,11 @@ struct DemoSpatial {
   double mean = 0;
 };
 
+/// An object and task that could not be evaluated. Value type.
+struct SkippedCell {
+  std::string object, task, reason;
+};
+
 /// What RunExperiment did, besides the results. Not reproducible (wall-clock).
 struct ExperimentTiming {
   double sampling = 0, selection = 0, trials = 0, pictures = 0, total = 0;  ///< s
@@ -126,6 +132,7 @@ struct ExperimentTiming {
 struct ExperimentResult {
   ExperimentConfig config;
   std::vector<CellResult> cells;  ///< objects × tasks, in the config's order
+  std::vector<SkippedCell> skipped;  ///< cells without a candidate in G* (not in `cells`)
   std::vector<DemoSpatial> demo_spatial;
   ExperimentTiming timing;
 };
@@ -138,8 +145,9 @@ struct RunOptions {
 };
 
 /// Runs the experiment (see the file comment).
+/// An object and task without any sampled candidate in G* is skipped (listed in `skipped`).
 /// @throws InputError for inputs that cannot be used (an object without a cavity, a task
-///   missing from the library, no candidate in G*).
+///   missing from the library).
 ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions& options);
 
 /// The particles the spawn lattice fits in the object's cavity below its rim for `task`'s

@@ -43,6 +43,10 @@ void Run(const ExperimentArgs& a) {
   const auto files = experiments::WriteExperimentReport(result, a.out);
   std::printf("Table I: success over perturbed trials (Wilson 95 %%)\n%s",
               experiments::FormatTableOne(result).c_str());
+  for (const auto& skip : result.skipped) {
+    std::printf("  not evaluated: %s on %s (%s)\n", skip.task.c_str(), skip.object.c_str(),
+                skip.reason.c_str());
+  }
   int fallbacks = 0;
   for (const auto& cell : result.cells) fallbacks += cell.sagat.fallback;
   std::printf(

@@ -7,9 +7,9 @@ objects: novel                        # every catalogue object but the library's
 tasks: [pour, shake, handover]
 seed: 1
 candidates:
-  in_region: 12      # G* candidates per object and task: the set both arms choose from
+  in_region: 16      # G* candidates per object and task: the set both arms choose from
   max_sample: 600    # the most candidates the sampler draws to find them
-trials: 12           # perturbed trials per pick (both arms; a shared pick runs once)
+trials: 16           # perturbed trials per pick (both arms; a shared pick runs once)
 random_orders: 200   # seeded permutations for the random-order cost
 particle_scale: 1.0  # × the nominal particles (the training fill carried over by cavity capacity)
 pictures: true       # a contact sheet of each pick's selection rollout
