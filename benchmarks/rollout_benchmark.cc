@@ -2,13 +2,22 @@
 // particles (r = 4 mm), the friction-limited handle grasp, the synthetic pour demonstration
 // (4 s at 240 Hz = 960 task steps), table and target. Reports the physics time of one rollout,
 // ms per task step and rollouts per second (physics only; rendering and scoring are measured by
-// their own benchmarks).
+// their own benchmarks), in wall-clock time and in the thread's CPU time (*_cpu_s: what to quote
+// when the machine is shared, since a loaded machine stretches wall time but hardly CPU time).
+#include <time.h>
+
 #include <benchmark/benchmark.h>
 
 #include "common/trajectory.h"
 #include "scenarios/rollout.h"
 
 namespace {
+
+double ThreadCpuSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
 
 const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios/";
 
@@ -19,10 +28,22 @@ void BM_StandardPourPhysics(benchmark::State& state) {
   task.particles = static_cast<int>(state.range(0));
   const GraspCandidate grasp = LoadGraspFile(kScenarios + "grasps/blue_mug_handle.yaml");
   const sagat::PoseTrajectory pour = sagat::ReadTrajectoryCsv(kScenarios + "demos/pour.csv");
-  double task_seconds = 0, total_seconds = 0;
+  double task_seconds = 0, total_seconds = 0, task_cpu = 0, total_cpu = 0;
   int task_steps = 0, rollouts = 0;
+  // the observer only reads the clock: the task phase runs from the last frame of the close
+  // (the phases are whole numbers of frames) to the last frame of the task
+  double task_start_cpu = 0, task_end_cpu = 0;
+  RolloutOptions options;
+  options.observer = [&](const SceneState& s) {
+    if (s.frame->phase == Phase::kClose) task_start_cpu = ThreadCpuSeconds();
+    if (s.frame->phase == Phase::kTask) task_end_cpu = ThreadCpuSeconds();
+  };
   for (auto _ : state) {
-    const RolloutRecord r = RunRollout(*mug, task, grasp, pour, TrajectoryFrame::kWorld, 1);
+    const double start_cpu = ThreadCpuSeconds();
+    const RolloutRecord r =
+        RunRollout(*mug, task, grasp, pour, TrajectoryFrame::kWorld, 1, options);
+    total_cpu += ThreadCpuSeconds() - start_cpu;
+    task_cpu += task_end_cpu - task_start_cpu;
     benchmark::DoNotOptimize(r.frames.data());
     task_seconds += r.timing.task;
     total_seconds += r.timing.total;
@@ -33,6 +54,8 @@ void BM_StandardPourPhysics(benchmark::State& state) {
   state.counters["task_physics_s"] = task_seconds / rollouts;
   state.counters["rollout_physics_s"] = total_seconds / rollouts;
   state.counters["rollouts_per_s"] = rollouts / total_seconds;
+  state.counters["task_cpu_s"] = task_cpu / rollouts;
+  state.counters["rollout_cpu_s"] = total_cpu / rollouts;
 }
 BENCHMARK(BM_StandardPourPhysics)->Arg(300)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -30,6 +30,9 @@ bool PhysicsSettings::IsValid(std::string* error) const {
     s << "max_speed must be positive, got " << max_speed;
   else if (!(world_half_extent > 1))
     s << "world_half_extent must exceed 1 m, got " << world_half_extent;
+  else if (!(freeze_speed >= 0 && freeze_speed < 1) || !(freeze_time >= 0))
+    s << "freeze_speed must be in [0, 1) m/s and freeze_time ≥ 0, got " << freeze_speed << ", "
+      << freeze_time;
   if (error) *error = s.str();
   return s.str().empty();
 }

@@ -21,6 +21,11 @@ struct PhysicsSettings {
   /// a drop from the table to the floor (≈ 4.5 m/s) or the hand (≈ 2 m/s).
   double max_speed = 10.0;
   double world_half_extent = 3.0;  ///< broadphase bounds, ±(m) around the origin
+  /// Liquid that has come to rest in the static target (slower than freeze_speed at every
+  /// recorded frame for freeze_time) is made static where it lies: it still carries the liquid
+  /// that lands on it, but stops costing solver time. Its fate stays "in target". 0 disables.
+  double freeze_speed = 0.02;  ///< m/s
+  double freeze_time = 0.1;    ///< s
 
   /// @return false and an explanation if a value is out of range.
   bool IsValid(std::string* error) const;

@@ -117,6 +117,8 @@ struct World::Impl {
   btRigidBody* object = nullptr;
   btTransform X_OB;  // object body (centre of mass, principal axes) in the object frame
   std::vector<btRigidBody*> particles;
+  std::vector<bool> frozen;  // per particle
+  int num_frozen = 0;
 
   // gripper
   GripperParams gripper;
@@ -220,6 +222,9 @@ World::World(const PhysicsSettings& settings, uint64_t seed) : impl_(std::make_u
   m.world->getDispatchInfo().m_deterministicOverlappingPairs = true;
   btContactSolverInfo& info = m.world->getSolverInfo();
   info.m_numIterations = settings.solver_iterations;
+  // Split impulses act only on penetrations deeper than 4 cm, which never occur here; the
+  // extra pass over every contact cost ~2 % of a step and changed nothing (bit-identical pour)
+  info.m_splitImpulse = false;
 
   // one friction direction is enough: the pads are frictionless and the grasp's friction
   // lives in its own joint; a second direction would cost a row per particle contact
@@ -311,6 +316,7 @@ void World::AddParticles(const std::vector<Eigen::Vector3d>& p_W, const LiquidPa
     }
     m.world->addRigidBody(body.get(), kParticleGroup, btBroadphaseProxy::AllFilter);
     m.particles.push_back(body.get());
+    m.frozen.push_back(false);
     m.bodies.push_back(std::move(body));
   }
 }
@@ -500,10 +506,38 @@ void World::GetParticlePositions(std::vector<Eigen::Vector3d>* p_W) const {
   }
 }
 
+void World::GetParticleVelocities(std::vector<Eigen::Vector3d>* v_W) const {
+  const auto& particles = impl_->particles;
+  v_W->resize(particles.size());
+  for (size_t i = 0; i < particles.size(); ++i) {
+    (*v_W)[i] = FromBt(particles[i]->getLinearVelocity());
+  }
+}
+
+void World::FreezeParticle(int i) {
+  Impl& m = *impl_;
+  SAGAT_DEMAND(i >= 0 && i < static_cast<int>(m.particles.size()));
+  btRigidBody* particle = m.particles[i];
+  if (m.frozen[i] || particle->getActivationState() == DISABLE_SIMULATION) return;
+  // re-added as a static body: static bodies neither pair with each other nor enter islands
+  m.world->removeRigidBody(particle);
+  particle->setLinearVelocity(btVector3(0, 0, 0));
+  particle->setAngularVelocity(btVector3(0, 0, 0));
+  particle->setMassProps(0, btVector3(0, 0, 0));
+  particle->updateInertiaTensor();
+  m.world->addRigidBody(particle, btBroadphaseProxy::StaticFilter,
+                        btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+  m.frozen[i] = true;
+  ++m.num_frozen;
+}
+
+int World::num_frozen_particles() const { return impl_->num_frozen; }
+
 int World::RetireParticlesBelow(double z) {
   int count = 0;
-  for (btRigidBody* particle : impl_->particles) {
-    if (particle->getActivationState() == DISABLE_SIMULATION) continue;
+  for (size_t i = 0; i < impl_->particles.size(); ++i) {
+    btRigidBody* particle = impl_->particles[i];
+    if (impl_->frozen[i] || particle->getActivationState() == DISABLE_SIMULATION) continue;
     if (particle->getCenterOfMassPosition().z() >= z) continue;
     particle->setLinearVelocity(btVector3(0, 0, 0));
     particle->setAngularVelocity(btVector3(0, 0, 0));

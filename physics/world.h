@@ -141,6 +141,16 @@ class World {
   /// floor has left the task and would otherwise roll on for metres. Returns how many.
   int RetireParticlesBelow(double z);
 
+  /// World linear velocities of every particle, in insertion order. @param[out] v_W resized.
+  void GetParticleVelocities(std::vector<Eigen::Vector3d>* v_W) const;
+
+  /// Makes particle i static where it is (at rest, infinite mass): it still supports the
+  /// particles that touch it but leaves the solver. For liquid at rest in a static receptacle.
+  /// Irreversible; a no-op for a particle already frozen or retired.
+  void FreezeParticle(int i);
+  /// Number of frozen particles.
+  int num_frozen_particles() const;
+
   /// False with a reason if any body is non-finite or faster than settings.max_speed.
   bool CheckStable(std::string* reason) const;
 

@@ -166,6 +166,12 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
   regions.table_xy = Eigen::AlignedBox2d(task.table.center - task.table.half_size,
                                          task.table.center + task.table.half_size);
   std::vector<physics::ParticleFate> fates;
+  // liquid at rest in the target is frozen after this many consecutive resting frames
+  const bool freeze = task.has_target && task.physics.freeze_speed > 0;
+  const int freeze_frames =
+      std::max(1, static_cast<int>(std::lround(task.physics.freeze_time * task.frame_rate)));
+  std::vector<int> resting_frames(particles.size(), 0);
+  std::vector<Eigen::Vector3d> velocities;
   std::unique_ptr<RolloutCamera> camera;
   if (options.camera_view) {
     camera = std::make_unique<RolloutCamera>(options.camera_view, options.camera, object, task,
@@ -211,6 +217,16 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
     world.GetParticlePositions(&particles);
     regions.X_WSource = f.X_WO;
     f.fates = physics::ClassifyParticles(particles, regions, &fates);
+    if (freeze) {
+      world.GetParticleVelocities(&velocities);
+      const double limit2 = task.physics.freeze_speed * task.physics.freeze_speed;
+      for (size_t i = 0; i < particles.size(); ++i) {
+        const bool resting =
+            fates[i] == physics::ParticleFate::kInTarget && velocities[i].squaredNorm() < limit2;
+        resting_frames[i] = resting ? resting_frames[i] + 1 : 0;
+        if (resting_frames[i] == freeze_frames) world.FreezeParticle(static_cast<int>(i));
+      }
+    }
     record.frames.push_back(f);
     if (options.record_particles) {
       std::vector<Eigen::Vector3f> positions(particles.size());
@@ -368,6 +384,8 @@ std::string RecordToJson(const RolloutRecord& r, bool include_timing) {
         {"contact_breaking_threshold", t.physics.contact_breaking_threshold},
         {"broadphase", "btAxisSweep3"},
         {"particle_ccd", t.physics.particle_ccd},
+        {"freeze_speed", t.physics.freeze_speed},
+        {"freeze_time", t.physics.freeze_time},
         {"precision", physics::BulletPrecision()}}},
       {"gripper",
        {{"grip_force", t.gripper.grip_force},

@@ -245,13 +245,16 @@ TaskSpec LoadTaskSpec(const std::string& path) {
   }
   if (f.Has("physics")) {
     const internal::Fields p = f.Child("physics");
-    p.RejectUnknown({"time_step", "solver_iterations", "particle_ccd", "contact_breaking_threshold"});
+    p.RejectUnknown({"time_step", "solver_iterations", "particle_ccd", "contact_breaking_threshold",
+                     "freeze_speed", "freeze_time"});
     task.physics.time_step = p.Positive("time_step", task.physics.time_step);
     task.physics.solver_iterations = p.Int("solver_iterations", task.physics.solver_iterations);
     task.physics.particle_ccd = p.Bool("particle_ccd", task.physics.particle_ccd);
     task.physics.contact_breaking_threshold =
         p.Positive("contact_breaking_threshold", task.physics.contact_breaking_threshold);
     task.physics.broadphase_margin = task.physics.contact_breaking_threshold;
+    task.physics.freeze_speed = p.Double("freeze_speed", task.physics.freeze_speed);
+    task.physics.freeze_time = p.Double("freeze_time", task.physics.freeze_time);
     std::string error;
     if (!task.physics.IsValid(&error)) p.Fail("", error);
   }

@@ -30,6 +30,8 @@ physics:
   solver_iterations: 10
   particle_ccd: true
   contact_breaking_threshold: 0.001 # m, process-wide
+  freeze_speed: 0.02         # m/s: liquid resting in the target this slow for
+  freeze_time: 0.1           # s is made static (0 disables)
 timing:
   settle: 0.5                # s of liquid settling before the gripper arrives
   close: 0.3                 # s for the fingers to close

@@ -139,6 +139,37 @@ TEST(Grasp, LowFrictionTurnsTheMugInTheFingers) {
   EXPECT_GT(r.rotation, 30 * M_PI / 180);
 }
 
+// A frozen particle keeps its place, leaves the solver and still carries the liquid that
+// lands on it; the others are simulated as before.
+TEST(World, FrozenParticleStaysAndCarriesAParticleDroppedOnIt) {
+  World world(PhysicsSettings{}, 13);
+  world.AddStaticBox(Table(), 0.8);
+  const double r = LiquidParams{}.radius;
+  world.AddParticles({Eigen::Vector3d(0, 0, r), Eigen::Vector3d(0.05, 0, r)}, LiquidParams{});
+  for (int i = 0; i < 60; ++i) world.Step();
+  std::vector<Eigen::Vector3d> p;
+  world.GetParticlePositions(&p);
+  const Eigen::Vector3d resting = p[0];
+  world.FreezeParticle(0);
+  world.FreezeParticle(0);  // a no-op
+  EXPECT_EQ(world.num_frozen_particles(), 1);
+  EXPECT_EQ(world.num_active_particles(), 1);
+  // a third particle dropped 5 cm onto the frozen one, slightly off its top
+  world.AddParticles({resting + Eigen::Vector3d(0.5 * r, 0, 0.05)}, LiquidParams{});
+  for (int i = 0; i < 240; ++i) world.Step();
+  world.GetParticlePositions(&p);
+  std::vector<Eigen::Vector3d> v;
+  world.GetParticleVelocities(&v);
+  EXPECT_EQ(p[0], resting);
+  EXPECT_EQ(v[0], Eigen::Vector3d::Zero());
+  // the dropped particle hit the frozen one (it did not pass through) and rolled off onto
+  // the table beside it, pushing nothing
+  EXPECT_GT((p[2] - p[0]).norm(), 2 * r - 1e-4);
+  EXPECT_NEAR(p[2].z(), r, 1e-3);
+  EXPECT_GT(p[2].x(), p[0].x() + r);
+  EXPECT_TRUE(world.CheckStable(nullptr));
+}
+
 TEST(World, SameSeedGivesBitIdenticalStates) {
   auto run = [] {
     ObjectGeometry mug;

@@ -131,6 +131,46 @@ TEST(Rollout, StandardPourLeavesNoParticleBelowTheTableOrInAWall) {
   }
 }
 
+// Liquid at rest in the target is frozen where it lies (PhysicsSettings::freeze_speed); the pour
+// ends the same as with every particle simulated to the end.
+TEST(Rollout, FreezingTheTargetPileKeepsThePourOutcome) {
+  const Fixture& s = Shared();
+  struct Pile {
+    int frozen = 0;
+    double mean_z = 0;
+  };
+  auto pour = [&](double freeze_speed, Pile* pile) {
+    TaskSpec task = s.task;
+    task.physics.freeze_speed = freeze_speed;
+    RolloutOptions options;
+    options.observer = [pile](const SceneState& state) {
+      pile->frozen = state.world->num_frozen_particles();
+      double sum = 0;
+      int count = 0;
+      for (size_t i = 0; i < state.particles->size(); ++i) {
+        if ((*state.fates)[i] != physics::ParticleFate::kInTarget) continue;
+        sum += (*state.particles)[i].z();
+        ++count;
+      }
+      pile->mean_z = count ? sum / count : 0;
+    };
+    return RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 1, options);
+  };
+  Pile frozen, live;
+  const RolloutRecord a = pour(s.task.physics.freeze_speed, &frozen);
+  const RolloutRecord b = pour(0, &live);
+  ASSERT_EQ(a.status, RolloutStatus::kOk) << a.message;
+  ASSERT_EQ(b.status, RolloutStatus::kOk) << b.message;
+  EXPECT_GE(frozen.frozen, 0.8 * a.num_particles);
+  EXPECT_EQ(live.frozen, 0);
+  const int in_target_a = Count(a.final_frame(), physics::ParticleFate::kInTarget);
+  const int in_target_b = Count(b.final_frame(), physics::ParticleFate::kInTarget);
+  EXPECT_GE(in_target_a, frozen.frozen);
+  EXPECT_NEAR(in_target_a, in_target_b, 0.02 * a.num_particles);
+  // the frozen pile packs a little looser (≈ 0.5 mm higher on average)
+  EXPECT_NEAR(frozen.mean_z, live.mean_z, 1.5e-3);
+}
+
 TEST(Rollout, TooWideAGraspIsBadInput) {
   const Fixture& s = Shared();
   GraspCandidate wide = s.handle;

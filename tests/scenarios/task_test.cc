@@ -100,6 +100,19 @@ TEST(Task, BadThresholdNamesTheFileFieldAndValue) {
   EXPECT_NE(e.find("1.5"), std::string::npos) << e;
 }
 
+TEST(Task, LiquidFreezingIsReadAndCheckedFromThePhysicsSection) {
+  EXPECT_DOUBLE_EQ(LoadTaskSpec(kTasks + "pour.yaml").physics.freeze_speed, 0.02);
+  const TaskSpec off = LoadTaskSpec(
+      Write("pour_live.yaml", "task: pour\nphysics: {freeze_speed: 0, freeze_time: 0.3}\n"));
+  EXPECT_EQ(off.physics.freeze_speed, 0.0);
+  EXPECT_DOUBLE_EQ(off.physics.freeze_time, 0.3);
+  const std::string path = Write("pour_freeze.yaml", "task: pour\nphysics: {freeze_speed: -1}\n");
+  const std::string e = ErrorOf([&] { LoadTaskSpec(path); });
+  EXPECT_NE(e.find("pour_freeze.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("freeze_speed"), std::string::npos) << e;
+  EXPECT_NE(e.find("-1"), std::string::npos) << e;
+}
+
 TEST(Task, ThresholdOfAnotherTaskIsAnUnknownField) {
   const std::string path = Write("pour_shake.yaml", "task: pour\nsuccess: {demo_amplitude: 0.05}\n");
   const std::string e = ErrorOf([&] { LoadTaskSpec(path); });
