@@ -107,13 +107,24 @@ TEST(ResultsFile, ReadOnlyFolderIsAClearErrorAndKeepsEarlierResults) {
 
 TEST(ResultsFile, FullDiskIsAClearError) {
   if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
-  ResultsAppender out("/dev/full", kHeader);
   try {
+    ResultsAppender out("/dev/full", kHeader);  // its header already cannot be written
     out.Append(R"({"id":"a","x":1})");
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos);
   }
+}
+
+TEST(ResultsFile, AnEmptyFileFromAKillBeforeTheHeaderIsStartedAfresh) {
+  const std::string path = Fresh("empty.jsonl");
+  std::ofstream(path).close();
+  EXPECT_FALSE(ReadResults(path).exists);
+  ResultsAppender(path, kHeader).Append(R"({"id":"a","x":1})");
+  const ResultsContent content = ReadResults(path);
+  EXPECT_EQ(content.header, kHeader);
+  EXPECT_EQ(content.by_id.size(), 1u);
 }
 
 TEST(ResultsFile, MergeJoinsShardsAndRefusesAnotherBatch) {
