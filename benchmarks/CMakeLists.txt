@@ -9,7 +9,7 @@ target_link_libraries(render_benchmark PRIVATE sagat::rendering benchmark::bench
 sagat_set_warnings(render_benchmark)
 # rollout: the physics of the standard pour (300 particles, handle grasp, 4 s at 240 Hz)
 add_executable(rollout_benchmark rollout_benchmark.cc)
-target_link_libraries(rollout_benchmark PRIVATE sagat::scenarios benchmark::benchmark)
+target_link_libraries(rollout_benchmark PRIVATE sagat::scenarios sagat::dmp benchmark::benchmark)
 target_compile_definitions(rollout_benchmark PRIVATE SAGAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sagat_set_warnings(rollout_benchmark)
 # assessment: scoring one outcome against a library of 9 (and making an outcome from 160 frames)

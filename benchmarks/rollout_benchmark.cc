@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include "common/trajectory.h"
+#include "scenarios/policy_rollout.h"
 #include "scenarios/rollout.h"
 
 namespace {
@@ -58,6 +59,44 @@ void BM_StandardPourPhysics(benchmark::State& state) {
   state.counters["rollout_cpu_s"] = total_cpu / rollouts;
 }
 BENCHMARK(BM_StandardPourPhysics)->Arg(300)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same pour as PERFORMANCE.md defines it and as `sagat score` runs it: the hand driven by
+// the 7-D DMP fitted to the demonstration (the library's policy), from the handle grasp.
+void BM_StandardPourPolicyPhysics(benchmark::State& state) {
+  using namespace sagat::scenarios;
+  const auto mug = LoadObject(kScenarios + "objects/blue_mug.yaml");
+  TaskSpec task = LoadTaskSpec(kScenarios + "tasks/pour.yaml");
+  task.particles = static_cast<int>(state.range(0));
+  const sagat::dmp::DmpPolicy policy = FitTaskPolicy(task);
+  const GraspCandidate grasp = LoadGraspFile(kScenarios + "grasps/blue_mug_handle.yaml");
+  double task_seconds = 0, total_seconds = 0, task_cpu = 0, total_cpu = 0;
+  int task_steps = 0, rollouts = 0;
+  double task_start_cpu = 0, task_end_cpu = 0;
+  RolloutOptions options;
+  options.observer = [&](const SceneState& s) {
+    if (s.frame->phase == Phase::kClose) task_start_cpu = ThreadCpuSeconds();
+    if (s.frame->phase == Phase::kTask) task_end_cpu = ThreadCpuSeconds();
+  };
+  for (auto _ : state) {
+    const double start_cpu = ThreadCpuSeconds();
+    const TaskRun run = RunTask(*mug, task, policy, grasp, 1, options);
+    total_cpu += ThreadCpuSeconds() - start_cpu;
+    task_cpu += task_end_cpu - task_start_cpu;
+    benchmark::DoNotOptimize(run.record.frames.data());
+    if (!run.success.success) state.SkipWithError("the standard pour did not succeed");
+    task_seconds += run.record.timing.task;
+    total_seconds += run.record.timing.total;
+    task_steps += run.record.timing.task_steps;
+    ++rollouts;
+  }
+  state.counters["task_steps"] = static_cast<double>(task_steps) / rollouts;
+  state.counters["task_ms_per_step"] = 1e3 * task_seconds / task_steps;
+  state.counters["task_physics_s"] = task_seconds / rollouts;
+  state.counters["rollout_physics_s"] = total_seconds / rollouts;
+  state.counters["task_cpu_s"] = task_cpu / rollouts;
+  state.counters["rollout_cpu_s"] = total_cpu / rollouts;
+}
+BENCHMARK(BM_StandardPourPolicyPhysics)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
