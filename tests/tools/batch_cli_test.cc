@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -182,35 +183,54 @@ TEST(BatchCli, ShardsMergeIntoTheSameFile) {
   EXPECT_FALSE(fs::exists(Dir() + "bad.jsonl"));
 }
 
-// Starts a batch, kills it with SIGKILL after `delay`, and waits for it.
-void RunAndKill(const std::string& args, std::chrono::milliseconds delay) {
+size_t CountLines(const std::string& path) {
+  const std::string text = Read(path);
+  return static_cast<size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// Starts a batch and kills it with SIGKILL once `new_lines` more lines have reached `out` and
+// `extra` has passed (a moment during the work, whatever the machine's speed). Returns false
+// if the batch finished first.
+bool RunAndKill(const std::string& args, const std::string& out, size_t new_lines,
+                std::chrono::milliseconds extra) {
+  const size_t before = fs::exists(out) ? CountLines(out) : 0;
   const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
+  if (pid < 0) return false;
   if (pid == 0) {
     const std::string command = std::string("exec ") + SAGAT_BINARY + " " + args + " > /dev/null 2>&1";
     execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  std::this_thread::sleep_for(delay);
-  kill(pid, SIGKILL);
   int status = 0;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while ((fs::exists(out) ? CountLines(out) : 0) < before + new_lines &&
+         std::chrono::steady_clock::now() < give_up) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::this_thread::sleep_for(extra);
+  if (waitpid(pid, &status, WNOHANG) == pid) return false;
+  kill(pid, SIGKILL);
   waitpid(pid, &status, 0);
+  return true;
 }
 
 TEST(BatchCli, KillNineAtRandomMomentsThenResumeEqualsAnUninterruptedRun) {
   const std::string out = Dir() + "killed.jsonl";
   fs::remove(out);
-  const std::string args = "batch --quiet --resume --threads 2 --jobs " + JobsFile() + " --out " + out;
+  // one thread, so that each kill lands within a rollout or two of the previous one
+  const std::string args = "batch --quiet --resume --threads 1 --jobs " + JobsFile() + " --out " + out;
+  // seeded moments: after 0 or 1 new lines (0: during the start-up, or after the header), plus
+  // up to 0.4 s
   std::mt19937 random(20261213);
-  std::uniform_int_distribution<int> delay_ms(200, 2500);
+  std::uniform_int_distribution<int> lines(0, 1), extra_ms(0, 400);
   int interrupted = 0;
   std::string progress;
   for (int kill = 0; kill < 6; ++kill) {
-    RunAndKill(args, std::chrono::milliseconds(delay_ms(random)));
-    const size_t lines = fs::exists(out) ? ResultLines(out).size() : 0;
-    progress += std::to_string(lines) + " ";
-    interrupted += lines < 7;
+    interrupted += RunAndKill(args, out, lines(random), std::chrono::milliseconds(extra_ms(random)));
+    progress += std::to_string(fs::exists(out) ? ResultLines(out).size() : 0) + " ";
   }
+  std::printf("result lines after each kill: %s\n", progress.c_str());
   EXPECT_GE(interrupted, 5) << "result lines after each kill: " << progress;
   const Result r = Sagat(args);
   ASSERT_EQ(r.code, kRanWithFailures) << r.output;
