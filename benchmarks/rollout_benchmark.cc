@@ -22,17 +22,14 @@ double ThreadCpuSeconds() {
 
 const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios/";
 
-void BM_StandardPourPhysics(benchmark::State& state) {
+// Times `run` (one rollout, returning its record) in wall-clock and thread CPU time. The
+// observer only reads the clock: the task phase runs from the last frame of the close (the
+// phases are whole numbers of frames) to the last frame of the task.
+template <typename RunFn>
+void TimeRollouts(benchmark::State& state, RunFn&& run) {
   using namespace sagat::scenarios;
-  const auto mug = LoadObject(kScenarios + "objects/blue_mug.yaml");
-  TaskSpec task = DefaultPourTask();
-  task.particles = static_cast<int>(state.range(0));
-  const GraspCandidate grasp = LoadGraspFile(kScenarios + "grasps/blue_mug_handle.yaml");
-  const sagat::PoseTrajectory pour = sagat::ReadTrajectoryCsv(kScenarios + "demos/pour.csv");
   double task_seconds = 0, total_seconds = 0, task_cpu = 0, total_cpu = 0;
   int task_steps = 0, rollouts = 0;
-  // the observer only reads the clock: the task phase runs from the last frame of the close
-  // (the phases are whole numbers of frames) to the last frame of the task
   double task_start_cpu = 0, task_end_cpu = 0;
   RolloutOptions options;
   options.observer = [&](const SceneState& s) {
@@ -41,8 +38,7 @@ void BM_StandardPourPhysics(benchmark::State& state) {
   };
   for (auto _ : state) {
     const double start_cpu = ThreadCpuSeconds();
-    const RolloutRecord r =
-        RunRollout(*mug, task, grasp, pour, TrajectoryFrame::kWorld, 1, options);
+    const RolloutRecord r = run(options);
     total_cpu += ThreadCpuSeconds() - start_cpu;
     task_cpu += task_end_cpu - task_start_cpu;
     benchmark::DoNotOptimize(r.frames.data());
@@ -51,12 +47,25 @@ void BM_StandardPourPhysics(benchmark::State& state) {
     task_steps += r.timing.task_steps;
     ++rollouts;
   }
+  state.counters["task_steps"] = static_cast<double>(task_steps) / rollouts;
   state.counters["task_ms_per_step"] = 1e3 * task_seconds / task_steps;
   state.counters["task_physics_s"] = task_seconds / rollouts;
   state.counters["rollout_physics_s"] = total_seconds / rollouts;
   state.counters["rollouts_per_s"] = rollouts / total_seconds;
   state.counters["task_cpu_s"] = task_cpu / rollouts;
   state.counters["rollout_cpu_s"] = total_cpu / rollouts;
+}
+
+void BM_StandardPourPhysics(benchmark::State& state) {
+  using namespace sagat::scenarios;
+  const auto mug = LoadObject(kScenarios + "objects/blue_mug.yaml");
+  TaskSpec task = DefaultPourTask();
+  task.particles = static_cast<int>(state.range(0));
+  const GraspCandidate grasp = LoadGraspFile(kScenarios + "grasps/blue_mug_handle.yaml");
+  const sagat::PoseTrajectory pour = sagat::ReadTrajectoryCsv(kScenarios + "demos/pour.csv");
+  TimeRollouts(state, [&](const RolloutOptions& options) {
+    return RunRollout(*mug, task, grasp, pour, TrajectoryFrame::kWorld, 1, options);
+  });
 }
 BENCHMARK(BM_StandardPourPhysics)->Arg(300)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -69,32 +78,11 @@ void BM_StandardPourPolicyPhysics(benchmark::State& state) {
   task.particles = static_cast<int>(state.range(0));
   const sagat::dmp::DmpPolicy policy = FitTaskPolicy(task);
   const GraspCandidate grasp = LoadGraspFile(kScenarios + "grasps/blue_mug_handle.yaml");
-  double task_seconds = 0, total_seconds = 0, task_cpu = 0, total_cpu = 0;
-  int task_steps = 0, rollouts = 0;
-  double task_start_cpu = 0, task_end_cpu = 0;
-  RolloutOptions options;
-  options.observer = [&](const SceneState& s) {
-    if (s.frame->phase == Phase::kClose) task_start_cpu = ThreadCpuSeconds();
-    if (s.frame->phase == Phase::kTask) task_end_cpu = ThreadCpuSeconds();
-  };
-  for (auto _ : state) {
-    const double start_cpu = ThreadCpuSeconds();
-    const TaskRun run = RunTask(*mug, task, policy, grasp, 1, options);
-    total_cpu += ThreadCpuSeconds() - start_cpu;
-    task_cpu += task_end_cpu - task_start_cpu;
-    benchmark::DoNotOptimize(run.record.frames.data());
+  TimeRollouts(state, [&](const RolloutOptions& options) {
+    TaskRun run = RunTask(*mug, task, policy, grasp, 1, options);
     if (!run.success.success) state.SkipWithError("the standard pour did not succeed");
-    task_seconds += run.record.timing.task;
-    total_seconds += run.record.timing.total;
-    task_steps += run.record.timing.task_steps;
-    ++rollouts;
-  }
-  state.counters["task_steps"] = static_cast<double>(task_steps) / rollouts;
-  state.counters["task_ms_per_step"] = 1e3 * task_seconds / task_steps;
-  state.counters["task_physics_s"] = task_seconds / rollouts;
-  state.counters["rollout_physics_s"] = total_seconds / rollouts;
-  state.counters["task_cpu_s"] = task_cpu / rollouts;
-  state.counters["rollout_cpu_s"] = total_cpu / rollouts;
+    return std::move(run.record);
+  });
 }
 BENCHMARK(BM_StandardPourPolicyPhysics)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
 

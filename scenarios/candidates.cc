@@ -702,6 +702,22 @@ std::vector<NumberLine> ReadNumberLines(const std::string& path, size_t count) {
   return rows;
 }
 
+// Calls read(line, values, field) for each line of a detector file with `count` numbers; a
+// bad line (or read's InputError) rejects that candidate when collecting, else throws.
+template <typename ReadFn>
+void ForEachDetectorLine(const std::string& path, size_t count, const DetectorImport& import,
+                         std::vector<RejectedCandidate>* rejected, ReadFn&& read) {
+  const std::vector<NumberLine> rows = ReadNumberLines(path, count);
+  for (size_t position = 0; position < rows.size(); ++position) {
+    const NumberLine& row = rows[position];
+    const std::string field = "line " + std::to_string(row.line);
+    ReadEntry(rejected, import.id_prefix + std::to_string(row.line), position, [&] {
+      if (!row.error.empty()) ThrowInputError(path, field, row.error);
+      read(row.line, row.values, field);
+    });
+  }
+}
+
 // A rotation read from a file: orthonormal and right-handed within 1e-3.
 void CheckRotation(const Eigen::Matrix3d& R, const std::string& path, const std::string& field) {
   const double off = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
@@ -757,29 +773,24 @@ CandidateSet ReadContactGraspNet(const std::string& path, const DetectorImport& 
     R_HE.col(1) = Eigen::Vector3d::UnitY();
   }
   R_HE.col(2) = Eigen::Vector3d::UnitZ();
-  const std::vector<NumberLine> rows = ReadNumberLines(path, 18);
-  for (size_t position = 0; position < rows.size(); ++position) {
-    const int line = rows[position].line;
-    const std::vector<double>& v = rows[position].values;
-    const std::string field = "line " + std::to_string(line);
-    ReadEntry(rejected, import.id_prefix + std::to_string(line), position, [&] {
-      if (!rows[position].error.empty()) ThrowInputError(path, field, rows[position].error);
-      Eigen::Matrix4d T;
-      for (int k = 0; k < 16; ++k) T(k / 4, k % 4) = v[k];
-      if ((T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6) {
-        ThrowInputError(path, field, "the pose's last row must be 0 0 0 1");
-      }
-      const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
-      CheckRotation(R, path, field);
-      CheckWidthScore(path, line, v[17], v[16]);
-      GraspCandidate g =
-          FromDetector(R, T.topRightCorner<3, 1>(), R_HE, Eigen::Vector3d::UnitZ(), offset, import);
-      g.id = import.id_prefix + std::to_string(line);
-      g.score = v[16];
-      g.width = v[17];
-      set.candidates.push_back(g);
-    });
-  }
+  ForEachDetectorLine(
+      path, 18, import, rejected,
+      [&](int line, const std::vector<double>& v, const std::string& field) {
+        Eigen::Matrix4d T;
+        for (int k = 0; k < 16; ++k) T(k / 4, k % 4) = v[k];
+        if ((T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6) {
+          ThrowInputError(path, field, "the pose's last row must be 0 0 0 1");
+        }
+        const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+        CheckRotation(R, path, field);
+        CheckWidthScore(path, line, v[17], v[16]);
+        GraspCandidate g = FromDetector(R, T.topRightCorner<3, 1>(), R_HE, Eigen::Vector3d::UnitZ(),
+                                        offset, import);
+        g.id = import.id_prefix + std::to_string(line);
+        g.score = v[16];
+        g.width = v[17];
+        set.candidates.push_back(g);
+      });
   return set;
 }
 
@@ -793,27 +804,21 @@ CandidateSet ReadGpd(const std::string& path, const DetectorImport& import,
   R_HE.col(0) = -Eigen::Vector3d::UnitZ();
   R_HE.col(1) = Eigen::Vector3d::UnitY();
   R_HE.col(2) = Eigen::Vector3d::UnitX();
-  const std::vector<NumberLine> rows = ReadNumberLines(path, 14);
-  for (size_t position = 0; position < rows.size(); ++position) {
-    const int line = rows[position].line;
-    const std::vector<double>& v = rows[position].values;
-    const std::string field = "line " + std::to_string(line);
-    ReadEntry(rejected, import.id_prefix + std::to_string(line), position, [&] {
-      if (!rows[position].error.empty()) ThrowInputError(path, field, rows[position].error);
-      Eigen::Matrix3d R;
-      R.col(0) = Eigen::Vector3d(v[3], v[4], v[5]);
-      R.col(1) = Eigen::Vector3d(v[6], v[7], v[8]);
-      R.col(2) = Eigen::Vector3d(v[9], v[10], v[11]);
-      CheckRotation(R, path, field + " (approach, binormal, axis)");
-      CheckWidthScore(path, line, v[12], v[13]);
-      GraspCandidate g = FromDetector(R, Eigen::Vector3d(v[0], v[1], v[2]), R_HE,
-                                      Eigen::Vector3d::UnitX(), offset, import);
-      g.id = import.id_prefix + std::to_string(line);
-      g.width = v[12];
-      g.score = v[13];
-      set.candidates.push_back(g);
-    });
-  }
+  ForEachDetectorLine(path, 14, import, rejected,
+                      [&](int line, const std::vector<double>& v, const std::string& field) {
+                        Eigen::Matrix3d R;
+                        R.col(0) = Eigen::Vector3d(v[3], v[4], v[5]);
+                        R.col(1) = Eigen::Vector3d(v[6], v[7], v[8]);
+                        R.col(2) = Eigen::Vector3d(v[9], v[10], v[11]);
+                        CheckRotation(R, path, field + " (approach, binormal, axis)");
+                        CheckWidthScore(path, line, v[12], v[13]);
+                        GraspCandidate g = FromDetector(R, Eigen::Vector3d(v[0], v[1], v[2]), R_HE,
+                                                        Eigen::Vector3d::UnitX(), offset, import);
+                        g.id = import.id_prefix + std::to_string(line);
+                        g.width = v[12];
+                        g.score = v[13];
+                        set.candidates.push_back(g);
+                      });
   return set;
 }
 
