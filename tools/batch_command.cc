@@ -191,6 +191,9 @@ void RunBatch(const BatchArgs& a, const batch::MpiSession* mpi) {
   std::printf("\n");
   std::fflush(stdout);
 
+  if (todo.empty() && mpi != nullptr) {
+    batch::RunMpiPool(*mpi, {}, make_worker, nullptr);  // nothing to do: release the workers
+  }
   if (!todo.empty()) {
     batch::ResultsAppender appender(out, HeaderJson(plan));
     batch::Progress progress(work.size(), already, a.quiet ? nullptr : stderr, a.log_interval_s);

@@ -156,6 +156,11 @@ TEST(BatchCli, ThreadCountsAndMpiRanksGiveIdenticalFiles) {
     EXPECT_NE(r.output.find(std::to_string(ranks) + " MPI ranks"), std::string::npos) << r.output;
     EXPECT_EQ(Read(out), reference) << ranks << " ranks";
   }
+  // resuming a finished batch under mpirun runs nothing and releases every rank
+  const Result again = Sagat("batch --quiet --resume --jobs " + JobsFile() + " --out " + Dir() + "ranks3.jsonl",
+                             "timeout 120 mpirun --allow-run-as-root --oversubscribe -np 3");
+  EXPECT_EQ(again.code, kRanWithFailures) << again.output;
+  EXPECT_NE(again.output.find("7 done before, 0 to run"), std::string::npos) << again.output;
 }
 
 TEST(BatchCli, ShardsMergeIntoTheSameFile) {
