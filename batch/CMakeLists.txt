@@ -1,5 +1,5 @@
 # Parallel and distributed execution of independent work items, with checkpointed results.
-set(batch_sources pool.cc progress.cc results_file.cc)
+set(batch_sources pool.cc progress.cc results_file.cc mpi_launch.cc)
 set(batch_deps)
 if(MPI_CXX_FOUND)
   list(APPEND batch_sources mpi_pool.cc)

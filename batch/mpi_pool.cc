@@ -45,14 +45,6 @@ bool Unpack(const std::string& bytes, ItemResult* result) {
 
 bool HaveMpi() { return true; }
 
-bool LaunchedUnderMpi() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}) {
-    const char* value = std::getenv(name);
-    if (value && std::atoi(value) > 1) return true;
-  }
-  return false;
-}
-
 MpiSession::MpiSession(int* argc, char*** argv) {
   if (!LaunchedUnderMpi()) return;
   MPI_Init(argc, argv);

@@ -9,14 +9,6 @@ namespace sagat::batch {
 
 bool HaveMpi() { return false; }
 
-bool LaunchedUnderMpi() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}) {
-    const char* value = std::getenv(name);
-    if (value && std::atoi(value) > 1) return true;
-  }
-  return false;
-}
-
 MpiSession::MpiSession(int*, char***) {
   if (LaunchedUnderMpi()) {
     throw InputError(

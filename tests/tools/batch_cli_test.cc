@@ -19,15 +19,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/test_util.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios/";
 
-struct Result {
-  int code;
-  std::string output;
-};
+using Result = sagat::test::CommandResult;
+using sagat::test::RunCommand;
 
 std::string Read(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -38,15 +38,9 @@ std::string Read(const std::string& path) {
 
 void WriteText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
-// Runs a shell command line (output captured); `prefix` goes before the binary (env, mpirun).
-Result Shell(const std::string& command) {
-  const std::string log = ::testing::TempDir() + "batch_cli_output.txt";
-  const int status = std::system((command + " > " + log + " 2>&1").c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Read(log)};
-}
-
+// `prefix` goes before the binary (environment variables, mpirun).
 Result Sagat(const std::string& args, const std::string& prefix = "") {
-  return Shell(prefix + " " + SAGAT_BINARY + " " + args);
+  return RunCommand(prefix + " " + SAGAT_BINARY + " " + args);
 }
 
 // The result lines of a results file (the header dropped).
@@ -340,7 +334,7 @@ TEST(BatchCli, BadJobsNameTheFileLineFieldAndValue) {
 
 // A read-only folder and a full disk, on a small tmpfs in a private mount namespace.
 TEST(BatchCli, ReadOnlyFolderAndFullDiskGiveClearErrorsAndKeepEarlierResults) {
-  if (Shell("unshare -rm true").code != 0) GTEST_SKIP() << "no user namespaces for a private tmpfs";
+  if (RunCommand("unshare -rm true").code != 0) GTEST_SKIP() << "no user namespaces for a private tmpfs";
   // earlier results: the reference's header and first two results
   const auto lines = ResultLines(Reference());
   const std::string header = Read(Reference()).substr(0, Read(Reference()).find('\n') + 1);
@@ -352,14 +346,14 @@ TEST(BatchCli, ReadOnlyFolderAndFullDiskGiveClearErrorsAndKeepEarlierResults) {
                             " --out " + mnt + "/results.jsonl";
   const std::string keep = " ; code=$? ; cp " + mnt + "/results.jsonl " + Dir() + "after.jsonl ; exit $code";
   // read-only
-  Result r = Shell("unshare -rm sh -c 'mount -t tmpfs -o size=1m tmpfs " + mnt + " && cp " + partial + " " + mnt +
+  Result r = RunCommand("unshare -rm sh -c 'mount -t tmpfs -o size=1m tmpfs " + mnt + " && cp " + partial + " " + mnt +
                    "/results.jsonl && mount -o remount,ro " + mnt + " && " + batch + keep + "'");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("results.jsonl"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("Read-only file system"), std::string::npos) << r.output;
   EXPECT_EQ(Read(Dir() + "after.jsonl"), Read(partial));
   // full: the filler takes every byte left
-  r = Shell("unshare -rm sh -c 'mount -t tmpfs -o size=64k tmpfs " + mnt + " && cp " + partial + " " + mnt +
+  r = RunCommand("unshare -rm sh -c 'mount -t tmpfs -o size=64k tmpfs " + mnt + " && cp " + partial + " " + mnt +
             "/results.jsonl && (dd if=/dev/zero of=" + mnt + "/filler bs=1k 2>/dev/null; true) && " + batch + keep + "'");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("No space left on device"), std::string::npos) << r.output;
