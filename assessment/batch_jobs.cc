@@ -268,8 +268,9 @@ namespace {
 
 class BatchWorker : public batch::Worker {
  public:
-  BatchWorker(const BatchPlan& plan, const BatchOptions& options)
-      : plan_(plan), options_(options) {}
+  BatchWorker(const BatchPlan& plan, const BatchOptions& options,
+              std::shared_ptr<scenarios::SceneCache> scenes)
+      : plan_(plan), options_(options), scenes_(std::move(scenes)) {}
 
   batch::ItemResult Evaluate(const batch::WorkItem& work) override {
     const BatchPlan::Item& item = plan_.items.at(work.index);
@@ -287,7 +288,7 @@ class BatchWorker : public batch::Worker {
       const auto fault = job.spec.faults.find(grasp.id);
       const BatchFault injected =
           fault == job.spec.faults.end() ? BatchFault::kNone : fault->second;
-      const uint64_t seed = CandidateSeed(job.spec.seed, grasp.id);
+      const uint64_t seed = job.spec.seed;  // the job's scene
       try {
         if (injected == BatchFault::kException) throw std::runtime_error("injected exception");
         EvaluationLimits limits;
@@ -314,13 +315,14 @@ class BatchWorker : public batch::Worker {
     if (!scorer) {
       const BatchPlan::Job& job = plan_.jobs[job_index];
       scorer = std::make_unique<CandidateScorer>(*job.object, job.task, *job.entry->policy,
-                                                 job.entry, &view_);
+                                                 job.entry, &view_, scenes_.get(), job_index);
     }
     return *scorer;
   }
 
   const BatchPlan& plan_;
   BatchOptions options_;
+  std::shared_ptr<scenarios::SceneCache> scenes_;  // shared by the threads, one scene per job
   rendering::CameraView view_;  // this thread's OSMesa context
   std::map<size_t, std::unique_ptr<CandidateScorer>> scorers_;
 };
@@ -328,7 +330,9 @@ class BatchWorker : public batch::Worker {
 }  // namespace
 
 batch::WorkerFactory MakeBatchWorkerFactory(const BatchPlan& plan, const BatchOptions& options) {
-  return [&plan, options] { return std::make_unique<BatchWorker>(plan, options); };
+  // the work goes job by job (items are sorted by id), so a few scenes suffice
+  auto scenes = std::make_shared<scenarios::SceneCache>(8);
+  return [&plan, options, scenes] { return std::make_unique<BatchWorker>(plan, options, scenes); };
 }
 
 std::vector<batch::WorkItem> SelectWork(const BatchPlan& plan, int shard, int num_shards,

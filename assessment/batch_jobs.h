@@ -12,7 +12,8 @@
 ///      "seed": 1, "particles": 300, "faults": {"s0003-0-0": "unstable"}}
 ///
 /// Relative paths are relative to the jobs file's folder; "object" and "task" may also be names
-/// from the catalogue. "seed" seeds the rollouts (CandidateSeed(seed, candidate id)),
+/// from the catalogue. "seed" names the job's scene (the liquid settled once, shared by
+/// every candidate of the job),
 /// "particles" overrides the task's liquid count, "faults" injects failures by candidate id
 /// ("unstable", "integrator", "timeout", "exception"; for testing fault isolation).
 ///

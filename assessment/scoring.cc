@@ -12,14 +12,17 @@
 
 namespace sagat::assessment {
 
-uint64_t CandidateSeed(uint64_t seed, const std::string& candidate_id) {
-  return DeriveSeed(seed, Fnv1a64(candidate_id));
-}
-
 CandidateScorer::CandidateScorer(const scenarios::ObjectModel& object,
                                  const scenarios::TaskSpec& task, const dmp::DmpPolicy& policy,
-                                 const TaskAffordance* entry, rendering::CameraView* view)
-    : object_(object), task_(task), policy_(policy), entry_(entry), view_(view) {
+                                 const TaskAffordance* entry, rendering::CameraView* view,
+                                 scenarios::SceneCache* scenes, uint64_t scene_key)
+    : object_(object),
+      task_(task),
+      policy_(policy),
+      entry_(entry),
+      view_(view),
+      scenes_(scenes),
+      scene_key_(scene_key) {
   SAGAT_DEMAND(view != nullptr);
   if (entry_) params_ = entry_->outcome_params;
 }
@@ -45,6 +48,11 @@ CandidateEvaluation CandidateScorer::Evaluate(const scenarios::GraspCandidate& g
                            std::chrono::duration<double>(limits.timeout_s));
   }
   try {
+    std::shared_ptr<const scenarios::SettledScene> scene;
+    if (scenes_) {
+      scene = scenes_->Get(scene_key_, object_, task_, seed);
+      options.scene = scene.get();
+    }
     e.run = scenarios::RunTask(object_, task_, policy_, grasp, seed, options);
   } catch (const InputError& error) {
     e.error = error.what();
@@ -72,13 +80,13 @@ std::vector<CandidateEvaluation> ScoreCandidates(
   struct ScoreWorker : batch::Worker {
     ScoreWorker(const scenarios::ObjectModel& o, const scenarios::TaskSpec& t, const dmp::DmpPolicy& p,
                 const TaskAffordance* e, const std::vector<scenarios::GraspCandidate>& c, uint64_t s,
-                std::vector<CandidateEvaluation>* out)
-        : scorer(o, t, p, e, &view), candidates(c), seed(s), evaluations(out) {}
+                scenarios::SceneCache* scenes, std::vector<CandidateEvaluation>* out)
+        : scorer(o, t, p, e, &view, scenes), candidates(c), seed(s), evaluations(out) {}
     batch::ItemResult Evaluate(const batch::WorkItem& item) override {
       const scenarios::GraspCandidate& grasp = candidates[item.index];
       CandidateEvaluation& evaluation = (*evaluations)[item.index];
       try {
-        evaluation = scorer.Evaluate(grasp, CandidateSeed(seed, grasp.id));
+        evaluation = scorer.Evaluate(grasp, seed);
       } catch (const std::exception& e) {
         evaluation.grasp = grasp;
         evaluation.error = e.what();  // recorded; the others go on
@@ -92,9 +100,13 @@ std::vector<CandidateEvaluation> ScoreCandidates(
     std::vector<CandidateEvaluation>* evaluations;
   };
   size_t done = 0;
+  scenarios::SceneCache scenes(1);
   batch::RunThreadPool(
       items,
-      [&] { return std::make_unique<ScoreWorker>(object, task, policy, entry, candidates, seed, &evaluations); },
+      [&] {
+        return std::make_unique<ScoreWorker>(object, task, policy, entry, candidates, seed,
+                                             &scenes, &evaluations);
+      },
       num_threads, [&](batch::ItemResult) {
         ++done;
         if (on_done) on_done(done);

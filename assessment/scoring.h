@@ -18,6 +18,7 @@
 #include "scenarios/object.h"
 #include "scenarios/policy_rollout.h"
 #include "scenarios/rollout_camera.h"
+#include "scenarios/scene_cache.h"
 #include "scenarios/task.h"
 
 namespace sagat::assessment {
@@ -34,10 +35,6 @@ struct CandidateEvaluation {
   std::string error;             ///< why it could not be simulated at all ("" if it was)
 };
 
-/// The seed of a candidate's rollout: derived from the batch seed and the candidate's id, so
-/// it does not depend on the order candidates are run in.
-uint64_t CandidateSeed(uint64_t seed, const std::string& candidate_id);
-
 /// Limits on one candidate's rollout.
 struct EvaluationLimits {
   double timeout_s = 0;  ///< wall-clock seconds before the rollout stops as timed_out; 0: none
@@ -47,16 +44,24 @@ struct EvaluationLimits {
 /// Scores candidates of one object and task against one library entry. Holds immutable
 /// references only; one per thread, each with its own CameraView (OSMesa contexts never change
 /// threads). The entry may be null when learning (no A yet: confidence 0).
+///
+/// The seed names the scene: the liquid's initial state, spawned from it and settled in the
+/// object at rest. Candidates evaluated with one seed start from the same settled liquid, so
+/// they are compared under the same conditions, and with a SceneCache the settle is computed
+/// once for all of them.
 class CandidateScorer {
  public:
   /// @param[in] view the calling thread's camera view; outlives the scorer.
+  /// @param[in] scenes settled scenes shared with other scorers of the same object and task
+  ///   under `scene_key` (Nullable: every Evaluate() settles its own, identical scene).
   CandidateScorer(const scenarios::ObjectModel& object, const scenarios::TaskSpec& task,
                   const dmp::DmpPolicy& policy, const TaskAffordance* entry,
-                  rendering::CameraView* view);
+                  rendering::CameraView* view, scenarios::SceneCache* scenes = nullptr,
+                  uint64_t scene_key = 0);
 
-  /// Runs and judges one candidate. Expected failures (a drop, a failed integration) are in
-  /// the result, and so is a candidate that cannot be simulated at all (too wide: `error`);
-  /// pictures and video on request.
+  /// Runs and judges one candidate in the scene of `seed`. Expected failures (a drop, a failed
+  /// integration) are in the result, and so is a candidate that cannot be simulated at all
+  /// (too wide: `error`); pictures and video on request.
   CandidateEvaluation Evaluate(const scenarios::GraspCandidate& grasp, uint64_t seed,
                                const scenarios::CameraOutputs& outputs = {},
                                const EvaluationLimits& limits = {}) const;
@@ -70,12 +75,14 @@ class CandidateScorer {
   const dmp::DmpPolicy& policy_;
   const TaskAffordance* entry_;
   rendering::CameraView* view_;
+  scenarios::SceneCache* scenes_;
+  uint64_t scene_key_;
   OutcomeParams params_;
 };
 
 /// Scores candidates on `num_threads` threads (0: all cores), each thread with its own
-/// CameraView and scorer; the results come back in the candidates' order whatever the
-/// schedule, bit-identical for any thread count. `on_done` (Nullable) is called after each
+/// CameraView and scorer, all in the scene of `seed` (settled once); the results come back in
+/// the candidates' order whatever the schedule, bit-identical for any thread count. `on_done` (Nullable) is called after each
 /// candidate, from one thread at a time, with the number done so far.
 std::vector<CandidateEvaluation> ScoreCandidates(
     const scenarios::ObjectModel& object, const scenarios::TaskSpec& task,

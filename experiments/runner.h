@@ -8,7 +8,7 @@
 ///     lie in G* (or `max_sample` were drawn); the first ones in G*, in sampler order, are the
 ///     candidate set.
 ///  2. Selection: every candidate is forward simulated once with the camera and scored
-///     against the library (assessment::ScoreCandidates, seed CandidateSeed(seed, id)). This
+///     against the library (assessment::ScoreCandidates: one scene, settled from the seed, for the cell). This
 ///     one pass gives the rejection rate (C ≤ δ), the ROC data (C against the ground truth of
 ///     that rollout), the one-shot cost (Algorithm 1, assessment::RunOneShotTransfer, replayed
 ///     on these rollouts: its callback returns the stored outcome, which is what simulating

@@ -533,6 +533,75 @@ void World::FreezeParticle(int i) {
 
 int World::num_frozen_particles() const { return impl_->num_frozen; }
 
+namespace {
+
+BodyState CaptureBody(const btRigidBody& body) {
+  BodyState s;
+  const btTransform& X = body.getWorldTransform();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) s.R_WB(r, c) = X.getBasis()[r][c];
+  }
+  s.p_WB = FromBt(X.getOrigin());
+  s.v_W = FromBt(body.getLinearVelocity());
+  s.w_W = FromBt(body.getAngularVelocity());
+  s.activation_state = body.getActivationState();
+  s.deactivation_time = body.getDeactivationTime();
+  return s;
+}
+
+void RestoreBody(const BodyState& s, btRigidBody* body) {
+  btMatrix3x3 R;
+  for (int r = 0; r < 3; ++r) {
+    R[r].setValue(btScalar(s.R_WB(r, 0)), btScalar(s.R_WB(r, 1)), btScalar(s.R_WB(r, 2)));
+  }
+  const btTransform X(R, ToBt(s.p_WB));
+  body->setWorldTransform(X);
+  body->setInterpolationWorldTransform(X);
+  body->setLinearVelocity(ToBt(s.v_W));
+  body->setAngularVelocity(ToBt(s.w_W));
+  body->setInterpolationLinearVelocity(ToBt(s.v_W));
+  body->setInterpolationAngularVelocity(ToBt(s.w_W));
+  body->forceActivationState(s.activation_state);
+  body->setDeactivationTime(btScalar(s.deactivation_time));
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> WorldState::particle_positions() const {
+  std::vector<Eigen::Vector3d> p(particles.size());
+  for (size_t i = 0; i < particles.size(); ++i) p[i] = particles[i].p_WB;
+  return p;
+}
+
+WorldState World::CaptureState() const {
+  const Impl& m = *impl_;
+  SAGAT_DEMAND(m.palm == nullptr);
+  WorldState s;
+  s.steps = m.steps;
+  s.has_object = m.object != nullptr;
+  if (m.object) s.object = CaptureBody(*m.object);
+  s.particles.reserve(m.particles.size());
+  for (const btRigidBody* particle : m.particles) s.particles.push_back(CaptureBody(*particle));
+  s.frozen = m.frozen;
+  return s;
+}
+
+void World::RestoreState(const WorldState& state) {
+  Impl& m = *impl_;
+  SAGAT_DEMAND(m.palm == nullptr && m.steps == 0);
+  SAGAT_DEMAND(state.has_object == (m.object != nullptr));
+  SAGAT_DEMAND(state.particles.size() == m.particles.size() &&
+               state.frozen.size() == m.particles.size());
+  m.steps = state.steps;
+  if (m.object) RestoreBody(state.object, m.object);
+  for (size_t i = 0; i < m.particles.size(); ++i) {
+    RestoreBody(state.particles[i], m.particles[i]);
+    if (state.frozen[i]) FreezeParticle(static_cast<int>(i));
+  }
+  // the broadphase follows the restored poses before the first step
+  m.world->updateAabbs();
+}
+
 int World::RetireParticlesBelow(double z) {
   int count = 0;
   for (size_t i = 0; i < impl_->particles.size(); ++i) {

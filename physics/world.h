@@ -78,6 +78,31 @@ struct GraspState {
   bool in_contact = false;   ///< a pad touches the object
 };
 
+/// The dynamic state of one body as the engine holds it: the body frame (centre of mass,
+/// principal axes) in the world, its velocities and its sleeping state. The values are the
+/// engine's own numbers widened to double, so a restore is exact.
+struct BodyState {
+  Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  ///< m/s
+  Eigen::Vector3d w_W = Eigen::Vector3d::Zero();  ///< rad/s
+  int activation_state = 1;                       ///< Bullet's ACTIVE_TAG, ISLAND_SLEEPING, ...
+  double deactivation_time = 0;                   ///< s spent below the sleeping thresholds
+};
+
+/// The state of a world without a gripper (the object and the liquid), to start other worlds
+/// from: see World::CaptureState() and World::RestoreState().
+struct WorldState {
+  int steps = 0;
+  bool has_object = false;
+  BodyState object;
+  std::vector<BodyState> particles;
+  std::vector<bool> frozen;  ///< per particle (retired ones carry their activation state)
+
+  /// Particle positions (the centres), in insertion order.
+  std::vector<Eigen::Vector3d> particle_positions() const;
+};
+
 /// Poses and sizes of the gripper's boxes, for pictures.
 struct GripperGeometry {
   Pose X_W_palm;
@@ -115,6 +140,16 @@ class World {
   /// The gripper at X_WE with the pads `initial_opening` apart (m), closing from then on.
   /// @throws InputError on invalid parameters.
   void AddGripper(const GripperParams& gripper, const Pose& X_WE, double initial_opening);
+
+  /// The object's and the particles' state and the step count. Needs a world without a gripper
+  /// (a gripper's joints hold state that is not captured).
+  WorldState CaptureState() const;
+  /// Continues from a captured state: call on a world built like the captured one (the same
+  /// static bodies, the object and as many particles, in the same order; add them where the
+  /// state has them so that the broadphase starts from the right pairs) before adding the
+  /// gripper. Contact caches start empty, so a restored world is not the captured one
+  /// continued; every world restored from one state runs bit-identically.
+  void RestoreState(const WorldState& state);
 
   /// Sets where the palm will be at the end of the next step (kinematic target).
   void SetGripperTarget(const Pose& X_WE);

@@ -9,6 +9,7 @@ set(SAGAT_SCENARIOS_SOURCES
   internal/yaml_fields.cc
   object.cc
   rollout.cc
+  scene_cache.cc
   record_file.cc
   rollout_camera.cc
   task.cc

@@ -1,7 +1,9 @@
 #include "scenarios/rollout.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
@@ -111,6 +113,149 @@ const char* PhaseName(Phase phase) {
   return "unknown";
 }
 
+namespace {
+
+// The scene without its liquid and gripper, in canonical order: floor, table, target, object.
+// Returns the target's geometry (empty without a target).
+physics::ObjectGeometry AddStaticScene(const TaskSpec& task, physics::World* world) {
+  physics::BoxPiece floor;
+  floor.X_OB.translation() = Eigen::Vector3d(0, 0, -task.table.height - 0.05);
+  floor.half_extents = Eigen::Vector3d(2.5, 2.5, 0.05);
+  world->AddStaticBox(floor, 0.8);
+  physics::BoxPiece table;
+  table.X_OB.translation() << task.table.center, -0.5 * task.table.thickness;
+  table.half_extents << task.table.half_size, 0.5 * task.table.thickness;
+  world->AddStaticBox(table, task.table.friction);
+  physics::ObjectGeometry target;
+  if (task.has_target) {
+    target = physics::BuildCup(task.target_shape, task.file.empty() ? "target" : task.file);
+    world->AddStaticBody(target.collision, task.X_WT, 0.5);
+  }
+  return target;
+}
+
+// The per-frame bookkeeping of the liquid shared by the settle and the rollout: particles on the
+// floor are retired, every particle's fate is classified, and liquid resting in the target is
+// frozen after freeze_time.
+class LiquidTracker {
+ public:
+  LiquidTracker(const ObjectModel& object, const TaskSpec& task,
+                const physics::ObjectGeometry& target, std::vector<int> resting_frames)
+      : task_(task), resting_frames_(std::move(resting_frames)) {
+    regions_.source = &object.geometry.cavity;
+    regions_.target = task.has_target ? &target.cavity : nullptr;
+    regions_.X_WTarget = task.X_WT;
+    regions_.table_top_z = 0;
+    regions_.table_xy = Eigen::AlignedBox2d(task.table.center - task.table.half_size,
+                                            task.table.center + task.table.half_size);
+    freeze_ = task.has_target && task.physics.freeze_speed > 0;
+    freeze_frames_ =
+        std::max(1, static_cast<int>(std::lround(task.physics.freeze_time * task.frame_rate)));
+  }
+
+  // Updates the world and fills positions and fates for a frame with the object at X_WO.
+  physics::FateCounts Update(const Pose& X_WO, physics::World* world) {
+    world->RetireParticlesBelow(-task_.table.height + 2 * task_.liquid.radius);
+    world->GetParticlePositions(&positions_);
+    if (resting_frames_.size() != positions_.size()) resting_frames_.assign(positions_.size(), 0);
+    const physics::FateCounts counts = Classify(X_WO);
+    if (freeze_) {
+      world->GetParticleVelocities(&velocities_);
+      const double limit2 = task_.physics.freeze_speed * task_.physics.freeze_speed;
+      for (size_t i = 0; i < positions_.size(); ++i) {
+        const bool resting = fates_[i] == physics::ParticleFate::kInTarget &&
+                             velocities_[i].squaredNorm() < limit2;
+        resting_frames_[i] = resting ? resting_frames_[i] + 1 : 0;
+        if (resting_frames_[i] == freeze_frames_) world->FreezeParticle(static_cast<int>(i));
+      }
+    }
+    return counts;
+  }
+
+  // Positions and fates of a recorded frame, without a world.
+  void Replay(const std::vector<Eigen::Vector3d>& positions,
+              const std::vector<physics::ParticleFate>& fates) {
+    positions_ = positions;
+    fates_ = fates;
+  }
+
+  std::vector<Eigen::Vector3d>& positions() { return positions_; }
+  const std::vector<physics::ParticleFate>& fates() const { return fates_; }
+  const std::vector<int>& resting_frames() const { return resting_frames_; }
+
+ private:
+  physics::FateCounts Classify(const Pose& X_WO) {
+    regions_.X_WSource = X_WO;
+    return physics::ClassifyParticles(positions_, regions_, &fates_);
+  }
+
+  const TaskSpec& task_;
+  physics::FateRegions regions_;
+  bool freeze_ = false;
+  int freeze_frames_ = 1;
+  std::vector<int> resting_frames_;
+  std::vector<Eigen::Vector3d> positions_, velocities_;
+  std::vector<physics::ParticleFate> fates_;
+};
+
+int StepsPerFrame(const TaskSpec& task) {
+  return std::max(1, static_cast<int>(std::lround(1.0 / (task.frame_rate * task.physics.time_step))));
+}
+
+}  // namespace
+
+std::shared_ptr<const SettledScene> SettleScene(const ObjectModel& object, const TaskSpec& task,
+                                                uint64_t seed) {
+  const auto start = Clock::now();
+  auto scene = std::make_shared<SettledScene>();
+  scene->seed = seed;
+  scene->object_name = object.spec.name;
+  scene->task_name = task.name;
+  physics::World world(task.physics, seed);
+  const physics::ObjectGeometry target = AddStaticScene(task, &world);
+  Pose X_WO = task.X_WO;
+  X_WO.translation().z() += 0.5e-3;  // start just above the table
+  world.AddObject(object.BodyDesc(), X_WO);
+  std::mt19937_64 rng = MakeGenerator(seed, 1);
+  std::vector<Eigen::Vector3d> particles = physics::SpawnInCavity(
+      object.geometry.cavity, task.particles, task.liquid.radius, 0.6e-3, 0.3e-3, &rng);
+  for (auto& p : particles) p = X_WO * p;
+  world.AddParticles(particles, task.liquid);
+  scene->num_particles = static_cast<int>(particles.size());
+  scene->build_seconds = Seconds(start);
+
+  LiquidTracker liquid(object, task, target, {});
+  auto record_frame = [&] {
+    RolloutFrame f;
+    f.t = world.time();
+    f.phase = Phase::kSettle;
+    f.X_WO = world.object_pose();
+    f.fates = liquid.Update(f.X_WO, &world);
+    scene->frames.push_back(f);
+    scene->particle_positions.push_back(liquid.positions());
+    scene->fates.push_back(liquid.fates());
+  };
+  const int steps_per_frame = StepsPerFrame(task);
+  const int settle_steps = static_cast<int>(std::lround(task.settle_time / task.physics.time_step));
+  record_frame();
+  for (int i = 0; i < settle_steps; ++i) {
+    world.Step();
+    if (world.num_steps() % steps_per_frame != 0) continue;
+    std::string reason;
+    if (!world.CheckStable(&reason)) {
+      scene->status = RolloutStatus::kSimUnstable;
+      scene->message = reason;
+      break;
+    }
+    record_frame();
+  }
+  scene->X_WO = world.object_pose();
+  scene->state = world.CaptureState();
+  scene->resting_frames = liquid.resting_frames();
+  scene->settle_seconds = Seconds(start) - scene->build_seconds;
+  return scene;
+}
+
 RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
                          const GraspCandidate& grasp, const PoseTrajectory& trajectory,
                          TrajectoryFrame frame, uint64_t seed, const RolloutOptions& options) {
@@ -131,47 +276,29 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
                         " m");
   }
 
-  // the scene, in canonical order: floor, table, target, object, particles, gripper
-  physics::World world(task.physics, seed);
-  const double h = task.physics.time_step;
-  physics::BoxPiece floor;
-  floor.X_OB.translation() = Eigen::Vector3d(0, 0, -task.table.height - 0.05);
-  floor.half_extents = Eigen::Vector3d(2.5, 2.5, 0.05);
-  world.AddStaticBox(floor, 0.8);
-  physics::BoxPiece table;
-  table.X_OB.translation() << task.table.center, -0.5 * task.table.thickness;
-  table.half_extents << task.table.half_size, 0.5 * task.table.thickness;
-  world.AddStaticBox(table, task.table.friction);
-  physics::ObjectGeometry target;
-  if (task.has_target) {
-    target = physics::BuildCup(task.target_shape, task.file.empty() ? "target" : task.file);
-    world.AddStaticBody(target.collision, task.X_WT, 0.5);
+  // the settled scene: shared, or settled here
+  std::shared_ptr<const SettledScene> own_scene;
+  if (options.scene == nullptr) {
+    own_scene = SettleScene(object, task, seed);
+    record.timing.settle = own_scene->build_seconds + own_scene->settle_seconds;
+  } else {
+    record.timing.settle_shared = true;
   }
-  Pose X_WO = task.X_WO;
-  X_WO.translation().z() += 0.5e-3;  // start just above the table
-  world.AddObject(object.BodyDesc(), X_WO);
-  std::mt19937_64 rng = MakeGenerator(seed, 1);
-  std::vector<Eigen::Vector3d> particles = physics::SpawnInCavity(
-      object.geometry.cavity, task.particles, task.liquid.radius, 0.6e-3, 0.3e-3, &rng);
-  for (auto& p : particles) p = X_WO * p;
-  world.AddParticles(particles, task.liquid);
-  record.num_particles = static_cast<int>(particles.size());
-  record.timing.build = Seconds(start);
+  const SettledScene& scene = options.scene ? *options.scene : *own_scene;
+  SAGAT_DEMAND(scene.seed == seed && scene.object_name == object.spec.name &&
+               scene.task_name == task.name);
+  const auto build_start = Clock::now();
 
-  physics::FateRegions regions;
-  regions.source = &object.geometry.cavity;
-  regions.target = task.has_target ? &target.cavity : nullptr;
-  regions.X_WTarget = task.X_WT;
-  regions.table_top_z = 0;
-  regions.table_xy = Eigen::AlignedBox2d(task.table.center - task.table.half_size,
-                                         task.table.center + task.table.half_size);
-  std::vector<physics::ParticleFate> fates;
-  // liquid at rest in the target is frozen after this many consecutive resting frames
-  const bool freeze = task.has_target && task.physics.freeze_speed > 0;
-  const int freeze_frames =
-      std::max(1, static_cast<int>(std::lround(task.physics.freeze_time * task.frame_rate)));
-  std::vector<int> resting_frames(particles.size(), 0);
-  std::vector<Eigen::Vector3d> velocities;
+  // a fresh world continues from the settled state, built in the same order
+  physics::World world(task.physics, seed);
+  const physics::ObjectGeometry target = AddStaticScene(task, &world);
+  world.AddObject(object.BodyDesc(), scene.X_WO);
+  world.AddParticles(scene.state.particle_positions(), task.liquid);
+  world.RestoreState(scene.state);
+  record.num_particles = scene.num_particles;
+  record.timing.build = Seconds(build_start);
+
+  LiquidTracker liquid(object, task, target, scene.resting_frames);
   std::unique_ptr<RolloutCamera> camera;
   if (options.camera_view) {
     camera = std::make_unique<RolloutCamera>(options.camera_view, options.camera, object, task,
@@ -180,9 +307,8 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
     record.camera = options.camera;
   }
 
-  const int steps_per_frame =
-      std::max(1, static_cast<int>(std::lround(1.0 / (task.frame_rate * h))));
-  const int settle_steps = static_cast<int>(std::lround(task.settle_time / h));
+  const double h = task.physics.time_step;
+  const int steps_per_frame = StepsPerFrame(task);
   const int close_steps = static_cast<int>(std::lround(task.close_time / h));
   const int task_steps = static_cast<int>(std::ceil(trajectory.duration() / h - 1e-9));
   const int hold_steps = static_cast<int>(std::lround(task.hold_time / h));
@@ -192,7 +318,34 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
   double no_contact_time = 0;
   double observer_seconds = 0;
 
-  // records a frame; returns false if the simulation became unstable
+  // shows the latest frame (and the liquid in `liquid`) to the observers
+  auto observe = [&](const physics::World* observed_world) {
+    if (options.record_particles) {
+      const std::vector<Eigen::Vector3d>& particles = liquid.positions();
+      std::vector<Eigen::Vector3f> positions(particles.size());
+      for (size_t i = 0; i < particles.size(); ++i) positions[i] = particles[i].cast<float>();
+      record.particle_positions.push_back(std::move(positions));
+    }
+    if (!options.observer && !camera) return;
+    const auto observer_start = Clock::now();
+    SceneState state;
+    state.frame = &record.frames.back();
+    state.has_gripper = observed_world != nullptr && observed_world->has_gripper();
+    if (state.has_gripper) state.gripper = observed_world->gripper_geometry();
+    state.particles = &liquid.positions();
+    state.fates = &liquid.fates();
+    state.world = observed_world;
+    if (camera) camera->Observe(state);
+    if (options.observer) options.observer(state);
+    observer_seconds += Seconds(observer_start);
+  };
+  // the settle's frames, as recorded
+  for (size_t k = 0; k < scene.frames.size(); ++k) {
+    record.frames.push_back(scene.frames[k]);
+    liquid.Replay(scene.particle_positions[k], scene.fates[k]);
+    observe(nullptr);
+  }
+  // records a frame of this world
   auto record_frame = [&](Phase phase) {
     RolloutFrame f;
     f.t = world.time();
@@ -212,40 +365,9 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
             Eigen::AngleAxisd(X_EO_grasped.linear().transpose() * X_EO.linear()).angle();
       }
     }
-    // liquid that reached the floor stays there
-    world.RetireParticlesBelow(-task.table.height + 2 * task.liquid.radius);
-    world.GetParticlePositions(&particles);
-    regions.X_WSource = f.X_WO;
-    f.fates = physics::ClassifyParticles(particles, regions, &fates);
-    if (freeze) {
-      world.GetParticleVelocities(&velocities);
-      const double limit2 = task.physics.freeze_speed * task.physics.freeze_speed;
-      for (size_t i = 0; i < particles.size(); ++i) {
-        const bool resting =
-            fates[i] == physics::ParticleFate::kInTarget && velocities[i].squaredNorm() < limit2;
-        resting_frames[i] = resting ? resting_frames[i] + 1 : 0;
-        if (resting_frames[i] == freeze_frames) world.FreezeParticle(static_cast<int>(i));
-      }
-    }
+    f.fates = liquid.Update(f.X_WO, &world);
     record.frames.push_back(f);
-    if (options.record_particles) {
-      std::vector<Eigen::Vector3f> positions(particles.size());
-      for (size_t i = 0; i < particles.size(); ++i) positions[i] = particles[i].cast<float>();
-      record.particle_positions.push_back(std::move(positions));
-    }
-    if (options.observer || camera) {
-      const auto observer_start = Clock::now();
-      SceneState state;
-      state.frame = &record.frames.back();
-      state.has_gripper = world.has_gripper();
-      if (state.has_gripper) state.gripper = world.gripper_geometry();
-      state.particles = &particles;
-      state.fates = &fates;
-      state.world = &world;
-      if (camera) camera->Observe(state);
-      if (options.observer) options.observer(state);
-      observer_seconds += Seconds(observer_start);
-    }
+    observe(&world);
   };
   // steps once; false if the world went unstable (the record says why)
   const auto deadline =
@@ -268,18 +390,14 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
     return true;
   };
 
-  bool stable = true;
-  // settle the liquid in the object at rest
-  auto phase_start = Clock::now();
-  record_frame(Phase::kSettle);
-  for (int i = 0; i < settle_steps && stable; ++i) {
-    stable = step();
-    if (stable && world.num_steps() % steps_per_frame == 0) record_frame(Phase::kSettle);
+  bool stable = scene.status == RolloutStatus::kOk;
+  if (!stable) {
+    record.status = scene.status;
+    record.message = scene.message;
   }
-  record.timing.settle = Seconds(phase_start);
 
   // place the gripper at the candidate and close it
-  phase_start = Clock::now();
+  auto phase_start = Clock::now();
   if (stable) {
     X_WG = world.object_pose() * grasp.X_OG;
     world.AddGripper(task.gripper, X_WG, opening);
@@ -502,6 +620,7 @@ std::string RecordToJson(const RolloutRecord& r, bool include_timing) {
                    {"hold_s", tm.hold},
                    {"observer_s", tm.observer},
                    {"total_s", tm.total},
+                   {"settle_shared", tm.settle_shared},
                    {"steps", tm.steps},
                    {"task_ms_per_step", tm.task_steps ? 1e3 * tm.task / tm.task_steps : 0.0}};
   }

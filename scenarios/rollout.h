@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -73,7 +74,8 @@ struct SceneState {
   physics::GripperGeometry gripper;
   const std::vector<Eigen::Vector3d>* particles = nullptr;  ///< world positions
   const std::vector<physics::ParticleFate>* fates = nullptr;
-  const physics::World* world = nullptr;  ///< read-only, for diagnostics
+  /// Read-only, for diagnostics; null at the settle's frames, which replay the settled scene.
+  const physics::World* world = nullptr;
 };
 using FrameObserver = std::function<void(const SceneState&)>;
 
@@ -89,7 +91,36 @@ const char* InjectedFaultName(InjectedFault fault);
 /// @throws InputError for a name other than "none", "unstable", "integrator", "timeout".
 InjectedFault ParseInjectedFault(const std::string& name);
 
+/// The liquid settled in the object at rest on the table, before any gripper: the start that
+/// every candidate of one scene (object, task, seed) shares. Made by SettleScene(); immutable,
+/// so one scene can serve rollouts in any number of threads.
+struct SettledScene {
+  uint64_t seed = 0;
+  std::string object_name;
+  std::string task_name;
+  int num_particles = 0;
+  RolloutStatus status = RolloutStatus::kOk;  ///< kOk, or kSimUnstable with a message
+  std::string message;
+  Pose X_WO = Pose::Identity();     ///< the object at the end of the settle
+  physics::WorldState state;        ///< the object and the liquid at the end of the settle
+  std::vector<int> resting_frames;  ///< per particle: consecutive frames at rest in the target
+  std::vector<RolloutFrame> frames;  ///< the settle's recorded frames
+  std::vector<std::vector<Eigen::Vector3d>> particle_positions;  ///< per frame, world
+  std::vector<std::vector<physics::ParticleFate>> fates;        ///< per frame
+  double build_seconds = 0, settle_seconds = 0;  ///< wall clock; not part of the result
+};
+
+/// Builds the scene (floor, table, target, the object at rest, particles spawned in its cavity
+/// from `seed`) and lets the liquid settle for the task's settle time.
+/// @throws InputError as RunRollout for a scene that cannot be simulated at all.
+std::shared_ptr<const SettledScene> SettleScene(const ObjectModel& object, const TaskSpec& task,
+                                                uint64_t seed);
+
 struct RolloutOptions {
+  /// Start from this settled scene instead of settling one (Nullable). It must come from
+  /// SettleScene() with the rollout's object, task and seed; the record is then bit-identical
+  /// to settling afresh, and the settle's cost is paid once for every candidate that shares it.
+  const SettledScene* scene = nullptr;
   bool record_particles = false;  ///< keep every particle's position at every frame
   FrameObserver observer;         ///< Nullable: called at every recorded frame
   /// The worker thread's camera view; when set, every recorded frame is rendered and its
@@ -106,6 +137,7 @@ struct RolloutOptions {
 /// Wall-clock time spent per phase (s). Not part of the reproducible result.
 struct RolloutTiming {
   double build = 0, settle = 0, close = 0, task = 0, hold = 0, observer = 0, total = 0;
+  bool settle_shared = false;  ///< the settle came from RolloutOptions::scene (settle = 0)
   int steps = 0;
   int task_steps = 0;
 };
@@ -137,10 +169,12 @@ struct RolloutRecord {
   const RolloutFrame& final_frame() const { return frames.back(); }
 };
 
-/// Runs one rollout: builds the world (table, floor, target, object at rest, particles in its
-/// cavity), lets the liquid settle, places the gripper at X_WG = X_WO X_OG and closes it, drives
-/// the hand along the trajectory, then holds still. Deterministic: the same inputs and seed
-/// give a bit-identical record (timing aside), whatever else runs in other threads.
+/// Runs one rollout: settles the scene (SettleScene(), or takes options.scene), starts a fresh
+/// world from the settled state, places the gripper at X_WG = X_WO X_OG and closes it, drives
+/// the hand along the trajectory, then holds still. The settle's frames open the record and are
+/// shown to the observer and the camera like the others. Deterministic: the same inputs and
+/// seed give a bit-identical record (timing aside), whatever else runs in other threads, and
+/// whether the scene was settled here or shared.
 /// @throws InputError for inputs that cannot be simulated at all (no cavity for the liquid, an
 ///   opening wider than the gripper); expected failures are statuses in the record.
 RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,

@@ -12,7 +12,6 @@
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.h"
-#include "common/checksum.h"
 #include "common/error.h"
 #include "common/rng.h"
 #include "scenarios/policy_rollout.h"
@@ -292,12 +291,17 @@ SpillReport SpillRecorder::Finish(const RolloutRecord& record, const ObjectModel
 
 SpillReport RunSpill(const ObjectModel& object, const TaskSpec& task, const GraspCandidate& grasp,
                      const SpillMotion& motion, uint64_t seed, const SpillOptions& options,
-                     const SpillMedia& media) {
+                     const SpillMedia& media, SceneCache* scenes) {
   SpillReport report;
   try {
     const LiquidVolume volume = CalcLiquidVolume(object, task);
     SpillRecorder recorder;
     RolloutOptions rollout;
+    std::shared_ptr<const SettledScene> scene;
+    if (scenes) {
+      scene = scenes->Get(0, object, task, seed);
+      rollout.scene = scene.get();
+    }
     rollout.observer = recorder.observer();
     if (!media.video_path.empty()) {
       SAGAT_DEMAND(media.view != nullptr);
@@ -378,12 +382,11 @@ std::vector<SpillReport> RunSpillCandidates(const ObjectModel& object, const Tas
                                             const std::function<void()>& on_done) {
   std::vector<std::string> ids;
   for (const GraspCandidate& c : candidates) ids.push_back(c.id);
+  SceneCache scenes(1);
   return RunPours(
       candidates.size(), ids,
       [&](size_t i) {
-        // the seed of a candidate depends on its id only (as assessment::CandidateSeed)
-        const uint64_t candidate_seed = DeriveSeed(seed, Fnv1a64(candidates[i].id));
-        return RunSpill(object, task, candidates[i], motion, candidate_seed, options);
+        return RunSpill(object, task, candidates[i], motion, seed, options, {}, &scenes);
       },
       num_threads, on_done);
 }

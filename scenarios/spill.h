@@ -36,6 +36,7 @@
 #include "scenarios/grasp.h"
 #include "scenarios/object.h"
 #include "scenarios/rollout.h"
+#include "scenarios/scene_cache.h"
 #include "scenarios/task.h"
 
 namespace sagat::scenarios {
@@ -172,15 +173,17 @@ struct SpillMedia {
   int video_scale = 2;                    ///< the task camera's resolution times this
 };
 
-/// Runs one pour and analyses it. Expected failures (a drop, an unstable simulation, a failed
-/// integration, a grasp the gripper cannot take) are the report's status, not exceptions.
+/// Runs one pour in the scene of `seed` and analyses it. Expected failures (a drop, an unstable
+/// simulation, a failed integration, a grasp the gripper cannot take) are the report's status,
+/// not exceptions. `scenes` (Nullable) shares the settled scene with other pours of this object
+/// and task.
 SpillReport RunSpill(const ObjectModel& object, const TaskSpec& task, const GraspCandidate& grasp,
                      const SpillMotion& motion, uint64_t seed, const SpillOptions& options = {},
-                     const SpillMedia& media = {});
+                     const SpillMedia& media = {}, SceneCache* scenes = nullptr);
 
-/// Pours from each candidate on `num_threads` threads (0: all cores), each with the seed
-/// CandidateSeed-style derived from `seed` and its id; reports in the candidates' order,
-/// identical whatever the thread count. `on_done` (nullable) is called after each.
+/// Pours from each candidate on `num_threads` threads (0: all cores), all from the scene of
+/// `seed` (settled once); reports in the candidates' order, identical whatever the thread
+/// count. `on_done` (nullable) is called after each.
 std::vector<SpillReport> RunSpillCandidates(const ObjectModel& object, const TaskSpec& task,
                                             const std::vector<GraspCandidate>& candidates,
                                             const SpillMotion& motion, uint64_t seed,

@@ -72,14 +72,15 @@ void Run(const ScoreArgs& a) {
     // the best and the worst again, with pictures (the rollouts are deterministic)
     EnsureDirectory(a.media);
     rendering::CameraView view;
-    assessment::CandidateScorer scorer(*object, task, *entry.policy, &entry, &view);
+    scenarios::SceneCache scenes(1);
+    assessment::CandidateScorer scorer(*object, task, *entry.policy, &entry, &view, &scenes);
     for (const auto& [name, index] : {std::pair<const char*, size_t>{"best", order.front()},
                                       std::pair<const char*, size_t>{"worst", order.back()}}) {
       scenarios::CameraOutputs outputs;
       outputs.video_path = a.media + "/" + name + ".mp4";
       outputs.contact_sheet_path = a.media + "/" + name + ".png";
       const auto& grasp = candidates[index];
-      scorer.Evaluate(grasp, assessment::CandidateSeed(a.seed, grasp.id), outputs);
+      scorer.Evaluate(grasp, a.seed, outputs);
     }
     std::printf("  media: %s/{best,worst}.{png,mp4}\n", a.media.c_str());
   }

@@ -59,11 +59,12 @@ void Run(const TransferArgs& a) {
     result = assessment::SelectBest(assessments, entry.threshold.delta);
   } else {
     rendering::CameraView view;
-    const assessment::CandidateScorer scorer(*object, task, *entry.policy, &entry, &view);
+    scenarios::SceneCache scenes(1);  // every candidate starts from the one settled scene
+    const assessment::CandidateScorer scorer(*object, task, *entry.policy, &entry, &view, &scenes);
     result = assessment::RunOneShotTransfer(
         ordered,
         [&](const scenarios::GraspCandidate& grasp) {
-          const auto e = scorer.Evaluate(grasp, assessment::CandidateSeed(a.seed, grasp.id));
+          const auto e = scorer.Evaluate(grasp, a.seed);
           evaluations[grasp.id] = e;
           if (!a.quiet) {
             std::printf("  tried %-14s C = %-10.4g %s\n", grasp.id.c_str(), e.confidence.confidence,

@@ -1,6 +1,8 @@
 #include "physics/world.h"
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include <gtest/gtest.h>
 
@@ -188,6 +190,69 @@ TEST(World, SameSeedGivesBitIdenticalStates) {
   const auto b = run();
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]);
+}
+
+// A world restored from a captured state starts exactly there, runs bit-identically to any
+// other world restored from it, and continues the physics of the captured world closely (only
+// the contact caches start empty).
+TEST(World, RestoredStateContinuesTheCapturedWorld) {
+  ObjectGeometry mug;
+  const RigidBodyDesc desc = Mug(&mug);
+  const Pose X_WO = MakePose(Eigen::Vector3d(0, 0, 0.0005), Eigen::Quaterniond::Identity());
+  auto build = [&](const Pose& X, const std::vector<Eigen::Vector3d>& p_W) {
+    auto world = std::make_unique<World>(PhysicsSettings{}, 5);
+    world->AddStaticBox(Table(), 0.8);
+    world->AddObject(desc, X);
+    world->AddParticles(p_W, LiquidParams{});
+    return world;
+  };
+  std::mt19937_64 rng = MakeGenerator(5);
+  std::vector<Eigen::Vector3d> spawn = SpawnInCavity(mug.cavity, 200, 0.004, 0.6e-3, 0.3e-3, &rng);
+  for (auto& q : spawn) q = X_WO * q;
+  auto original = build(X_WO, spawn);
+  for (int i = 0; i < 60; ++i) original->Step();  // still settling: the particles move
+  const WorldState captured = original->CaptureState();
+  ASSERT_EQ(captured.particles.size(), 200u);
+  EXPECT_EQ(captured.steps, 60);
+
+  auto restore = [&] {
+    auto world = build(original->object_pose(), captured.particle_positions());
+    world->RestoreState(captured);
+    return world;
+  };
+  auto a = restore();
+  auto b = restore();
+  // exactly the captured state
+  const WorldState again = a->CaptureState();
+  EXPECT_EQ(again.steps, captured.steps);
+  EXPECT_DOUBLE_EQ(a->time(), original->time());
+  EXPECT_EQ(again.object.R_WB, captured.object.R_WB);
+  EXPECT_EQ(again.object.p_WB, captured.object.p_WB);
+  for (size_t i = 0; i < captured.particles.size(); ++i) {
+    EXPECT_EQ(again.particles[i].p_WB, captured.particles[i].p_WB);
+    EXPECT_EQ(again.particles[i].v_W, captured.particles[i].v_W);
+    EXPECT_EQ(again.particles[i].w_W, captured.particles[i].w_W);
+    EXPECT_EQ(again.particles[i].activation_state, captured.particles[i].activation_state);
+  }
+  std::vector<Eigen::Vector3d> pa, pb, po;
+  for (int i = 0; i < 48; ++i) {
+    original->Step();
+    a->Step();
+    b->Step();
+  }
+  original->GetParticlePositions(&po);
+  a->GetParticlePositions(&pa);
+  b->GetParticlePositions(&pb);
+  double largest = 0, moved = 0;
+  for (size_t i = 0; i < pa.size(); ++i) {
+    EXPECT_EQ(pa[i], pb[i]) << "particle " << i;
+    largest = std::max(largest, (pa[i] - po[i]).norm());
+    moved = std::max(moved, (po[i] - captured.particles[i].p_WB).norm());
+  }
+  EXPECT_GT(moved, 1e-3);  // the liquid was in motion across the restore
+  EXPECT_LT(largest, 0.5 * moved) << "the restored world drifted from the captured one";
+  EXPECT_NEAR((a->object_pose().translation() - original->object_pose().translation()).norm(), 0,
+              1e-4);
 }
 
 TEST(Liquid, FatesSumToTheParticleCount) {

@@ -35,12 +35,16 @@ TEST(InjectedFault, UnstableIsCaughtByTheStabilityCheck) {
   EXPECT_FALSE(run.success.success);
 }
 
-TEST(InjectedFault, TimeoutStopsAtTheFirstFrame) {
+TEST(InjectedFault, TimeoutStopsAtTheFirstFrameAfterTheSettle) {
   const PourScene s;
   const TaskRun run = RunWithFault(s, InjectedFault::kTimeout);
   EXPECT_EQ(run.record.status, RolloutStatus::kTimedOut);
   EXPECT_STREQ(StatusName(run.record.status), "timed_out");
-  EXPECT_EQ(run.record.frames.size(), 1u);  // the frame at t = 0 only
+  // the settle (shared by a scene's candidates) runs to its end; the candidate's own steps stop
+  // at their first frame
+  ASSERT_FALSE(run.record.frames.empty());
+  EXPECT_EQ(run.record.frames.back().phase, Phase::kSettle);
+  EXPECT_EQ(run.record.frames.size(), SettleScene(*s.mug, s.task, 1)->frames.size());
   EXPECT_FALSE(run.success.success);
 }
 

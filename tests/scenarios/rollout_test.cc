@@ -1,10 +1,14 @@
 #include "scenarios/rollout.h"
 
+#include <cmath>
+#include <thread>
+
 #include <gtest/gtest.h>
 
 #include "common/error.h"
 #include "common/trajectory.h"
 #include "scenarios/demonstration.h"
+#include "scenarios/scene_cache.h"
 
 namespace sagat::scenarios {
 namespace {
@@ -144,6 +148,7 @@ TEST(Rollout, FreezingTheTargetPileKeepsThePourOutcome) {
     task.physics.freeze_speed = freeze_speed;
     RolloutOptions options;
     options.observer = [pile](const SceneState& state) {
+      if (state.world == nullptr) return;  // a settle frame: no target pile yet
       pile->frozen = state.world->num_frozen_particles();
       double sum = 0;
       int count = 0;
@@ -213,6 +218,41 @@ TEST(RolloutCamera, RecordsTheActionRegionAtEveryFrame) {
   ASSERT_EQ(c.frames.size(), a.frames.size());
   EXPECT_EQ(c.final_frame().fates, a.final_frame().fates);
   EXPECT_TRUE(c.final_frame().X_WO.isApprox(a.final_frame().X_WO, 0));
+}
+
+// One settled scene serves several candidates, in any order and from any thread, and each
+// record is bit-identical (camera and particles included) to the rollout that settles afresh.
+TEST(RolloutCamera, SharedSceneGivesTheRecordsOfFreshSettles) {
+  const Fixture& s = Shared();
+  TaskSpec task = s.task;
+  task.particles = 100;
+  const std::shared_ptr<const SettledScene> scene = SettleScene(*s.mug, task, 6);
+  ASSERT_EQ(scene->status, RolloutStatus::kOk) << scene->message;
+  EXPECT_EQ(scene->num_particles, 100);
+  EXPECT_EQ(scene->frames.size(), scene->particle_positions.size());
+  EXPECT_EQ(scene->state.steps, static_cast<int>(std::lround(task.settle_time / task.physics.time_step)));
+  auto run = [&](const GraspCandidate& grasp, const SettledScene* shared) {
+    rendering::CameraView view;
+    RolloutOptions options;
+    options.camera_view = &view;
+    options.record_particles = true;
+    options.scene = shared;
+    return RecordToJson(RunRollout(*s.mug, task, grasp, s.pour, TrajectoryFrame::kWorld, 6, options),
+                        false);
+  };
+  for (const GraspCandidate* grasp : {&s.flipped, &s.handle}) {
+    std::string from_thread;
+    std::thread other([&] { from_thread = run(*grasp, scene.get()); });
+    const std::string fresh = run(*grasp, nullptr);
+    other.join();
+    EXPECT_TRUE(fresh == from_thread) << grasp->id;  // (EXPECT_EQ would print megabytes)
+  }
+  // the cache settles a key once and hands the same scene to every caller
+  SceneCache cache(2);
+  const auto first = cache.Get(0, *s.mug, task, 6);
+  EXPECT_EQ(cache.Get(0, *s.mug, task, 6), first);
+  EXPECT_NE(cache.Get(0, *s.mug, task, 7), first);
+  EXPECT_EQ(cache.num_settled(), 2);
 }
 
 }  // namespace
