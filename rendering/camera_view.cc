@@ -10,8 +10,9 @@ CameraView::CameraView(const RendererOptions& options, std::unique_ptr<Segmenter
       segmenter_(segmenter ? std::move(segmenter) : std::make_unique<LabelSegmenter>()),
       min_area_px_(min_area_px) {}
 
-const ActionRegionState& CameraView::Observe(const Camera& camera, const SceneSnapshot& snapshot) {
-  renderer_.Render(camera, snapshot, &frame_);
+const ActionRegionState& CameraView::Observe(const Camera& camera, const SceneSnapshot& snapshot,
+                                             bool all_images) {
+  renderer_.Render(camera, snapshot, &frame_, all_images ? RenderTargets{} : segmenter_->targets());
   segmenter_->Segment(frame_, &mask_);
   state_ = CalcActionRegionState(mask_, min_area_px_);
   return state_;

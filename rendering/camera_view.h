@@ -37,9 +37,11 @@ class CameraView {
   Segmenter& segmenter() { return *segmenter_; }
 
   /// Renders the snapshot, segments it and returns the action-region state. Reuses its
-  /// buffers (no image allocation after the first frame of a size).
+  /// buffers (no image allocation after the first frame of a size). With `all_images` false
+  /// only the images the segmenter reads are rendered (frame() has the others empty).
   /// @throws InputError as Renderer::Render().
-  const ActionRegionState& Observe(const Camera& camera, const SceneSnapshot& snapshot);
+  const ActionRegionState& Observe(const Camera& camera, const SceneSnapshot& snapshot,
+                                   bool all_images = true);
 
   const RenderedFrame& frame() const { return frame_; }  ///< of the last Observe()
   const MaskImage& mask() const { return mask_; }        ///< of the last Observe()

@@ -61,4 +61,12 @@ struct RenderedFrame {
   DepthImage depth;
 };
 
+/// Which images a render fills besides the labels, which it always fills. Leaving out what
+/// nobody reads saves the fragment work and the readback of those images; the labels are the
+/// same either way.
+struct RenderTargets {
+  bool color = true;  ///< RenderedFrame::rgb
+  bool depth = true;  ///< RenderedFrame::depth
+};
+
 }  // namespace sagat::rendering

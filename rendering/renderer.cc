@@ -545,7 +545,8 @@ const Eigen::AlignedBox3d& Renderer::mesh_bounds(MeshId id) const {
   return impl_->meshes[id.value].bounds;
 }
 
-void Renderer::Render(const Camera& camera, const SceneSnapshot& snapshot, RenderedFrame* frame) {
+void Renderer::Render(const Camera& camera, const SceneSnapshot& snapshot, RenderedFrame* frame,
+                      const RenderTargets& targets) {
   CheckThread();
   SAGAT_DEMAND(frame != nullptr);
   camera.Validate("camera");
@@ -583,6 +584,12 @@ void Renderer::Render(const Camera& camera, const SceneSnapshot& snapshot, Rende
   glBindFramebuffer(GL_FRAMEBUFFER, gl.fbo);
   glViewport(0, 0, camera.width, camera.height);
 
+  // the images asked for: llvmpipe drops a shader's work for outputs whose buffer is NONE
+  const GLenum draw_buffers[] = {targets.color ? GLenum(GL_COLOR_ATTACHMENT0) : GLenum(GL_NONE),
+                                 GL_COLOR_ATTACHMENT1,
+                                 targets.depth ? GLenum(GL_COLOR_ATTACHMENT2) : GLenum(GL_NONE)};
+  glDrawBuffers(3, draw_buffers);
+
   // clear: background colour, label 0, depth +infinity
   glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glColorMaski(2, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
@@ -591,9 +598,9 @@ void Renderer::Render(const Camera& camera, const SceneSnapshot& snapshot, Rende
   const GLuint background_label[4] = {ToLabel(PartLabel::kBackground), 0, 0, 0};
   const GLfloat infinite_depth[4] = {std::numeric_limits<float>::infinity(), 0, 0, 0};
   const GLfloat one = 1.0f;
-  glClearBufferfv(GL_COLOR, 0, background);
+  if (targets.color) glClearBufferfv(GL_COLOR, 0, background);
   glClearBufferuiv(GL_COLOR, 1, background_label);
-  glClearBufferfv(GL_COLOR, 2, infinite_depth);
+  if (targets.depth) glClearBufferfv(GL_COLOR, 2, infinite_depth);
   glClearBufferfv(GL_DEPTH, 0, &one);
 
   // projection from the optical frame C, with rows flipped so that window row v is image
@@ -706,15 +713,24 @@ void Renderer::Render(const Camera& camera, const SceneSnapshot& snapshot, Rende
 
   // readback: rows come out top row first thanks to the flipped projection
   const int w = camera.width, h = camera.height;
-  frame->rgb.Resize(w, h);
-  frame->labels.Resize(w, h);
-  frame->depth.Resize(w, h);
-  glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, frame->rgb.data.data());
+  // every pixel is read back over: resize only when the size changes
+  auto fit = [](auto* image, bool wanted, int width, int height) {
+    if (!wanted) width = height = 0;
+    if (image->width != width || image->height != height) image->Resize(width, height);
+  };
+  fit(&frame->rgb, targets.color, w, h);
+  fit(&frame->labels, true, w, h);
+  fit(&frame->depth, targets.depth, w, h);
+  if (targets.color) {
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, frame->rgb.data.data());
+  }
   glReadBuffer(GL_COLOR_ATTACHMENT1);
   glReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_INT, frame->labels.data.data());
-  glReadBuffer(GL_COLOR_ATTACHMENT2);
-  glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, frame->depth.data.data());
+  if (targets.depth) {
+    glReadBuffer(GL_COLOR_ATTACHMENT2);
+    glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, frame->depth.data.data());
+  }
   gl.CheckGl("Render");
 }
 

@@ -130,13 +130,15 @@ class Renderer {
   /// @param[in] camera intrinsics and pose; the framebuffer follows its size.
   /// @param[in] snapshot instances of uploaded meshes and particles.
   /// @param[out] frame rgb (width × height × 3), labels and depth (metres along z_C, +infinity
-  ///   where nothing was drawn). Its buffers are reused: no allocation when the size is
-  ///   unchanged. Not null.
+  ///   where nothing was drawn); an image left out of `targets` is emptied. Its buffers are
+  ///   reused: no allocation when the size is unchanged. Not null.
+  /// @param[in] targets the images to fill besides the labels.
   /// @throws InputError if the camera is invalid (names the field and value), an instance
   ///   names an unknown MeshId, a particle radius is not positive, or — with
   ///   check_camera_outside_meshes — the camera's origin lies inside the bounding box of a mesh
   ///   instance (taken in the mesh's own frame, so it follows the instance's pose).
-  void Render(const Camera& camera, const SceneSnapshot& snapshot, RenderedFrame* frame);
+  void Render(const Camera& camera, const SceneSnapshot& snapshot, RenderedFrame* frame,
+              const RenderTargets& targets = {});
 
   const RendererOptions& options() const { return options_; }
 

@@ -36,6 +36,9 @@ class Segmenter {
 
   /// A short name for records and logs, e.g. "label(3)".
   virtual std::string name() const = 0;
+
+  /// The images Segment() reads besides the labels (the renderer may leave out the others).
+  virtual RenderTargets targets() const { return {}; }
 };
 
 /// The default segmenter: the pixels of the label image equal to one label. Exact.
@@ -45,6 +48,7 @@ class LabelSegmenter final : public Segmenter {
   /// Reads frame.labels only.
   void Segment(const RenderedFrame& frame, MaskImage* mask) override;
   std::string name() const override;
+  RenderTargets targets() const override { return {false, false}; }
   Label label() const { return label_; }
 
  private:
@@ -83,6 +87,7 @@ class ColorSegmenter final : public Segmenter {
   /// Reads frame.rgb only.
   void Segment(const RenderedFrame& frame, MaskImage* mask) override;
   std::string name() const override;
+  RenderTargets targets() const override { return {true, false}; }
   const HsvRange& range() const { return range_; }
 
  private:

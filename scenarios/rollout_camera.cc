@@ -1,5 +1,6 @@
 #include "scenarios/rollout_camera.h"
 
+#include <array>
 #include <cstdio>
 
 #include "common/atomic_file.h"
@@ -77,6 +78,33 @@ RolloutCamera::RolloutCamera(rendering::CameraView* view, const rendering::Camer
 
 RolloutCamera::~RolloutCamera() = default;
 
+std::vector<float> RolloutCamera::CalcOccupancy(const rendering::MaskImage& mask) {
+  constexpr int kCells = kOccupancyRows * kOccupancyColumns;
+  // the grid cell of each image column, and the pixels per cell, once per image size
+  if (static_cast<int>(column_cell_.size()) != mask.width || cell_height_ != mask.height) {
+    column_cell_.resize(mask.width);
+    for (int u = 0; u < mask.width; ++u) column_cell_[u] = u * kOccupancyColumns / mask.width;
+    cell_height_ = mask.height;
+    cell_pixels_.assign(kCells, 0);
+    for (int v = 0; v < mask.height; ++v) {
+      for (int u = 0; u < mask.width; ++u) {
+        ++cell_pixels_[v * kOccupancyRows / mask.height * kOccupancyColumns + column_cell_[u]];
+      }
+    }
+  }
+  std::array<int, kCells> covered{};
+  for (int v = 0; v < mask.height; ++v) {
+    int* row = covered.data() + v * kOccupancyRows / mask.height * kOccupancyColumns;
+    const std::uint8_t* pixel = mask.data.data() + static_cast<size_t>(v) * mask.width;
+    for (int u = 0; u < mask.width; ++u) row[column_cell_[u]] += pixel[u] != 0;
+  }
+  std::vector<float> cells(kCells, 0.0f);
+  for (int c = 0; c < kCells; ++c) {
+    if (cell_pixels_[c]) cells[c] = static_cast<float>(covered[c]) / static_cast<float>(cell_pixels_[c]);
+  }
+  return cells;
+}
+
 void RolloutCamera::Observe(const SceneState& state) {
   rendering::Renderer& renderer = view_->renderer();
   rendering::SceneSnapshot snapshot = snapshot_;
@@ -125,25 +153,13 @@ void RolloutCamera::Observe(const SceneState& state) {
       if (!set.positions_W.empty()) snapshot.particles.push_back(std::move(set));
     }
   }
-  const rendering::ActionRegionState& region = view_->Observe(camera_, snapshot);
-  states_.push_back(region);
-  times_.push_back(state.frame->t);
-  // fraction of each grid cell covered by the action region
-  const rendering::MaskImage& mask = view_->mask();
-  std::vector<float> cells(kOccupancyRows * kOccupancyColumns, 0.0f);
-  std::vector<int> pixels(cells.size(), 0);
-  for (int v = 0; v < mask.height; ++v) {
-    const int row = v * kOccupancyRows / mask.height;
-    for (int u = 0; u < mask.width; ++u) {
-      const int cell = row * kOccupancyColumns + u * kOccupancyColumns / mask.width;
-      ++pixels[cell];
-      if (mask.data[static_cast<size_t>(v) * mask.width + u]) cells[cell] += 1.0f;
-    }
-  }
-  for (size_t c = 0; c < cells.size(); ++c) cells[c] = pixels[c] ? cells[c] / pixels[c] : 0.0f;
-  occupancy_.push_back(std::move(cells));
   const bool wants_pictures =
       !outputs_.frames_dir.empty() || video_ || !outputs_.contact_sheet_path.empty();
+  const rendering::ActionRegionState& region =
+      view_->Observe(camera_, snapshot, wants_pictures || outputs_.all_images);
+  states_.push_back(region);
+  times_.push_back(state.frame->t);
+  occupancy_.push_back(CalcOccupancy(view_->mask()));
   if (!wants_pictures) return;
   const rendering::RgbImage overlay =
       rendering::DrawOverlay(view_->frame().rgb, &view_->mask(), state.frame->t);

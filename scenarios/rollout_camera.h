@@ -37,6 +37,9 @@ struct CameraOutputs {
   /// Colours of the liquid by fate (linear RGB, indexed by physics::ParticleFate); empty: one
   /// liquid colour. The label image is the same either way.
   std::vector<Eigen::Vector3f> liquid_fate_colors;
+  /// Render colour and depth at every frame even without pictures (for a caller that reads the
+  /// view's frame); otherwise only the images the segmenter reads are rendered.
+  bool all_images = false;
 };
 
 /// Builds the scene of a rollout for a CameraView: table, target, the object with its action
@@ -62,6 +65,9 @@ class RolloutCamera {
   const std::vector<std::vector<float>>& occupancy() const { return occupancy_; }
 
  private:
+  // the fraction of each grid cell the mask covers
+  std::vector<float> CalcOccupancy(const rendering::MaskImage& mask);
+
   rendering::CameraView* view_;
   rendering::Camera camera_;
   CameraOutputs outputs_;
@@ -74,6 +80,8 @@ class RolloutCamera {
   std::vector<rendering::ActionRegionState> states_;
   std::vector<double> times_;
   std::vector<std::vector<float>> occupancy_;
+  std::vector<int> column_cell_, cell_pixels_;
+  int cell_height_ = 0;
   Eigen::Vector3f liquid_color_{0.25f, 0.55f, 0.95f};
   double liquid_radius_;
 };

@@ -83,7 +83,9 @@ void RenderRecord(const RenderArgs& args) {
                                    : f.camera           ? *f.camera
                                                         : task.camera;
   rendering::CameraView view;
-  scenarios::RolloutCamera rollout_camera(&view, camera, *object, task, {});
+  scenarios::CameraOutputs outputs;
+  outputs.all_images = true;  // the panels show colour, labels and depth
+  scenarios::RolloutCamera rollout_camera(&view, camera, *object, task, outputs);
   scenarios::RolloutFrame frame;
   frame.t = f.t;
   frame.X_WO = f.X_WO;

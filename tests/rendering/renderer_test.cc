@@ -162,6 +162,31 @@ TEST(Renderer, EveryLabelPixelIsOneOfTheScenesLabels) {
   }
 }
 
+// Leaving colour and depth out changes no label, in either particle mode, and a full render
+// afterwards is the same as before (the draw-buffer state does not leak between frames).
+TEST(Renderer, LabelsAloneAreTheLabelsOfAFullRender) {
+  for (ParticleMode mode : {ParticleMode::kImpostor, ParticleMode::kSphere}) {
+    RendererOptions options;
+    options.particle_mode = mode;
+    Renderer renderer(options);
+    const test::TestScene scene = test::MakeMugScene(&renderer, 300, /*with_mug=*/true, 3e-3);
+    RenderedFrame full, labels_only, full_again;
+    renderer.Render(Camera{}, scene.snapshot, &full);
+    renderer.Render(Camera{}, scene.snapshot, &labels_only, {false, false});
+    renderer.Render(Camera{}, scene.snapshot, &full_again);
+    EXPECT_TRUE(labels_only.rgb.empty());
+    EXPECT_TRUE(labels_only.depth.empty());
+    EXPECT_EQ(labels_only.labels, full.labels);
+    EXPECT_EQ(full_again.rgb, full.rgb);
+    EXPECT_EQ(full_again.depth, full.depth);
+    RenderedFrame color_only;
+    renderer.Render(Camera{}, scene.snapshot, &color_only, {true, false});
+    EXPECT_EQ(color_only.rgb, full.rgb);
+    EXPECT_EQ(color_only.labels, full.labels);
+    EXPECT_TRUE(color_only.depth.empty());
+  }
+}
+
 TEST(Renderer, LabelOnlyInstanceHidesOnlyInTheLabelImage) {
   Renderer& renderer = SharedRenderer();
   const MeshId cube = renderer.AddMesh(MakeBoxMesh(Eigen::Vector3d::Constant(0.06)));

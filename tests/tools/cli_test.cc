@@ -168,9 +168,10 @@ namespace {
 
 TEST(Cli, BenchReportsRatesEfficiencyAndPhases) {
   const std::string out = ::testing::TempDir() + "bench.json";
-  const Result r = RunSagat("bench --rollouts 2 --particles 40 --out " + out);
+  const Result r = RunSagat("bench --rollouts 2 --repetitions 1 --particles 40 --out " + out);
   EXPECT_EQ(r.code, 0) << r.output;
-  for (const char* what : {"1 thread", "2 threads", "parallel efficiency", "physics", "render", "DMP", "scoring"}) {
+  for (const char* what : {"1 thread", "2 threads", "parallel efficiency", "physics", "render", "DMP",
+                           "scoring", "settle"}) {
     EXPECT_NE(r.output.find(what), std::string::npos) << what << "\n" << r.output;
   }
   EXPECT_TRUE(std::filesystem::exists(out));
