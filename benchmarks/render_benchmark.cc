@@ -11,12 +11,16 @@
 namespace sagat::rendering {
 namespace {
 
+// `labels_only`: render only what the segmenter reads, as a rollout without pictures does;
+// `without_table`: drop the table (the first mesh), to see what the static background costs
 void RunFrames(benchmark::State& state, ParticleMode mode, int num_particles, bool with_mug,
-               bool color_segmenter, double mug_cell = 0) {
+               bool color_segmenter, double mug_cell = 0, bool labels_only = false,
+               bool without_table = false) {
   RendererOptions options;
   options.particle_mode = mode;
   Renderer renderer(options);
   test::TestScene scene = test::MakeMugScene(&renderer, num_particles, with_mug, mug_cell);
+  if (without_table) scene.snapshot.meshes.erase(scene.snapshot.meshes.begin());
   const Camera camera;
   RenderedFrame frame;
   MaskImage mask;
@@ -36,7 +40,8 @@ void RunFrames(benchmark::State& state, ParticleMode mode, int num_particles, bo
       for (auto& p : *positions) p.z() += (k % 2 ? 1e-3 : -1e-3);
     }
     ++k;
-    renderer.Render(camera, scene.snapshot, &frame);
+    renderer.Render(camera, scene.snapshot, &frame,
+                    labels_only ? segmenter->targets() : RenderTargets{});
     segmenter->Segment(frame, &mask);
     const ActionRegionState region = CalcActionRegionState(mask);
     visible += region.visible;
@@ -63,6 +68,16 @@ void BM_FrameMugNoParticles(benchmark::State& state) {
 }
 void BM_FrameCylinderImpostors(benchmark::State& state) {
   RunFrames(state, ParticleMode::kImpostor, 300, false, false);
+}
+// what a rollout without pictures renders: the labels only
+void BM_FrameMug9kImpostorsLabelsOnly(benchmark::State& state) {
+  RunFrames(state, ParticleMode::kImpostor, 300, true, false, 0.003, true);
+}
+void BM_FrameCylinderImpostorsLabelsOnly(benchmark::State& state) {
+  RunFrames(state, ParticleMode::kImpostor, 300, false, false, 0, true);
+}
+void BM_FrameCylinderImpostorsLabelsOnlyNoTable(benchmark::State& state) {
+  RunFrames(state, ParticleMode::kImpostor, 300, false, false, 0, true, true);
 }
 void BM_FrameMugImpostorsColorSegmenter(benchmark::State& state) {
   RunFrames(state, ParticleMode::kImpostor, 300, true, true);
@@ -93,6 +108,9 @@ BENCHMARK(BM_FrameMug9kImpostors)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameMug9kSpheres)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameMugNoParticles)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameCylinderImpostors)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameMug9kImpostorsLabelsOnly)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameCylinderImpostorsLabelsOnly)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameCylinderImpostorsLabelsOnlyNoTable)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameMugImpostorsColorSegmenter)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EmptyFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ActionRegionState)->Unit(benchmark::kMicrosecond);

@@ -1,5 +1,6 @@
 #include "scenarios/rollout_camera.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 
@@ -80,27 +81,38 @@ RolloutCamera::~RolloutCamera() = default;
 
 std::vector<float> RolloutCamera::CalcOccupancy(const rendering::MaskImage& mask) {
   constexpr int kCells = kOccupancyRows * kOccupancyColumns;
-  // the grid cell of each image column, and the pixels per cell, once per image size
-  if (static_cast<int>(column_cell_.size()) != mask.width || cell_height_ != mask.height) {
-    column_cell_.resize(mask.width);
-    for (int u = 0; u < mask.width; ++u) column_cell_[u] = u * kOccupancyColumns / mask.width;
+  // each cell is a block of whole rows and columns: [row_start_[r], row_start_[r + 1]) ×
+  // [column_start_[c], column_start_[c + 1]); pixel (u, v) is in row v·R/H and column u·C/W
+  if (cell_width_ != mask.width || cell_height_ != mask.height) {
+    auto starts = [](int cells, int size) {
+      std::vector<int> start(cells + 1, size);
+      for (int i = size - 1; i >= 0; --i) start[i * cells / size] = i;
+      for (int k = cells - 1; k >= 0; --k) start[k] = std::min(start[k], start[k + 1]);  // empty
+      return start;
+    };
+    column_start_ = starts(kOccupancyColumns, mask.width);
+    row_start_ = starts(kOccupancyRows, mask.height);
+    cell_width_ = mask.width;
     cell_height_ = mask.height;
-    cell_pixels_.assign(kCells, 0);
-    for (int v = 0; v < mask.height; ++v) {
-      for (int u = 0; u < mask.width; ++u) {
-        ++cell_pixels_[v * kOccupancyRows / mask.height * kOccupancyColumns + column_cell_[u]];
+  }
+  std::array<int, kCells> covered{};
+  for (int r = 0; r < kOccupancyRows; ++r) {
+    for (int v = row_start_[r]; v < row_start_[r + 1]; ++v) {
+      const std::uint8_t* line = mask.data.data() + static_cast<size_t>(v) * mask.width;
+      for (int c = 0; c < kOccupancyColumns; ++c) {
+        int count = 0;
+        for (int u = column_start_[c]; u < column_start_[c + 1]; ++u) count += line[u] != 0;
+        covered[r * kOccupancyColumns + c] += count;
       }
     }
   }
-  std::array<int, kCells> covered{};
-  for (int v = 0; v < mask.height; ++v) {
-    int* row = covered.data() + v * kOccupancyRows / mask.height * kOccupancyColumns;
-    const std::uint8_t* pixel = mask.data.data() + static_cast<size_t>(v) * mask.width;
-    for (int u = 0; u < mask.width; ++u) row[column_cell_[u]] += pixel[u] != 0;
-  }
   std::vector<float> cells(kCells, 0.0f);
-  for (int c = 0; c < kCells; ++c) {
-    if (cell_pixels_[c]) cells[c] = static_cast<float>(covered[c]) / static_cast<float>(cell_pixels_[c]);
+  for (int r = 0; r < kOccupancyRows; ++r) {
+    for (int c = 0; c < kOccupancyColumns; ++c) {
+      const int pixels = (row_start_[r + 1] - row_start_[r]) * (column_start_[c + 1] - column_start_[c]);
+      const int k = r * kOccupancyColumns + c;
+      if (pixels) cells[k] = static_cast<float>(covered[k]) / static_cast<float>(pixels);
+    }
   }
   return cells;
 }

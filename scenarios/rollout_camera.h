@@ -80,8 +80,8 @@ class RolloutCamera {
   std::vector<rendering::ActionRegionState> states_;
   std::vector<double> times_;
   std::vector<std::vector<float>> occupancy_;
-  std::vector<int> column_cell_, cell_pixels_;
-  int cell_height_ = 0;
+  std::vector<int> column_start_, row_start_;  // the occupancy grid's cell boundaries
+  int cell_width_ = 0, cell_height_ = 0;
   Eigen::Vector3f liquid_color_{0.25f, 0.55f, 0.95f};
   double liquid_radius_;
 };

@@ -220,6 +220,51 @@ TEST(RolloutCamera, RecordsTheActionRegionAtEveryFrame) {
   EXPECT_TRUE(c.final_frame().X_WO.isApprox(a.final_frame().X_WO, 0));
 }
 
+// The occupancy grid is each cell's share of mask pixels, for image sizes that the grid does
+// not divide and for one smaller than the grid (empty cells are 0).
+TEST(RolloutCamera, OccupancyIsEachCellsShareOfTheMask) {
+  const Fixture& s = Shared();
+  for (const auto& [width, height] : {std::pair{320, 240}, std::pair{101, 77}, std::pair{9, 7}}) {
+    rendering::CameraView view;
+    rendering::Camera camera = s.task.camera;
+    const double scale = double(width) / camera.width;
+    camera.width = width;
+    camera.height = height;
+    camera.fx *= scale;
+    camera.fy *= scale;
+    camera.cx = 0.5 * (width - 1);
+    camera.cy = 0.5 * (height - 1);
+    RolloutCamera rollout_camera(&view, camera, *s.mug, s.task, {});
+    RolloutFrame frame;
+    frame.X_WO = s.task.X_WO;
+    SceneState state;
+    state.frame = &frame;
+    const std::vector<Eigen::Vector3d> no_particles;
+    state.particles = &no_particles;
+    rollout_camera.Observe(state);
+    const rendering::MaskImage& mask = view.mask();
+    std::vector<double> covered(kOccupancyRows * kOccupancyColumns, 0), pixels(covered.size(), 0);
+    for (int v = 0; v < height; ++v) {
+      for (int u = 0; u < width; ++u) {
+        const int cell = v * kOccupancyRows / height * kOccupancyColumns + u * kOccupancyColumns / width;
+        pixels[cell] += 1;
+        covered[cell] += mask.data[static_cast<size_t>(v) * width + u] != 0;
+      }
+    }
+    ASSERT_EQ(rollout_camera.occupancy().size(), 1u);
+    const std::vector<float>& cells = rollout_camera.occupancy().front();
+    ASSERT_EQ(cells.size(), covered.size());
+    double any = 0;
+    for (size_t c = 0; c < cells.size(); ++c) {
+      EXPECT_FLOAT_EQ(cells[c], pixels[c] ? covered[c] / pixels[c] : 0.0) << width << " cell " << c;
+      any += cells[c];
+    }
+    if (width > 16) {
+      EXPECT_GT(any, 0) << "the opening is in view at " << width << " px";
+    }
+  }
+}
+
 // One settled scene serves several candidates, in any order and from any thread, and each
 // record is bit-identical (camera and particles included) to the rollout that settles afresh.
 TEST(RolloutCamera, SharedSceneGivesTheRecordsOfFreshSettles) {
