@@ -451,8 +451,8 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
         "gripper friction μ "
      << Format("uniform in [%.2f, %.2f]", p.friction.lo, p.friction.hi) << " (nominal 0.8); fill "
      << Format("× [%.2f, %.2f]", p.fill.lo, p.fill.hi)
-     << " of the object's nominal particle count; a fresh seed (particle "
-     << "lattice jitter and solver); grasp pose error " << Format("%.1f mm", p.position_noise * 1e3)
+     << " of the object's nominal particle count; a fresh seed (the particles' "
+     << "spawn jitter); grasp pose error " << Format("%.1f mm", p.position_noise * 1e3)
      << " (uniform in a ball) and " << Format("%.1f°", p.rotation_noise * 180 / M_PI)
      << " (uniform angle, uniform axis) in the grasp frame; the pour target moved "
      << Format("%.0f mm", p.target_offset * 1e3)

@@ -19,8 +19,8 @@
 ///     candidate (ties: the earlier in the one-shot order), flagged as a fallback.
 ///  4. Judging: each pick runs in `trials` perturbed trials, without the camera, judged by the
 ///     task's ground truth. Trial k of a cell has the same perturbation for both arms (paired):
-///     gripper friction μ, fill (× the nominal particle count), the trial seed (particle
-///     jitter and solver), a grasp pose error (a translation and a rotation in the grasp frame)
+///     gripper friction μ, fill (× the nominal particle count), the trial seed (its own
+///     scene: the particles' spawn jitter), a grasp pose error (a translation and a rotation in the grasp frame)
 ///     and, for tasks with a target, the target moved on the table. Trial seeds are derived
 ///     from the config seed, the object, the task and k, and never equal the pick's selection
 ///     seed.
@@ -50,7 +50,7 @@ namespace sagat::experiments {
 /// The perturbation of one trial. Value type.
 struct TrialParams {
   int index = 0;
-  uint64_t seed = 0;    ///< the rollout's seed (particle jitter, solver)
+  uint64_t seed = 0;    ///< the trial's scene seed (the particles' spawn jitter)
   double friction = 0;  ///< μ between the pads and the object
   double fill = 1;      ///< factor on the nominal particle count
   int particles = 0;    ///< particles spawned

@@ -153,7 +153,7 @@ void AddLearnCommand(CLI::App* app) {
   cmd->add_option("--replicates", args->replicates, "replays of the policy from different grasps")->capture_default_str();
   cmd->add_option("--outcome", args->outcome, "outcome representation: state_histogram or occupancy")->capture_default_str();
   cmd->add_option("--divergence", args->divergence, "D: discrete (KL over the bins) or knn (k-NN estimate on per-frame states)")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "seed of the sampler and the rollouts")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed of the sampler and of the scene every candidate starts from (the settled liquid)")->capture_default_str();
   cmd->add_option("--threads", args->threads, "threads (0: all cores)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress");
   cmd->add_option("--out", args->out, "library file (JSON); other tasks already in it are kept")->required();

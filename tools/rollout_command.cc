@@ -115,7 +115,7 @@ void AddRolloutCommand(CLI::App* app) {
       ->capture_default_str();
   cmd->add_option("--task", args->task, "task set-up file (YAML); default: the built-in pour")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--seed", args->seed, "random seed")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed of the scene: the liquid's spawn jitter")->capture_default_str();
   cmd->add_option("--particles", args->particles,
                   "number of liquid particles (overrides the task)");
   cmd->add_option("--grip-force", args->grip_force, "grip force per pad (N, overrides the task)");

@@ -16,7 +16,7 @@ namespace {
 
 struct ScoreArgs {
   std::string library, task = "pour", object, candidates, out, media;
-  int sample = 0, threads = 0, top = 10;
+  int sample = 0, threads = 0, top = 10, particles = -1;
   uint64_t seed = 1;
   bool quiet = false;
 };
@@ -24,7 +24,8 @@ struct ScoreArgs {
 void Run(const ScoreArgs& a) {
   const assessment::Library library = assessment::LoadLibrary(a.library);
   const auto object = LoadCatalogueObject(a.object);
-  const scenarios::TaskSpec task = LoadCatalogueTask(a.task);
+  scenarios::TaskSpec task = LoadCatalogueTask(a.task);
+  if (a.particles >= 0) task.particles = a.particles;
   const assessment::TaskAffordance& entry = library.task(task.name);
   const auto candidates = LoadOrSampleCandidates(*object, task, a.candidates, a.sample, a.seed);
   std::printf("sagat score: %zu candidates of %s for %s against %s (delta %.4g)\n",
@@ -97,7 +98,9 @@ void AddScoreCommand(CLI::App* app) {
   cmd->add_option("--object", args->object, "object: catalogue name or file")->required();
   cmd->add_option("--candidates", args->candidates, "candidates file (sagat JSON)")->check(CLI::ExistingFile);
   cmd->add_option("--sample", args->sample, "sample N antipodal candidates instead");
-  cmd->add_option("--seed", args->seed, "seed of the sampler and the rollouts")->capture_default_str();
+  cmd->add_option("--particles", args->particles, "liquid particles (overrides the task's, as a batch job's \"particles\")")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", args->seed, "seed of the sampler and of the scene every candidate starts from (the settled liquid)")->capture_default_str();
   cmd->add_option("--threads", args->threads, "threads (0: all cores)")->capture_default_str();
   cmd->add_option("--top", args->top, "rows of the ranked table")->capture_default_str();
   cmd->add_option("--media", args->media, "write a contact sheet and a video of the best and the worst candidate here");

@@ -117,7 +117,7 @@ void AddTransferCommand(CLI::App* app) {
   cmd->add_option("--candidates", args->candidates, "candidates file (sagat JSON)")->check(CLI::ExistingFile);
   cmd->add_option("--sample", args->sample, "sample N antipodal candidates instead");
   cmd->add_flag("--exhaustive", args->exhaustive, "simulate every candidate in G* and take the arg max");
-  cmd->add_option("--seed", args->seed, "seed of the sampler and the rollouts")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed of the sampler and of the scene every candidate starts from (the settled liquid)")->capture_default_str();
   cmd->add_option("--threads", args->threads, "threads for --exhaustive (0: all cores)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress");
   cmd->add_option("--out", args->out, "write the decision as JSON");

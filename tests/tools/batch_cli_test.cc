@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
@@ -132,6 +133,41 @@ TEST(BatchCli, ReferenceRunRecordsEveryCandidateWithChecksums) {
   }
   EXPECT_TRUE(std::is_sorted(ids.begin(), ids.end()));
   EXPECT_EQ(ids.front().rfind("mug/", 0), 0u);
+}
+
+// A job's results are what `sagat score` gives for the same candidates, scene seed and liquid:
+// the batch is the same forward simulation, only spread out.
+TEST(BatchCli, ResultsAreThoseOfSagatScore) {
+  const std::string candidates = Dir() + "mug_candidates.json";
+  const Result c = Sagat("candidates --object blue_mug --task pour --sample 4 --seed 3 --out " + candidates);
+  ASSERT_EQ(c.code, 0) << c.output;
+  const std::string scores = Dir() + "mug_scores.jsonl";
+  const Result r = Sagat("score --quiet --library " + kScenarios + "libraries/blue_mug.json --task pour "
+                         "--object blue_mug --candidates " + candidates +
+                         " --seed 5 --particles 30 --threads 2 --out " + scores);
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::map<std::string, nlohmann::json> batch;
+  for (const std::string& line : ResultLines(Reference())) {
+    const auto j = nlohmann::json::parse(line);
+    if (j["job"] == "mug") batch[j["candidate"]] = j;
+  }
+  std::istringstream in(Read(scores));
+  std::string line;
+  int compared = 0;
+  while (std::getline(in, line)) {
+    const auto s = nlohmann::json::parse(line);
+    ASSERT_TRUE(batch.count(s["id"])) << line;
+    const auto& b = batch[s["id"]];
+    // the pose went through a candidates file (its quaternion renormalised on reading: 1 ulp)
+    for (size_t k = 0; k < 7; ++k) {
+      EXPECT_NEAR(s["pose"][k].get<double>(), b["pose"][k].get<double>(), 1e-12) << s["id"];
+    }
+    for (const char* field : {"confidence", "kl", "accepted", "status", "success", "liquid", "seed"}) {
+      EXPECT_EQ(s[field], b[field]) << field << " of " << s["id"];
+    }
+    ++compared;
+  }
+  EXPECT_EQ(compared, 4);
 }
 
 TEST(BatchCli, ThreadCountsAndMpiRanksGiveIdenticalFiles) {
