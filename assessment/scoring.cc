@@ -42,16 +42,17 @@ CandidateEvaluation CandidateScorer::Evaluate(const scenarios::GraspCandidate& g
   options.camera = entry_ ? entry_->camera : task_.camera;
   options.camera_outputs = outputs;
   options.fault = limits.fault;
-  if (limits.timeout_s > 0) {
-    options.deadline = std::chrono::steady_clock::now() +
-                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                           std::chrono::duration<double>(limits.timeout_s));
-  }
   try {
     std::shared_ptr<const scenarios::SettledScene> scene;
     if (scenes_) {
       scene = scenes_->Get(scene_key_, object_, task_, seed);
       options.scene = scene.get();
+    }
+    // the candidate's own time: from here, whoever settled the shared scene
+    if (limits.timeout_s > 0) {
+      options.deadline = std::chrono::steady_clock::now() +
+                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(limits.timeout_s));
     }
     e.run = scenarios::RunTask(object_, task_, policy_, grasp, seed, options);
   } catch (const InputError& error) {

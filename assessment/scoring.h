@@ -37,12 +37,14 @@ struct CandidateEvaluation {
 
 /// Limits on one candidate's rollout.
 struct EvaluationLimits {
-  double timeout_s = 0;  ///< wall-clock seconds before the rollout stops as timed_out; 0: none
+  /// Wall-clock seconds of the candidate's own rollout (after the scene's settle, which is
+  /// shared) before it stops as timed_out; 0: none.
+  double timeout_s = 0;
   scenarios::InjectedFault fault = scenarios::InjectedFault::kNone;  ///< for tests only
 };
 
 /// Scores candidates of one object and task against one library entry. Holds immutable
-/// references only; one per thread, each with its own CameraView (OSMesa contexts never change
+/// references (and a thread-safe scene cache); one per thread, each with its own CameraView (OSMesa contexts never change
 /// threads). The entry may be null when learning (no A yet: confidence 0).
 ///
 /// The seed names the scene: the liquid's initial state, spawned from it and settled in the

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <sstream>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -46,6 +48,8 @@ Pose CommandedPose(const PoseTrajectory& trajectory, TrajectoryFrame frame, cons
 }
 
 constexpr double kDropDistance = 0.02;       // m from the in-hand pose
+// the random stream of a scene's seed that spawns its liquid ("scene" in ASCII)
+constexpr uint64_t kSceneStream = 0x7363656e65;
 constexpr double kDropNoContactTime = 0.15;  // s without pad contact
 
 }  // namespace
@@ -204,6 +208,35 @@ int StepsPerFrame(const TaskSpec& task) {
 
 }  // namespace
 
+std::string CalcSceneFingerprint(const ObjectModel& object, const TaskSpec& task) {
+  std::ostringstream out;
+  out.precision(17);
+  const auto pose = [&](const Pose& X) {
+    const Vector7d v = PoseToXyzQxyzw(X);
+    for (int i = 0; i < 7; ++i) out << v[i] << ' ';
+  };
+  const physics::PhysicsSettings& ph = task.physics;
+  const physics::LiquidParams& l = task.liquid;
+  out << object.spec.name << '|' << object.spec.file << '|' << object.geometry.collision.size()
+      << '|' << task.name << '|' << task.particles << '|' << l.radius << ' ' << l.density << ' '
+      << l.friction << ' ' << l.restitution << ' ' << l.linear_damping << ' ' << l.angular_damping
+      << ' ' << l.rolling_friction << '|' << ph.time_step << ' ' << ph.solver_iterations << ' '
+      << ph.collision_margin << ' ' << ph.contact_breaking_threshold << ' ' << ph.particle_ccd
+      << ' ' << ph.freeze_speed << ' ' << ph.freeze_time << ' ' << ph.gravity << ' '
+      << ph.max_speed << '|' << task.settle_time << ' ' << task.frame_rate << '|';
+  pose(task.X_WO);
+  out << '|' << task.table.center.transpose() << ' ' << task.table.half_size.transpose() << ' '
+      << task.table.thickness << ' ' << task.table.height << ' ' << task.table.friction << '|'
+      << task.has_target << ' ';
+  if (task.has_target) {
+    pose(task.X_WT);
+    const physics::CupParams& c = task.target_shape;
+    out << c.bottom_radius << ' ' << c.top_radius << ' ' << c.height << ' ' << c.wall << ' '
+        << c.base;
+  }
+  return out.str();
+}
+
 std::shared_ptr<const SettledScene> SettleScene(const ObjectModel& object, const TaskSpec& task,
                                                 uint64_t seed) {
   const auto start = Clock::now();
@@ -211,12 +244,14 @@ std::shared_ptr<const SettledScene> SettleScene(const ObjectModel& object, const
   scene->seed = seed;
   scene->object_name = object.spec.name;
   scene->task_name = task.name;
+  scene->fingerprint = CalcSceneFingerprint(object, task);
   physics::World world(task.physics, seed);
   const physics::ObjectGeometry target = AddStaticScene(task, &world);
   Pose X_WO = task.X_WO;
   X_WO.translation().z() += 0.5e-3;  // start just above the table
   world.AddObject(object.BodyDesc(), X_WO);
-  std::mt19937_64 rng = MakeGenerator(seed, 1);
+  // the scene's own stream: the same seed also drives e.g. the candidate sampler
+  std::mt19937_64 rng = MakeGenerator(DeriveSeed(seed, kSceneStream), 1);
   std::vector<Eigen::Vector3d> particles = physics::SpawnInCavity(
       object.geometry.cavity, task.particles, task.liquid.radius, 0.6e-3, 0.3e-3, &rng);
   for (auto& p : particles) p = X_WO * p;
@@ -285,8 +320,20 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
     record.timing.settle_shared = true;
   }
   const SettledScene& scene = options.scene ? *options.scene : *own_scene;
-  SAGAT_DEMAND(scene.seed == seed && scene.object_name == object.spec.name &&
-               scene.task_name == task.name);
+  if (scene.seed != seed || scene.fingerprint != CalcSceneFingerprint(object, task)) {
+    throw std::logic_error("RunRollout: the scene given was settled for another object, task or "
+                           "seed (scene of '" + scene.object_name + "', seed " +
+                           std::to_string(scene.seed) + ")");
+  }
+  record.num_particles = scene.num_particles;
+  if (scene.status != RolloutStatus::kOk) {
+    // the settle went unstable: its frames are the record (no world from a broken state)
+    record.status = scene.status;
+    record.message = scene.message;
+    record.frames = scene.frames;
+    record.timing.total = Seconds(start);
+    return record;
+  }
   const auto build_start = Clock::now();
 
   // a fresh world continues from the settled state, built in the same order
@@ -295,7 +342,6 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
   world.AddObject(object.BodyDesc(), scene.X_WO);
   world.AddParticles(scene.state.particle_positions(), task.liquid);
   world.RestoreState(scene.state);
-  record.num_particles = scene.num_particles;
   record.timing.build = Seconds(build_start);
 
   LiquidTracker liquid(object, task, target, scene.resting_frames);
@@ -390,11 +436,7 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
     return true;
   };
 
-  bool stable = scene.status == RolloutStatus::kOk;
-  if (!stable) {
-    record.status = scene.status;
-    record.message = scene.message;
-  }
+  bool stable = true;
 
   // place the gripper at the candidate and close it
   auto phase_start = Clock::now();

@@ -98,6 +98,7 @@ struct SettledScene {
   uint64_t seed = 0;
   std::string object_name;
   std::string task_name;
+  std::string fingerprint;  ///< CalcSceneFingerprint() of the object and task it was made for
   int num_particles = 0;
   RolloutStatus status = RolloutStatus::kOk;  ///< kOk, or kSimUnstable with a message
   std::string message;
@@ -110,15 +111,22 @@ struct SettledScene {
   double build_seconds = 0, settle_seconds = 0;  ///< wall clock; not part of the result
 };
 
+/// What a settled scene depends on besides the seed: the object and every task setting the
+/// settle reads (liquid, physics, timing, table, target, the object's pose). Two scenes with the
+/// same fingerprint and seed are identical.
+std::string CalcSceneFingerprint(const ObjectModel& object, const TaskSpec& task);
+
 /// Builds the scene (floor, table, target, the object at rest, particles spawned in its cavity
-/// from `seed`) and lets the liquid settle for the task's settle time.
+/// from the seed's own stream) and lets the liquid settle for the task's settle time. A settle
+/// that goes unstable is a scene with that status: its rollouts stop there.
 /// @throws InputError as RunRollout for a scene that cannot be simulated at all.
 std::shared_ptr<const SettledScene> SettleScene(const ObjectModel& object, const TaskSpec& task,
                                                 uint64_t seed);
 
 struct RolloutOptions {
   /// Start from this settled scene instead of settling one (Nullable). It must come from
-  /// SettleScene() with the rollout's object, task and seed; the record is then bit-identical
+  /// SettleScene() with the rollout's object, task and seed (checked on the fingerprint and
+  /// the seed; a mismatch throws std::logic_error); the record is then bit-identical
   /// to settling afresh, and the settle's cost is paid once for every candidate that shares it.
   const SettledScene* scene = nullptr;
   bool record_particles = false;  ///< keep every particle's position at every frame

@@ -1,6 +1,8 @@
 #include "scenarios/scene_cache.h"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 #include "common/error.h"
 
@@ -37,7 +39,11 @@ std::shared_ptr<const SettledScene> SceneCache::Get(uint64_t key, const ObjectMo
     }
   }
   std::shared_ptr<const SettledScene> settled = scene.get();
-  SAGAT_DEMAND(settled->object_name == object.spec.name && settled->task_name == task.name);
+  if (settled->fingerprint != CalcSceneFingerprint(object, task)) {
+    throw std::logic_error("SceneCache: key " + std::to_string(key) +
+                           " was used for another object or task (a scene of '" +
+                           settled->object_name + "')");
+  }
   return settled;
 }
 

@@ -29,8 +29,9 @@ class SceneCache {
   SceneCache& operator=(const SceneCache&) = delete;
 
   /// The scene of (object, task, seed) under `key`. One key must always come with the same
-  /// object and task (checked on the object's and the task's names).
-  /// @throws as SettleScene(), to every caller of that key and seed.
+  /// object and task (checked on CalcSceneFingerprint(); std::logic_error otherwise).
+  /// @throws as SettleScene(), to every caller of that key and seed (a failed settle stays
+  ///   cached like a scene).
   std::shared_ptr<const SettledScene> Get(uint64_t key, const ObjectModel& object,
                                           const TaskSpec& task, uint64_t seed);
 

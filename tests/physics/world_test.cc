@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include <gtest/gtest.h>
@@ -209,11 +210,14 @@ TEST(World, RestoredStateContinuesTheCapturedWorld) {
   std::mt19937_64 rng = MakeGenerator(5);
   std::vector<Eigen::Vector3d> spawn = SpawnInCavity(mug.cavity, 200, 0.004, 0.6e-3, 0.3e-3, &rng);
   for (auto& q : spawn) q = X_WO * q;
+  spawn.emplace_back(0.4, 0.3, 0.004);  // one on the table, away from the mug, to freeze
   auto original = build(X_WO, spawn);
   for (int i = 0; i < 60; ++i) original->Step();  // still settling: the particles move
+  original->FreezeParticle(200);                    // a frozen one is carried over too
   const WorldState captured = original->CaptureState();
-  ASSERT_EQ(captured.particles.size(), 200u);
+  ASSERT_EQ(captured.particles.size(), 201u);
   EXPECT_EQ(captured.steps, 60);
+  EXPECT_TRUE(captured.frozen[200]);
 
   auto restore = [&] {
     auto world = build(original->object_pose(), captured.particle_positions());
@@ -228,11 +232,17 @@ TEST(World, RestoredStateContinuesTheCapturedWorld) {
   EXPECT_DOUBLE_EQ(a->time(), original->time());
   EXPECT_EQ(again.object.R_WB, captured.object.R_WB);
   EXPECT_EQ(again.object.p_WB, captured.object.p_WB);
+  EXPECT_EQ(again.object.v_W, captured.object.v_W);
+  EXPECT_EQ(again.object.w_W, captured.object.w_W);
+  EXPECT_EQ(again.object.activation_state, captured.object.activation_state);
+  EXPECT_EQ(again.frozen, captured.frozen);
+  EXPECT_EQ(a->num_frozen_particles(), 1);
   for (size_t i = 0; i < captured.particles.size(); ++i) {
     EXPECT_EQ(again.particles[i].p_WB, captured.particles[i].p_WB);
     EXPECT_EQ(again.particles[i].v_W, captured.particles[i].v_W);
     EXPECT_EQ(again.particles[i].w_W, captured.particles[i].w_W);
     EXPECT_EQ(again.particles[i].activation_state, captured.particles[i].activation_state);
+    EXPECT_EQ(again.particles[i].deactivation_time, captured.particles[i].deactivation_time);
   }
   std::vector<Eigen::Vector3d> pa, pb, po;
   for (int i = 0; i < 48; ++i) {
@@ -244,12 +254,15 @@ TEST(World, RestoredStateContinuesTheCapturedWorld) {
   a->GetParticlePositions(&pa);
   b->GetParticlePositions(&pb);
   double largest = 0, moved = 0;
-  for (size_t i = 0; i < pa.size(); ++i) {
+  EXPECT_EQ(pa[200], captured.particles[200].p_WB);  // frozen where it was
+  for (size_t i = 0; i < 200; ++i) {
     EXPECT_EQ(pa[i], pb[i]) << "particle " << i;
     largest = std::max(largest, (pa[i] - po[i]).norm());
     moved = std::max(moved, (po[i] - captured.particles[i].p_WB).norm());
   }
   EXPECT_GT(moved, 1e-3);  // the liquid was in motion across the restore
+  std::printf("restore: liquid moved up to %.3f mm, restored world off by up to %.3f mm\n",
+              1e3 * moved, 1e3 * largest);
   EXPECT_LT(largest, 0.5 * moved) << "the restored world drifted from the captured one";
   EXPECT_NEAR((a->object_pose().translation() - original->object_pose().translation()).norm(), 0,
               1e-4);

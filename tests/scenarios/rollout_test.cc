@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <thread>
+#include <stdexcept>
+#include <mutex>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -286,18 +289,80 @@ TEST(RolloutCamera, SharedSceneGivesTheRecordsOfFreshSettles) {
                         false);
   };
   for (const GraspCandidate* grasp : {&s.flipped, &s.handle}) {
-    std::string from_thread;
-    std::thread other([&] { from_thread = run(*grasp, scene.get()); });
+    // two threads read the one scene at once; the main thread settles its own
+    std::string shared_a, shared_b;
+    std::thread a([&] { shared_a = run(*grasp, scene.get()); });
+    std::thread b([&] { shared_b = run(*grasp, scene.get()); });
     const std::string fresh = run(*grasp, nullptr);
-    other.join();
-    EXPECT_TRUE(fresh == from_thread) << grasp->id;  // (EXPECT_EQ would print megabytes)
+    a.join();
+    b.join();
+    EXPECT_TRUE(fresh == shared_a) << grasp->id;  // (EXPECT_EQ would print megabytes)
+    EXPECT_TRUE(fresh == shared_b) << grasp->id;
   }
-  // the cache settles a key once and hands the same scene to every caller
+  // a scene of other settings is refused, not silently used
+  TaskSpec other = task;
+  other.particles = 60;
+  RolloutOptions wrong;
+  wrong.scene = scene.get();
+  EXPECT_THROW(RunRollout(*s.mug, other, s.handle, s.pour, TrajectoryFrame::kWorld, 6, wrong),
+               std::logic_error);
+  EXPECT_THROW(RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 7, wrong),
+               std::logic_error);
+}
+
+// Threads asking for one key get one scene, settled once; a settle that throws throws to every
+// caller; a key reused for other settings is refused.
+TEST(SceneCache, SettlesEachKeyOnceForEveryThread) {
+  const Fixture& s = Shared();
+  TaskSpec task = s.task;
+  task.particles = 50;
   SceneCache cache(2);
-  const auto first = cache.Get(0, *s.mug, task, 6);
-  EXPECT_EQ(cache.Get(0, *s.mug, task, 6), first);
-  EXPECT_NE(cache.Get(0, *s.mug, task, 7), first);
+  std::shared_ptr<const SettledScene> a, b;
+  std::thread first([&] { a = cache.Get(0, *s.mug, task, 6); });
+  std::thread second([&] { b = cache.Get(0, *s.mug, task, 6); });
+  first.join();
+  second.join();
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(cache.num_settled(), 1);
+  EXPECT_NE(cache.Get(0, *s.mug, task, 7), a);
   EXPECT_EQ(cache.num_settled(), 2);
+  TaskSpec more = task;
+  more.particles = 60;
+  EXPECT_THROW(cache.Get(0, *s.mug, more, 6), std::logic_error);
+  TaskSpec overfilled = task;
+  overfilled.particles = 100000;
+  int thrown = 0;
+  std::mutex mutex;
+  auto ask = [&] {
+    try {
+      cache.Get(1, *s.mug, overfilled, 6);
+    } catch (const InputError&) {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++thrown;
+    }
+  };
+  std::thread x(ask), y(ask);
+  x.join();
+  y.join();
+  EXPECT_EQ(thrown, 2);
+}
+
+// A settle that went unstable ends every rollout from it there, without a world built from
+// its broken state.
+TEST(SceneCache, UnstableSceneEndsTheRolloutAtItsLastFrame) {
+  const Fixture& s = Shared();
+  TaskSpec task = s.task;
+  task.particles = 50;
+  SettledScene broken = *SettleScene(*s.mug, task, 6);
+  broken.status = RolloutStatus::kSimUnstable;
+  broken.message = "body 3 has a non-finite state";
+  broken.state.particles[3].p_WB.x() = std::numeric_limits<double>::quiet_NaN();
+  RolloutOptions options;
+  options.scene = &broken;
+  const RolloutRecord r = RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 6, options);
+  EXPECT_EQ(r.status, RolloutStatus::kSimUnstable);
+  EXPECT_EQ(r.message, broken.message);
+  EXPECT_EQ(r.frames.size(), broken.frames.size());
 }
 
 }  // namespace
