@@ -1,6 +1,10 @@
 #pragma once
 // Small helpers shared by the test suites.
 
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
@@ -37,13 +41,19 @@ struct CommandResult {
   std::string output;
 };
 
-// Runs `command` through the shell, its output captured in the test's temporary folder.
+// Runs `command` through the shell, its output captured in a file of its own in the temporary
+// folder (test programs run in parallel and share that folder).
 inline CommandResult RunCommand(const std::string& command) {
-  const std::string log = ::testing::TempDir() + "command_output.txt";
+  static std::atomic<int> calls{0};
+  const std::string log = ::testing::TempDir() + "command_output." + std::to_string(getpid()) +
+                          "." + std::to_string(calls++) + ".txt";
   const int status = std::system((command + " > " + log + " 2>&1").c_str());
-  std::ifstream in(log);
   std::stringstream text;
-  text << in.rdbuf();
+  {
+    std::ifstream in(log);
+    text << in.rdbuf();
+  }
+  std::remove(log.c_str());
   return {WEXITSTATUS(status), text.str()};
 }
 
