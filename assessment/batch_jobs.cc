@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -207,15 +208,26 @@ BatchPlan PlanBatch(const std::string& jobs_path, const std::vector<BatchJob>& j
   auto hash_file = [&](const std::string& path) {
     hashed += "\n--- " + fs::path(path).filename().string() + "\n" + ReadBytes(path, jobs_path);
   };
+  // each file is loaded once, however many jobs name it (a library is megabytes in memory, a
+  // mesh object is voxelised on loading)
+  std::map<std::string, std::shared_ptr<const scenarios::ObjectModel>> objects;
+  std::map<std::string, std::shared_ptr<const Library>> libraries;
+  std::map<std::string, scenarios::TaskSpec> tasks;
   for (const BatchJob& spec : jobs) {
     const std::string where = "line " + std::to_string(spec.line) + " (job '" + spec.id + "')";
     BatchPlan::Job job;
     job.spec = spec;
     try {
-      job.object = scenarios::LoadObject(spec.object);
-      job.task = scenarios::LoadTaskSpec(spec.task);
+      auto& object = objects[spec.object];
+      if (!object) object = scenarios::LoadObject(spec.object);
+      job.object = object;
+      auto task = tasks.find(spec.task);
+      if (task == tasks.end()) task = tasks.emplace(spec.task, scenarios::LoadTaskSpec(spec.task)).first;
+      job.task = task->second;
       if (spec.particles >= 0) job.task.particles = spec.particles;
-      job.library = std::make_shared<const Library>(LoadLibrary(spec.library));
+      auto& library = libraries[spec.library];
+      if (!library) library = std::make_shared<const Library>(LoadLibrary(spec.library));
+      job.library = library;
       job.entry = &job.library->task(job.task.name);
       if (!spec.candidates.file.empty()) {
         const scenarios::CandidateSet set = scenarios::ReadCandidates(
