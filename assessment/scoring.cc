@@ -4,9 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/checksum.h"
 #include "common/error.h"
-#include "common/rng.h"
 #include "batch/pool.h"
 #include "scenarios/candidates.h"
 
