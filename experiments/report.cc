@@ -52,10 +52,11 @@ std::vector<std::string> TaskNames(const ExperimentResult& r) {
   return names;
 }
 
+// Table I's rates leave out the infeasible cells (no grasp we tried can do the task there)
 Rate TaskRate(const ExperimentResult& r, const std::string& task, int arm) {
   int s = 0, n = 0;
   for (const CellResult& c : r.cells) {
-    if (c.task != task) continue;
+    if (c.task != task || c.infeasible) continue;
     s += Arm(c, arm).successes();
     n += static_cast<int>(Arm(c, arm).trials.size());
   }
@@ -65,6 +66,7 @@ Rate TaskRate(const ExperimentResult& r, const std::string& task, int arm) {
 Rate AllRate(const ExperimentResult& r, int arm) {
   int s = 0, n = 0;
   for (const CellResult& c : r.cells) {
+    if (c.infeasible) continue;
     s += Arm(c, arm).successes();
     n += static_cast<int>(Arm(c, arm).trials.size());
   }
@@ -74,8 +76,25 @@ Rate AllRate(const ExperimentResult& r, int arm) {
 double MeanOverTasks(const ExperimentResult& r, int arm) {
   const auto tasks = TaskNames(r);
   double sum = 0;
-  for (const auto& t : tasks) sum += TaskRate(r, t, arm).rate;
-  return tasks.empty() ? 0 : sum / tasks.size();
+  int counted = 0;
+  for (const auto& t : tasks) {
+    const Rate rate = TaskRate(r, t, arm);
+    if (rate.trials == 0) continue;  // every cell of the task infeasible
+    sum += rate.rate;
+    ++counted;
+  }
+  return counted ? sum / counted : 0;
+}
+
+// "handover on ashtray, pour on bowl": the infeasible cells of the result
+std::string InfeasibleList(const ExperimentResult& r) {
+  std::string list;
+  for (const CellResult& c : r.cells) {
+    if (!c.infeasible) continue;
+    if (!list.empty()) list += ", ";
+    list += c.task + " on " + c.object;
+  }
+  return list;
 }
 
 double Mean(const std::vector<int>& v) {
@@ -244,7 +263,8 @@ std::string CellLines(const ExperimentResult& r) {
               {"stand_alone", ArmJson(c.stand_alone)},
               {"sagat", ArmJson(c.sagat)},
               {"sagat_argmax", ArmJson(c.sagat_argmax)},
-              {"auc", c.auc < 0 ? json(nullptr) : json(c.auc)}};
+              {"auc", c.auc < 0 ? json(nullptr) : json(c.auc)},
+              {"infeasible", c.infeasible}};
     out += j.dump() + "\n";
   }
   return out;
@@ -334,6 +354,9 @@ std::string FormatTableOne(const ExperimentResult& r) {
   out += Format("  %-10s %-30s %-30s %+5.1f points %-30s %+.1f points\n", "mean",
                 Percent(a).c_str(), Percent(b).c_str(), 100 * (b - a), Percent(m).c_str(),
                 100 * (m - a));
+  const std::string infeasible = InfeasibleList(r);
+  if (!infeasible.empty())
+    out += "  infeasible (no grasp tried succeeded; left out of the rates): " + infeasible + "\n";
   return out;
 }
 
@@ -381,14 +404,14 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
 
   // CSV tables
   std::vector<std::vector<std::string>> table1 = {{"task", "object", "arm", "grasp", "successes",
-                                                   "trials", "rate", "wilson_low", "wilson_high"}};
+                                                   "trials", "rate", "wilson_low", "wilson_high", "infeasible"}};
   for (const CellResult& c : r.cells) {
     for (int a = 0; a < 3; ++a) {
       const ArmResult& arm = Arm(c, a);
       const Rate rate = CalcWilsonRate(arm.successes(), static_cast<int>(arm.trials.size()));
       table1.push_back({c.task, c.object, arm.arm, arm.grasp_id, std::to_string(rate.successes),
                         std::to_string(rate.trials), Num(rate.rate), Num(rate.low),
-                        Num(rate.high)});
+                        Num(rate.high), c.infeasible ? "1" : "0"});
     }
   }
   for (const std::string& task : tasks) {
@@ -396,7 +419,7 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
       const Rate rate = TaskRate(r, task, a);
       table1.push_back({task, "all", a == 0 ? "stand_alone" : a == 1 ? "sagat" : "sagat_argmax", "",
                         std::to_string(rate.successes), std::to_string(rate.trials), Num(rate.rate),
-                        Num(rate.low), Num(rate.high)});
+                        Num(rate.low), Num(rate.high), ""});
     }
   }
   std::vector<std::vector<std::string>> rejection = {{"task", "object", "candidates", "rejected",
@@ -524,6 +547,11 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
      << Format("%+.1f points", 100 * (MeanOverTasks(r, 2) - MeanOverTasks(r, 0))) << " |\n";
   md << "| all trials | " << FormatRate(AllRate(r, 0)) << " | " << FormatRate(AllRate(r, 1))
      << " | | | " << FormatRate(AllRate(r, 2)) << " | |\n\n";
+  if (const std::string infeasible = InfeasibleList(r); !infeasible.empty()) {
+    md << "Infeasible, left out of the rates above (no candidate's selection rollout and no trial "
+          "of any arm succeeded, so no grasp we tried can do the task there): "
+       << infeasible << ".\n\n";
+  }
   for (const SkippedCell& skip : r.skipped) {
     md << "Not evaluated: " << skip.task << " on " << skip.object << " (" << skip.reason
        << ").\n\n";
@@ -541,7 +569,8 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
     const Rate a =
         CalcWilsonRate(c.stand_alone.successes(), static_cast<int>(c.stand_alone.trials.size()));
     const Rate b = CalcWilsonRate(c.sagat.successes(), static_cast<int>(c.sagat.trials.size()));
-    md << "| " << c.task << " | " << c.object << " | `" << c.stand_alone.grasp_id << "` | "
+    md << "| " << c.task << " | " << c.object << (c.infeasible ? " (infeasible)" : "") << " | `"
+       << c.stand_alone.grasp_id << "` | "
        << FormatRate(a) << " | `" << c.sagat.grasp_id << "`"
        << (c.sagat.fallback ? " (fallback)" : "") << (c.same_pick ? " (same)" : "") << " | "
        << FormatRate(b) << " | " << Format("%+d", b.successes - a.successes) << " | `"

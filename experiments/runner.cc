@@ -447,6 +447,8 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions&
       cell.sagat_argmax.trials = cell.stand_alone.trials;
       for (int k = 0; k < config.trials; ++k) progress.Add(false);
     }
+    cell.infeasible = cell.selection_successes == 0 && cell.stand_alone.successes() == 0 &&
+                      cell.sagat.successes() == 0 && cell.sagat_argmax.successes() == 0;
   }
   result.timing.trials = Since(trials_start);
 

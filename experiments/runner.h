@@ -27,6 +27,8 @@
 ///     and, for tasks with a target, the target moved on the table. Trial seeds are derived
 ///     from the config seed, the object, the task and k, and never equal the pick's selection
 ///     seed.
+///  5. Infeasible cells: when neither a selection rollout nor any trial of any arm succeeds, the
+///     cell is flagged `infeasible`; Table I's rates leave it out (the report lists it).
 ///
 /// Particles: the nominal count of an object is the fill every command uses
 /// (scenarios::ChooseFill: the task's fill of the training object carried over by capacity, or
@@ -114,6 +116,10 @@ struct CellResult {
   /// ROC AUC of C against the selection rollouts' ground truth within this cell; −1 with one
   /// class only.
   double auc = -1;
+  /// No grasp we tried can do the task here: no candidate's selection rollout and no trial of
+  /// any arm succeeded. Reported apart and left out of the task's rates, so that an object no
+  /// grasp can serve counts against neither arm.
+  bool infeasible = false;
 };
 
 /// Per task, the training object's reference for d_h. Value type.

@@ -95,13 +95,22 @@ TEST(Experiment, TablesAgreeWithTheRawRecords) {
   const auto cells = ReadLines(dir + "/cells.jsonl");
   const auto selection = ReadLines(dir + "/selection.jsonl");
   ASSERT_EQ(cells.size(), 2u);  // two objects, one task
+  // a cell is infeasible when nothing in it succeeded; its trials stay out of the task's rates
+  std::set<std::string> infeasible;
+  for (const json& cell : cells) {
+    bool any = cell["selection_successes"].get<int>() > 0;
+    for (const char* arm : {"stand_alone", "sagat", "sagat_argmax"})
+      any = any || cell[arm]["successes"].get<int>() > 0;
+    EXPECT_EQ(cell["infeasible"].get<bool>(), !any) << cell.dump();
+    if (!any) infeasible.insert(cell["task"].get<std::string>() + "/" + cell["object"].get<std::string>());
+  }
   // successes per (task, object, arm) and per (task, arm), from the trials
   std::map<std::string, std::pair<int, int>> counts;
   for (const json& t : trials) {
-    for (const std::string& key :
-         {t["task"].get<std::string>() + "/" + t["object"].get<std::string>() + "/" +
-              t["arm"].get<std::string>(),
-          t["task"].get<std::string>() + "/all/" + t["arm"].get<std::string>()}) {
+    const std::string cell = t["task"].get<std::string>() + "/" + t["object"].get<std::string>();
+    std::vector<std::string> keys = {cell + "/" + t["arm"].get<std::string>()};
+    if (!infeasible.count(cell)) keys.push_back(t["task"].get<std::string>() + "/all/" + t["arm"].get<std::string>());
+    for (const std::string& key : keys) {
       counts[key].first += t["success"].get<bool>();
       counts[key].second += 1;
     }
@@ -115,12 +124,13 @@ TEST(Experiment, TablesAgreeWithTheRawRecords) {
     std::vector<std::string> f;
     std::stringstream s(row);
     for (std::string field; std::getline(s, field, ',');) f.push_back(field);
-    ASSERT_EQ(f.size(), 9u) << row;
-    const auto& [successes, n] = counts.at(f[0] + "/" + f[1] + "/" + f[2]);
+    if (f.size() == 9) f.push_back("");  // a task's row has an empty last field
+    ASSERT_EQ(f.size(), 10u) << row;
+    const auto& [successes, n] = counts[f[0] + "/" + f[1] + "/" + f[2]];
     EXPECT_EQ(std::stoi(f[4]), successes) << row;
     EXPECT_EQ(std::stoi(f[5]), n) << row;
     const double rate = std::stod(f[6]);
-    EXPECT_NEAR(rate, double(successes) / n, 1e-5) << row;
+    EXPECT_NEAR(rate, n ? double(successes) / n : 0, 1e-5) << row;
     EXPECT_GE(rate, std::stod(f[7]) - 1e-9);
     EXPECT_LE(rate, std::stod(f[8]) + 1e-9);
     EXPECT_GE(std::stod(f[7]), 0);
@@ -131,8 +141,8 @@ TEST(Experiment, TablesAgreeWithTheRawRecords) {
   // the report's Table I rows are those rates
   const std::string report = Read(dir + "/report.md");
   for (const char* arm : {"stand_alone", "sagat"}) {
-    const auto& [s, n] = counts.at(std::string("pour/all/") + arm);
-    EXPECT_EQ(n, 2 * 3);  // two objects × 3 trials
+    const auto& [s, n] = counts[std::string("pour/all/") + arm];
+    EXPECT_EQ(n, (2 - static_cast<int>(infeasible.size())) * 3);  // feasible objects × 3 trials
     EXPECT_NE(report.find(FormatRate(CalcWilsonRate(s, n))), std::string::npos) << arm;
   }
   // rejection and one-shot counts from the selection rollouts
@@ -219,6 +229,43 @@ TEST(Experiment, SameConfigurationGivesTheSameReportOnAnyThreadCount) {
   }
   EXPECT_FALSE(reports[0].empty());
   EXPECT_EQ(reports[0], reports[1]);
+}
+
+// an object no grasp can serve counts against neither arm: Table I leaves it out and names it
+TEST(ExperimentReport, InfeasibleCellsAreListedAndLeftOutOfTheRates) {
+  auto arm = [](const char* name, int successes, int trials) {
+    ArmResult a;
+    a.arm = name;
+    a.candidate = 0;
+    for (int k = 0; k < trials; ++k) {
+      TrialResult t;
+      t.success = k < successes;
+      a.trials.push_back(t);
+    }
+    return a;
+  };
+  ExperimentResult result;
+  CellResult served, infeasible;
+  served.object = "cup";
+  infeasible.object = "bowl";
+  for (CellResult* c : {&served, &infeasible}) c->task = "shake";
+  served.stand_alone = arm("stand_alone", 2, 4);
+  served.sagat = arm("sagat", 3, 4);
+  served.sagat_argmax = arm("sagat_argmax", 4, 4);
+  infeasible.stand_alone = arm("stand_alone", 0, 4);
+  infeasible.sagat = arm("sagat", 0, 4);
+  infeasible.sagat_argmax = arm("sagat_argmax", 0, 4);
+  infeasible.infeasible = true;
+  result.cells = {served, infeasible};
+  const std::string table = FormatTableOne(result);
+  EXPECT_NE(table.find("2/4 = 50.0 %"), std::string::npos) << table;  // not 2/8
+  EXPECT_NE(table.find("3/4 = 75.0 %"), std::string::npos) << table;
+  EXPECT_NE(table.find("infeasible (no grasp tried succeeded; left out of the rates): shake on bowl"),
+            std::string::npos)
+      << table;
+  // with every cell of the task infeasible, the task has no rate and the mean has no term
+  result.cells = {infeasible};
+  EXPECT_NE(FormatTableOne(result).find("0/0 = 0.0 %"), std::string::npos);
 }
 
 TEST(ExperimentConfig, ErrorsNameTheFileTheFieldAndTheValue) {
