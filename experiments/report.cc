@@ -5,6 +5,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -319,6 +320,14 @@ RocData CalcRoc(const ExperimentResult& r, const std::string& task) {
   return roc;
 }
 
+// What the report's sections share. Built once by WriteExperimentReport.
+struct ReportContext {
+  const ExperimentResult& result;
+  std::vector<std::string> tasks, objects;  // in the configuration's order
+  std::map<std::string, double> demo_mean;  // task → the demonstrations' mean d_h
+  std::map<std::string, RocData> rocs;      // task → its pooled ROC
+};
+
 }  // namespace
 
 Rate CalcWilsonRate(int successes, int trials) {
@@ -351,9 +360,9 @@ std::string FormatTableOne(const ExperimentResult& r) {
                   FormatRate(m).c_str(), 100 * (m.rate - a.rate));
   }
   const double a = MeanOverTasks(r, 0), b = MeanOverTasks(r, 1), m = MeanOverTasks(r, 2);
-  out += Format("  %-10s %-30s %-30s %+5.1f points %-30s %+.1f points\n", "mean",
-                Percent(a).c_str(), Percent(b).c_str(), 100 * (b - a), Percent(m).c_str(),
-                100 * (m - a));
+  out +=
+      Format("  %-10s %-30s %-30s %+5.1f points %-30s %+.1f points\n", "mean", Percent(a).c_str(),
+             Percent(b).c_str(), 100 * (b - a), Percent(m).c_str(), 100 * (m - a));
   const std::string infeasible = InfeasibleList(r);
   if (!infeasible.empty())
     out += "  infeasible (no grasp tried succeeded; left out of the rates): " + infeasible + "\n";
@@ -387,39 +396,34 @@ std::string FormatAucSummary(const ExperimentResult& r) {
   return out;
 }
 
-std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const std::string& dir) {
-  fs::create_directories(dir);
-  std::vector<std::string> written;
-  auto write = [&](const std::string& name, const std::string& text) {
-    WriteFileAtomically(dir + "/" + name, text);
-    written.push_back(dir + "/" + name);
-  };
-  const ExperimentConfig& cf = r.config;
-  const std::vector<std::string> tasks = TaskNames(r);
-  std::vector<std::string> objects;
-  for (const CellResult& c : r.cells) {
-    if (std::find(objects.begin(), objects.end(), c.object) == objects.end())
-      objects.push_back(c.object);
-  }
+namespace {
 
+// The CSV tables, the ROC points per task and the raw records.
+void WriteTables(const ReportContext& x,
+                 const std::function<void(const std::string&, const std::string&)>& write) {
+  const ExperimentResult& r = x.result;
   // CSV tables
   std::vector<std::vector<std::string>> table1 = {{"task", "object", "arm", "grasp", "successes",
-                                                   "trials", "rate", "wilson_low", "wilson_high", "infeasible"}};
+                                                   "trials", "rate", "wilson_low", "wilson_high",
+                                                   "infeasible"}};
   for (const CellResult& c : r.cells) {
     for (int a = 0; a < 3; ++a) {
       const ArmResult& arm = Arm(c, a);
       const Rate rate = CalcWilsonRate(arm.successes(), static_cast<int>(arm.trials.size()));
       table1.push_back({c.task, c.object, arm.arm, arm.grasp_id, std::to_string(rate.successes),
-                        std::to_string(rate.trials), Num(rate.rate), Num(rate.low),
-                        Num(rate.high), c.infeasible ? "1" : "0"});
+                        std::to_string(rate.trials), Num(rate.rate), Num(rate.low), Num(rate.high),
+                        c.infeasible ? "1" : "0"});
     }
   }
-  for (const std::string& task : tasks) {
+  for (const std::string& task : x.tasks) {
     for (int a = 0; a < 3; ++a) {
       const Rate rate = TaskRate(r, task, a);
-      table1.push_back({task, "all", a == 0 ? "stand_alone" : a == 1 ? "sagat" : "sagat_argmax", "",
-                        std::to_string(rate.successes), std::to_string(rate.trials), Num(rate.rate),
-                        Num(rate.low), Num(rate.high), ""});
+      table1.push_back({task, "all",
+                        a == 0   ? "stand_alone"
+                        : a == 1 ? "sagat"
+                                 : "sagat_argmax",
+                        "", std::to_string(rate.successes), std::to_string(rate.trials),
+                        Num(rate.rate), Num(rate.low), Num(rate.high), ""});
     }
   }
   std::vector<std::vector<std::string>> rejection = {{"task", "object", "candidates", "rejected",
@@ -430,8 +434,6 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
   std::vector<std::vector<std::string>> efficiency = {
       {"task", "object", "candidates", "one_shot_found", "one_shot_rollouts",
        "random_mean_rollouts", "random_median_rollouts", "exhaustive_rollouts"}};
-  std::map<std::string, double> demo_mean;
-  for (const DemoSpatial& d : r.demo_spatial) demo_mean[d.task] = d.mean;
   for (const CellResult& c : r.cells) {
     const int n = static_cast<int>(c.candidates.size());
     rejection.push_back({c.task, c.object, std::to_string(n), std::to_string(c.rejected),
@@ -439,7 +441,7 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
                          Num(c.delta)});
     for (int a = 0; a < 2; ++a) {
       spatial.push_back({c.task, c.object, Arm(c, a).arm, Arm(c, a).grasp_id,
-                         Num(100 * Arm(c, a).d_h), Num(100 * demo_mean[c.task])});
+                         Num(100 * Arm(c, a).d_h), Num(100 * x.demo_mean.at(c.task))});
     }
     efficiency.push_back({c.task, c.object, std::to_string(n), c.one_shot_found ? "true" : "false",
                           std::to_string(c.one_shot_rollouts), Num(Mean(c.random_order_rollouts)),
@@ -447,11 +449,8 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
                           std::to_string(c.exhaustive_rollouts)});
   }
 
-  // ROC per task
-  std::map<std::string, RocData> rocs;
-  for (const std::string& task : tasks) {
-    rocs[task] = CalcRoc(r, task);
-    const RocData& roc = rocs[task];
+  for (const std::string& task : x.tasks) {
+    const RocData& roc = x.rocs.at(task);
     std::vector<std::vector<std::string>> rows = {
         {"threshold", "false_positive_rate", "true_positive_rate"}};
     for (size_t i = 0; i < roc.fpr.size(); ++i)
@@ -465,19 +464,22 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
   write("selection.jsonl", SelectionLines(r));
   write("trials.jsonl", TrialLines(r));
   write("cells.jsonl", CellLines(r));
+}
 
-  // plots
+// table1.png and roc_<task>.png.
+void WritePlots(const ReportContext& x, const std::string& dir, std::vector<std::string>* written) {
+  const ExperimentResult& r = x.result;
   std::vector<std::string> plot_files;
-  for (const std::string& task : tasks) {
-    const RocData& roc = rocs[task];
+  for (const std::string& task : x.tasks) {
+    const RocData& roc = x.rocs.at(task);
     const std::string name = "roc_" + task + ".png";
     WriteRocPlot(dir + "/" + name, task, roc.fpr, roc.tpr, roc.auc, roc.delta, roc.delta_fpr,
                  roc.delta_tpr);
-    written.push_back(dir + "/" + name);
+    written->push_back(dir + "/" + name);
   }
   {
     std::vector<double> rates[2], low[2], high[2];
-    for (const std::string& task : tasks) {
+    for (const std::string& task : x.tasks) {
       for (int a = 0; a < 2; ++a) {
         const Rate rate = TaskRate(r, task, a);
         rates[a].push_back(100 * rate.rate);
@@ -485,18 +487,22 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
         high[a].push_back(100 * rate.high);
       }
     }
-    WriteSuccessPlot(dir + "/table1.png", tasks, rates, low, high);
-    written.push_back(dir + "/table1.png");
+    WriteSuccessPlot(dir + "/table1.png", x.tasks, rates, low, high);
+    written->push_back(dir + "/table1.png");
   }
+}
 
-  // report.md
-  std::ostringstream md;
+// the configuration, the perturbations and the arms
+void WriteIntroduction(std::ostringstream& md, const ReportContext& x) {
+  const ExperimentResult& r = x.result;
+  const ExperimentConfig& cf = r.config;
   md << "# sagat experiment: " << cf.name << "\n\n";
   md << "Configuration `" << fs::path(cf.file).filename().string() << "`"
      << (cf.quick ? " (`--quick`)" : "") << ", library `"
-     << fs::path(cf.library).filename().string() << "`, seed " << cf.seed << ". " << objects.size()
-     << " object" << (objects.size() == 1 ? "" : "s") << " × " << tasks.size() << " task"
-     << (tasks.size() == 1 ? "" : "s") << "; per object and task up to " << cf.candidates_in_region
+     << fs::path(cf.library).filename().string() << "`, seed " << cf.seed << ". "
+     << x.objects.size() << " object" << (x.objects.size() == 1 ? "" : "s") << " × "
+     << x.tasks.size() << " task" << (x.tasks.size() == 1 ? "" : "s")
+     << "; per object and task up to " << cf.candidates_in_region
      << " candidates in G* (antipodal sampler, the detector score standing in for DeepGrasp), each "
         "forward simulated "
         "once with the camera (the selection rollouts); each arm's pick then runs in "
@@ -521,13 +527,17 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
         "candidate with the highest confidence (a fallback, counted below). *+sagat arg max*: the "
         "candidate with the highest confidence over all the candidates of the object and task "
         "(every one simulated), whether or not it passes δ.\n\n";
+}
 
+// Table I, per task and per object, and why trials failed
+void WriteTableOne(std::ostringstream& md, const ReportContext& x) {
+  const ExperimentResult& r = x.result;
   md << "## Table I: task success\n\n";
-  md << "Success over the perturbed trials, pooled over the objects; Wilson 95 % intervals in "
+  md << "Success over the perturbed trials, pooled over the x.objects; Wilson 95 % intervals in "
         "brackets.\n\n";
   md << "| task | stand-alone | +sagat (Algorithm 1) | difference | +sagat fallbacks | +sagat "
         "arg max | difference |\n|---|---|---|---|---|---|---|\n";
-  for (const std::string& task : tasks) {
+  for (const std::string& task : x.tasks) {
     const Rate a = TaskRate(r, task, 0), b = TaskRate(r, task, 1), m = TaskRate(r, task, 2);
     int fallbacks = 0, cells = 0;
     for (const CellResult& c : r.cells) {
@@ -537,10 +547,10 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
     }
     md << "| " << task << " | " << FormatRate(a) << " | " << FormatRate(b) << " | "
        << Format("%+.1f points", 100 * (b.rate - a.rate)) << " | " << fallbacks << " of " << cells
-       << " objects | " << FormatRate(m) << " | " << Format("%+.1f points", 100 * (m.rate - a.rate))
-       << " |\n";
+       << " x.objects | " << FormatRate(m) << " | "
+       << Format("%+.1f points", 100 * (m.rate - a.rate)) << " |\n";
   }
-  md << "| mean over tasks | " << Percent(MeanOverTasks(r, 0)) << " | "
+  md << "| mean over x.tasks | " << Percent(MeanOverTasks(r, 0)) << " | "
      << Percent(MeanOverTasks(r, 1)) << " | "
      << Format("%+.1f points", 100 * (MeanOverTasks(r, 1) - MeanOverTasks(r, 0))) << " | | "
      << Percent(MeanOverTasks(r, 2)) << " | "
@@ -570,12 +580,10 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
         CalcWilsonRate(c.stand_alone.successes(), static_cast<int>(c.stand_alone.trials.size()));
     const Rate b = CalcWilsonRate(c.sagat.successes(), static_cast<int>(c.sagat.trials.size()));
     md << "| " << c.task << " | " << c.object << (c.infeasible ? " (infeasible)" : "") << " | `"
-       << c.stand_alone.grasp_id << "` | "
-       << FormatRate(a) << " | `" << c.sagat.grasp_id << "`"
+       << c.stand_alone.grasp_id << "` | " << FormatRate(a) << " | `" << c.sagat.grasp_id << "`"
        << (c.sagat.fallback ? " (fallback)" : "") << (c.same_pick ? " (same)" : "") << " | "
        << FormatRate(b) << " | " << Format("%+d", b.successes - a.successes) << " | `"
-       << c.sagat_argmax.grasp_id << "`" << (c.sagat_argmax.accepted ? "" : " (below δ)")
-       << " | "
+       << c.sagat_argmax.grasp_id << "`" << (c.sagat_argmax.accepted ? "" : " (below δ)") << " | "
        << FormatRate(CalcWilsonRate(c.sagat_argmax.successes(),
                                     static_cast<int>(c.sagat_argmax.trials.size())))
        << " |\n";
@@ -584,7 +592,7 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
   md << "Failed criteria over all trials of each arm (a trial can fail several), with an example "
         "of each.\n\n";
   md << "| task | arm | failures | failed criteria |\n|---|---|---|---|\n";
-  for (const std::string& task : tasks) {
+  for (const std::string& task : x.tasks) {
     for (int a = 0; a < 2; ++a) {
       std::vector<const ArmResult*> arms;
       for (const CellResult& c : r.cells) {
@@ -608,7 +616,11 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
        << ".\n";
   }
   if (!any_difference) md << "- none: on every object both arms succeeded equally often.\n";
+}
 
+// the rejection rates beside the ground truth's failures
+void WriteRejection(std::ostringstream& md, const ReportContext& x) {
+  const ExperimentResult& r = x.result;
   md << "\n## Rejection rate\n\n";
   md << "The fraction of the G* candidates with C ≤ δ in their selection rollout (the paper's "
         "rejection figure), "
@@ -622,8 +634,8 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
        << n - c.selection_successes << " (" << Percent(double(n - c.selection_successes) / n)
        << ") |\n";
   }
-  md << "\n| task | rejected, all objects | failed, all objects |\n|---|---|---|\n";
-  for (const std::string& task : tasks) {
+  md << "\n| task | rejected, all x.objects | failed, all x.objects |\n|---|---|---|\n";
+  for (const std::string& task : x.tasks) {
     int n = 0, rejected = 0, failed = 0;
     for (const CellResult& c : r.cells) {
       if (c.task != task) continue;
@@ -634,7 +646,11 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
     md << "| " << task << " | " << FormatRate(CalcWilsonRate(rejected, n)) << " | "
        << FormatRate(CalcWilsonRate(failed, n)) << " |\n";
   }
+}
 
+// the spatial similarity d_h
+void WriteSpatial(std::ostringstream& md, const ReportContext& x) {
+  const ExperimentResult& r = x.result;
   md << "\n## Spatial similarity d_h\n\n";
   md << "The paper's d_h(S_O, g*) is the Euclidean distance between the segmented action region "
         "and the chosen grasp. "
@@ -655,9 +671,14 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
   for (const CellResult& c : r.cells) {
     md << "| " << c.task << " | " << c.object << " | " << Format("%.2f", 100 * c.stand_alone.d_h)
        << " | " << Format("%.2f", 100 * c.sagat.d_h) << " | "
-       << Format("%.2f", 100 * demo_mean[c.task]) << " |\n";
+       << Format("%.2f", 100 * x.demo_mean.at(c.task)) << " |\n";
   }
+}
 
+// the one-shot, random-order and exhaustive costs
+void WriteEfficiency(std::ostringstream& md, const ReportContext& x) {
+  const ExperimentResult& r = x.result;
+  const ExperimentConfig& cf = r.config;
   md << "\n## One-shot efficiency\n\n";
   md << "Rollouts spent until a candidate is accepted (C > δ), replayed on the selection rollouts: "
         "one-shot order "
@@ -676,7 +697,7 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
   }
   md << "\n| task | one-shot, total | random, total of the means | exhaustive, total "
         "|\n|---|---|---|---|\n";
-  for (const std::string& task : tasks) {
+  for (const std::string& task : x.tasks) {
     int one_shot = 0, exhaustive = 0;
     double random = 0;
     for (const CellResult& c : r.cells) {
@@ -688,15 +709,20 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
     md << "| " << task << " | " << one_shot << " | " << Format("%.1f", random) << " | "
        << exhaustive << " |\n";
   }
+}
 
+// the ROC of C against success, pooled and within object
+void WriteRocSection(std::ostringstream& md, const ReportContext& x) {
+  const ExperimentResult& r = x.result;
   md << "\n## ROC of confidence against success\n\n";
-  md << "Every selection rollout of the task (all objects): C against the ground truth of the same "
+  md << "Every selection rollout of the task (all x.objects): C against the ground truth of the "
+        "same "
         "rollout; δ is "
         "the library's operating point (accept when C > δ).\n\n";
   md << "| task | successes / failures | AUC | at δ: true-positive rate | false-positive rate "
         "|\n|---|---|---|---|---|\n";
-  for (const std::string& task : tasks) {
-    const RocData& roc = rocs[task];
+  for (const std::string& task : x.tasks) {
+    const RocData& roc = x.rocs.at(task);
     md << "| " << task << " | " << roc.positives << " / " << roc.negatives << " | "
        << (roc.auc < 0 ? std::string("– (one class)") : Format("%.3f", roc.auc)) << " | "
        << Format("%.3f", roc.delta_tpr) << " | " << Format("%.3f", roc.delta_fpr) << " |\n";
@@ -704,12 +730,12 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
   md << "\nWithin each object (the selection rollouts of one object and task; – where they are "
         "all one class), and the pooled AUC's stratified bootstrap 95 % interval:\n\n";
   md << "| task | pooled AUC [95 %] |";
-  for (const std::string& o : objects) md << " " << o << " |";
-  md << " min within | objects with both classes |\n|---|---|";
-  for (size_t k = 0; k < objects.size(); ++k) md << "---|";
+  for (const std::string& o : x.objects) md << " " << o << " |";
+  md << " min within | x.objects with both classes |\n|---|---|";
+  for (size_t k = 0; k < x.objects.size(); ++k) md << "---|";
   md << "---|---|\n";
-  for (const std::string& task : tasks) {
-    const RocData& roc = rocs[task];
+  for (const std::string& task : x.tasks) {
+    const RocData& roc = x.rocs.at(task);
     md << "| " << task << " | ";
     if (roc.auc < 0) {
       md << "– |";
@@ -720,7 +746,7 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
     }
     double min_within = 2;
     int both = 0;
-    for (const std::string& o : objects) {
+    for (const std::string& o : x.objects) {
       const CellResult* cell = nullptr;
       for (const CellResult& c : r.cells)
         if (c.task == task && c.object == o) cell = &c;
@@ -732,13 +758,17 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
       min_within = std::min(min_within, cell->auc);
       ++both;
     }
-    md << " " << (both ? Format("%.2f", min_within) : std::string("–")) << " | " << both
-       << " |\n";
+    md << " " << (both ? Format("%.2f", min_within) : std::string("–")) << " | " << both << " |\n";
   }
   md << "\n";
-  for (const std::string& task : tasks) md << "![ROC " << task << "](roc_" << task << ".png) ";
+  for (const std::string& task : x.tasks) md << "![ROC " << task << "](roc_" << task << ".png) ";
   md << "\n";
+}
 
+// the picks' contact sheets
+void WritePictures(std::ostringstream& md, const ReportContext& x) {
+  const ExperimentResult& r = x.result;
+  const ExperimentConfig& cf = r.config;
   if (cf.pictures) {
     md << "\n## Pictures\n\n";
     md << "The selection rollout of each pick, as the robot's camera saw it (contact sheets; the "
@@ -755,7 +785,12 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
          << picture(c.sagat) << " |\n";
     }
   }
+}
 
+// where the raw records are, and the particles per cell
+void WriteRecords(std::ostringstream& md, const ReportContext& x) {
+  const ExperimentResult& r = x.result;
+  const ExperimentConfig& cf = r.config;
   md << "\n## Records\n\n";
   md << "`selection.jsonl` (one line per candidate and its selection rollout), `trials.jsonl` (one "
         "line per perturbed "
@@ -771,6 +806,33 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
        << r.cells[i].particles;
   }
   md << ". Run times are in `timing.json`.\n";
+}
+
+}  // namespace
+
+std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const std::string& dir) {
+  fs::create_directories(dir);
+  std::vector<std::string> written;
+  auto write = [&](const std::string& name, const std::string& text) {
+    WriteFileAtomically(dir + "/" + name, text);
+    written.push_back(dir + "/" + name);
+  };
+  ReportContext x{r, TaskNames(r), {}, {}, {}};
+  for (const CellResult& c : r.cells) {
+    if (std::find(x.objects.begin(), x.objects.end(), c.object) == x.objects.end())
+      x.objects.push_back(c.object);
+  }
+  for (const DemoSpatial& d : r.demo_spatial) x.demo_mean[d.task] = d.mean;
+  for (const CellResult& c : r.cells) x.demo_mean.emplace(c.task, 0.0);
+  for (const std::string& task : x.tasks) x.rocs[task] = CalcRoc(r, task);
+
+  WriteTables(x, write);
+  WritePlots(x, dir, &written);
+  std::ostringstream md;
+  for (const auto section : {WriteIntroduction, WriteTableOne, WriteRejection, WriteSpatial,
+                             WriteEfficiency, WriteRocSection, WritePictures, WriteRecords}) {
+    section(md, x);
+  }
   written.insert(written.begin(), dir + "/report.md");
   WriteFileAtomically(dir + "/report.md", md.str());
 

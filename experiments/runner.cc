@@ -138,13 +138,340 @@ struct TrialItem {
   int k = 0;
 };
 
+// What every stage reads: the library and the configuration's objects and tasks.
+struct ExperimentInputs {
+  assessment::Library library;
+  std::vector<std::shared_ptr<const scenarios::ObjectModel>> objects;
+  std::vector<scenarios::TaskSpec> tasks;
+};
+
+// Per task, d_h of the library's successful replays on the training object.
+std::vector<DemoSpatial> CalcDemoSpatial(const ExperimentConfig& config,
+                                         const ExperimentInputs& in) {
+  std::vector<DemoSpatial> all;
+  for (const scenarios::TaskSpec& task : in.tasks) {
+    const assessment::TaskAffordance& entry = in.library.task(task.name);
+    const std::string file =
+        fs::exists(entry.training_object.file)
+            ? entry.training_object.file
+            : scenarios::ResolveObjectFile(entry.training_object.name, config.objects_dir);
+    const auto training = scenarios::LoadObject(file);
+    DemoSpatial demo;
+    demo.task = task.name;
+    for (const assessment::StoredOutcome& a : entry.successes) {
+      for (const assessment::ExperiencedGrasp& g : entry.ranked_grasps) {
+        if (g.id != a.grasp_id) continue;
+        demo.d_h.push_back(
+            CalcSpatialDistance(*training, task.name, entry.training_region.X_OR * g.X_RG));
+        break;
+      }
+    }
+    if (!demo.d_h.empty())
+      demo.mean = std::accumulate(demo.d_h.begin(), demo.d_h.end(), 0.0) / demo.d_h.size();
+    all.push_back(demo);
+  }
+
+  return all;
+}
+
+// 1. Per object and task, the first candidates_in_region sampled candidates in G*; a cell
+// without a grasp region or without any candidate in G* is skipped (and said so).
+void SampleCells(const ExperimentConfig& config, const ExperimentInputs& in,
+                 ExperimentResult* out) {
+  ExperimentResult& result = *out;
+  for (size_t o = 0; o < in.objects.size(); ++o) {
+    for (size_t t = 0; t < in.tasks.size(); ++t) {
+      const scenarios::TaskSpec& task = in.tasks[t];
+      CellResult cell;
+      cell.object_index = o;
+      cell.task_index = t;
+      cell.object = in.objects[o]->spec.name;
+      cell.object_file = config.object_files[o];
+      cell.task = task.name;
+      // the one fill rule (scenarios/fill.h), times the configuration's scale
+      const scenarios::FillChoice fill = scenarios::ChooseFill(*in.objects[o], task);
+      cell.capacity = fill.capacity;
+      cell.particles =
+          std::clamp(static_cast<int>(std::lround(fill.particles * config.particle_scale)),
+                     std::min(4, fill.particles), cell.capacity);
+      if (in.objects[o]->spec.grasp_region.count(task.name) ==
+          0) {  // the object does not afford it
+        result.skipped.push_back(
+            {cell.object, cell.task, "the object has no grasp region for the task"});
+        continue;
+      }
+      const scenarios::OrientedBox& box = in.objects[o]->spec.GraspRegion(task.name);
+      std::vector<scenarios::GraspCandidate> in_region;
+      for (int n = std::min(config.max_sample, 4 * config.candidates_in_region);;
+           n = std::min(config.max_sample, 2 * n)) {
+        scenarios::CandidateOptions sampler;
+        sampler.num_candidates = n;
+        const auto sampled =
+            scenarios::SampleAntipodalCandidates(*in.objects[o], task, sampler, config.seed);
+        cell.sampled = static_cast<int>(sampled.size());
+        in_region = scenarios::PruneToRegion(sampled, box);
+        cell.in_region_found = static_cast<int>(in_region.size());
+        if (static_cast<int>(in_region.size()) >= config.candidates_in_region ||
+            n >= config.max_sample || static_cast<int>(sampled.size()) < n) {
+          break;
+        }
+      }
+      if (in_region.empty()) {  // nothing to choose from: not evaluated, and said so
+        result.skipped.push_back({cell.object, cell.task,
+                                  "no candidate in G* among the " + std::to_string(cell.sampled) +
+                                      " the sampler found"});
+        continue;
+      }
+      if (static_cast<int>(in_region.size()) > config.candidates_in_region)
+        in_region.resize(config.candidates_in_region);
+      for (const auto& g : in_region) {
+        assessment::CandidateEvaluation e;
+        e.grasp = g;
+        cell.candidates.push_back(e);
+      }
+      result.cells.push_back(std::move(cell));
+    }
+  }
+}
+
+// 2. Selection in one cell: every candidate scored once; Algorithm 1 replayed on the stored
+// outcomes; the random-order costs; the three picks; the within-cell AUC.
+void SelectPicks(const ExperimentConfig& config, const ExperimentInputs& in,
+                 const RunOptions& options, batch::Progress* progress, CellResult* selected) {
+  CellResult& cell = *selected;
+  const size_t o = cell.object_index;
+  const scenarios::TaskSpec task = CellTask(in.tasks[cell.task_index], cell.particles);
+  const assessment::TaskAffordance& entry = in.library.task(task.name);
+  cell.delta = entry.threshold.delta;
+  std::vector<scenarios::GraspCandidate> grasps;
+  for (const auto& e : cell.candidates) grasps.push_back(e.grasp);
+  cell.candidates =
+      assessment::ScoreCandidates(*in.objects[o], task, *entry.policy, &entry, grasps, config.seed,
+                                  options.threads, [&](size_t) { progress->Add(false); });
+  const int n = static_cast<int>(cell.candidates.size());
+  cell.exhaustive_rollouts = n;
+  std::map<std::string, int> index_of;
+  for (int i = 0; i < n; ++i) {
+    const auto& e = cell.candidates[static_cast<size_t>(i)];
+    index_of[e.grasp.id] = i;
+    if (!e.accepted) ++cell.rejected;
+    if (e.error.empty() && e.run.success.success) ++cell.selection_successes;
+  }
+
+  // Algorithm 1 replayed on the stored rollouts
+  const assessment::GraspRegion region =
+      assessment::ToGraspRegion(in.objects[o]->spec.GraspRegion(task.name));
+  std::vector<scenarios::GraspCandidate> ordered;
+  for (const auto& oc : assessment::OrderCandidates(grasps, region, entry.ranked_grasps)) {
+    ordered.push_back(oc.grasp);
+    cell.one_shot_order.push_back(index_of.at(oc.grasp.id));
+  }
+  const assessment::TransferResult one_shot = assessment::RunOneShotTransfer(
+      ordered,
+      [&](const scenarios::GraspCandidate& g) {
+        return cell.candidates[static_cast<size_t>(index_of.at(g.id))].outcome;
+      },
+      entry, cell.delta);
+  cell.one_shot_found = one_shot.found;
+  cell.one_shot_rollouts = one_shot.num_rollouts;
+
+  // random orders: rollouts until the first accepted candidate
+  std::mt19937_64 rng = MakeGenerator(CellStream(config, cell.object, cell.task, "random_order"));
+  std::vector<int> permutation(static_cast<size_t>(n));
+  for (int p = 0; p < config.random_orders; ++p) {
+    std::iota(permutation.begin(), permutation.end(), 0);
+    for (int i = n - 1; i > 0;
+         --i) {  // Fisher–Yates with our own draws (std::shuffle is unspecified)
+      std::swap(permutation[static_cast<size_t>(i)],
+                permutation[static_cast<size_t>(rng() % static_cast<uint64_t>(i + 1))]);
+    }
+    int spent = n;
+    for (int i = 0; i < n; ++i) {
+      if (cell.candidates[static_cast<size_t>(permutation[static_cast<size_t>(i)])].accepted) {
+        spent = i + 1;
+        break;
+      }
+    }
+    cell.random_order_rollouts.push_back(spent);
+  }
+
+  // the picks
+  const auto baseline = scenarios::FindBaseline(grasps, in.objects[o]->spec.GraspRegion(task.name));
+  SAGAT_DEMAND(baseline.has_value());
+  cell.stand_alone = MakeArm("stand_alone", cell, static_cast<int>(*baseline), *in.objects[o]);
+  int chosen = -1;
+  if (one_shot.found) {
+    chosen = index_of.at(one_shot.choice().grasp.id);
+    cell.one_shot_first_success = cell.candidates[static_cast<size_t>(chosen)].run.success.success;
+  } else {
+    for (const int i :
+         cell.one_shot_order) {  // fallback: the highest confidence, earlier in order on ties
+      if (chosen < 0 || cell.candidates[static_cast<size_t>(i)].confidence.confidence >
+                            cell.candidates[static_cast<size_t>(chosen)].confidence.confidence) {
+        chosen = i;
+      }
+    }
+  }
+  cell.sagat = MakeArm("sagat", cell, chosen, *in.objects[o]);
+  cell.sagat.fallback = !one_shot.found;
+  cell.same_pick = cell.sagat.candidate == cell.stand_alone.candidate;
+
+  // the arg-max variant over every candidate, in the one-shot order (ties: earlier)
+  std::vector<assessment::CandidateAssessment> in_order;
+  for (size_t i = 0; i < cell.one_shot_order.size(); ++i) {
+    const auto& e = cell.candidates[static_cast<size_t>(cell.one_shot_order[i])];
+    in_order.push_back({static_cast<int>(i), e.grasp, e.confidence, false});
+  }
+  const assessment::TransferResult argmax = assessment::SelectArgMax(in_order, cell.delta);
+  const int best = argmax.found ? index_of.at(argmax.choice().grasp.id) : chosen;
+  cell.sagat_argmax = MakeArm("sagat_argmax", cell, best, *in.objects[o]);
+  cell.sagat_argmax.fallback = !cell.sagat_argmax.accepted;
+
+  // the within-object ROC AUC of the selection rollouts
+  std::vector<double> scores;
+  std::vector<bool> labels;
+  for (const auto& e : cell.candidates) {
+    scores.push_back(e.confidence.confidence);
+    labels.push_back(e.error.empty() && e.run.success.success);
+  }
+  const int positives = static_cast<int>(std::count(labels.begin(), labels.end(), true));
+  if (positives > 0 && positives < n) cell.auc = assessment::CalcRocAuc(scores, labels);
+}
+
+// 3. The perturbed trials of every pick; a pick shared by two arms runs once.
+void RunTrials(const ExperimentConfig& config, const ExperimentInputs& in,
+               const RunOptions& options, batch::Progress* progress, ExperimentResult* out) {
+  ExperimentResult& result = *out;
+  std::vector<TrialItem> items;
+  std::vector<batch::WorkItem> work;
+  for (size_t c = 0; c < result.cells.size(); ++c) {
+    CellResult& cell = result.cells[c];
+    cell.stand_alone.trials.resize(static_cast<size_t>(config.trials));
+    cell.sagat.trials.resize(static_cast<size_t>(config.trials));
+    cell.sagat_argmax.trials.resize(static_cast<size_t>(config.trials));
+    const bool argmax_shared = cell.sagat_argmax.candidate == cell.stand_alone.candidate ||
+                               cell.sagat_argmax.candidate == cell.sagat.candidate;
+    for (int arm = 0; arm < 3; ++arm) {
+      if ((arm == 1 && cell.same_pick) || (arm == 2 && argmax_shared)) continue;
+      for (int k = 0; k < config.trials; ++k) {
+        work.push_back({items.size(), cell.object + "/" + cell.task + "/" + std::to_string(arm) +
+                                          "/" + std::to_string(k)});
+        items.push_back({c, arm, k});
+      }
+    }
+  }
+  struct TrialWorker : batch::Worker {
+    TrialWorker(const ExperimentConfig& cf, const assessment::Library& l,
+                const std::vector<std::shared_ptr<const scenarios::ObjectModel>>& o,
+                const std::vector<scenarios::TaskSpec>& t, std::vector<CellResult>* c,
+                const std::vector<TrialItem>& i)
+        : config(cf), library(l), objects(o), tasks(t), cells(c), items(i) {}
+    batch::ItemResult Evaluate(const batch::WorkItem& w) override {
+      const TrialItem& item = items[w.index];
+      CellResult& cell = (*cells)[item.cell];
+      const scenarios::ObjectModel& object = *objects[cell.object_index];
+      const scenarios::TaskSpec task = CellTask(tasks[cell.task_index], cell.particles);
+      ArmResult& arm = item.arm == 0   ? cell.stand_alone
+                       : item.arm == 1 ? cell.sagat
+                                       : cell.sagat_argmax;
+      TrialParams params = DrawTrialParams(config, cell.object, cell.task, item.k, cell.particles,
+                                           cell.capacity, task.has_target);
+      const assessment::CandidateEvaluation& pick =
+          cell.candidates[static_cast<size_t>(arm.candidate)];
+      while (params.seed == pick.seed)
+        params.seed = DeriveSeed(params.seed, 1);  // never the selection's
+      arm.trials[static_cast<size_t>(item.k)] =
+          JudgeTrial(object, task, *library.task(task.name).policy, pick.grasp, params);
+      return {w.id, "{}", false};
+    }
+    const ExperimentConfig& config;
+    const assessment::Library& library;
+    const std::vector<std::shared_ptr<const scenarios::ObjectModel>>& objects;
+    const std::vector<scenarios::TaskSpec>& tasks;
+    std::vector<CellResult>* cells;
+    const std::vector<TrialItem>& items;
+  };
+  batch::RunThreadPool(
+      work,
+      [&] {
+        return std::make_unique<TrialWorker>(config, in.library, in.objects, in.tasks,
+                                             &result.cells, items);
+      },
+      options.threads, [&](batch::ItemResult) { progress->Add(false); });
+  result.timing.rollouts += static_cast<int>(work.size());
+  for (CellResult& cell : result.cells) {
+    if (cell.same_pick) {
+      cell.sagat.trials = cell.stand_alone.trials;
+      for (int k = 0; k < config.trials; ++k) progress->Add(false);
+    }
+    // a shared arg-max pick takes the trials of the arm with the same candidate
+    if (cell.sagat_argmax.candidate == cell.sagat.candidate) {
+      cell.sagat_argmax.trials = cell.sagat.trials;
+      for (int k = 0; k < config.trials; ++k) progress->Add(false);
+    } else if (cell.sagat_argmax.candidate == cell.stand_alone.candidate) {
+      cell.sagat_argmax.trials = cell.stand_alone.trials;
+      for (int k = 0; k < config.trials; ++k) progress->Add(false);
+    }
+    cell.infeasible = cell.selection_successes == 0 && cell.stand_alone.successes() == 0 &&
+                      cell.sagat.successes() == 0 && cell.sagat_argmax.successes() == 0;
+  }
+}
+
+// 4. Each pick's selection rollout again (same seed, same rollout) with a contact sheet.
+void DrawPictures(const ExperimentInputs& in, const RunOptions& options, batch::Progress* progress,
+                  ExperimentResult* out) {
+  ExperimentResult& result = *out;
+  fs::create_directories(options.pictures_dir);
+  std::vector<batch::WorkItem> sheets;
+  for (size_t c = 0; c < result.cells.size(); ++c) {
+    for (int arm = 0; arm < 2; ++arm)
+      sheets.push_back({2 * c + static_cast<size_t>(arm), std::to_string(2 * c + arm)});
+  }
+  struct SheetWorker : batch::Worker {
+    SheetWorker(const assessment::Library& l,
+                const std::vector<std::shared_ptr<const scenarios::ObjectModel>>& o,
+                const std::vector<scenarios::TaskSpec>& t, std::vector<CellResult>* c,
+                std::string d)
+        : library(l), objects(o), tasks(t), cells(c), dir(std::move(d)) {}
+    batch::ItemResult Evaluate(const batch::WorkItem& w) override {
+      CellResult& cell = (*cells)[w.index / 2];
+      ArmResult& arm = w.index % 2 == 0 ? cell.stand_alone : cell.sagat;
+      arm.contact_sheet = cell.object + "_" + cell.task + "_" + arm.arm + ".png";
+      const scenarios::TaskSpec task = CellTask(tasks[cell.task_index], cell.particles);
+      const assessment::TaskAffordance& entry = library.task(task.name);
+      const assessment::CandidateScorer scorer(*objects[cell.object_index], task, *entry.policy,
+                                               &entry, &view);
+      scenarios::CameraOutputs outputs;
+      outputs.contact_sheet_path = dir + "/" + arm.contact_sheet;
+      const auto& pick = cell.candidates[static_cast<size_t>(arm.candidate)];
+      scorer.Evaluate(pick.grasp, pick.seed, outputs);
+      // a pick without task frames (e.g. unreachable) draws no sheet
+      if (!fs::exists(outputs.contact_sheet_path)) arm.contact_sheet.clear();
+      return {w.id, "{}", false};
+    }
+    rendering::CameraView view;
+    const assessment::Library& library;
+    const std::vector<std::shared_ptr<const scenarios::ObjectModel>>& objects;
+    const std::vector<scenarios::TaskSpec>& tasks;
+    std::vector<CellResult>* cells;
+    std::string dir;
+  };
+  batch::RunThreadPool(
+      sheets,
+      [&] {
+        return std::make_unique<SheetWorker>(in.library, in.objects, in.tasks, &result.cells,
+                                             options.pictures_dir);
+      },
+      options.threads, [&](batch::ItemResult) { progress->Add(false); });
+  result.timing.rollouts += static_cast<int>(sheets.size());
+}
+
 }  // namespace
 
 int ArmResult::successes() const {
   return static_cast<int>(
       std::count_if(trials.begin(), trials.end(), [](const TrialResult& t) { return t.success; }));
 }
-
 
 TrialParams DrawTrialParams(const ExperimentConfig& config, const std::string& object,
                             const std::string& task, int k, int nominal_particles, int capacity,
@@ -180,88 +507,15 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions&
   result.timing.threads = options.threads > 0
                               ? options.threads
                               : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const assessment::Library library = assessment::LoadLibrary(config.library);
-  std::vector<std::shared_ptr<const scenarios::ObjectModel>> objects;
+  ExperimentInputs in;
+  in.library = assessment::LoadLibrary(config.library);
   for (const std::string& file : config.object_files)
-    objects.push_back(scenarios::LoadObject(file));
-  std::vector<scenarios::TaskSpec> tasks;
+    in.objects.push_back(scenarios::LoadObject(file));
   for (const std::string& name : config.tasks)
-    tasks.push_back(scenarios::ResolveTask(name, config.tasks_dir));
+    in.tasks.push_back(scenarios::ResolveTask(name, config.tasks_dir));
+  result.demo_spatial = CalcDemoSpatial(config, in);
 
-  // the demonstrations' d_h, per task
-  for (const scenarios::TaskSpec& task : tasks) {
-    const assessment::TaskAffordance& entry = library.task(task.name);
-    const std::string file =
-        fs::exists(entry.training_object.file)
-            ? entry.training_object.file
-            : scenarios::ResolveObjectFile(entry.training_object.name, config.objects_dir);
-    const auto training = scenarios::LoadObject(file);
-    DemoSpatial demo;
-    demo.task = task.name;
-    for (const assessment::StoredOutcome& a : entry.successes) {
-      for (const assessment::ExperiencedGrasp& g : entry.ranked_grasps) {
-        if (g.id != a.grasp_id) continue;
-        demo.d_h.push_back(
-            CalcSpatialDistance(*training, task.name, entry.training_region.X_OR * g.X_RG));
-        break;
-      }
-    }
-    if (!demo.d_h.empty())
-      demo.mean = std::accumulate(demo.d_h.begin(), demo.d_h.end(), 0.0) / demo.d_h.size();
-    result.demo_spatial.push_back(demo);
-  }
-
-  // 1. candidates per cell
-  for (size_t o = 0; o < objects.size(); ++o) {
-    for (size_t t = 0; t < tasks.size(); ++t) {
-      const scenarios::TaskSpec& task = tasks[t];
-      CellResult cell;
-      cell.object_index = o;
-      cell.task_index = t;
-      cell.object = objects[o]->spec.name;
-      cell.object_file = config.object_files[o];
-      cell.task = task.name;
-      // the one fill rule (scenarios/fill.h), times the configuration's scale
-      const scenarios::FillChoice fill = scenarios::ChooseFill(*objects[o], task);
-      cell.capacity = fill.capacity;
-      cell.particles = std::clamp(static_cast<int>(std::lround(fill.particles * config.particle_scale)),
-                                  std::min(4, fill.particles), cell.capacity);
-      if (objects[o]->spec.grasp_region.count(task.name) == 0) {  // the object does not afford it
-        result.skipped.push_back({cell.object, cell.task, "the object has no grasp region for the task"});
-        continue;
-      }
-      const scenarios::OrientedBox& box = objects[o]->spec.GraspRegion(task.name);
-      std::vector<scenarios::GraspCandidate> in_region;
-      for (int n = std::min(config.max_sample, 4 * config.candidates_in_region);;
-           n = std::min(config.max_sample, 2 * n)) {
-        scenarios::CandidateOptions sampler;
-        sampler.num_candidates = n;
-        const auto sampled =
-            scenarios::SampleAntipodalCandidates(*objects[o], task, sampler, config.seed);
-        cell.sampled = static_cast<int>(sampled.size());
-        in_region = scenarios::PruneToRegion(sampled, box);
-        cell.in_region_found = static_cast<int>(in_region.size());
-        if (static_cast<int>(in_region.size()) >= config.candidates_in_region ||
-            n >= config.max_sample || static_cast<int>(sampled.size()) < n) {
-          break;
-        }
-      }
-      if (in_region.empty()) {  // nothing to choose from: not evaluated, and said so
-        result.skipped.push_back({cell.object, cell.task,
-                                  "no candidate in G* among the " + std::to_string(cell.sampled) +
-                                      " the sampler found"});
-        continue;
-      }
-      if (static_cast<int>(in_region.size()) > config.candidates_in_region)
-        in_region.resize(config.candidates_in_region);
-      for (const auto& g : in_region) {
-        assessment::CandidateEvaluation e;
-        e.grasp = g;
-        cell.candidates.push_back(e);
-      }
-      result.cells.push_back(std::move(cell));
-    }
-  }
+  SampleCells(config, in, &result);
   result.timing.sampling = Since(start);
 
   // one progress display over every rollout
@@ -272,233 +526,20 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions&
   }
   batch::Progress progress(total, 0, options.progress, 10.0, "sagat experiment");
 
-  // 2. selection: every candidate of each cell, scored once
   const auto selection_start = Clock::now();
-  for (size_t c = 0; c < result.cells.size(); ++c) {
-    CellResult& cell = result.cells[c];
-    const size_t o = cell.object_index;
-    const scenarios::TaskSpec task = CellTask(tasks[cell.task_index], cell.particles);
-    const assessment::TaskAffordance& entry = library.task(task.name);
-    cell.delta = entry.threshold.delta;
-    std::vector<scenarios::GraspCandidate> grasps;
-    for (const auto& e : cell.candidates) grasps.push_back(e.grasp);
-    cell.candidates =
-        assessment::ScoreCandidates(*objects[o], task, *entry.policy, &entry, grasps, config.seed,
-                                    options.threads, [&](size_t) { progress.Add(false); });
-    result.timing.rollouts += static_cast<int>(grasps.size());
-    const int n = static_cast<int>(cell.candidates.size());
-    cell.exhaustive_rollouts = n;
-    std::map<std::string, int> index_of;
-    for (int i = 0; i < n; ++i) {
-      const auto& e = cell.candidates[static_cast<size_t>(i)];
-      index_of[e.grasp.id] = i;
-      if (!e.accepted) ++cell.rejected;
-      if (e.error.empty() && e.run.success.success) ++cell.selection_successes;
-    }
-
-    // Algorithm 1 replayed on the stored rollouts
-    const assessment::GraspRegion region =
-        assessment::ToGraspRegion(objects[o]->spec.GraspRegion(task.name));
-    std::vector<scenarios::GraspCandidate> ordered;
-    for (const auto& oc : assessment::OrderCandidates(grasps, region, entry.ranked_grasps)) {
-      ordered.push_back(oc.grasp);
-      cell.one_shot_order.push_back(index_of.at(oc.grasp.id));
-    }
-    const assessment::TransferResult one_shot = assessment::RunOneShotTransfer(
-        ordered,
-        [&](const scenarios::GraspCandidate& g) {
-          return cell.candidates[static_cast<size_t>(index_of.at(g.id))].outcome;
-        },
-        entry, cell.delta);
-    cell.one_shot_found = one_shot.found;
-    cell.one_shot_rollouts = one_shot.num_rollouts;
-
-    // random orders: rollouts until the first accepted candidate
-    std::mt19937_64 rng = MakeGenerator(CellStream(config, cell.object, cell.task, "random_order"));
-    std::vector<int> permutation(static_cast<size_t>(n));
-    for (int p = 0; p < config.random_orders; ++p) {
-      std::iota(permutation.begin(), permutation.end(), 0);
-      for (int i = n - 1; i > 0;
-           --i) {  // Fisher–Yates with our own draws (std::shuffle is unspecified)
-        std::swap(permutation[static_cast<size_t>(i)],
-                  permutation[static_cast<size_t>(rng() % static_cast<uint64_t>(i + 1))]);
-      }
-      int spent = n;
-      for (int i = 0; i < n; ++i) {
-        if (cell.candidates[static_cast<size_t>(permutation[static_cast<size_t>(i)])].accepted) {
-          spent = i + 1;
-          break;
-        }
-      }
-      cell.random_order_rollouts.push_back(spent);
-    }
-
-    // the picks
-    const auto baseline = scenarios::FindBaseline(grasps, objects[o]->spec.GraspRegion(task.name));
-    SAGAT_DEMAND(baseline.has_value());
-    cell.stand_alone = MakeArm("stand_alone", cell, static_cast<int>(*baseline), *objects[o]);
-    int chosen = -1;
-    if (one_shot.found) {
-      chosen = index_of.at(one_shot.choice().grasp.id);
-      cell.one_shot_first_success =
-          cell.candidates[static_cast<size_t>(chosen)].run.success.success;
-    } else {
-      for (const int i :
-           cell.one_shot_order) {  // fallback: the highest confidence, earlier in order on ties
-        if (chosen < 0 || cell.candidates[static_cast<size_t>(i)].confidence.confidence >
-                              cell.candidates[static_cast<size_t>(chosen)].confidence.confidence) {
-          chosen = i;
-        }
-      }
-    }
-    cell.sagat = MakeArm("sagat", cell, chosen, *objects[o]);
-    cell.sagat.fallback = !one_shot.found;
-    cell.same_pick = cell.sagat.candidate == cell.stand_alone.candidate;
-
-    // the arg-max variant over every candidate, in the one-shot order (ties: earlier)
-    std::vector<assessment::CandidateAssessment> in_order;
-    for (size_t i = 0; i < cell.one_shot_order.size(); ++i) {
-      const auto& e = cell.candidates[static_cast<size_t>(cell.one_shot_order[i])];
-      in_order.push_back({static_cast<int>(i), e.grasp, e.confidence, false});
-    }
-    const assessment::TransferResult argmax = assessment::SelectArgMax(in_order, cell.delta);
-    const int best = argmax.found ? index_of.at(argmax.choice().grasp.id) : chosen;
-    cell.sagat_argmax = MakeArm("sagat_argmax", cell, best, *objects[o]);
-    cell.sagat_argmax.fallback = !cell.sagat_argmax.accepted;
-
-    // the within-object ROC AUC of the selection rollouts
-    std::vector<double> scores;
-    std::vector<bool> labels;
-    for (const auto& e : cell.candidates) {
-      scores.push_back(e.confidence.confidence);
-      labels.push_back(e.error.empty() && e.run.success.success);
-    }
-    const int positives = static_cast<int>(std::count(labels.begin(), labels.end(), true));
-    if (positives > 0 && positives < n) cell.auc = assessment::CalcRocAuc(scores, labels);
+  for (CellResult& cell : result.cells) {
+    SelectPicks(config, in, options, &progress, &cell);
+    result.timing.rollouts += static_cast<int>(cell.candidates.size());
   }
   result.timing.selection = Since(selection_start);
 
-  // 3. perturbed trials of both picks (a shared pick runs once and counts for both arms)
   const auto trials_start = Clock::now();
-  std::vector<TrialItem> items;
-  std::vector<batch::WorkItem> work;
-  for (size_t c = 0; c < result.cells.size(); ++c) {
-    CellResult& cell = result.cells[c];
-    cell.stand_alone.trials.resize(static_cast<size_t>(config.trials));
-    cell.sagat.trials.resize(static_cast<size_t>(config.trials));
-    cell.sagat_argmax.trials.resize(static_cast<size_t>(config.trials));
-    const bool argmax_shared = cell.sagat_argmax.candidate == cell.stand_alone.candidate ||
-                               cell.sagat_argmax.candidate == cell.sagat.candidate;
-    for (int arm = 0; arm < 3; ++arm) {
-      if ((arm == 1 && cell.same_pick) || (arm == 2 && argmax_shared)) continue;
-      for (int k = 0; k < config.trials; ++k) {
-        work.push_back({items.size(), cell.object + "/" + cell.task + "/" + std::to_string(arm) +
-                                          "/" + std::to_string(k)});
-        items.push_back({c, arm, k});
-      }
-    }
-  }
-  struct TrialWorker : batch::Worker {
-    TrialWorker(const ExperimentConfig& cf, const assessment::Library& l,
-                const std::vector<std::shared_ptr<const scenarios::ObjectModel>>& o,
-                const std::vector<scenarios::TaskSpec>& t, std::vector<CellResult>* c,
-                const std::vector<TrialItem>& i)
-        : config(cf), library(l), objects(o), tasks(t), cells(c), items(i) {}
-    batch::ItemResult Evaluate(const batch::WorkItem& w) override {
-      const TrialItem& item = items[w.index];
-      CellResult& cell = (*cells)[item.cell];
-      const scenarios::ObjectModel& object = *objects[cell.object_index];
-      const scenarios::TaskSpec task = CellTask(tasks[cell.task_index], cell.particles);
-      ArmResult& arm = item.arm == 0 ? cell.stand_alone : item.arm == 1 ? cell.sagat : cell.sagat_argmax;
-      TrialParams params = DrawTrialParams(config, cell.object, cell.task, item.k, cell.particles,
-                                           cell.capacity, task.has_target);
-      const assessment::CandidateEvaluation& pick =
-          cell.candidates[static_cast<size_t>(arm.candidate)];
-      while (params.seed == pick.seed)
-        params.seed = DeriveSeed(params.seed, 1);  // never the selection's
-      arm.trials[static_cast<size_t>(item.k)] =
-          JudgeTrial(object, task, *library.task(task.name).policy, pick.grasp, params);
-      return {w.id, "{}", false};
-    }
-    const ExperimentConfig& config;
-    const assessment::Library& library;
-    const std::vector<std::shared_ptr<const scenarios::ObjectModel>>& objects;
-    const std::vector<scenarios::TaskSpec>& tasks;
-    std::vector<CellResult>* cells;
-    const std::vector<TrialItem>& items;
-  };
-  batch::RunThreadPool(
-      work,
-      [&] {
-        return std::make_unique<TrialWorker>(config, library, objects, tasks, &result.cells, items);
-      },
-      options.threads, [&](batch::ItemResult) { progress.Add(false); });
-  result.timing.rollouts += static_cast<int>(work.size());
-  for (CellResult& cell : result.cells) {
-    if (cell.same_pick) {
-      cell.sagat.trials = cell.stand_alone.trials;
-      for (int k = 0; k < config.trials; ++k) progress.Add(false);
-    }
-    // a shared arg-max pick takes the trials of the arm with the same candidate
-    if (cell.sagat_argmax.candidate == cell.sagat.candidate) {
-      cell.sagat_argmax.trials = cell.sagat.trials;
-      for (int k = 0; k < config.trials; ++k) progress.Add(false);
-    } else if (cell.sagat_argmax.candidate == cell.stand_alone.candidate) {
-      cell.sagat_argmax.trials = cell.stand_alone.trials;
-      for (int k = 0; k < config.trials; ++k) progress.Add(false);
-    }
-    cell.infeasible = cell.selection_successes == 0 && cell.stand_alone.successes() == 0 &&
-                      cell.sagat.successes() == 0 && cell.sagat_argmax.successes() == 0;
-  }
+  RunTrials(config, in, options, &progress, &result);
   result.timing.trials = Since(trials_start);
 
-  // 4. pictures: each pick's selection rollout again (same seed, same rollout) with a contact sheet
   const auto pictures_start = Clock::now();
-  if (config.pictures && !options.pictures_dir.empty()) {
-    fs::create_directories(options.pictures_dir);
-    std::vector<batch::WorkItem> sheets;
-    for (size_t c = 0; c < result.cells.size(); ++c) {
-      for (int arm = 0; arm < 2; ++arm)
-        sheets.push_back({2 * c + static_cast<size_t>(arm), std::to_string(2 * c + arm)});
-    }
-    struct SheetWorker : batch::Worker {
-      SheetWorker(const assessment::Library& l,
-                  const std::vector<std::shared_ptr<const scenarios::ObjectModel>>& o,
-                  const std::vector<scenarios::TaskSpec>& t, std::vector<CellResult>* c,
-                  std::string d)
-          : library(l), objects(o), tasks(t), cells(c), dir(std::move(d)) {}
-      batch::ItemResult Evaluate(const batch::WorkItem& w) override {
-        CellResult& cell = (*cells)[w.index / 2];
-        ArmResult& arm = w.index % 2 == 0 ? cell.stand_alone : cell.sagat;
-        arm.contact_sheet = cell.object + "_" + cell.task + "_" + arm.arm + ".png";
-        const scenarios::TaskSpec task = CellTask(tasks[cell.task_index], cell.particles);
-        const assessment::TaskAffordance& entry = library.task(task.name);
-        const assessment::CandidateScorer scorer(*objects[cell.object_index], task, *entry.policy,
-                                                 &entry, &view);
-        scenarios::CameraOutputs outputs;
-        outputs.contact_sheet_path = dir + "/" + arm.contact_sheet;
-        const auto& pick = cell.candidates[static_cast<size_t>(arm.candidate)];
-        scorer.Evaluate(pick.grasp, pick.seed, outputs);
-        // a pick without task frames (e.g. unreachable) draws no sheet
-        if (!fs::exists(outputs.contact_sheet_path)) arm.contact_sheet.clear();
-        return {w.id, "{}", false};
-      }
-      rendering::CameraView view;
-      const assessment::Library& library;
-      const std::vector<std::shared_ptr<const scenarios::ObjectModel>>& objects;
-      const std::vector<scenarios::TaskSpec>& tasks;
-      std::vector<CellResult>* cells;
-      std::string dir;
-    };
-    batch::RunThreadPool(
-        sheets,
-        [&] {
-          return std::make_unique<SheetWorker>(library, objects, tasks, &result.cells,
-                                               options.pictures_dir);
-        },
-        options.threads, [&](batch::ItemResult) { progress.Add(false); });
-    result.timing.rollouts += static_cast<int>(sheets.size());
-  }
+  if (config.pictures && !options.pictures_dir.empty())
+    DrawPictures(in, options, &progress, &result);
   result.timing.pictures = Since(pictures_start);
   progress.Finish();
   result.timing.total = Since(start);

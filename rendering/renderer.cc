@@ -227,6 +227,37 @@ struct GpuMesh {
 
 Eigen::Matrix4f ToFloat(const Eigen::Matrix4d& m) { return m.cast<float>(); }
 
+// What every draw call of a frame shares.
+struct DrawUniforms {
+  Eigen::Matrix4f projection;  // from the optical frame C to clip space, rows flipped
+  Pose X_CW;                   // the world in the camera (double: mesh poses compose in double)
+  Eigen::Matrix4f X_CW_f;
+  Eigen::Vector3f light_C;
+  float ambient = 0;
+  float depth_a = 0, depth_b = 0;  // the impostors' window depth: a + b / z
+};
+
+// The projection from the optical frame C, with rows flipped so that window row v is image
+// row v (row 0 at the top): readback needs no flip. The flip mirrors the winding, which does
+// not matter: nothing is culled.
+DrawUniforms CalcDrawUniforms(const Camera& camera, const RendererOptions& options) {
+  Eigen::Matrix4d X_GC = Eigen::Matrix4d::Identity();
+  X_GC(1, 1) = -1;
+  X_GC(2, 2) = -1;
+  Eigen::Matrix4d flip = Eigen::Matrix4d::Identity();
+  flip(1, 1) = -1;
+  DrawUniforms u;
+  u.projection = ToFloat(flip * CalcGlProjectionMatrix(camera) * X_GC);
+  const double n = camera.near, f = camera.far;
+  u.depth_a = static_cast<float>((f + n) / (f - n));
+  u.depth_b = static_cast<float>(-2 * f * n / (f - n));
+  u.light_C = options.light_direction_C.normalized().cast<float>();
+  u.ambient = static_cast<float>(options.ambient);
+  u.X_CW = camera.X_WC.inverse(Eigen::Isometry);
+  u.X_CW_f = ToFloat(u.X_CW.matrix());
+  return u;
+}
+
 }  // namespace
 
 // --- process settings ----------------------------------------------------------------------
@@ -384,6 +415,149 @@ struct Renderer::Impl {
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, indices.size() * sizeof(GLuint), indices.data(),
                  GL_STATIC_DRAW);
     glBindVertexArray(0);
+  }
+
+  // Binds and sizes the framebuffer, selects the images asked for and clears them:
+  // background colour, label 0, depth +infinity.
+  void BeginFrame(const Camera& camera, const RenderTargets& targets,
+                  const Eigen::Vector3f& background_color) {
+    MakeCurrent();
+    ResizeFramebuffer(camera.width, camera.height);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glViewport(0, 0, camera.width, camera.height);
+    // llvmpipe drops a shader's work for outputs whose buffer is NONE
+    const GLenum draw_buffers[] = {targets.color ? GLenum(GL_COLOR_ATTACHMENT0) : GLenum(GL_NONE),
+                                   GL_COLOR_ATTACHMENT1,
+                                   targets.depth ? GLenum(GL_COLOR_ATTACHMENT2) : GLenum(GL_NONE)};
+    glDrawBuffers(3, draw_buffers);
+    glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glColorMaski(2, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    const GLfloat background[4] = {background_color.x(), background_color.y(), background_color.z(),
+                                   1.0f};
+    const GLuint background_label[4] = {ToLabel(PartLabel::kBackground), 0, 0, 0};
+    const GLfloat infinite_depth[4] = {std::numeric_limits<float>::infinity(), 0, 0, 0};
+    const GLfloat one = 1.0f;
+    if (targets.color) glClearBufferfv(GL_COLOR, 0, background);
+    glClearBufferuiv(GL_COLOR, 1, background_label);
+    if (targets.depth) glClearBufferfv(GL_COLOR, 2, infinite_depth);
+    glClearBufferfv(GL_DEPTH, 0, &one);
+  }
+
+  void UseProgram(const Program& p, const DrawUniforms& u) {
+    glUseProgram(p.id);
+    glUniformMatrix4fv(p.projection, 1, GL_FALSE, u.projection.data());
+    glUniform3fv(p.light, 1, u.light_C.data());
+    glUniform1f(p.ambient, u.ambient);
+  }
+
+  // The mesh instances whose in_color is `in_color`.
+  void DrawMeshes(const DrawUniforms& u, const SceneSnapshot& snapshot, bool in_color) {
+    UseProgram(mesh_program, u);
+    glUniform1i(mesh_program.flat, 1);
+    for (const MeshInstance& instance : snapshot.meshes) {
+      if (instance.in_color != in_color) continue;
+      const GpuMesh& mesh = meshes[instance.mesh.value];
+      const Eigen::Matrix4f X_CM = ToFloat((u.X_CW * instance.X_WM).matrix());
+      glUniformMatrix4fv(mesh_program.X, 1, GL_FALSE, X_CM.data());
+      glUniform3fv(mesh_program.color, 1, instance.color.data());
+      glUniform1ui(mesh_program.label, instance.label);
+      glBindVertexArray(mesh.vao);
+      glDrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
+    }
+  }
+
+  // Uploads every particle centre once, then draws one call per set.
+  void DrawParticles(const DrawUniforms& u, const Camera& camera, const SceneSnapshot& snapshot,
+                     size_t num_particles, ParticleMode mode) {
+    std::vector<float>& centres = particle_scratch;
+    centres.resize(num_particles * 3);
+    size_t k = 0;
+    for (const auto& set : snapshot.particles) {
+      for (const auto& p : set.positions_W) {
+        centres[k++] = static_cast<float>(p.x());
+        centres[k++] = static_cast<float>(p.y());
+        centres[k++] = static_cast<float>(p.z());
+      }
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, particle_vbo);
+    if (centres.size() > particle_capacity) {
+      particle_capacity = std::max(centres.size(), 2 * particle_capacity);
+      glBufferData(GL_ARRAY_BUFFER, particle_capacity * sizeof(float), nullptr, GL_STREAM_DRAW);
+    }
+    glBufferSubData(GL_ARRAY_BUFFER, 0, centres.size() * sizeof(float), centres.data());
+
+    const bool impostors = mode == ParticleMode::kImpostor;
+    const Program& p = impostors ? impostor_program : sphere_program;
+    UseProgram(p, u);
+    if (!impostors) glUniform1i(p.flat, 0);
+    glUniformMatrix4fv(p.X, 1, GL_FALSE, u.X_CW_f.data());
+    if (impostors) {
+      glUniform4f(p.intrinsics, static_cast<float>(camera.fx), static_cast<float>(camera.fy),
+                  static_cast<float>(camera.cx), static_cast<float>(camera.cy));
+      glUniform1f(p.max_point_size, max_point_size);
+      glUniform2f(p.depth_ab, u.depth_a, u.depth_b);
+      glBindVertexArray(impostor_vao);
+    } else {
+      glBindVertexArray(sphere_vao);
+    }
+    size_t first = 0;
+    for (const auto& set : snapshot.particles) {
+      const GLsizei count = static_cast<GLsizei>(set.positions_W.size());
+      if (count == 0) continue;
+      glUniform1f(p.radius, static_cast<float>(set.radius));
+      glUniform3fv(p.color, 1, set.color.data());
+      glUniform1ui(p.label, set.label);
+      // the centre attribute starts at this set's first particle
+      glBindBuffer(GL_ARRAY_BUFFER, particle_vbo);
+      glEnableVertexAttribArray(1);
+      glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0,
+                            reinterpret_cast<const void*>(first * 3 * sizeof(float)));
+      if (impostors) {
+        glDrawArrays(GL_POINTS, 0, count);
+      } else {
+        glVertexAttribDivisor(1, 1);
+        glDrawElementsInstanced(GL_TRIANGLES, sphere_index_count, GL_UNSIGNED_INT, nullptr, count);
+      }
+      first += count;
+    }
+  }
+
+  // Label-only instances, after everything else: colour and depth image masked, the depth
+  // test still applies.
+  void DrawLabelOnlyMeshes(const DrawUniforms& u, const SceneSnapshot& snapshot) {
+    bool any_label_only = false;
+    for (const auto& instance : snapshot.meshes) any_label_only |= !instance.in_color;
+    if (any_label_only) {
+      glColorMaski(0, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+      glColorMaski(2, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+      DrawMeshes(u, snapshot, /*in_color=*/false);
+      glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+      glColorMaski(2, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    }
+    glBindVertexArray(0);
+  }
+
+  // Rows come out top row first thanks to the flipped projection. Every pixel is read over,
+  // so an image is resized only when its size changes.
+  void ReadBack(const Camera& camera, const RenderTargets& targets, RenderedFrame* frame) {
+    const int w = camera.width, h = camera.height;
+    auto fit = [](auto* image, bool wanted, int width, int height) {
+      if (!wanted) width = height = 0;
+      if (image->width != width || image->height != height) image->Resize(width, height);
+    };
+    fit(&frame->rgb, targets.color, w, h);
+    fit(&frame->labels, true, w, h);
+    fit(&frame->depth, targets.depth, w, h);
+    if (targets.color) {
+      glReadBuffer(GL_COLOR_ATTACHMENT0);
+      glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, frame->rgb.data.data());
+    }
+    glReadBuffer(GL_COLOR_ATTACHMENT1);
+    glReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_INT, frame->labels.data.data());
+    if (targets.depth) {
+      glReadBuffer(GL_COLOR_ATTACHMENT2);
+      glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, frame->depth.data.data());
+    }
   }
 
   void DeleteMeshes() {
@@ -550,9 +724,19 @@ void Renderer::Render(const Camera& camera, const SceneSnapshot& snapshot, Rende
   CheckThread();
   SAGAT_DEMAND(frame != nullptr);
   camera.Validate("camera");
-  const Pose X_CW = camera.X_WC.inverse(Eigen::Isometry);
+  const size_t num_particles = CheckSnapshot(camera, snapshot);  // before touching the context
+  Impl& gl = *impl_;
+  gl.BeginFrame(camera, targets, options_.background_color);
+  const DrawUniforms uniforms = CalcDrawUniforms(camera, options_);
+  gl.DrawMeshes(uniforms, snapshot, /*in_color=*/true);
+  if (num_particles > 0)
+    gl.DrawParticles(uniforms, camera, snapshot, num_particles, options_.particle_mode);
+  gl.DrawLabelOnlyMeshes(uniforms, snapshot);
+  gl.ReadBack(camera, targets, frame);
+  gl.CheckGl("Render");
+}
 
-  // check the input before touching the context
+size_t Renderer::CheckSnapshot(const Camera& camera, const SceneSnapshot& snapshot) const {
   for (size_t i = 0; i < snapshot.meshes.size(); ++i) {
     const MeshInstance& instance = snapshot.meshes[i];
     const Eigen::AlignedBox3d& bounds = mesh_bounds(instance.mesh);
@@ -577,161 +761,7 @@ void Renderer::Render(const Camera& camera, const SceneSnapshot& snapshot, Rende
     }
     num_particles += set.positions_W.size();
   }
-
-  Impl& gl = *impl_;
-  gl.MakeCurrent();
-  gl.ResizeFramebuffer(camera.width, camera.height);
-  glBindFramebuffer(GL_FRAMEBUFFER, gl.fbo);
-  glViewport(0, 0, camera.width, camera.height);
-
-  // the images asked for: llvmpipe drops a shader's work for outputs whose buffer is NONE
-  const GLenum draw_buffers[] = {targets.color ? GLenum(GL_COLOR_ATTACHMENT0) : GLenum(GL_NONE),
-                                 GL_COLOR_ATTACHMENT1,
-                                 targets.depth ? GLenum(GL_COLOR_ATTACHMENT2) : GLenum(GL_NONE)};
-  glDrawBuffers(3, draw_buffers);
-
-  // clear: background colour, label 0, depth +infinity
-  glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  glColorMaski(2, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  const GLfloat background[4] = {options_.background_color.x(), options_.background_color.y(),
-                                 options_.background_color.z(), 1.0f};
-  const GLuint background_label[4] = {ToLabel(PartLabel::kBackground), 0, 0, 0};
-  const GLfloat infinite_depth[4] = {std::numeric_limits<float>::infinity(), 0, 0, 0};
-  const GLfloat one = 1.0f;
-  if (targets.color) glClearBufferfv(GL_COLOR, 0, background);
-  glClearBufferuiv(GL_COLOR, 1, background_label);
-  if (targets.depth) glClearBufferfv(GL_COLOR, 2, infinite_depth);
-  glClearBufferfv(GL_DEPTH, 0, &one);
-
-  // projection from the optical frame C, with rows flipped so that window row v is image
-  // row v (row 0 at the top): readback needs no flip. The flip mirrors the winding, which
-  // does not matter: nothing is culled.
-  Eigen::Matrix4d X_GC = Eigen::Matrix4d::Identity();
-  X_GC(1, 1) = -1;
-  X_GC(2, 2) = -1;
-  Eigen::Matrix4d flip = Eigen::Matrix4d::Identity();
-  flip(1, 1) = -1;
-  const Eigen::Matrix4f projection = ToFloat(flip * CalcGlProjectionMatrix(camera) * X_GC);
-  const double n = camera.near, f = camera.far;
-  const float depth_a = static_cast<float>((f + n) / (f - n));
-  const float depth_b = static_cast<float>(-2 * f * n / (f - n));
-  const Eigen::Vector3f light_C = options_.light_direction_C.normalized().cast<float>();
-  const float ambient = static_cast<float>(options_.ambient);
-  const Eigen::Matrix4f X_CW_f = ToFloat(X_CW.matrix());
-
-  auto set_common = [&](const Program& p) {
-    glUseProgram(p.id);
-    glUniformMatrix4fv(p.projection, 1, GL_FALSE, projection.data());
-    glUniform3fv(p.light, 1, light_C.data());
-    glUniform1f(p.ambient, ambient);
-  };
-
-  // meshes; with in_color false only into the label image, after everything else
-  auto draw_meshes = [&](bool in_color) {
-    set_common(gl.mesh_program);
-    glUniform1i(gl.mesh_program.flat, 1);
-    for (const MeshInstance& instance : snapshot.meshes) {
-      if (instance.in_color != in_color) continue;
-      const GpuMesh& mesh = gl.meshes[instance.mesh.value];
-      const Eigen::Matrix4f X_CM = ToFloat((X_CW * instance.X_WM).matrix());
-      glUniformMatrix4fv(gl.mesh_program.X, 1, GL_FALSE, X_CM.data());
-      glUniform3fv(gl.mesh_program.color, 1, instance.color.data());
-      glUniform1ui(gl.mesh_program.label, instance.label);
-      glBindVertexArray(mesh.vao);
-      glDrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
-    }
-  };
-  draw_meshes(true);
-
-  // particles: upload every centre once, then one draw per set
-  if (num_particles > 0) {
-    std::vector<float>& centres = gl.particle_scratch;
-    centres.resize(num_particles * 3);
-    size_t k = 0;
-    for (const auto& set : snapshot.particles) {
-      for (const auto& p : set.positions_W) {
-        centres[k++] = static_cast<float>(p.x());
-        centres[k++] = static_cast<float>(p.y());
-        centres[k++] = static_cast<float>(p.z());
-      }
-    }
-    glBindBuffer(GL_ARRAY_BUFFER, gl.particle_vbo);
-    if (centres.size() > gl.particle_capacity) {
-      gl.particle_capacity = std::max(centres.size(), 2 * gl.particle_capacity);
-      glBufferData(GL_ARRAY_BUFFER, gl.particle_capacity * sizeof(float), nullptr, GL_STREAM_DRAW);
-    }
-    glBufferSubData(GL_ARRAY_BUFFER, 0, centres.size() * sizeof(float), centres.data());
-
-    const bool impostors = options_.particle_mode == ParticleMode::kImpostor;
-    const Program& p = impostors ? gl.impostor_program : gl.sphere_program;
-    set_common(p);
-    if (!impostors) glUniform1i(p.flat, 0);
-    glUniformMatrix4fv(p.X, 1, GL_FALSE, X_CW_f.data());
-    if (impostors) {
-      glUniform4f(p.intrinsics, static_cast<float>(camera.fx), static_cast<float>(camera.fy),
-                  static_cast<float>(camera.cx), static_cast<float>(camera.cy));
-      glUniform1f(p.max_point_size, gl.max_point_size);
-      glUniform2f(p.depth_ab, depth_a, depth_b);
-      glBindVertexArray(gl.impostor_vao);
-    } else {
-      glBindVertexArray(gl.sphere_vao);
-    }
-    size_t first = 0;
-    for (const auto& set : snapshot.particles) {
-      const GLsizei count = static_cast<GLsizei>(set.positions_W.size());
-      if (count == 0) continue;
-      glUniform1f(p.radius, static_cast<float>(set.radius));
-      glUniform3fv(p.color, 1, set.color.data());
-      glUniform1ui(p.label, set.label);
-      // the centre attribute starts at this set's first particle
-      glBindBuffer(GL_ARRAY_BUFFER, gl.particle_vbo);
-      glEnableVertexAttribArray(1);
-      glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0,
-                            reinterpret_cast<const void*>(first * 3 * sizeof(float)));
-      if (impostors) {
-        glDrawArrays(GL_POINTS, 0, count);
-      } else {
-        glVertexAttribDivisor(1, 1);
-        glDrawElementsInstanced(GL_TRIANGLES, gl.sphere_index_count, GL_UNSIGNED_INT, nullptr,
-                                count);
-      }
-      first += count;
-    }
-  }
-
-  // label-only instances: colour and depth image masked, the depth test still applies
-  bool any_label_only = false;
-  for (const auto& instance : snapshot.meshes) any_label_only |= !instance.in_color;
-  if (any_label_only) {
-    glColorMaski(0, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    glColorMaski(2, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    draw_meshes(false);
-    glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    glColorMaski(2, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  }
-  glBindVertexArray(0);
-
-  // readback: rows come out top row first thanks to the flipped projection
-  const int w = camera.width, h = camera.height;
-  // every pixel is read back over: resize only when the size changes
-  auto fit = [](auto* image, bool wanted, int width, int height) {
-    if (!wanted) width = height = 0;
-    if (image->width != width || image->height != height) image->Resize(width, height);
-  };
-  fit(&frame->rgb, targets.color, w, h);
-  fit(&frame->labels, true, w, h);
-  fit(&frame->depth, targets.depth, w, h);
-  if (targets.color) {
-    glReadBuffer(GL_COLOR_ATTACHMENT0);
-    glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, frame->rgb.data.data());
-  }
-  glReadBuffer(GL_COLOR_ATTACHMENT1);
-  glReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_INT, frame->labels.data.data());
-  if (targets.depth) {
-    glReadBuffer(GL_COLOR_ATTACHMENT2);
-    glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, frame->depth.data.data());
-  }
-  gl.CheckGl("Render");
+  return num_particles;
 }
 
 }  // namespace sagat::rendering

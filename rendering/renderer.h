@@ -149,6 +149,9 @@ class Renderer {
  private:
   struct Impl;
   void CheckThread() const;
+  /// The snapshot's particle count; throws InputError for a camera inside a mesh's bounds
+  /// (when checked) or a particle radius that is not a positive number.
+  size_t CheckSnapshot(const Camera& camera, const SceneSnapshot& snapshot) const;
 
   RendererOptions options_;
   std::thread::id owner_;

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Reading back one frame of a rollout record (format sagat.rollout/1), to draw it again.
+/// The rollout record's file: the writer (RecordToJson, WriteRecord) and the reader of one
+/// frame (ReadRecordFrame, to draw it again), with the format name they share.
 
 #include <optional>
 #include <string>
@@ -10,8 +11,19 @@
 
 #include "common/pose.h"
 #include "rendering/camera.h"
+#include "scenarios/rollout.h"
 
 namespace sagat::scenarios {
+
+/// The format name a record file carries in its "format" field.
+inline constexpr const char* kRolloutFormat = "sagat.rollout/1";
+
+/// The record as JSON text (format kRolloutFormat). With `include_timing` false the text is
+/// reproducible bit for bit.
+std::string RecordToJson(const RolloutRecord& record, bool include_timing = true);
+
+/// Writes RecordToJson atomically. @throws InputError if the file cannot be written.
+void WriteRecord(const std::string& path, const RolloutRecord& record);
 
 /// One recorded frame and what is needed to rebuild its scene. Value type.
 struct RecordedFrame {

@@ -7,9 +7,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
-
-#include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/rng.h"
 #include "scenarios/fill.h"
@@ -48,7 +45,7 @@ Pose CommandedPose(const PoseTrajectory& trajectory, TrajectoryFrame frame, cons
   return out;
 }
 
-constexpr double kDropDistance = 0.02;       // m from the in-hand pose
+constexpr double kDropDistance = 0.02;  // m from the in-hand pose
 // the random stream of a scene's seed that spawns its liquid ("scene" in ASCII)
 constexpr uint64_t kSceneStream = 0x7363656e65;
 constexpr double kDropNoContactTime = 0.15;  // s without pad contact
@@ -170,8 +167,8 @@ class LiquidTracker {
       world->GetParticleVelocities(&velocities_);
       const double limit2 = task_.physics.freeze_speed * task_.physics.freeze_speed;
       for (size_t i = 0; i < positions_.size(); ++i) {
-        const bool resting = fates_[i] == physics::ParticleFate::kInTarget &&
-                             velocities_[i].squaredNorm() < limit2;
+        const bool resting =
+            fates_[i] == physics::ParticleFate::kInTarget && velocities_[i].squaredNorm() < limit2;
         resting_frames_[i] = resting ? resting_frames_[i] + 1 : 0;
         if (resting_frames_[i] == freeze_frames_) world->FreezeParticle(static_cast<int>(i));
       }
@@ -206,8 +203,232 @@ class LiquidTracker {
 };
 
 int StepsPerFrame(const TaskSpec& task) {
-  return std::max(1, static_cast<int>(std::lround(1.0 / (task.frame_rate * task.physics.time_step))));
+  return std::max(1,
+                  static_cast<int>(std::lround(1.0 / (task.frame_rate * task.physics.time_step))));
 }
+
+// One rollout continuing a settled scene in a fresh world, one method per stage; RunRollout
+// reads as their list. Not copyable (the liquid tracker points into the target's geometry).
+class RolloutRun {
+ public:
+  RolloutRun(const ObjectModel& object, const TaskSpec& task, const GraspCandidate& grasp,
+             const PoseTrajectory& trajectory, TrajectoryFrame frame, const SettledScene& scene,
+             uint64_t seed, const RolloutOptions& options, RolloutRecord* record)
+      : task_(task),
+        grasp_(grasp),
+        trajectory_(trajectory),
+        frame_(frame),
+        options_(options),
+        record_(*record),
+        build_start_(Clock::now()),
+        world_(task.physics, seed),
+        target_(AddStaticScene(task, &world_)),
+        liquid_(object, task, target_, scene.resting_frames),
+        h_(task.physics.time_step),
+        steps_per_frame_(StepsPerFrame(task)),
+        deadline_(options.fault == InjectedFault::kTimeout ? Clock::now() : options.deadline) {
+    // built in the settle's order, then restored to its state
+    world_.AddObject(object.BodyDesc(), scene.X_WO);
+    world_.AddParticles(scene.state.particle_positions(), task.liquid);
+    world_.RestoreState(scene.state);
+    record_.timing.build = Seconds(build_start_);
+    if (options.camera_view) {
+      camera_ = std::make_unique<RolloutCamera>(options.camera_view, options.camera, object, task,
+                                                options.camera_outputs);
+      record_.has_camera = true;
+      record_.camera = options.camera;
+    }
+  }
+  RolloutRun(const RolloutRun&) = delete;
+  RolloutRun& operator=(const RolloutRun&) = delete;
+
+  // The settle's frames, as recorded, shown to the observers.
+  void ReplaySettle(const SettledScene& scene) {
+    for (size_t k = 0; k < scene.frames.size(); ++k) {
+      record_.frames.push_back(scene.frames[k]);
+      liquid_.Replay(scene.particle_positions[k], scene.fates[k]);
+      Observe(nullptr);
+    }
+  }
+
+  // Places the gripper at the candidate, open by `opening`, and closes it; a close without
+  // contact is recorded as grasp_missed.
+  void Close(double opening) {
+    const auto start = Clock::now();
+    X_WG_ = world_.object_pose() * grasp_.X_OG;
+    world_.AddGripper(task_.gripper, X_WG_, opening);
+    const int close_steps = static_cast<int>(std::lround(task_.close_time / h_));
+    for (int i = 0; i < close_steps && stable_; ++i) {
+      world_.SetGripperTarget(X_WG_);
+      stable_ = Step();
+      if (stable_ && OnFrame()) RecordFrame(Phase::kClose);
+    }
+    if (stable_) {
+      if (world_.grasp_state().in_contact) {
+        grasped_ = true;
+        X_EO_grasped_ = world_.gripper_pose().inverse() * world_.object_pose();
+      } else {
+        record_.status = RolloutStatus::kGraspMissed;
+        record_.message = "the pads closed to " + std::to_string(world_.grasp_state().opening) +
+                          " m without touching the object";
+      }
+    }
+    record_.timing.close = Seconds(start);
+  }
+
+  // Drives the hand along the trajectory (no step once the world went unstable).
+  void FollowTrajectory() {
+    const auto start = Clock::now();
+    record_.task_start_time = world_.time();
+    X_last_ = X_WG_;
+    const int task_steps = static_cast<int>(std::ceil(trajectory_.duration() / h_ - 1e-9));
+    for (int i = 1; i <= task_steps && stable_; ++i) {
+      X_last_ = CommandedPose(trajectory_, frame_, X_WG_, task_.blend_time,
+                              std::min(i * h_, trajectory_.duration()));
+      world_.SetGripperTarget(X_last_);
+      if (i == 1 && options_.fault == InjectedFault::kUnstable) {
+        world_.SetObjectLinearVelocity(Eigen::Vector3d(0, 0, 1e3 * task_.physics.max_speed));
+      }
+      stable_ = Step();
+      WatchGrasp();
+      if (stable_ && OnFrame()) RecordFrame(Phase::kTask);
+    }
+    record_.timing.task = Seconds(start);
+    record_.timing.task_steps = task_steps;
+  }
+
+  // Holds the hand still at the trajectory's last pose; a stable rollout always ends with a
+  // recorded frame.
+  void Hold() {
+    const auto start = Clock::now();
+    const int hold_steps = static_cast<int>(std::lround(task_.hold_time / h_));
+    for (int i = 0; i < hold_steps && stable_; ++i) {
+      world_.SetGripperTarget(X_last_);
+      stable_ = Step();
+      WatchGrasp();
+      if (stable_ && OnFrame()) RecordFrame(Phase::kHold);
+    }
+    if (stable_ && !OnFrame()) RecordFrame(Phase::kHold);
+    record_.timing.hold = Seconds(start);
+  }
+
+  // The camera's states into the record, and the totals.
+  void Finish() {
+    if (camera_) {
+      camera_->Finish();
+      record_.action_region = camera_->states();
+      record_.action_region_occupancy = camera_->occupancy();
+    }
+    record_.timing.steps = world_.num_steps();
+    record_.timing.observer = observer_seconds_;
+  }
+
+ private:
+  bool OnFrame() const { return world_.num_steps() % steps_per_frame_ == 0; }
+
+  // Steps once; false if the world went unstable or the deadline passed (the record says why).
+  bool Step() {
+    world_.Step();
+    if (!OnFrame()) return true;
+    std::string reason;
+    if (!world_.CheckStable(&reason)) {
+      record_.status = RolloutStatus::kSimUnstable;
+      record_.message = reason;
+      return false;
+    }
+    if (Clock::now() >= deadline_) {
+      record_.status = RolloutStatus::kTimedOut;
+      record_.message = "the rollout passed its deadline at t = " + std::to_string(world_.time()) +
+                        " s of simulated time";
+      return false;
+    }
+    return true;
+  }
+
+  // Records a drop: no pad contact for kDropNoContactTime with the object moved kDropDistance.
+  void WatchGrasp() {
+    if (!grasped_ || record_.status != RolloutStatus::kOk) return;
+    no_contact_time_ = world_.grasp_state().in_contact ? 0 : no_contact_time_ + h_;
+    const Pose X_EO = world_.gripper_pose().inverse() * world_.object_pose();
+    const double offset = (X_EO.translation() - X_EO_grasped_.translation()).norm();
+    if (no_contact_time_ >= kDropNoContactTime && offset > kDropDistance) {
+      record_.status = RolloutStatus::kObjectDropped;
+      record_.drop_time = world_.time() - no_contact_time_;
+      record_.message =
+          "the object left the hand at t = " + std::to_string(record_.drop_time) + " s";
+    }
+  }
+
+  // Records a frame of this world and shows it to the observers.
+  void RecordFrame(Phase phase) {
+    RolloutFrame f;
+    f.t = world_.time();
+    f.phase = phase;
+    f.X_WO = world_.object_pose();
+    if (world_.has_gripper()) {
+      f.X_WE = world_.gripper_pose();
+      const physics::GraspState g = world_.grasp_state();
+      f.grip_force = g.normal_force;
+      f.opening = g.opening;
+      f.slip_distance = g.slip_distance;
+      f.slip_angle = g.slip_angle;
+      if (grasped_) {
+        const Pose X_EO = f.X_WE.inverse() * f.X_WO;
+        f.in_hand_offset = (X_EO.translation() - X_EO_grasped_.translation()).norm();
+        f.in_hand_angle =
+            Eigen::AngleAxisd(X_EO_grasped_.linear().transpose() * X_EO.linear()).angle();
+      }
+    }
+    f.fates = liquid_.Update(f.X_WO, &world_);
+    record_.frames.push_back(f);
+    Observe(&world_);
+  }
+
+  // Shows the latest frame (and the liquid in liquid_) to the camera and the observer.
+  // Nullable: observed_world (a replayed settle frame has none).
+  void Observe(const physics::World* observed_world) {
+    if (options_.record_particles) {
+      const std::vector<Eigen::Vector3d>& particles = liquid_.positions();
+      std::vector<Eigen::Vector3f> positions(particles.size());
+      for (size_t i = 0; i < particles.size(); ++i) positions[i] = particles[i].cast<float>();
+      record_.particle_positions.push_back(std::move(positions));
+    }
+    if (!options_.observer && !camera_) return;
+    const auto start = Clock::now();
+    SceneState state;
+    state.frame = &record_.frames.back();
+    state.has_gripper = observed_world != nullptr && observed_world->has_gripper();
+    if (state.has_gripper) state.gripper = observed_world->gripper_geometry();
+    state.particles = &liquid_.positions();
+    state.fates = &liquid_.fates();
+    state.world = observed_world;
+    if (camera_) camera_->Observe(state);
+    if (options_.observer) options_.observer(state);
+    observer_seconds_ += Seconds(start);
+  }
+
+  const TaskSpec& task_;
+  const GraspCandidate& grasp_;
+  const PoseTrajectory& trajectory_;
+  const TrajectoryFrame frame_;
+  const RolloutOptions& options_;
+  RolloutRecord& record_;
+  const Clock::time_point build_start_;
+  physics::World world_;
+  const physics::ObjectGeometry target_;
+  LiquidTracker liquid_;
+  std::unique_ptr<RolloutCamera> camera_;
+  const double h_;
+  const int steps_per_frame_;
+  const Clock::time_point deadline_;
+  Pose X_WG_ = Pose::Identity();          // the hand at the candidate
+  Pose X_last_ = Pose::Identity();        // the last commanded hand pose
+  Pose X_EO_grasped_ = Pose::Identity();  // the object in the hand when the pads closed
+  bool stable_ = true;                    // false once a step went unstable or passed the deadline
+  bool grasped_ = false;
+  double no_contact_time_ = 0;
+  double observer_seconds_ = 0;
+};
 
 }  // namespace
 
@@ -225,8 +446,8 @@ std::string CalcSceneFingerprint(const ObjectModel& object, const TaskSpec& task
       << l.friction << ' ' << l.restitution << ' ' << l.linear_damping << ' ' << l.angular_damping
       << ' ' << l.rolling_friction << '|' << ph.time_step << ' ' << ph.solver_iterations << ' '
       << ph.collision_margin << ' ' << ph.contact_breaking_threshold << ' ' << ph.particle_ccd
-      << ' ' << ph.freeze_speed << ' ' << ph.freeze_time << ' ' << ph.gravity << ' '
-      << ph.max_speed << '|' << task.settle_time << ' ' << task.frame_rate << '|';
+      << ' ' << ph.freeze_speed << ' ' << ph.freeze_time << ' ' << ph.gravity << ' ' << ph.max_speed
+      << '|' << task.settle_time << ' ' << task.frame_rate << '|';
   pose(task.X_WO);
   out << '|' << task.table.center.transpose() << ' ' << task.table.half_size.transpose() << ' '
       << task.table.thickness << ' ' << task.table.height << ' ' << task.table.friction << '|'
@@ -324,9 +545,10 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
   }
   const SettledScene& scene = options.scene ? *options.scene : *own_scene;
   if (scene.seed != seed || scene.fingerprint != CalcSceneFingerprint(object, task)) {
-    throw std::logic_error("RunRollout: the scene given was settled for another object, task or "
-                           "seed (scene of '" + scene.object_name + "', seed " +
-                           std::to_string(scene.seed) + ")");
+    throw std::logic_error(
+        "RunRollout: the scene given was settled for another object, task or "
+        "seed (scene of '" +
+        scene.object_name + "', seed " + std::to_string(scene.seed) + ")");
   }
   record.num_particles = scene.num_particles;
   if (scene.status != RolloutStatus::kOk) {
@@ -337,343 +559,15 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
     record.timing.total = Seconds(start);
     return record;
   }
-  const auto build_start = Clock::now();
-
-  // a fresh world continues from the settled state, built in the same order
-  physics::World world(task.physics, seed);
-  const physics::ObjectGeometry target = AddStaticScene(task, &world);
-  world.AddObject(object.BodyDesc(), scene.X_WO);
-  world.AddParticles(scene.state.particle_positions(), task.liquid);
-  world.RestoreState(scene.state);
-  record.timing.build = Seconds(build_start);
-
-  LiquidTracker liquid(object, task, target, scene.resting_frames);
-  std::unique_ptr<RolloutCamera> camera;
-  if (options.camera_view) {
-    camera = std::make_unique<RolloutCamera>(options.camera_view, options.camera, object, task,
-                                             options.camera_outputs);
-    record.has_camera = true;
-    record.camera = options.camera;
-  }
-
-  const double h = task.physics.time_step;
-  const int steps_per_frame = StepsPerFrame(task);
-  const int close_steps = static_cast<int>(std::lround(task.close_time / h));
-  const int task_steps = static_cast<int>(std::ceil(trajectory.duration() / h - 1e-9));
-  const int hold_steps = static_cast<int>(std::lround(task.hold_time / h));
-  Pose X_WG = Pose::Identity();
-  Pose X_EO_grasped = Pose::Identity();
-  bool grasped = false;
-  double no_contact_time = 0;
-  double observer_seconds = 0;
-
-  // shows the latest frame (and the liquid in `liquid`) to the observers
-  auto observe = [&](const physics::World* observed_world) {
-    if (options.record_particles) {
-      const std::vector<Eigen::Vector3d>& particles = liquid.positions();
-      std::vector<Eigen::Vector3f> positions(particles.size());
-      for (size_t i = 0; i < particles.size(); ++i) positions[i] = particles[i].cast<float>();
-      record.particle_positions.push_back(std::move(positions));
-    }
-    if (!options.observer && !camera) return;
-    const auto observer_start = Clock::now();
-    SceneState state;
-    state.frame = &record.frames.back();
-    state.has_gripper = observed_world != nullptr && observed_world->has_gripper();
-    if (state.has_gripper) state.gripper = observed_world->gripper_geometry();
-    state.particles = &liquid.positions();
-    state.fates = &liquid.fates();
-    state.world = observed_world;
-    if (camera) camera->Observe(state);
-    if (options.observer) options.observer(state);
-    observer_seconds += Seconds(observer_start);
-  };
-  // the settle's frames, as recorded
-  for (size_t k = 0; k < scene.frames.size(); ++k) {
-    record.frames.push_back(scene.frames[k]);
-    liquid.Replay(scene.particle_positions[k], scene.fates[k]);
-    observe(nullptr);
-  }
-  // records a frame of this world
-  auto record_frame = [&](Phase phase) {
-    RolloutFrame f;
-    f.t = world.time();
-    f.phase = phase;
-    f.X_WO = world.object_pose();
-    if (world.has_gripper()) {
-      f.X_WE = world.gripper_pose();
-      const physics::GraspState g = world.grasp_state();
-      f.grip_force = g.normal_force;
-      f.opening = g.opening;
-      f.slip_distance = g.slip_distance;
-      f.slip_angle = g.slip_angle;
-      if (grasped) {
-        const Pose X_EO = f.X_WE.inverse() * f.X_WO;
-        f.in_hand_offset = (X_EO.translation() - X_EO_grasped.translation()).norm();
-        f.in_hand_angle =
-            Eigen::AngleAxisd(X_EO_grasped.linear().transpose() * X_EO.linear()).angle();
-      }
-    }
-    f.fates = liquid.Update(f.X_WO, &world);
-    record.frames.push_back(f);
-    observe(&world);
-  };
-  // steps once; false if the world went unstable (the record says why)
-  const auto deadline =
-      options.fault == InjectedFault::kTimeout ? Clock::now() : options.deadline;
-  auto step = [&]() {
-    world.Step();
-    if (world.num_steps() % steps_per_frame != 0) return true;
-    std::string reason;
-    if (!world.CheckStable(&reason)) {
-      record.status = RolloutStatus::kSimUnstable;
-      record.message = reason;
-      return false;
-    }
-    if (Clock::now() >= deadline) {
-      record.status = RolloutStatus::kTimedOut;
-      record.message = "the rollout passed its deadline at t = " + std::to_string(world.time()) +
-                       " s of simulated time";
-      return false;
-    }
-    return true;
-  };
-
-  bool stable = true;
-
-  // place the gripper at the candidate and close it
-  auto phase_start = Clock::now();
-  if (stable) {
-    X_WG = world.object_pose() * grasp.X_OG;
-    world.AddGripper(task.gripper, X_WG, opening);
-    for (int i = 0; i < close_steps && stable; ++i) {
-      world.SetGripperTarget(X_WG);
-      stable = step();
-      if (stable && world.num_steps() % steps_per_frame == 0) record_frame(Phase::kClose);
-    }
-    if (stable) {
-      if (world.grasp_state().in_contact) {
-        grasped = true;
-        X_EO_grasped = world.gripper_pose().inverse() * world.object_pose();
-      } else {
-        record.status = RolloutStatus::kGraspMissed;
-        record.message = "the pads closed to " + std::to_string(world.grasp_state().opening) +
-                         " m without touching the object";
-      }
-    }
-  }
-  record.timing.close = Seconds(phase_start);
-
-  // drive the hand along the trajectory, then hold it still
-  phase_start = Clock::now();
-  record.task_start_time = world.time();
-  Pose X_last = X_WG;
-  auto watch_grasp = [&]() {
-    if (!grasped || record.status != RolloutStatus::kOk) return;
-    no_contact_time = world.grasp_state().in_contact ? 0 : no_contact_time + h;
-    const Pose X_EO = world.gripper_pose().inverse() * world.object_pose();
-    const double offset = (X_EO.translation() - X_EO_grasped.translation()).norm();
-    if (no_contact_time >= kDropNoContactTime && offset > kDropDistance) {
-      record.status = RolloutStatus::kObjectDropped;
-      record.drop_time = world.time() - no_contact_time;
-      record.message = "the object left the hand at t = " + std::to_string(record.drop_time) + " s";
-    }
-  };
-  for (int i = 1; i <= task_steps && stable; ++i) {
-    X_last = CommandedPose(trajectory, frame, X_WG, task.blend_time,
-                           std::min(i * h, trajectory.duration()));
-    world.SetGripperTarget(X_last);
-    if (i == 1 && options.fault == InjectedFault::kUnstable) {
-      world.SetObjectLinearVelocity(Eigen::Vector3d(0, 0, 1e3 * task.physics.max_speed));
-    }
-    stable = step();
-    watch_grasp();
-    if (stable && world.num_steps() % steps_per_frame == 0) record_frame(Phase::kTask);
-  }
-  record.timing.task = Seconds(phase_start);
-  record.timing.task_steps = task_steps;
-  phase_start = Clock::now();
-  for (int i = 0; i < hold_steps && stable; ++i) {
-    world.SetGripperTarget(X_last);
-    stable = step();
-    watch_grasp();
-    if (stable && world.num_steps() % steps_per_frame == 0) record_frame(Phase::kHold);
-  }
-  if (stable && world.num_steps() % steps_per_frame != 0) record_frame(Phase::kHold);
-  record.timing.hold = Seconds(phase_start);
-  if (camera) {
-    camera->Finish();
-    record.action_region = camera->states();
-    record.action_region_occupancy = camera->occupancy();
-  }
-  record.timing.steps = world.num_steps();
-  record.timing.observer = observer_seconds;
+  // a fresh world continues from the settled state; the stages step while it stays stable
+  RolloutRun run(object, task, grasp, trajectory, frame, scene, seed, options, &record);
+  run.ReplaySettle(scene);
+  run.Close(opening);
+  run.FollowTrajectory();
+  run.Hold();
+  run.Finish();
   record.timing.total = Seconds(start);
   return record;
-}
-
-namespace {
-
-nlohmann::json PoseJson(const Pose& X) {
-  const Vector7d v = PoseToXyzQxyzw(X);
-  return nlohmann::json(std::vector<double>(v.data(), v.data() + 7));
-}
-
-}  // namespace
-
-std::string RecordToJson(const RolloutRecord& r, bool include_timing) {
-  using nlohmann::json;
-  json j;
-  j["format"] = "sagat.rollout/1";
-  j["status"] = StatusName(r.status);
-  j["message"] = r.message;
-  j["seed"] = r.seed;
-  j["object"] = {{"name", r.object_name}, {"file", r.object_file}};
-  j["grasp"] = {{"id", r.grasp.id},
-                {"pose", PoseJson(r.grasp.X_OG)},
-                {"width", r.grasp.width},
-                {"score", r.grasp.score}};
-  j["trajectory"] = {{"frame", TrajectoryFrameName(r.trajectory_frame)},
-                     {"duration", r.trajectory_duration},
-                     {"start_time", r.task_start_time}};
-  const TaskSpec& t = r.task;
-  j["settings"] = {
-      {"task", t.name},
-      {"task_file", t.file},
-      {"physics",
-       {{"time_step", t.physics.time_step},
-        {"solver_iterations", t.physics.solver_iterations},
-        {"collision_margin", t.physics.collision_margin},
-        {"contact_breaking_threshold", t.physics.contact_breaking_threshold},
-        {"broadphase", "btAxisSweep3"},
-        {"particle_ccd", t.physics.particle_ccd},
-        {"freeze_speed", t.physics.freeze_speed},
-        {"freeze_time", t.physics.freeze_time},
-        {"precision", physics::BulletPrecision()}}},
-      {"gripper",
-       {{"grip_force", t.gripper.grip_force},
-        {"friction", t.gripper.friction},
-        {"max_opening", t.gripper.max_opening},
-        {"torsion_radius", t.gripper.torsion_radius},
-        {"pad_mass", t.gripper.pad_mass}}},
-      {"liquid",
-       {{"particles", r.num_particles},
-        {"radius", t.liquid.radius},
-        {"density", t.liquid.density},
-        {"friction", t.liquid.friction},
-        {"restitution", t.liquid.restitution}}},
-      {"timing",
-       {{"settle", t.settle_time},
-        {"close", t.close_time},
-        {"hold", t.hold_time},
-        {"blend", t.blend_time},
-        {"frame_rate", t.frame_rate}}},
-      {"object_pose", PoseJson(t.X_WO)},
-      {"target_pose", t.has_target ? PoseJson(t.X_WT) : json(nullptr)},
-  };
-  json frames;
-  std::vector<double> times, force, opening_mm, slip_mm, slip_deg, offset_mm, angle_deg;
-  std::vector<std::string> phases;
-  json object_poses = json::array(), hand_poses = json::array();
-  std::array<std::vector<int>, physics::kNumParticleFates> fate_series;
-  for (const RolloutFrame& f : r.frames) {
-    times.push_back(f.t);
-    phases.push_back(PhaseName(f.phase));
-    object_poses.push_back(PoseJson(f.X_WO));
-    hand_poses.push_back(PoseJson(f.X_WE));
-    force.push_back(f.grip_force);
-    opening_mm.push_back(1e3 * f.opening);
-    slip_mm.push_back(1e3 * f.slip_distance);
-    slip_deg.push_back(f.slip_angle * 180 / M_PI);
-    offset_mm.push_back(1e3 * f.in_hand_offset);
-    angle_deg.push_back(f.in_hand_angle * 180 / M_PI);
-    for (int k = 0; k < physics::kNumParticleFates; ++k) fate_series[k].push_back(f.fates[k]);
-  }
-  frames["t"] = times;
-  frames["phase"] = phases;
-  frames["object_pose"] = object_poses;
-  frames["gripper_pose"] = hand_poses;
-  frames["grip_force_N"] = force;
-  frames["opening_mm"] = opening_mm;
-  frames["slip_mm"] = slip_mm;
-  frames["slip_deg"] = slip_deg;
-  frames["in_hand_offset_mm"] = offset_mm;
-  frames["in_hand_rotation_deg"] = angle_deg;
-  for (int k = 0; k < physics::kNumParticleFates; ++k) {
-    frames["fates"][physics::FateName(static_cast<physics::ParticleFate>(k))] = fate_series[k];
-  }
-  j["frames"] = frames;
-  if (!r.particle_positions.empty()) {
-    json all = json::array();
-    for (const auto& frame : r.particle_positions) {
-      json positions = json::array();
-      for (const auto& p : frame) positions.push_back({p.x(), p.y(), p.z()});
-      all.push_back(positions);
-    }
-    j["particles"] = all;
-  }
-  if (r.has_camera) {
-    const rendering::Camera& c = r.camera;
-    j["camera"] = {
-        {"width", c.width}, {"height", c.height},      {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx},
-        {"cy", c.cy},       {"pose", PoseJson(c.X_WC)}};
-    std::vector<int> visible;
-    std::vector<double> area, fraction, orientation;
-    json centroid = json::array(), box = json::array();
-    for (const rendering::ActionRegionState& a : r.action_region) {
-      visible.push_back(a.visible ? 1 : 0);
-      area.push_back(a.area_px);
-      fraction.push_back(a.area_fraction);
-      orientation.push_back(a.orientation_rad);
-      centroid.push_back(a.visible ? json({a.centroid_px.x(), a.centroid_px.y()}) : json(nullptr));
-      box.push_back(
-          {a.bounding_box.x, a.bounding_box.y, a.bounding_box.width, a.bounding_box.height});
-    }
-    json occupancy = json::array();
-    for (const auto& cells : r.action_region_occupancy) occupancy.push_back(cells);
-    j["action_region"] = {{"occupancy_grid", {kOccupancyRows, kOccupancyColumns}},
-                          {"occupancy", occupancy},
-                          {"visible", visible},
-                          {"area_px", area},
-                          {"area_fraction", fraction},
-                          {"centroid_px", centroid},
-                          {"orientation_rad", orientation},
-                          {"bounding_box", box}};
-  }
-  json final_state;
-  if (!r.frames.empty()) {
-    const RolloutFrame& f = r.final_frame();
-    for (int k = 0; k < physics::kNumParticleFates; ++k) {
-      const char* name = physics::FateName(static_cast<physics::ParticleFate>(k));
-      final_state["fates"][name] = f.fates[k];
-      final_state["fractions"][name] = r.num_particles ? double(f.fates[k]) / r.num_particles : 0.0;
-    }
-    final_state["in_hand_offset_mm"] = 1e3 * f.in_hand_offset;
-    final_state["in_hand_rotation_deg"] = f.in_hand_angle * 180 / M_PI;
-    final_state["slip_mm"] = 1e3 * f.slip_distance;
-    final_state["slip_deg"] = f.slip_angle * 180 / M_PI;
-    final_state["object_pose"] = PoseJson(f.X_WO);
-  }
-  final_state["drop_time"] = r.drop_time;
-  j["final"] = final_state;
-  if (include_timing) {
-    const RolloutTiming& tm = r.timing;
-    j["timing"] = {{"build_s", tm.build},
-                   {"settle_s", tm.settle},
-                   {"close_s", tm.close},
-                   {"task_s", tm.task},
-                   {"hold_s", tm.hold},
-                   {"observer_s", tm.observer},
-                   {"total_s", tm.total},
-                   {"settle_shared", tm.settle_shared},
-                   {"steps", tm.steps},
-                   {"task_ms_per_step", tm.task_steps ? 1e3 * tm.task / tm.task_steps : 0.0}};
-  }
-  return j.dump(1);
-}
-
-void WriteRecord(const std::string& path, const RolloutRecord& record) {
-  WriteFileAtomically(path, RecordToJson(record) + "\n");
 }
 
 }  // namespace sagat::scenarios

@@ -190,11 +190,5 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
                          const GraspCandidate& grasp, const PoseTrajectory& trajectory,
                          TrajectoryFrame frame, uint64_t seed, const RolloutOptions& options = {});
 
-/// The record as JSON text (format "sagat.rollout/1"). With `include_timing` false the text is
-/// reproducible bit for bit.
-std::string RecordToJson(const RolloutRecord& record, bool include_timing = true);
-
-/// Writes RecordToJson atomically. @throws InputError if the file cannot be written.
-void WriteRecord(const std::string& path, const RolloutRecord& record);
 
 }  // namespace sagat::scenarios

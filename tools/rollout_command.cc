@@ -13,6 +13,7 @@
 #include "scenarios/camera_file.h"
 #include "scenarios/grasp.h"
 #include "scenarios/object.h"
+#include "scenarios/record_file.h"
 #include "scenarios/rollout.h"
 #include "scenarios/task.h"
 #include "tools/command.h"

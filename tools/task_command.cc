@@ -15,6 +15,7 @@
 #include "scenarios/grasp.h"
 #include "scenarios/object.h"
 #include "scenarios/policy_rollout.h"
+#include "scenarios/record_file.h"
 #include "scenarios/success.h"
 #include "scenarios/task.h"
 #include "tools/command.h"

@@ -11,6 +11,7 @@
 #include "common/error.h"
 #include "common/trajectory.h"
 #include "scenarios/demonstration.h"
+#include "scenarios/record_file.h"
 #include "scenarios/scene_cache.h"
 
 namespace sagat::scenarios {
