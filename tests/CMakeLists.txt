@@ -1,6 +1,6 @@
 # The test suite mirrors the source tree: tests/<module>/<unit>_test.cc.
 add_library(sagat_test_main STATIC test_main.cc)
-target_link_libraries(sagat_test_main PUBLIC GTest::gtest spdlog::spdlog)
+target_link_libraries(sagat_test_main PUBLIC GTest::gtest)
 target_compile_features(sagat_test_main PUBLIC cxx_std_17)
 
 add_subdirectory(common)

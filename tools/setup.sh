@@ -13,7 +13,7 @@ build_type=${SAGAT_BUILD_TYPE:-Release}
 packages=(
   cmake ninja-build g++ pkg-config git
   libeigen3-dev libbullet-dev libsundials-dev libosmesa6-dev libopencv-dev
-  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libtbb-dev libspdlog-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin libssl-dev
   libmujoco-samples fonts-dejavu-core liborocos-kdl-dev
 )
