@@ -95,7 +95,7 @@ struct Provenance {
   std::string demo_file;
   std::string demo_checksum;
   std::vector<uint64_t> seeds;
-  std::string generator;  ///< e.g. "sagat 0.1.0 learn"
+  std::string generator;  ///< e.g. "sagat <kVersion> learn" (common/version.h)
   std::string notes;
 };
 

@@ -1,3 +1,7 @@
+# Floor 1, used by every module: poses and trajectories, meshes, atomic file output, checksums,
+# error tiers, seeded RNG streams and the version (common/version.h, generated from the
+# project's VERSION).
+configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/common/version.h @ONLY)
 sagat_add_module(common
   SOURCES
     atomic_file.cc
@@ -7,3 +11,4 @@ sagat_add_module(common
     pose.cc
     trajectory.cc
   PUBLIC_DEPS Eigen3::Eigen)
+target_include_directories(sagat_common PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)

@@ -14,6 +14,7 @@
 #include "assessment/library.h"
 #include "assessment/threshold_plot.h"
 #include "common/checksum.h"
+#include "common/version.h"
 #include "dmp/fit.h"
 #include "scenarios/fill.h"
 #include "scenarios/policy_rollout.h"
@@ -204,7 +205,7 @@ void Run(const LearnArgs& a) {
   inputs.training_object = {object->spec.name, object->spec.file};
   inputs.provenance.demo_file = task.policy.demo;
   inputs.provenance.demo_checksum = Fnv1a64Hex(ReadAll(task.policy.demo));
-  inputs.provenance.generator = "sagat 0.1.0 learn";
+  inputs.provenance.generator = std::string("sagat ") + kVersion + " learn";
   // the table first, so that a refusal still shows what the replays were
   std::printf("  %-22s %-8s %-16s %12s  %s\n", "grasp", "success", "status", "D (nearest)", "why not");
   const std::vector<assessment::Confidence> loo = assessment::CalcLeaveOneOutConfidences(replays, inputs.confidence_options);

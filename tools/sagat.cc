@@ -1,10 +1,12 @@
 // The `sagat` command: one binary, one subcommand per job.
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "common/error.h"
+#include "common/version.h"
 #include "tools/command.h"
 
 namespace sagat::tools {
@@ -18,7 +20,7 @@ int GetExitCode() { return g_exit_code; }
 int main(int argc, char** argv) {
   CLI::App app{"sagat: self-assessment of grasp affordance transfer, physically rolled out"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "sagat 0.1.0");
+  app.set_version_flag("--version", std::string("sagat ") + sagat::kVersion);
   // subcommands, one line each
   sagat::tools::AddRenderCommand(&app);
   sagat::tools::AddDmpCommand(&app);

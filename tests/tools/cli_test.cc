@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include "common/version.h"
+
 namespace {
 
 const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios/";
@@ -39,6 +41,12 @@ TEST(Cli, EveryCommandHasHelp) {
     EXPECT_EQ(r.code, 0) << command;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << command;
   }
+}
+
+TEST(Cli, VersionIsTheProjectVersion) {
+  const Result r = RunSagat("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.output, std::string("sagat ") + sagat::kVersion + "\n");
 }
 
 TEST(Cli, RolloutWritesARecordAndASummary) {
