@@ -268,7 +268,7 @@ BatchPlan PlanBatch(const std::string& jobs_path, const std::vector<BatchJob>& j
   // the library entries point into the libraries, which the shared_ptrs keep in place
   std::sort(plan.items.begin(), plan.items.end(),
             [](const BatchPlan::Item& a, const BatchPlan::Item& b) { return a.id < b.id; });
-  plan.input_hash = "sha256:" + internal::Sha256Hex(hashed);
+  plan.input_hash = internal::Sha256Text(hashed);
   return plan;
 }
 

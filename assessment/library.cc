@@ -17,8 +17,6 @@ namespace {
 
 using nlohmann::json;
 
-const char* const kChecksumPrefix = "sha256:";
-
 using ::sagat::internal::JoinField;
 
 // ---- writing ----------------------------------------------------------------------------------
@@ -393,7 +391,7 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
 }
 
 std::string Checksum(const json& content) {
-  return kChecksumPrefix + internal::Sha256Hex(content.dump());
+  return internal::Sha256Text(content.dump());
 }
 
 }  // namespace

@@ -19,4 +19,6 @@ std::string Fnv1a64Hex(std::string_view bytes) {
   return text;
 }
 
+std::string Fnv1a64Text(std::string_view bytes) { return "fnv1a64:" + Fnv1a64Hex(bytes); }
+
 }  // namespace sagat

@@ -9,10 +9,10 @@
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 
+#include "common/checksum.h"
 #include "common/error.h"
 #include "dmp/generate.h"
 #include "dmp/internal/basis.h"
-#include "dmp/internal/checksum.h"
 #include "dmp/internal/differentiator.h"
 #include "dmp/internal/so3.h"
 
@@ -514,7 +514,7 @@ DemoProvenance ReadDemoProvenance(const std::string& path) {
   bytes << in.rdbuf();
   DemoProvenance provenance;
   provenance.path = path;
-  provenance.checksum = internal::ChecksumText(bytes.str());
+  provenance.checksum = Fnv1a64Text(bytes.str());
   return provenance;
 }
 

@@ -28,4 +28,6 @@ std::string Sha256Hex(const std::string& bytes) {
   return hex;
 }
 
+std::string Sha256Text(const std::string& bytes) { return "sha256:" + Sha256Hex(bytes); }
+
 }  // namespace sagat::assessment::internal

@@ -9,4 +9,7 @@ namespace sagat::assessment::internal {
 // happens without memory.
 std::string Sha256Hex(const std::string& bytes);
 
+// "sha256:" and Sha256Hex: how a library's checksum and a batch plan's input hash spell it.
+std::string Sha256Text(const std::string& bytes);
+
 }  // namespace sagat::assessment::internal

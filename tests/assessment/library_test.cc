@@ -49,7 +49,7 @@ std::string ErrorOf(const std::string& text) {
 
 // Re-serialises edited JSON with a fresh, valid checksum (a careful forger).
 std::string Resigned(json root) {
-  root["checksum"] = "sha256:" + internal::Sha256Hex(root["content"].dump());
+  root["checksum"] = internal::Sha256Text(root["content"].dump());
   return root.dump(1);
 }
 
