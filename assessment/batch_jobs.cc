@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -12,6 +11,7 @@
 #include "assessment/internal/sha256.h"
 #include "assessment/scoring.h"
 #include "common/error.h"
+#include "common/read_file.h"
 #include "rendering/camera_view.h"
 #include "scenarios/fill.h"
 #include "scenarios/catalogue.h"
@@ -46,14 +46,6 @@ scenarios::InjectedFault ToInjectedFault(BatchFault fault) {
       break;
   }
   return scenarios::InjectedFault::kNone;
-}
-
-std::string ReadBytes(const std::string& path, const std::string& named_by) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) ThrowInputError(named_by, "", "cannot read '" + path + "'");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // Reads the fields of one job line.
@@ -205,9 +197,10 @@ std::vector<BatchJob> ReadJobs(const std::string& path, const CatalogueDirs& cat
 
 BatchPlan PlanBatch(const std::string& jobs_path, const std::vector<BatchJob>& jobs) {
   BatchPlan plan;
-  std::string hashed = "sagat.batch/1\n" + ReadBytes(jobs_path, jobs_path);
+  std::string hashed = "sagat.batch/1\n" + ReadWholeFile(jobs_path, "jobs file");
   auto hash_file = [&](const std::string& path) {
-    hashed += "\n--- " + fs::path(path).filename().string() + "\n" + ReadBytes(path, jobs_path);
+    hashed += "\n--- " + fs::path(path).filename().string() + "\n" +
+              ReadWholeFile(path, "a file " + jobs_path + " names");
   };
   // each file is loaded once, however many jobs name it (a library is megabytes in memory, a
   // mesh object is voxelised on loading)

@@ -1,8 +1,6 @@
 #include "assessment/library.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -10,6 +8,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/internal/json_reader.h"
+#include "common/read_file.h"
 #include "dmp/policy_io.h"
 
 namespace sagat::assessment {
@@ -517,12 +516,7 @@ void SaveLibrary(const std::string& path, const Library& library) {
 }
 
 Library LoadLibrary(const std::string& path) {
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream) ThrowInputError(path, "", "cannot open the library file");
-  std::ostringstream buffer;
-  buffer << stream.rdbuf();
-  if (stream.bad()) ThrowInputError(path, "", "cannot read the library file");
-  return LibraryFromJson(buffer.str(), path);
+  return LibraryFromJson(ReadWholeFile(path, "the library file"), path);
 }
 
 }  // namespace sagat::assessment

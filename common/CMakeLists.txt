@@ -1,6 +1,6 @@
-# Floor 1, used by every module: poses and trajectories, meshes, atomic file output, checksums,
-# error tiers, seeded RNG streams and the version (common/version.h, generated from the
-# project's VERSION).
+# Floor 1, used by every module: poses and trajectories, meshes, whole files read in one piece
+# and written atomically, checksums, error tiers, seeded RNG streams and the version
+# (common/version.h, generated from the project's VERSION).
 configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/common/version.h @ONLY)
 sagat_add_module(common
   SOURCES
@@ -9,6 +9,7 @@ sagat_add_module(common
     error.cc
     mesh.cc
     pose.cc
+    read_file.cc
     trajectory.cc
   PUBLIC_DEPS Eigen3::Eigen)
 target_include_directories(sagat_common PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)

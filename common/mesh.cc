@@ -13,6 +13,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/read_file.h"
 
 namespace sagat {
 namespace {
@@ -74,9 +75,7 @@ TriangleMesh LoadObj(const std::string& path, double scale) {
 }
 
 TriangleMesh LoadStl(const std::string& path, double scale) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) ThrowInputError(path, "", "cannot open mesh file");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes = ReadWholeFile(path, "mesh file");
   TriangleMesh mesh;
   // a binary STL has an 80-byte header, a count and 50 bytes per triangle
   bool binary = false;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <vector>
 
@@ -11,6 +10,7 @@
 
 #include "common/checksum.h"
 #include "common/error.h"
+#include "common/read_file.h"
 #include "dmp/generate.h"
 #include "dmp/internal/basis.h"
 #include "dmp/internal/differentiator.h"
@@ -509,12 +509,9 @@ DmpPolicy FitRhythmicDmp(const PoseTrajectory& demo, const FitOptions& options,
 
 DemoProvenance ReadDemoProvenance(const std::string& path) {
   // checksum of the bytes as they are on disk
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
   DemoProvenance provenance;
   provenance.path = path;
-  provenance.checksum = Fnv1a64Text(bytes.str());
+  provenance.checksum = Fnv1a64Text(ReadWholeFile(path, "demonstration file"));
   return provenance;
 }
 

@@ -75,6 +75,7 @@ DmpPolicy FitDmpFromCsv(const std::string& path, DmpKind kind, const FitOptions&
 
 /// The provenance of a demonstration file: its path and the checksum of its bytes (the
 /// samples are left 0; the fit fills them in).
+/// @throws InputError naming the file if it cannot be read.
 DemoProvenance ReadDemoProvenance(const std::string& path);
 
 /// The fundamental period (s) of a periodic demonstration, from the autocorrelation of its

@@ -1,14 +1,13 @@
 #include "dmp/policy_io.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/internal/json_reader.h"
+#include "common/read_file.h"
 
 namespace sagat::dmp {
 namespace {
@@ -157,11 +156,7 @@ void SavePolicy(const std::string& path, const DmpPolicy& policy) {
 }
 
 DmpPolicy LoadPolicy(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) ThrowInputError(path, "", "cannot open policy file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return PolicyFromJson(text.str(), path);
+  return PolicyFromJson(ReadWholeFile(path, "policy file"), path);
 }
 
 }  // namespace sagat::dmp

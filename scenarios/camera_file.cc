@@ -1,13 +1,13 @@
 #include "scenarios/camera_file.h"
 
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
 
 #include "common/error.h"
+#include "common/read_file.h"
 
 namespace sagat::scenarios {
 namespace {
@@ -163,11 +163,7 @@ rendering::Camera ParseCameraYaml(const std::string& text, const std::string& so
 }
 
 rendering::Camera ReadCameraFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) ThrowInputError(path, "", "cannot open camera file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseCameraYaml(text.str(), path);
+  return ParseCameraYaml(ReadWholeFile(path, "camera file"), path);
 }
 
 }  // namespace sagat::scenarios

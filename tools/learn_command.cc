@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <memory>
 #include <set>
@@ -14,6 +13,7 @@
 #include "assessment/library.h"
 #include "assessment/threshold_plot.h"
 #include "common/checksum.h"
+#include "common/read_file.h"
 #include "common/version.h"
 #include "dmp/fit.h"
 #include "scenarios/fill.h"
@@ -34,11 +34,6 @@ struct LearnArgs {
   std::string position_unit = "image";
   bool quiet = false;
 };
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 // The default picture path: the library's path without ".json", then "_<task>.png".
 std::string DefaultPlotPath(const std::string& out, const std::string& task) {
@@ -204,7 +199,7 @@ void Run(const LearnArgs& a) {
   }
   inputs.training_object = {object->spec.name, object->spec.file};
   inputs.provenance.demo_file = task.policy.demo;
-  inputs.provenance.demo_checksum = Fnv1a64Hex(ReadAll(task.policy.demo));
+  inputs.provenance.demo_checksum = Fnv1a64Hex(ReadWholeFile(task.policy.demo, "demonstration file"));
   inputs.provenance.generator = std::string("sagat ") + kVersion + " learn";
   // the table first, so that a refusal still shows what the replays were
   std::printf("  %-22s %-8s %-16s %12s  %s\n", "grasp", "success", "status", "D (nearest)", "why not");
