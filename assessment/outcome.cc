@@ -424,7 +424,7 @@ ActionRegionTrack ExtractTrack(const scenarios::RolloutRecord& record) {
     // the gripper's image point and the liquid out of the object
     track.gripper_px.push_back(record.camera.Project(record.frames[f].X_WE.translation()));
     const auto& fates = record.frames[f].fates;
-    const int in_source = fates[static_cast<int>(physics::ParticleFate::kInSource)];
+    const int in_source = physics::AtFate(fates, physics::ParticleFate::kInSource);
     track.liquid_out.push_back(record.num_particles > 0
                                    ? 1.0 - static_cast<double>(in_source) /
                                                static_cast<double>(record.num_particles)

@@ -96,11 +96,9 @@ TrialResult JudgeTrial(const scenarios::ObjectModel& object, const scenarios::Ta
     if (!run.record.frames.empty() && run.record.num_particles > 0) {
       const auto& fates = run.record.final_frame().fates;
       const double n = run.record.num_particles;
-      r.in_source = fates[static_cast<int>(physics::ParticleFate::kInSource)] / n;
-      r.in_target = fates[static_cast<int>(physics::ParticleFate::kInTarget)] / n;
-      r.spilled = (fates[static_cast<int>(physics::ParticleFate::kSpilledTable)] +
-                   fates[static_cast<int>(physics::ParticleFate::kSpilledFloor)]) /
-                  n;
+      r.in_source = physics::AtFate(fates, physics::ParticleFate::kInSource) / n;
+      r.in_target = physics::AtFate(fates, physics::ParticleFate::kInTarget) / n;
+      r.spilled = physics::Spilled(fates) / n;
     }
   } catch (const InputError& e) {
     r.status = "invalid_candidate";

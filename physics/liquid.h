@@ -39,6 +39,19 @@ const char* FateName(ParticleFate fate);
 
 using FateCounts = std::array<int, kNumParticleFates>;
 
+/// The entry of `fate` in a per-fate array (FateCounts, or fractions): fates are read by name,
+/// never by a raw index.
+template <typename T>
+constexpr const T& AtFate(const std::array<T, kNumParticleFates>& per_fate, ParticleFate fate) {
+  return per_fate[static_cast<size_t>(fate)];
+}
+
+/// What was spilled: on the table plus on the floor.
+template <typename T>
+constexpr T Spilled(const std::array<T, kNumParticleFates>& per_fate) {
+  return AtFate(per_fate, ParticleFate::kSpilledTable) + AtFate(per_fate, ParticleFate::kSpilledFloor);
+}
+
 /// The scene regions that decide fates.
 struct FateRegions {
   const Cavity* source = nullptr;  ///< in the source object's frame

@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <random>
 #include <sstream>
 
@@ -599,8 +600,9 @@ std::string SpillTableCsv(const std::vector<SpillReport>& reports) {
         "%.1f,%d,%d,%d,%d,",
         r.label.c_str(), r.grasp_id.c_str(), r.status.c_str(), r.success ? 1 : 0, r.volume.particles, r.volume.fill,
         r.volume.fill_ml, r.poured_ml, r.spilled_ml, r.spilled_table_ml, r.spilled_floor_ml,
-        r.in_flight_ml, r.volume.fill_ml - r.left_source_ml, 100 * r.final_fractions[1],
-        100 * (r.final_fractions[2] + r.final_fractions[3]), r.spilled_share, r.pour_start,
+        r.in_flight_ml, r.volume.fill_ml - r.left_source_ml,
+        100 * physics::AtFate(r.final_fractions, ParticleFate::kInTarget),
+        100 * physics::Spilled(r.final_fractions), r.spilled_share, r.pour_start,
         r.pour_end, r.peak_outflow_ml_s, r.max_tilt * kDeg, r.left_by_side[0], r.left_by_side[1],
         r.left_by_side[2], r.left_by_side[3]);
     out << row << '"' << message << "\"\n";
@@ -681,15 +683,15 @@ rendering::Plot MakeFatePlot(const SpillReport& r) {
                                 ParticleFate::kInSource};
   for (const ParticleFate fate : order) {
     area.labels.push_back(kFateLabels[static_cast<int>(fate)] + std::string(" (") +
-                          Percent(r.final_fractions[static_cast<int>(fate)]) + " %)");
+                          Percent(physics::AtFate(r.final_fractions, fate)) + " %)");
     area.colors.push_back(FateColor(fate));
     area.layers.emplace_back();
   }
   for (const SpillFrame& f : r.frames) {
-    const int n = std::max(1, f.fates[0] + f.fates[1] + f.fates[2] + f.fates[3] + f.fates[4]);
+    const int n = std::max(1, std::accumulate(f.fates.begin(), f.fates.end(), 0));
     area.x.push_back(f.t);
     for (int k = 0; k < kFates; ++k)
-      area.layers[k].push_back(double(f.fates[static_cast<int>(order[k])]) / n);
+      area.layers[k].push_back(double(physics::AtFate(f.fates, order[k])) / n);
   }
   plot.areas.push_back(area);
   AddPourMarks(r, &plot);
@@ -838,8 +840,8 @@ rendering::Plot MakeSpillBarPlot(const std::vector<SpillReport>& reports,
   poured.color = FateColor(ParticleFate::kInTarget);
   for (const SpillReport& r : reports) {
     chart.categories.push_back(r.ok() ? r.label : r.label + " (" + r.status + ")");
-    spilled.values.push_back(100 * (r.final_fractions[2] + r.final_fractions[3]));
-    poured.values.push_back(100 * r.final_fractions[1]);
+    spilled.values.push_back(100 * physics::Spilled(r.final_fractions));
+    poured.values.push_back(100 * physics::AtFate(r.final_fractions, ParticleFate::kInTarget));
   }
   chart.series = {spilled, poured};
   plot.bars.push_back(chart);
@@ -878,9 +880,11 @@ rendering::Plot MakeSweepPlot(const std::vector<SpillReport>& reports, const Spi
     const SpillReport& r = reports[i];
     const bool has = !r.frames.empty();
     for (auto* s : {&spilled, &poured, &left}) s->x.push_back(sweep.values[i]);
-    spilled.y.push_back(has ? 100 * (r.final_fractions[2] + r.final_fractions[3]) : nan);
-    poured.y.push_back(has ? 100 * r.final_fractions[1] : nan);
-    left.y.push_back(has ? 100 * (1 - r.final_fractions[0]) : nan);
+    spilled.y.push_back(has ? 100 * physics::Spilled(r.final_fractions) : nan);
+    const double in_target = physics::AtFate(r.final_fractions, ParticleFate::kInTarget);
+    const double in_source = physics::AtFate(r.final_fractions, ParticleFate::kInSource);
+    poured.y.push_back(has ? 100 * in_target : nan);
+    left.y.push_back(has ? 100 * (1 - in_source) : nan);
   }
   plot.lines = {spilled, poured, left};
   plot.legend = rendering::LegendPosition::kOutsideRight;

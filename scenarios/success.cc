@@ -59,13 +59,9 @@ CriterionResult CheckStatus(const RolloutRecord& record) {
   return c;
 }
 
-int Fate(const RolloutFrame& f, physics::ParticleFate fate) {
-  return f.fates[static_cast<int>(fate)];
-}
-
 double LeftSource(const RolloutRecord& r) {
   if (r.num_particles == 0) return 0;
-  return 1.0 - double(Fate(r.final_frame(), physics::ParticleFate::kInSource)) / r.num_particles;
+  return 1.0 - double(physics::AtFate(r.final_frame().fates, physics::ParticleFate::kInSource)) / r.num_particles;
 }
 
 // Distance from p_O to a part (0 inside).
@@ -120,11 +116,9 @@ void EvaluatePour(const RolloutRecord& r, const PourCriteria& c, SuccessReport* 
     status.text = text;
   }
   const double n = std::max(1, r.num_particles);
-  const double in_target = r.num_particles ? Fate(f, physics::ParticleFate::kInTarget) / n : 0.0;
-  const double spilled =
-      r.num_particles ? (Fate(f, physics::ParticleFate::kSpilledTable) +
-                         Fate(f, physics::ParticleFate::kSpilledFloor)) / n
-                      : 0.0;
+  const double in_target =
+      r.num_particles ? physics::AtFate(f.fates, physics::ParticleFate::kInTarget) / n : 0.0;
+  const double spilled = r.num_particles ? physics::Spilled(f.fates) / n : 0.0;
   report->criteria.push_back(Check("in_target", "in target", in_target, c.min_in_target, false, "fraction"));
   report->criteria.push_back(Check("spilled", "spilled", spilled, c.max_spilled, true, "fraction"));
 }
@@ -207,14 +201,16 @@ PourJudgement FindPourJudgement(const RolloutRecord& r) {
   }
   if (end == 0) return j;
   // the source's last change while held, and the first frame after it with no liquid in flight
-  auto in_source = [&](size_t i) { return Fate(r.frames[i], physics::ParticleFate::kInSource); };
+  auto in_source = [&](size_t i) {
+    return physics::AtFate(r.frames[i].fates, physics::ParticleFate::kInSource);
+  };
   size_t last_change = 0;
   for (size_t i = 1; i < end; ++i) {
     if (in_source(i) != in_source(i - 1)) last_change = i;
   }
   const int left = r.num_particles - in_source(end - 1);
   for (size_t i = last_change; i < end; ++i) {
-    if (Fate(r.frames[i], physics::ParticleFate::kInFlight) != 0) continue;
+    if (physics::AtFate(r.frames[i].fates, physics::ParticleFate::kInFlight) != 0) continue;
     if (r.frames[i].phase != Phase::kTask && r.frames[i].phase != Phase::kHold) continue;
     if (r.status == RolloutStatus::kObjectDropped) {
       // a drop after the pour is over does not count against it

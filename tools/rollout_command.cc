@@ -8,6 +8,7 @@
 #include "common/error.h"
 #include "common/pose.h"
 #include "common/trajectory.h"
+#include "physics/liquid.h"
 #include "rendering/camera_view.h"
 #include "scenarios/fill.h"
 #include "scenarios/camera_file.h"
@@ -19,6 +20,9 @@
 
 namespace sagat::tools {
 namespace {
+
+using Fate = physics::ParticleFate;
+using physics::AtFate;
 
 struct RolloutArgs {
   std::string object, grasp_file, grasp_pose, trajectory, task, out, frame = "world";
@@ -37,7 +41,9 @@ void PrintSummary(const scenarios::RolloutRecord& r, const std::string& out) {
   std::printf("  status        %s%s%s\n", scenarios::StatusName(r.status),
               r.message.empty() ? "" : ": ", r.message.c_str());
   std::printf("  liquid (%d)   in source %d | in target %d | table %d | floor %d | in flight %d\n",
-              r.num_particles, f.fates[0], f.fates[1], f.fates[2], f.fates[3], f.fates[4]);
+              r.num_particles, AtFate(f.fates, Fate::kInSource), AtFate(f.fates, Fate::kInTarget),
+              AtFate(f.fates, Fate::kSpilledTable), AtFate(f.fates, Fate::kSpilledFloor),
+              AtFate(f.fates, Fate::kInFlight));
   std::printf("  in hand       moved %.1f mm, turned %.1f deg (slip %.1f mm, %.1f deg)\n",
               1e3 * f.in_hand_offset, f.in_hand_angle * 180 / M_PI, 1e3 * f.slip_distance,
               f.slip_angle * 180 / M_PI);

@@ -13,6 +13,7 @@
 #include "common/error.h"
 #include "common/pose.h"
 #include "common/trajectory.h"
+#include "physics/liquid.h"
 #include "dmp/policy_io.h"
 #include "rendering/camera_view.h"
 #include "rendering/plot.h"
@@ -103,7 +104,7 @@ void PrintTable(const std::vector<scenarios::SpillReport>& reports, const char* 
     std::printf("  %-16s %-15s %7s %9d %8.1f %9.1f %10.1f %9.1f %7.2f %7.2f %9.0f\n",
                 r.label.c_str(), r.status.c_str(), r.success ? "yes" : "no", r.volume.particles,
                 r.volume.fill_ml, r.poured_ml, r.spilled_ml,
-                100 * (r.final_fractions[2] + r.final_fractions[3]), r.pour_start, r.pour_end,
+                100 * physics::Spilled(r.final_fractions), r.pour_start, r.pour_end,
                 r.peak_outflow_ml_s);
   }
   std::printf("  %d of %zu succeed by the task's ground truth\n", successes, reports.size());

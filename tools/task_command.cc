@@ -10,6 +10,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "dmp/policy_io.h"
+#include "physics/liquid.h"
 #include "rendering/camera_view.h"
 #include "scenarios/fill.h"
 #include "scenarios/grasp.h"
@@ -21,6 +22,9 @@
 
 namespace sagat::tools {
 namespace {
+
+using Fate = physics::ParticleFate;
+using physics::AtFate;
 
 struct TaskRunArgs {
   std::string task, object, grasp, policy, out, success_out;
@@ -47,7 +51,9 @@ void PrintRun(const scenarios::TaskRun& run, const dmp::DmpPolicy& policy, const
     std::printf("  status        %s%s%s\n", scenarios::StatusName(r.status), r.message.empty() ? "" : ": ",
                 r.message.c_str());
     std::printf("  liquid (%d)   in source %d | in target %d | table %d | floor %d | in flight %d\n",
-                r.num_particles, f.fates[0], f.fates[1], f.fates[2], f.fates[3], f.fates[4]);
+                r.num_particles, AtFate(f.fates, Fate::kInSource), AtFate(f.fates, Fate::kInTarget),
+                AtFate(f.fates, Fate::kSpilledTable), AtFate(f.fates, Fate::kSpilledFloor),
+                AtFate(f.fates, Fate::kInFlight));
     std::printf("  time          %.2f s wall for %.2f s simulated\n", r.timing.total, f.t);
   }
   std::printf("  verdict       %s\n", run.success.success ? "SUCCESS" : "FAILURE");

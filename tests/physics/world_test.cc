@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numeric>
 
 #include <gtest/gtest.h>
 
@@ -72,7 +73,7 @@ TEST(World, FilledMugAtRestKeepsEveryParticleFor10Seconds) {
     world.GetParticlePositions(&p);
     regions.X_WSource = world.object_pose();
     const FateCounts counts = ClassifyParticles(p, regions, &fates);
-    ASSERT_EQ(counts[0], 300) << "at t = " << world.time();
+    ASSERT_EQ(AtFate(counts, ParticleFate::kInSource), 300) << "at t = " << world.time();
     // none inside a wall or below the table
     for (const auto& q : p) {
       EXPECT_FALSE(mug.solid.Contains(world.object_pose().inverse() * q));
@@ -281,11 +282,11 @@ TEST(Liquid, FatesSumToTheParticleCount) {
   regions.table_xy = Eigen::AlignedBox2d(Eigen::Vector2d(-0.5, -0.45), Eigen::Vector2d(0.7, 0.45));
   std::vector<ParticleFate> fates;
   const FateCounts c = ClassifyParticles(p, regions, &fates);
-  EXPECT_EQ(c[0], 50);
-  EXPECT_EQ(c[static_cast<int>(ParticleFate::kSpilledTable)], 1);
-  EXPECT_EQ(c[static_cast<int>(ParticleFate::kSpilledFloor)], 1);
-  EXPECT_EQ(c[static_cast<int>(ParticleFate::kInFlight)], 1);
-  EXPECT_EQ(c[0] + c[1] + c[2] + c[3] + c[4], static_cast<int>(p.size()));
+  EXPECT_EQ(AtFate(c, ParticleFate::kInSource), 50);
+  EXPECT_EQ(AtFate(c, ParticleFate::kSpilledTable), 1);
+  EXPECT_EQ(AtFate(c, ParticleFate::kSpilledFloor), 1);
+  EXPECT_EQ(AtFate(c, ParticleFate::kInFlight), 1);
+  EXPECT_EQ(std::accumulate(c.begin(), c.end(), 0), static_cast<int>(p.size()));
 }
 
 TEST(Liquid, OverfillIsRejected) {

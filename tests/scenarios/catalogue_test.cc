@@ -133,7 +133,7 @@ TEST_P(EveryObject, HoldsItsLiquidAtRestFor10Seconds) {
   const RolloutRecord r = RunRollout(*model, task, away, still, TrajectoryFrame::kRelative, 2);
   EXPECT_EQ(r.num_particles, task.particles);
   for (const RolloutFrame& f : r.frames) {
-    ASSERT_EQ(f.fates[static_cast<int>(physics::ParticleFate::kInSource)], r.num_particles) << "at t = " << f.t;
+    ASSERT_EQ(physics::AtFate(f.fates, physics::ParticleFate::kInSource), r.num_particles) << "at t = " << f.t;
   }
   // the object itself stays put
   EXPECT_LT((r.final_frame().X_WO.translation() - task.X_WO.translation()).norm(), 2e-3);

@@ -31,18 +31,14 @@ const Fixture& Shared() {
   return *fixture;
 }
 
-int Count(const RolloutFrame& f, physics::ParticleFate fate) {
-  return f.fates[static_cast<int>(fate)];
-}
-
 TEST(Rollout, HandleGraspPoursIntoTheTarget) {
   const Fixture& s = Shared();
   const RolloutRecord r = RunRollout(*s.mug, s.task, s.handle, s.pour, TrajectoryFrame::kWorld, 1);
   EXPECT_EQ(r.status, RolloutStatus::kOk) << r.message;
   const RolloutFrame& f = r.final_frame();
-  EXPECT_GE(Count(f, physics::ParticleFate::kInTarget), 0.8 * r.num_particles);
-  EXPECT_LE(Count(f, physics::ParticleFate::kSpilledTable) +
-                Count(f, physics::ParticleFate::kSpilledFloor),
+  EXPECT_GE(physics::AtFate(f.fates, physics::ParticleFate::kInTarget), 0.8 * r.num_particles);
+  EXPECT_LE(physics::AtFate(f.fates, physics::ParticleFate::kSpilledTable) +
+                physics::AtFate(f.fates, physics::ParticleFate::kSpilledFloor),
             0.1 * r.num_particles);
   EXPECT_LT(f.in_hand_angle, 5 * M_PI / 180);
   // fates sum to N at every frame
@@ -64,8 +60,8 @@ TEST(Rollout, FlippedGraspSpillsBeforeThePour) {
     if (f.t <= tilt_start) before = &f;
   }
   ASSERT_NE(before, nullptr);
-  EXPECT_LT(Count(*before, physics::ParticleFate::kInSource), 0.3 * r.num_particles);
-  EXPECT_LT(Count(r.final_frame(), physics::ParticleFate::kInTarget), 0.1 * r.num_particles);
+  EXPECT_LT(physics::AtFate(before->fates, physics::ParticleFate::kInSource), 0.3 * r.num_particles);
+  EXPECT_LT(physics::AtFate(r.final_frame().fates, physics::ParticleFate::kInTarget), 0.1 * r.num_particles);
 }
 
 TEST(Rollout, WeakGripDropsOrTurnsAndTheRecordSaysSo) {
@@ -113,7 +109,7 @@ TEST(Rollout, MeshMugHoldsItsLiquidAtRestFor10Seconds) {
   const PoseTrajectory still({0.0, 0.01}, {Pose::Identity(), Pose::Identity()});
   const RolloutRecord r = RunRollout(*mug, task, away, still, TrajectoryFrame::kRelative, 2);
   for (const RolloutFrame& f : r.frames) {
-    ASSERT_EQ(Count(f, physics::ParticleFate::kInSource), r.num_particles) << "at t = " << f.t;
+    ASSERT_EQ(physics::AtFate(f.fates, physics::ParticleFate::kInSource), r.num_particles) << "at t = " << f.t;
   }
   EXPECT_EQ(r.num_particles, 240);
 }
@@ -171,8 +167,8 @@ TEST(Rollout, FreezingTheTargetPileKeepsThePourOutcome) {
   ASSERT_EQ(b.status, RolloutStatus::kOk) << b.message;
   EXPECT_GE(frozen.frozen, 0.8 * a.num_particles);
   EXPECT_EQ(live.frozen, 0);
-  const int in_target_a = Count(a.final_frame(), physics::ParticleFate::kInTarget);
-  const int in_target_b = Count(b.final_frame(), physics::ParticleFate::kInTarget);
+  const int in_target_a = physics::AtFate(a.final_frame().fates, physics::ParticleFate::kInTarget);
+  const int in_target_b = physics::AtFate(b.final_frame().fates, physics::ParticleFate::kInTarget);
   EXPECT_GE(in_target_a, frozen.frozen);
   EXPECT_NEAR(in_target_a, in_target_b, 0.02 * a.num_particles);
   // the frozen pile packs a little looser (≈ 0.5 mm higher on average)
