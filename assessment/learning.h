@@ -58,7 +58,7 @@ struct LearningInputs {
   OutcomeParams outcome_params;
   ConfidenceOptions confidence_options;
   ThresholdOptions threshold_options;
-  GraspRegion training_region;
+  scenarios::OrientedBox training_region;  ///< G* on the training object
   rendering::Camera camera;
   ObjectReference training_object;
   Provenance provenance;  ///< its seeds are filled from the replays if empty

@@ -150,7 +150,7 @@ json TaskJson(const TaskAffordance& e, const std::string& field) {
     ranked.push_back(r);
   }
   j["ranked_grasps"] = ranked;
-  json region = PoseJson(e.training_region.X_OR, field + ".training_region");
+  json region = PoseJson(e.training_region.X_OB, field + ".training_region");
   region["half_size"] = {Finite(e.training_region.half_size.x(), field + ".training_region"),
                          Finite(e.training_region.half_size.y(), field + ".training_region"),
                          Finite(e.training_region.half_size.z(), field + ".training_region")};
@@ -356,7 +356,7 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
   // G*, δ, camera, object, replays, provenance
   const std::string rf = JoinField(f, "training_region");
   const json& region = in.Object(j, f, "training_region");
-  e.training_region.X_OR = in.ReadPose(region, rf);
+  e.training_region.X_OB = in.ReadPose(region, rf);
   e.training_region.half_size = in.Vector(region, rf, "half_size", 3);
   std::string error;
   if (!e.training_region.IsValid(&error)) in.Fail(rf, error);
@@ -420,7 +420,7 @@ bool operator==(const TaskAffordance& a, const TaskAffordance& b) {
         x.success != y.success)
       return false;
   }
-  if (!same_pose(a.training_region.X_OR, b.training_region.X_OR) ||
+  if (!same_pose(a.training_region.X_OB, b.training_region.X_OB) ||
       a.training_region.half_size != b.training_region.half_size)
     return false;
   if (!(a.threshold == b.threshold)) return false;

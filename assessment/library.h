@@ -107,7 +107,7 @@ struct TaskAffordance {
   ConfidenceOptions confidence_options;
   std::vector<StoredOutcome> successes;       ///< A
   std::vector<ExperiencedGrasp> ranked_grasps;  ///< R, best first (RankExperiences)
-  GraspRegion training_region;         ///< G* on the training object
+  scenarios::OrientedBox training_region;  ///< G* on the training object
   ConfidenceThreshold threshold;       ///< δ and its classifier
   rendering::Camera camera;            ///< the camera the outcomes were seen with
   ObjectReference training_object;

@@ -27,30 +27,8 @@ void CheckOptions(const OneShotOptions& options) {
 
 }  // namespace
 
-bool GraspRegion::IsValid(std::string* error) const {
-  if (!(half_size.allFinite() && (half_size.array() > 0).all())) {
-    if (error) {
-      std::ostringstream s;
-      s << "field 'half_size': each must be positive and finite, got [" << half_size.transpose()
-        << "]";
-      *error = s.str();
-    }
-    return false;
-  }
-  if (!X_OR.matrix().allFinite()) {
-    if (error) *error = "field 'X_OR': not finite";
-    return false;
-  }
-  return true;
-}
-
-bool GraspRegion::Contains(const Pose& X_OG) const {
-  const Eigen::Vector3d p_RG = CalcRegionTransform(*this, X_OG).translation();
-  return (p_RG.array().abs() <= half_size.array()).all();
-}
-
-Pose CalcRegionTransform(const GraspRegion& region, const Pose& X_OG) {
-  return region.X_OR.inverse(Eigen::Isometry) * X_OG;
+Pose CalcRegionTransform(const scenarios::OrientedBox& region, const Pose& X_OG) {
+  return region.X_OB.inverse(Eigen::Isometry) * X_OG;
 }
 
 bool OneShotOptions::IsValid(std::string* error) const {
@@ -93,17 +71,8 @@ std::vector<ExperiencedGrasp> RankExperiences(std::vector<ExperiencedGrasp> expe
   return experiences;
 }
 
-std::vector<scenarios::GraspCandidate> PruneToRegion(
-    const std::vector<scenarios::GraspCandidate>& candidates, const GraspRegion& region) {
-  std::vector<scenarios::GraspCandidate> kept;
-  for (const scenarios::GraspCandidate& c : candidates) {
-    if (region.Contains(c.X_OG)) kept.push_back(c);
-  }
-  return kept;
-}
-
 std::vector<OrderedCandidate> OrderCandidates(
-    const std::vector<scenarios::GraspCandidate>& candidates, const GraspRegion& region,
+    const std::vector<scenarios::GraspCandidate>& candidates, const scenarios::OrientedBox& region,
     const std::vector<ExperiencedGrasp>& ranked, const OneShotOptions& options) {
   std::string error;
   if (!region.IsValid(&error)) throw InputError("grasp region: " + error);

@@ -4,7 +4,8 @@
 /// through its transform relative to the grasp affordance region G*, and candidates are tried
 /// in the order of their likeness to the best-ranked experiences R.
 ///
-/// G* is an oriented box {X_OR, half_size} in the object frame O. A grasp X_OG becomes
+/// G* is an oriented box in the object frame O (scenarios::OrientedBox: X_OB, half_size); its
+/// frame is called R here, X_OR = X_OB. A grasp X_OG becomes
 ///   X_RG = X_OR⁻¹ · X_OG,
 /// and two such transforms a, b (of one region, or of a new object's region against the
 /// training region's R) are at distance
@@ -34,26 +35,8 @@
 
 namespace sagat::assessment {
 
-/// The grasp affordance region G*: an oriented box in the object frame. Value type.
-struct GraspRegion {
-  Pose X_OR = Pose::Identity();                      ///< the box's centre and axes in O
-  Eigen::Vector3d half_size{0.02, 0.02, 0.02};       ///< m, each > 0
-
-  bool IsValid(std::string* error) const;  ///< Nullable: error.
-  /// Whether the grasp frame's origin lies in the box (boundary included).
-  bool Contains(const Pose& X_OG) const;
-};
-
-/// The region of an object file's grasp box (scenarios::OrientedBox, X_OB = X_OR).
-inline GraspRegion ToGraspRegion(const scenarios::OrientedBox& box) {
-  GraspRegion region;
-  region.X_OR = box.X_OB;
-  region.half_size = box.half_size;
-  return region;
-}
-
-/// X_RG = X_OR⁻¹ · X_OG.
-Pose CalcRegionTransform(const GraspRegion& region, const Pose& X_OG);
+/// X_RG = X_OR⁻¹ · X_OG, with X_OR = region.X_OB.
+Pose CalcRegionTransform(const scenarios::OrientedBox& region, const Pose& X_OG);
 
 /// Options of the distance and the ordering. Value type.
 struct OneShotOptions {
@@ -91,10 +74,6 @@ struct OrderedCandidate {
   std::vector<double> distances; ///< to the top-k entries of R used, best-ranked first
 };
 
-/// The candidates whose grasp origin lies in the region, in input order.
-std::vector<scenarios::GraspCandidate> PruneToRegion(
-    const std::vector<scenarios::GraspCandidate>& candidates, const GraspRegion& region);
-
 /// Orders candidates by their likeness to the ranked experiences (see the file comment).
 /// @param[in] candidates grasps X_OG on the new object (already pruned, or not).
 /// @param[in] region G* of the new object; its half sizes normalise the distance.
@@ -102,7 +81,7 @@ std::vector<scenarios::GraspCandidate> PruneToRegion(
 /// @return all candidates, best first. With an empty R: by id, then input position.
 /// @throws InputError if the region or the options are invalid.
 std::vector<OrderedCandidate> OrderCandidates(
-    const std::vector<scenarios::GraspCandidate>& candidates, const GraspRegion& region,
+    const std::vector<scenarios::GraspCandidate>& candidates, const scenarios::OrientedBox& region,
     const std::vector<ExperiencedGrasp>& ranked, const OneShotOptions& options = {});
 
 }  // namespace sagat::assessment

@@ -200,7 +200,7 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions&
       for (const assessment::ExperiencedGrasp& g : entry.ranked_grasps) {
         if (g.id != a.grasp_id) continue;
         demo.d_h.push_back(
-            CalcSpatialDistance(*training, task.name, entry.training_region.X_OR * g.X_RG));
+            CalcSpatialDistance(*training, task.name, entry.training_region.X_OB * g.X_RG));
         break;
       }
     }
@@ -295,8 +295,7 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions&
     }
 
     // Algorithm 1 replayed on the stored rollouts
-    const assessment::GraspRegion region =
-        assessment::ToGraspRegion(objects[o]->spec.GraspRegion(task.name));
+    const scenarios::OrientedBox& region = objects[o]->spec.GraspRegion(task.name);
     std::vector<scenarios::GraspCandidate> ordered;
     for (const auto& oc : assessment::OrderCandidates(grasps, region, entry.ranked_grasps)) {
       ordered.push_back(oc.grasp);

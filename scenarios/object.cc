@@ -290,6 +290,23 @@ bool OrientedBox::Contains(const Eigen::Vector3d& p_O) const {
   return (p_B.cwiseAbs().array() <= half_size.array()).all();
 }
 
+bool OrientedBox::IsValid(std::string* error) const {
+  if (!(half_size.allFinite() && (half_size.array() > 0).all())) {
+    if (error) {
+      std::ostringstream s;
+      s << "field 'half_size': each must be positive and finite, got [" << half_size.transpose()
+        << "]";
+      *error = s.str();
+    }
+    return false;
+  }
+  if (!X_OB.matrix().allFinite()) {
+    if (error) *error = "field 'X_OB': not finite";
+    return false;
+  }
+  return true;
+}
+
 bool ObjectPart::Contains(const Eigen::Vector3d& p_O, double margin) const {
   const Eigen::Vector3d p_P = X_OP.inverse() * p_O;
   if (kind == Kind::kBox) {

@@ -23,13 +23,17 @@ inline const std::vector<std::string>& KnownTasks() {
 }
 
 /// An oriented box in the object frame: centre and axes X_OB, half extents (m). The grasp
-/// affordance region G* of a task is one. Value type.
+/// affordance region G* of a task is one, the one type of G* in sagat: candidates are pruned
+/// to it here (PruneToRegion, candidates.h) and assessment's one-shot ordering measures grasps
+/// in its frame (one_shot.h). Value type.
 struct OrientedBox {
   Pose X_OB = Pose::Identity();
-  Eigen::Vector3d half_size = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half_size{0.02, 0.02, 0.02};  ///< m, each > 0
 
   /// True if p_O lies inside (boundary included).
   bool Contains(const Eigen::Vector3d& p_O) const;
+  /// Whether the half sizes are positive and finite and X_OB is finite. Nullable: error.
+  bool IsValid(std::string* error) const;
 };
 
 /// A named semantic part of an object (body, handle, opening, bowl, stem, neck, spout...): a

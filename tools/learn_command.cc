@@ -193,10 +193,7 @@ void Run(const LearnArgs& a) {
   inputs.min_per_class = a.min_per_class;
   inputs.max_outcomes = a.max_outcomes;
   inputs.camera = task.camera;
-  if (region != object->spec.grasp_region.end()) {
-    inputs.training_region.X_OR = region->second.X_OB;
-    inputs.training_region.half_size = region->second.half_size;
-  }
+  if (region != object->spec.grasp_region.end()) inputs.training_region = region->second;
   inputs.training_object = {object->spec.name, object->spec.file};
   inputs.provenance.demo_file = task.policy.demo;
   inputs.provenance.demo_checksum = Fnv1a64Hex(ReadWholeFile(task.policy.demo, "demonstration file"));

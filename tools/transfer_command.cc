@@ -14,6 +14,7 @@
 #include "common/atomic_file.h"
 #include "tools/assessment_support.h"
 #include "tools/command.h"
+#include "scenarios/candidates.h"
 #include "scenarios/fill.h"
 
 namespace sagat::tools {
@@ -32,15 +33,14 @@ void Run(const TransferArgs& a) {
   const scenarios::TaskSpec task = scenarios::WithFill(*object, LoadCatalogueTask(a.task));
   const assessment::TaskAffordance& entry = library.task(task.name);
   const auto candidates = LoadOrSampleCandidates(*object, task, a.candidates, a.sample, a.seed);
-  const scenarios::OrientedBox& box = object->spec.GraspRegion(task.name);
-  const assessment::GraspRegion region = assessment::ToGraspRegion(box);
-  const auto pruned = assessment::PruneToRegion(candidates, region);
+  const scenarios::OrientedBox& region = object->spec.GraspRegion(task.name);
+  const auto pruned = scenarios::PruneToRegion(candidates, region);
   if (pruned.empty()) {
     ThrowInputError(a.candidates, "candidates",
                     "none of the " + std::to_string(candidates.size()) + " candidates lies in G* of " +
                         object->spec.name + " for " + task.name);
   }
-  const auto baseline = scenarios::FindBaseline(candidates, box);
+  const auto baseline = scenarios::FindBaseline(candidates, region);
   std::printf("sagat transfer: %s on %s, %zu candidates, %zu in G*; %s; delta %.4g\n",
               task.name.c_str(), object->spec.name.c_str(), candidates.size(), pruned.size(),
               a.exhaustive ? "exhaustive search" : "one-shot order", entry.threshold.delta);

@@ -12,7 +12,7 @@ using testing::PourTrack;
 
 LearningInputs Inputs() {
   LearningInputs inputs("pour", testing::PourPolicy());
-  inputs.training_region.X_OR.translation() << 0.07, 0, 0.0475;
+  inputs.training_region.X_OB.translation() << 0.07, 0, 0.0475;
   inputs.training_region.half_size << 0.005, 0.01, 0.015;
   inputs.training_object = {"blue_mug", "scenarios/objects/blue_mug.yaml"};
   return inputs;

@@ -27,15 +27,15 @@ scenarios::GraspCandidate Candidate(const std::string& id, const Pose& X_OG) {
 }
 
 TEST(RegionTransform, IsTheGraspInTheRegionFrame) {
-  GraspRegion region;
-  region.X_OR = At(0.07, 0, 0.05, About(Eigen::Vector3d::UnitZ(), kPi / 2));
+  scenarios::OrientedBox region;
+  region.X_OB = At(0.07, 0, 0.05, About(Eigen::Vector3d::UnitZ(), kPi / 2));
   const Pose X_OG = At(0.07, 0.01, 0.05);
   const Pose X_RG = CalcRegionTransform(region, X_OG);
   // +y_O is +x_R after a quarter turn about z
   EXPECT_TRUE(X_RG.translation().isApprox(Eigen::Vector3d(0.01, 0, 0), 1e-12));
-  EXPECT_TRUE((region.X_OR * X_RG).isApprox(X_OG, 1e-12));
-  EXPECT_TRUE(region.Contains(X_OG));
-  EXPECT_FALSE(region.Contains(At(0.07, 0.05, 0.05)));
+  EXPECT_TRUE((region.X_OB * X_RG).isApprox(X_OG, 1e-12));
+  EXPECT_TRUE(region.Contains(X_OG.translation()));
+  EXPECT_FALSE(region.Contains(Eigen::Vector3d(0.07, 0.05, 0.05)));
 }
 
 TEST(TransformDistance, NormalisesPositionByTheRegionHalfSizes) {
@@ -95,7 +95,7 @@ TEST(RankExperiences, PutsSuccessesFirstThenConfidenceThenId) {
 }
 
 TEST(OrderCandidates, PutsTheCandidateNearestTheBestExperienceFirst) {
-  GraspRegion region;
+  scenarios::OrientedBox region;
   region.half_size << 0.01, 0.01, 0.01;
   const std::vector<ExperiencedGrasp> R = {{"best", At(0.005, 0, 0), 20, true},
                                            {"second", At(-0.005, 0, 0), 10, true},
@@ -116,7 +116,7 @@ TEST(OrderCandidates, PutsTheCandidateNearestTheBestExperienceFirst) {
 }
 
 TEST(OrderCandidates, BreaksTiesByIdThenInputPosition) {
-  GraspRegion region;
+  scenarios::OrientedBox region;  // the default box: 2 cm half sizes at O
   const std::vector<ExperiencedGrasp> R = {{"best", At(0, 0, 0), 20, true}};
   const std::vector<scenarios::GraspCandidate> candidates = {
       Candidate("b", At(0.01, 0, 0)), Candidate("a", At(0, 0.01, 0)), Candidate("a", At(0, 0, 0.01))};
@@ -127,23 +127,16 @@ TEST(OrderCandidates, BreaksTiesByIdThenInputPosition) {
   EXPECT_EQ(order[2].grasp.id, "b");
 }
 
-TEST(GraspRegion, ComesFromAnObjectFilesBox) {
-  scenarios::OrientedBox box;
-  box.X_OB = At(0.07, 0, 0.05);
-  box.half_size << 0.005, 0.01, 0.02;
-  const GraspRegion region = ToGraspRegion(box);
-  EXPECT_TRUE(region.X_OR.isApprox(box.X_OB, 0));
-  EXPECT_EQ(region.half_size, box.half_size);
-}
-
-TEST(PruneToRegion, KeepsTheCandidatesInsideTheBox) {
-  GraspRegion region;
-  region.X_OR = At(0.07, 0, 0.05);
-  region.half_size << 0.01, 0.02, 0.01;
-  const std::vector<scenarios::GraspCandidate> kept = PruneToRegion(
-      {Candidate("in", At(0.075, 0.015, 0.05)), Candidate("out", At(0.09, 0, 0.05))}, region);
-  ASSERT_EQ(kept.size(), 1u);
-  EXPECT_EQ(kept[0].id, "in");
+TEST(OrderCandidates, RefusesAnInvalidRegion) {
+  scenarios::OrientedBox region;
+  region.half_size << 0.01, 0, 0.01;
+  try {
+    OrderCandidates({Candidate("a", At(0, 0, 0))}, region, {});
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("grasp region: field 'half_size'"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
