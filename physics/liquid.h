@@ -15,6 +15,12 @@
 
 namespace sagat::physics {
 
+/// The spawn lattice's spacing terms (m), the one definition of them: the gap kept to the walls
+/// and the seeded jitter, so that neighbours stand 2 · radius + 2 · kSpawnGap apart. Every
+/// rollout spawns with them, and a cavity's capacity (scenarios/fill.h) counts with them.
+inline constexpr double kSpawnGap = 0.6e-3;
+inline constexpr double kSpawnJitter = 0.3e-3;
+
 /// Lattice points for `count` particles of `radius` inside a cavity, filled from the floor
 /// up, each at least radius + gap from the cavity's boundary; jittered by up to `jitter` (m)
 /// from `rng`. Positions are in the object frame.

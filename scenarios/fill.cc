@@ -13,7 +13,8 @@ namespace sagat::scenarios {
 namespace {
 
 int CountBelow(const physics::Cavity& cavity, const TaskSpec& task, double max_z) {
-  return physics::CountSpawnSites(cavity, task.liquid.radius, kSpawnGap, kSpawnJitter, max_z);
+  return physics::CountSpawnSites(cavity, task.liquid.radius, physics::kSpawnGap,
+                                  physics::kSpawnJitter, max_z);
 }
 
 // The training object, built once per file in a process.
@@ -44,6 +45,12 @@ int CalcParticleCapacity(const ObjectModel& object, const TaskSpec& task) {
   return CountBelow(object.geometry.cavity, task, object.geometry.cavity.rim_z());
 }
 
+void CheckFillFraction(double fill) {
+  if (!(fill > 0 && fill <= 1)) {
+    ThrowInputError("", "fill", "must be in (0, 1], got " + std::to_string(fill));
+  }
+}
+
 FillChoice ChooseFill(const ObjectModel& object, const TaskSpec& task, const FillRequest& request) {
   FillChoice choice;
   choice.capacity = CalcParticleCapacity(object, task);
@@ -66,9 +73,7 @@ FillChoice ChooseFill(const ObjectModel& object, const TaskSpec& task, const Fil
     return choice;
   }
   if (request.fill != 0) {
-    if (!(request.fill > 0 && request.fill <= 1)) {
-      ThrowInputError("", "fill", "must be in (0, 1], got " + std::to_string(request.fill));
-    }
+    CheckFillFraction(request.fill);
     if (choice.capacity == 0) holds_none();
     choice.particles = std::max(1, static_cast<int>(std::lround(request.fill * choice.capacity)));
     choice.rule = "fill";

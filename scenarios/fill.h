@@ -21,15 +21,12 @@
 
 namespace sagat::scenarios {
 
-/// The spawn lattice's spacing terms (m): the gap to the walls and the seeded jitter.
-inline constexpr double kSpawnGap = 0.6e-3;
-inline constexpr double kSpawnJitter = 0.3e-3;
-
 /// The fewest particles a shake carries (the criterion judges fractions of them).
 inline constexpr int kMinShakeParticles = 4;
 
-/// The particles of the task's liquid radius the spawn lattice fits in the object's cavity below
-/// its rim (0 for a solid object). The lattice does not depend on the seed.
+/// The particles of the task's liquid radius the spawn lattice (physics::kSpawnGap,
+/// physics::kSpawnJitter) fits in the object's cavity below its rim (0 for a solid object): the
+/// one definition of a cavity's capacity. The lattice does not depend on the seed.
 int CalcParticleCapacity(const ObjectModel& object, const TaskSpec& task);
 
 /// What a user asked for; negative or 0 means "not given".
@@ -45,6 +42,10 @@ struct FillChoice {
   int training_capacity = 0;  ///< of the training object (0 if the task names none)
   std::string rule;           ///< "particles", "fill", "capacity", "depth" or "task"
 };
+
+/// Throws unless `fill` is a fraction of the capacity in (0, 1].
+/// @throws InputError naming "fill" and the value.
+void CheckFillFraction(double fill);
 
 /// Chooses the fill by the rule above. The training object's capacity is computed once per
 /// file and radius in a process (thread-safe).

@@ -12,7 +12,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/rng.h"
-#include "scenarios/fill.h"
+#include "physics/liquid.h"
 #include "scenarios/rollout_camera.h"
 
 namespace sagat::scenarios {
@@ -256,7 +256,8 @@ std::shared_ptr<const SettledScene> SettleScene(const ObjectModel& object, const
   // the scene's own stream: the same seed also drives e.g. the candidate sampler
   std::mt19937_64 rng = MakeGenerator(DeriveSeed(seed, kSceneStream), 1);
   std::vector<Eigen::Vector3d> particles = physics::SpawnInCavity(
-      object.geometry.cavity, task.particles, task.liquid.radius, kSpawnGap, kSpawnJitter, &rng);
+      object.geometry.cavity, task.particles, task.liquid.radius, physics::kSpawnGap,
+      physics::kSpawnJitter, &rng);
   for (auto& p : particles) p = X_WO * p;
   world.AddParticles(particles, task.liquid);
   scene->num_particles = static_cast<int>(particles.size());

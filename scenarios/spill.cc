@@ -88,14 +88,6 @@ double CalcCavityVolumeBelow(const physics::Cavity& cavity, double z) {
   return inside ? cavity.CalcVolume() * 1e6 * below / inside : 0;
 }
 
-int ParticlesForFill(const ObjectModel& object, const TaskSpec& task, double fill) {
-  if (!(fill > 0 && fill <= 1)) {
-    ThrowInputError("", "fill", "must be in (0, 1], got " + std::to_string(fill));
-  }
-  const LiquidVolume v = CalcLiquidVolume(object, task);
-  return std::max(1, static_cast<int>(std::lround(fill * v.capacity)));
-}
-
 const char* RimSideName(RimSide side) {
   switch (side) {
     case RimSide::kHandle:
@@ -434,7 +426,9 @@ SpillSweep ParseSpillSweep(const std::string& text) {
 void ApplySweepValue(const std::string& parameter, double value, const ObjectModel& object,
                      TaskSpec* task, SpillMotion* motion) {
   if (parameter == "fill") {
-    task->particles = ParticlesForFill(object, *task, value);
+    // a swept value is always a request, 0 too (a FillRequest reads 0 as "not given")
+    CheckFillFraction(value);
+    task->particles = ChooseFill(object, *task, {-1, value}).particles;
   } else if (parameter == "speed") {
     if (!(value > 0)) ThrowInputError("", "speed", "must be > 0, got " + std::to_string(value));
     SAGAT_DEMAND(motion != nullptr);

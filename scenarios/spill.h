@@ -11,7 +11,8 @@
 /// is a particle count times that share. The physics gives a particle the mass of its sphere
 /// of water, so N · sphere / fill volume is the settled packing fraction (about 0.55).
 /// The *fill* of the sweeps and of --fill is the share of the spawn lattice used: the cavity
-/// holds `capacity` particles below its rim as the rollout spawns them (spacing 2r + 1.2 mm).
+/// holds `capacity` particles below its rim as the rollout spawns them (CalcParticleCapacity,
+/// fill.h), and a fill f is ChooseFill's max(1, round(f · capacity)).
 ///
 /// Times. The pour starts when the liquid that has left the source reaches `start_share` of
 /// what left it by the end, and ends when it reaches `end_share`; the outflow rate is the
@@ -61,10 +62,6 @@ LiquidVolume CalcLiquidVolume(const ObjectModel& object, const TaskSpec& task);
 /// The volume of the cavity below height `z` of the object frame (mL), from a 1 mm grid scaled
 /// to the cavity's own volume.
 double CalcCavityVolumeBelow(const physics::Cavity& cavity, double z);
-
-/// The particle count that uses `fill` (in (0, 1]) of the cavity's spawn capacity.
-/// @throws InputError naming "fill" for a value outside (0, 1], or as CalcLiquidVolume.
-int ParticlesForFill(const ObjectModel& object, const TaskSpec& task, double fill);
 
 /// Where the rim was crossed, by the side of the object (object frame O: z up, the handle
 /// along +x): kHandle |azimuth| < 45°, kOpposite |azimuth| > 135°, kPlusY and kMinusY between.
@@ -206,7 +203,7 @@ SpillSweep ParseSpillSweep(const std::string& text);
 
 /// The task (and motion) with the swept parameter set to `value`. Nullable: motion, except
 /// for speed.
-/// @throws InputError as ParticlesForFill, or for a non-positive speed.
+/// @throws InputError as CheckFillFraction and ChooseFill (fill.h), or for a non-positive speed.
 void ApplySweepValue(const std::string& parameter, double value, const ObjectModel& object,
                      TaskSpec* task, SpillMotion* motion);
 

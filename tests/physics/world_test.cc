@@ -60,7 +60,7 @@ TEST(World, FilledMugAtRestKeepsEveryParticleFor10Seconds) {
   const Pose X_WO = MakePose(Eigen::Vector3d(0, 0, 0.0005), Eigen::Quaterniond::Identity());
   world.AddObject(Mug(&mug), X_WO);
   std::mt19937_64 rng = MakeGenerator(3);
-  auto p = SpawnInCavity(mug.cavity, 300, 0.004, 0.6e-3, 0.3e-3, &rng);
+  auto p = SpawnInCavity(mug.cavity, 300, 0.004, kSpawnGap, kSpawnJitter, &rng);
   for (auto& q : p) q = X_WO * q;
   world.AddParticles(p, LiquidParams{});
   FateRegions regions;
@@ -182,7 +182,7 @@ TEST(World, SameSeedGivesBitIdenticalStates) {
     world.AddObject(Mug(&mug),
                     MakePose(Eigen::Vector3d(0, 0, 0.0005), Eigen::Quaterniond::Identity()));
     std::mt19937_64 rng = MakeGenerator(11);
-    auto p = SpawnInCavity(mug.cavity, 100, 0.004, 0.6e-3, 0.3e-3, &rng);
+    auto p = SpawnInCavity(mug.cavity, 100, 0.004, kSpawnGap, kSpawnJitter, &rng);
     world.AddParticles(p, LiquidParams{});
     for (int i = 0; i < 240; ++i) world.Step();
     world.GetParticlePositions(&p);
@@ -209,7 +209,7 @@ TEST(World, RestoredStateContinuesTheCapturedWorld) {
     return world;
   };
   std::mt19937_64 rng = MakeGenerator(5);
-  std::vector<Eigen::Vector3d> spawn = SpawnInCavity(mug.cavity, 200, 0.004, 0.6e-3, 0.3e-3, &rng);
+  std::vector<Eigen::Vector3d> spawn = SpawnInCavity(mug.cavity, 200, 0.004, kSpawnGap, kSpawnJitter, &rng);
   for (auto& q : spawn) q = X_WO * q;
   spawn.emplace_back(0.4, 0.3, 0.004);  // one on the table, away from the mug, to freeze
   auto original = build(X_WO, spawn);
@@ -273,7 +273,7 @@ TEST(Liquid, FatesSumToTheParticleCount) {
   ObjectGeometry mug;
   Mug(&mug);
   std::mt19937_64 rng = MakeGenerator(2);
-  std::vector<Eigen::Vector3d> p = SpawnInCavity(mug.cavity, 50, 0.004, 0.6e-3, 0.3e-3, &rng);
+  std::vector<Eigen::Vector3d> p = SpawnInCavity(mug.cavity, 50, 0.004, kSpawnGap, kSpawnJitter, &rng);
   p.emplace_back(0.3, 0.0, 0.002);  // on the table
   p.emplace_back(0.3, 0.0, -0.7);   // on the floor
   p.emplace_back(0.3, 0.0, 0.3);    // in the air
@@ -293,7 +293,7 @@ TEST(Liquid, OverfillIsRejected) {
   ObjectGeometry mug;
   Mug(&mug);
   std::mt19937_64 rng = MakeGenerator(2);
-  EXPECT_THROW(SpawnInCavity(mug.cavity, 5000, 0.004, 0.6e-3, 0.3e-3, &rng), InputError);
+  EXPECT_THROW(SpawnInCavity(mug.cavity, 5000, 0.004, kSpawnGap, kSpawnJitter, &rng), InputError);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "common/error.h"
 #include "common/trajectory.h"
+#include "physics/liquid.h"
 #include "scenarios/candidates.h"
 #include "scenarios/rollout.h"
 #include "tests/test_util.h"
@@ -122,7 +123,7 @@ TEST_P(EveryObject, HoldsItsLiquidAtRestFor10Seconds) {
   const auto model = Load();
   TaskSpec task = DefaultPourTask();
   task.has_target = false;
-  const double cell = std::pow(2 * task.liquid.radius + 0.6e-3, 3);
+  const double cell = std::pow(2 * task.liquid.radius + physics::kSpawnGap, 3);
   task.particles = std::clamp(static_cast<int>(0.35 * model->geometry.cavity.CalcVolume() / cell), 6, 200);
   task.settle_time = 10.0;
   task.close_time = 0.01;

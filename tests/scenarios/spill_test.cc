@@ -192,14 +192,17 @@ TEST(Spill, CandidatesOnTwoThreadsEqualOneThreadAndBadOnesAreRows) {
 TEST(Spill, FillMapsToParticlesUpToTheCavitysCapacity) {
   const Pour p = StandardPour();
   const LiquidVolume v = CalcLiquidVolume(*p.object, p.task);
-  EXPECT_EQ(ParticlesForFill(*p.object, p.task, 1.0), v.capacity);
-  EXPECT_EQ(ParticlesForFill(*p.object, p.task, 0.5),
-            static_cast<int>(std::lround(0.5 * v.capacity)));
-  EXPECT_NE(test::ErrorOf([&] { ParticlesForFill(*p.object, p.task, 1.2); }).find("fill"),
-            std::string::npos);
   TaskSpec task = p.task;
+  ApplySweepValue("fill", 1.0, *p.object, &task, nullptr);
+  EXPECT_EQ(task.particles, v.capacity);
   ApplySweepValue("fill", 0.6, *p.object, &task, nullptr);
   EXPECT_EQ(task.particles, static_cast<int>(std::lround(0.6 * v.capacity)));
+  for (const double bad : {1.2, 0.0}) {
+    EXPECT_NE(test::ErrorOf([&] { ApplySweepValue("fill", bad, *p.object, &task, nullptr); })
+                  .find("field 'fill': must be in (0, 1]"),
+              std::string::npos)
+        << bad;
+  }
 }
 
 TEST(Spill, SweepsParse) {
