@@ -1,15 +1,19 @@
 # Floor 1, used by every module: poses and trajectories, meshes, whole files read in one piece
 # and written atomically, checksums, error tiers, seeded RNG streams and the version
-# (common/version.h, generated from the project's VERSION).
+# (common/version.h, generated from the project's VERSION); in internal/, the JSON and YAML
+# field readers that name the file, the field and the value (their users link nlohmann_json
+# or yaml-cpp).
 configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/common/version.h @ONLY)
 sagat_add_module(common
   SOURCES
     atomic_file.cc
     checksum.cc
     error.cc
+    internal/yaml_fields.cc
     mesh.cc
     pose.cc
     read_file.cc
     trajectory.cc
-  PUBLIC_DEPS Eigen3::Eigen)
+  PUBLIC_DEPS Eigen3::Eigen
+  PRIVATE_DEPS yaml-cpp)
 target_include_directories(sagat_common PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)

@@ -9,13 +9,13 @@
 #include "assessment/library.h"
 #include "common/error.h"
 #include "scenarios/catalogue.h"
-#include "scenarios/internal/yaml_fields.h"
+#include "common/internal/yaml_fields.h"
 
 namespace sagat::experiments {
 namespace {
 
 namespace fs = std::filesystem;
-using scenarios::internal::Fields;
+using ::sagat::internal::YamlFields;
 
 std::string Resolve(const std::string& path, const std::string& base_dir) {
   if (path.empty() || fs::path(path).is_absolute()) return path;
@@ -28,7 +28,7 @@ std::string Str(double v) {
   return s.str();
 }
 
-Range ReadRange(const Fields& f, const std::string& key, Range fallback) {
+Range ReadRange(const YamlFields& f, const std::string& key, Range fallback) {
   if (!f.Has(key)) return fallback;
   const YAML::Node n = f.node()[key];
   if (!n.IsSequence() || n.size() != 2) f.Fail(key, "expected [lo, hi]");
@@ -45,7 +45,7 @@ Range ReadRange(const Fields& f, const std::string& key, Range fallback) {
   return r;
 }
 
-std::vector<std::string> ReadNames(const Fields& f, const std::string& key) {
+std::vector<std::string> ReadNames(const YamlFields& f, const std::string& key) {
   if (!f.Has(key)) f.Fail(key, "missing");
   const YAML::Node n = f.node()[key];
   std::vector<std::string> names;
@@ -117,7 +117,7 @@ bool ExperimentConfig::IsValid(std::string* error) const {
 }
 
 ExperimentConfig LoadExperimentConfig(const std::string& path, const std::string& scenarios_dir) {
-  const Fields f = Fields::Load(path);
+  const YamlFields f = YamlFields::Load(path);
   f.RejectUnknown({"name", "library", "objects", "tasks", "seed", "candidates", "trials",
                    "random_orders", "particle_scale", "pictures", "perturbations", "objects_dir",
                    "tasks_dir"});
@@ -138,7 +138,7 @@ ExperimentConfig LoadExperimentConfig(const std::string& path, const std::string
     }
   }
   if (f.Has("candidates")) {
-    const Fields cand = f.Child("candidates");
+    const YamlFields cand = f.Child("candidates");
     cand.RejectUnknown({"in_region", "max_sample"});
     c.candidates_in_region = cand.Int("in_region", c.candidates_in_region);
     c.max_sample = cand.Int("max_sample", std::max(c.max_sample, 10 * c.candidates_in_region));
@@ -148,7 +148,7 @@ ExperimentConfig LoadExperimentConfig(const std::string& path, const std::string
   c.particle_scale = f.Double("particle_scale", c.particle_scale);
   c.pictures = f.Bool("pictures", c.pictures);
   if (f.Has("perturbations")) {
-    const Fields p = f.Child("perturbations");
+    const YamlFields p = f.Child("perturbations");
     p.RejectUnknown(
         {"friction", "fill", "position_noise_mm", "rotation_noise_deg", "target_offset_mm"});
     PerturbationRanges& r = c.perturbations;

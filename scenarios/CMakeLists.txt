@@ -6,7 +6,6 @@ set(SAGAT_SCENARIOS_SOURCES
   # objects, tasks and the rollout (foundation issue)
   demonstration.cc
   grasp.cc
-  internal/yaml_fields.cc
   object.cc
   rollout.cc
   scene_cache.cc

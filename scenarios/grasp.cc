@@ -1,12 +1,14 @@
 #include "scenarios/grasp.h"
 
 #include "common/error.h"
-#include "scenarios/internal/yaml_fields.h"
+#include "common/internal/yaml_fields.h"
 
 namespace sagat::scenarios {
 
+using ::sagat::internal::YamlFields;
+
 GraspCandidate LoadGraspFile(const std::string& path) {
-  const internal::Fields f = internal::Fields::Load(path);
+  const YamlFields f = YamlFields::Load(path);
   f.RejectUnknown({"id", "position", "orientation", "width", "score"});
   GraspCandidate g;
   g.id = f.String("id", g.id);

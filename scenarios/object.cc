@@ -7,13 +7,15 @@
 
 #include "common/error.h"
 #include "common/mesh.h"
-#include "scenarios/internal/yaml_fields.h"
+#include "common/internal/yaml_fields.h"
 
 namespace sagat::scenarios {
 
+using ::sagat::internal::YamlFields;
+
 namespace internal {
 
-physics::CupParams ReadCupParams(const Fields& shape) {
+physics::CupParams ReadCupParams(const YamlFields& shape) {
   shape.RejectUnknown({"type", "bottom_radius", "top_radius", "radius", "height", "wall", "base",
                        "handle", "stem", "bar", "neck", "spout"});
   physics::CupParams p;
@@ -24,7 +26,7 @@ physics::CupParams ReadCupParams(const Fields& shape) {
   p.wall = shape.Positive("wall", p.wall);
   p.base = shape.Positive("base", p.base);
   if (shape.Has("handle")) {
-    const Fields h = shape.Child("handle");
+    const YamlFields h = shape.Child("handle");
     h.RejectUnknown({"reach", "z_low", "z_high", "thickness", "width"});
     p.has_handle = true;
     p.handle.reach = h.Positive("reach", p.handle.reach);
@@ -34,7 +36,7 @@ physics::CupParams ReadCupParams(const Fields& shape) {
     p.handle.width = h.Positive("width", p.handle.width);
   }
   if (shape.Has("stem")) {
-    const Fields s = shape.Child("stem");
+    const YamlFields s = shape.Child("stem");
     s.RejectUnknown({"height", "radius", "foot_radius", "foot_thickness"});
     p.has_stem = true;
     p.stem.height = s.Positive("height", p.stem.height);
@@ -43,7 +45,7 @@ physics::CupParams ReadCupParams(const Fields& shape) {
     p.stem.foot_thickness = s.Positive("foot_thickness", p.stem.foot_thickness);
   }
   if (shape.Has("bar")) {
-    const Fields b = shape.Child("bar");
+    const YamlFields b = shape.Child("bar");
     b.RejectUnknown({"length", "width", "thickness"});
     p.has_bar = true;
     p.bar_length = b.Positive("length", p.bar_length);
@@ -51,7 +53,7 @@ physics::CupParams ReadCupParams(const Fields& shape) {
     p.bar_thickness = b.Positive("thickness", p.bar_thickness);
   }
   if (shape.Has("neck")) {
-    const Fields n = shape.Child("neck");
+    const YamlFields n = shape.Child("neck");
     n.RejectUnknown({"shoulder", "radius", "height"});
     p.has_neck = true;
     p.neck.shoulder = n.Positive("shoulder", p.neck.shoulder);
@@ -59,7 +61,7 @@ physics::CupParams ReadCupParams(const Fields& shape) {
     p.neck.height = n.Positive("height", p.neck.height);
   }
   if (shape.Has("spout")) {
-    const Fields s = shape.Child("spout");
+    const YamlFields s = shape.Child("spout");
     s.RejectUnknown({"length", "width", "thickness", "wall_height"});
     p.has_spout = true;
     p.spout.length = s.Positive("length", p.spout.length);
@@ -75,7 +77,7 @@ physics::CupParams ReadCupParams(const Fields& shape) {
 namespace {
 
 // [qx, qy, qz, qw] under `key` (identity if absent), checked and normalised.
-Eigen::Quaterniond ReadOrientation(const Fields& f, const std::string& key) {
+Eigen::Quaterniond ReadOrientation(const YamlFields& f, const std::string& key) {
   if (!f.Has(key)) return Eigen::Quaterniond::Identity();
   const YAML::Node n = f.node()[key];
   if (!n.IsSequence() || n.size() != 4) f.Fail(key, "expected [qx, qy, qz, qw]");
@@ -94,7 +96,7 @@ Eigen::Quaterniond ReadOrientation(const Fields& f, const std::string& key) {
   }
 }
 
-Eigen::Vector3d PositiveVector3(const Fields& f, const std::string& key) {
+Eigen::Vector3d PositiveVector3(const YamlFields& f, const std::string& key) {
   const Eigen::Vector3d v = f.Vector3(key);
   if (!(v.array() > 0).all()) {
     std::ostringstream s;
@@ -121,7 +123,7 @@ std::string PartList(const std::vector<ObjectPart>& parts) {
   return list.empty() ? "none" : list;
 }
 
-ObjectPart ReadPart(const Fields& f) {
+ObjectPart ReadPart(const YamlFields& f) {
   f.RejectUnknown({"name", "type", "center", "orientation", "half_size", "radius", "half_height"});
   ObjectPart part;
   part.name = f.String("name");
@@ -149,7 +151,7 @@ OrientedBox BoxAroundPart(const ObjectPart& part, double margin) {
   return box;
 }
 
-OrientedBox ReadGraspRegion(const Fields& f, const std::vector<ObjectPart>& parts) {
+OrientedBox ReadGraspRegion(const YamlFields& f, const std::vector<ObjectPart>& parts) {
   if (f.Has("part")) {
     f.RejectUnknown({"part", "margin"});
     const std::string name = f.String("part");
@@ -210,7 +212,7 @@ void CompleteParts(ObjectSpec* spec, const physics::ObjectGeometry* geometry) {
 }  // namespace internal
 
 ObjectSpec LoadObjectSpec(const std::string& path) {
-  const internal::Fields f = internal::Fields::Load(path);
+  const YamlFields f = YamlFields::Load(path);
   f.RejectUnknown({"name", "description", "shape", "mesh", "density", "mass", "friction",
                    "restitution", "color", "parts", "action_region", "grasp_region"});
   ObjectSpec spec;
@@ -221,13 +223,13 @@ ObjectSpec LoadObjectSpec(const std::string& path) {
     f.Fail("shape", "give exactly one of 'shape' (procedural) or 'mesh'");
   }
   if (f.Has("shape")) {
-    const internal::Fields shape = f.Child("shape");
+    const YamlFields shape = f.Child("shape");
     const std::string type = shape.String("type");
     if (type != "cup") shape.Fail("type", "unknown shape type '" + type + "' (known: cup)");
     spec.shape = ObjectSpec::Shape::kCup;
     spec.cup = internal::ReadCupParams(shape);
   } else {
-    const internal::Fields mesh = f.Child("mesh");
+    const YamlFields mesh = f.Child("mesh");
     mesh.RejectUnknown({"file", "scale", "pose", "voxel"});
     spec.shape = ObjectSpec::Shape::kMesh;
     std::filesystem::path mesh_path = mesh.String("file");
@@ -248,7 +250,7 @@ ObjectSpec LoadObjectSpec(const std::string& path) {
   if ((spec.color.array() < 0).any() || (spec.color.array() > 1).any())
     f.Fail("color", "components must be in [0, 1]");
   // semantic parts, then the regions that name them
-  for (const internal::Fields& item : f.Items("parts")) {
+  for (const YamlFields& item : f.Items("parts")) {
     ObjectPart part = internal::ReadPart(item);
     if (spec.FindPart(part.name) != nullptr) item.Fail("name", "duplicate part '" + part.name + "'");
     spec.parts.push_back(std::move(part));
@@ -260,7 +262,7 @@ ObjectSpec LoadObjectSpec(const std::string& path) {
   }
   const bool parts_known = !spec.parts.empty();
   if (f.Has("action_region")) {
-    const internal::Fields a = f.Child("action_region");
+    const YamlFields a = f.Child("action_region");
     if (!a.node().IsMap()) f.Fail("action_region", "expected a mapping task: part");
     for (const auto& entry : a.node()) {
       const std::string task = entry.first.Scalar();
@@ -273,7 +275,7 @@ ObjectSpec LoadObjectSpec(const std::string& path) {
     }
   }
   if (f.Has("grasp_region")) {
-    const internal::Fields g = f.Child("grasp_region");
+    const YamlFields g = f.Child("grasp_region");
     if (!g.node().IsMap()) f.Fail("grasp_region", "expected a mapping task: box");
     for (const auto& entry : g.node()) {
       const std::string task = entry.first.Scalar();

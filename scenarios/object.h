@@ -14,6 +14,10 @@
 #include "physics/shapes.h"
 #include "physics/world.h"
 
+namespace sagat::internal {
+class YamlFields;  // common/internal/yaml_fields.h
+}  // namespace sagat::internal
+
 namespace sagat::scenarios {
 
 /// The tasks an object file can name regions for.
@@ -144,8 +148,7 @@ std::shared_ptr<const ObjectModel> LoadObject(const std::string& path);
 
 /// Parses CupParams from YAML fields (shared by object and task files).
 namespace internal {
-class Fields;
-physics::CupParams ReadCupParams(const Fields& shape);
+physics::CupParams ReadCupParams(const ::sagat::internal::YamlFields& shape);
 }  // namespace internal
 
 }  // namespace sagat::scenarios

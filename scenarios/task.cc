@@ -4,10 +4,12 @@
 
 #include "common/error.h"
 #include "scenarios/camera_file.h"
-#include "scenarios/internal/yaml_fields.h"
+#include "common/internal/yaml_fields.h"
 #include "scenarios/object.h"
 
 namespace sagat::scenarios {
+
+using ::sagat::internal::YamlFields;
 namespace {
 
 constexpr double kDegree = M_PI / 180;
@@ -20,7 +22,7 @@ std::string Resolve(const std::string& file, const std::string& value) {
 }
 
 // A file path field: resolved against the task file and required to exist.
-std::string ReadPath(const internal::Fields& f, const std::string& key) {
+std::string ReadPath(const YamlFields& f, const std::string& key) {
   const std::string path = Resolve(f.file(), f.String(key));
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) f.Fail(key, "no such file '" + path + "'");
@@ -28,20 +30,20 @@ std::string ReadPath(const internal::Fields& f, const std::string& key) {
 }
 
 // A fraction in [0, 1].
-double Fraction(const internal::Fields& f, const std::string& key, double fallback) {
+double Fraction(const YamlFields& f, const std::string& key, double fallback) {
   const double v = f.Double(key, fallback);
   if (!(v >= 0 && v <= 1)) f.Fail(key, "must be a fraction in [0, 1], got " + std::to_string(v));
   return v;
 }
 
 // An angle written in degrees, returned in radians.
-double Degrees(const internal::Fields& f, const std::string& key, double fallback_rad) {
+double Degrees(const YamlFields& f, const std::string& key, double fallback_rad) {
   const double v = f.Double(key, fallback_rad / kDegree);
   if (!(v >= 0 && v <= 180)) f.Fail(key, "must be in [0, 180] degrees, got " + std::to_string(v));
   return v * kDegree;
 }
 
-void ReadSuccess(const internal::Fields& s, TaskSpec* task) {
+void ReadSuccess(const YamlFields& s, TaskSpec* task) {
   switch (task->kind) {
     case TaskKind::kPour: {
       s.RejectUnknown({"min_in_target", "max_spilled"});
@@ -64,7 +66,7 @@ void ReadSuccess(const internal::Fields& s, TaskSpec* task) {
       c.demo_amplitude = s.Positive("demo_amplitude", c.demo_amplitude);
       c.min_amplitude_ratio = s.Positive("min_amplitude_ratio", c.min_amplitude_ratio);
       if (s.Has("window")) {
-        const internal::Fields w = s.Child("window");
+        const YamlFields w = s.Child("window");
         w.RejectUnknown({"start", "end"});
         c.window_start = w.Double("start", c.window_start);
         c.window_end = w.Double("end", c.window_end);
@@ -93,7 +95,7 @@ void ReadSuccess(const internal::Fields& s, TaskSpec* task) {
   }
 }
 
-void ReadPolicy(const internal::Fields& p, TaskSpec* task) {
+void ReadPolicy(const YamlFields& p, TaskSpec* task) {
   TaskPolicySpec& policy = task->policy;
   p.RejectUnknown({"demo", "grasp", "object", "kind", "basis", "frame", "goal", "duration",
                    "scale_pour_time"});
@@ -130,7 +132,7 @@ void ReadPolicy(const internal::Fields& p, TaskSpec* task) {
   }
   policy.scale_pour_time = p.Bool("scale_pour_time", policy.scale_pour_time);
   if (p.Has("goal")) {
-    const internal::Fields g = p.Child("goal");
+    const YamlFields g = p.Child("goal");
     g.RejectUnknown({"frame", "position", "orientation"});
     const std::string frame = g.String("frame", GoalFrameName(policy.goal_frame));
     if (frame == "world") {
@@ -208,7 +210,7 @@ TaskSpec DefaultPourTask() {
 }
 
 TaskSpec LoadTaskSpec(const std::string& path) {
-  const internal::Fields f = internal::Fields::Load(path);
+  const YamlFields f = YamlFields::Load(path);
   f.RejectUnknown({"task", "object_pose", "table", "target", "liquid", "gripper", "physics",
                    "timing", "success", "camera", "policy", "arm"});
   TaskSpec task = DefaultPourTask();
@@ -217,7 +219,7 @@ TaskSpec LoadTaskSpec(const std::string& path) {
   task.kind = ParseTaskKind(task.name, path);
   task.X_WO = f.ReadPose("object_pose", task.X_WO);
   if (f.Has("table")) {
-    const internal::Fields t = f.Child("table");
+    const YamlFields t = f.Child("table");
     t.RejectUnknown({"center", "half_size", "thickness", "height", "friction"});
     if (t.Has("center")) {
       const Eigen::Vector3d c = t.Vector3("center");
@@ -229,7 +231,7 @@ TaskSpec LoadTaskSpec(const std::string& path) {
     task.table.friction = t.Double("friction", task.table.friction);
   }
   if (f.Has("target")) {
-    const internal::Fields t = f.Child("target");
+    const YamlFields t = f.Child("target");
     t.RejectUnknown({"enabled", "pose", "shape", "color"});
     task.has_target = t.Bool("enabled", true);
     task.X_WT = t.ReadPose("pose", task.X_WT);
@@ -237,7 +239,7 @@ TaskSpec LoadTaskSpec(const std::string& path) {
     task.target_color = t.Vector3("color", task.target_color);
   }
   if (f.Has("liquid")) {
-    const internal::Fields l = f.Child("liquid");
+    const YamlFields l = f.Child("liquid");
     l.RejectUnknown({"particles", "radius", "density", "friction", "restitution",
                      "linear_damping", "angular_damping"});
     task.particles = l.Int("particles", task.particles);
@@ -252,7 +254,7 @@ TaskSpec LoadTaskSpec(const std::string& path) {
     if (!task.liquid.IsValid(&error)) l.Fail("", error);
   }
   if (f.Has("gripper")) {
-    const internal::Fields g = f.Child("gripper");
+    const YamlFields g = f.Child("gripper");
     g.RejectUnknown({"grip_force", "friction", "max_opening", "close_speed", "pad_mass",
                      "torsion_radius"});
     task.gripper.grip_force = g.Positive("grip_force", task.gripper.grip_force);
@@ -265,7 +267,7 @@ TaskSpec LoadTaskSpec(const std::string& path) {
     if (!task.gripper.IsValid(&error)) g.Fail("", error);
   }
   if (f.Has("physics")) {
-    const internal::Fields p = f.Child("physics");
+    const YamlFields p = f.Child("physics");
     p.RejectUnknown({"time_step", "solver_iterations", "particle_ccd", "contact_breaking_threshold",
                      "freeze_speed", "freeze_time"});
     task.physics.time_step = p.Positive("time_step", task.physics.time_step);
@@ -280,7 +282,7 @@ TaskSpec LoadTaskSpec(const std::string& path) {
     if (!task.physics.IsValid(&error)) p.Fail("", error);
   }
   if (f.Has("timing")) {
-    const internal::Fields t = f.Child("timing");
+    const YamlFields t = f.Child("timing");
     t.RejectUnknown({"settle", "close", "hold", "blend", "frame_rate"});
     task.settle_time = t.Double("settle", task.settle_time);
     task.close_time = t.Positive("close", task.close_time);

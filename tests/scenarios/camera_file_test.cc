@@ -76,10 +76,10 @@ TEST(CameraFile, ErrorsNameTheFileFieldAndValue) {
   EXPECT_EQ(ErrorOf("camera: {fy: -2}"),
             "cam.yaml: in 'camera': field 'fy': -2 must be a positive focal length");
   EXPECT_EQ(ErrorOf("width: 0"), "cam.yaml: field 'width': 0 must be a positive number of pixels");
-  EXPECT_EQ(ErrorOf("height: 2.5"), "cam.yaml: field 'height': '2.5' is not an integer");
-  EXPECT_EQ(ErrorOf("fx: wide"), "cam.yaml: field 'fx': 'wide' is not a finite number");
+  EXPECT_EQ(ErrorOf("height: 2.5"), "cam.yaml: field 'height': expected an integer, got '2.5'");
+  EXPECT_EQ(ErrorOf("fx: wide"), "cam.yaml: field 'fx': expected a number, got 'wide'");
   EXPECT_EQ(ErrorOf("near: 2\nfar: 1"), "cam.yaml: field 'far': 1 must be finite and > near");
-  EXPECT_NE(ErrorOf("focal: 3").find("cam.yaml: field 'focal': unknown key"), std::string::npos);
+  EXPECT_NE(ErrorOf("focal: 3").find("cam.yaml: field 'focal': unknown field"), std::string::npos);
   EXPECT_NE(ErrorOf("look_at: {eye: [0, 0, 1], target: [0, 0, 1]}").find("coincide"),
             std::string::npos);
   EXPECT_NE(ErrorOf("pose: {position: [0, 0, 1], orientation: [0, 0, 0, 3]}")
@@ -162,15 +162,15 @@ TEST(RenderSceneFile, BadFieldsNameTheField) {
                 .find(": field 'meshes[0].label': 'mug' is neither a part name"),
             std::string::npos);
   EXPECT_EQ(error_of("meshes:\n  - {shape: sphere, radius: 1, position: [0, 0]}\n"),
-            ": field 'meshes[0].position': '[0, 0]' must be a list of 3 numbers");
+            ": field 'meshes[0].position': expected a list of 3 numbers, got '[0, 0]'");
   EXPECT_EQ(
       error_of("meshes:\n  - {shape: sphere, radius: 1, position: [0, 0, 0], color: [2, 0, 0]}\n"),
       ": field 'meshes[0].color': '[2, 0, 0]' must lie in [0, 1]");
   EXPECT_EQ(error_of("particles:\n  - {radius: -1}\n"),
-            ": field 'particles[0].radius': '-1' must be positive");
+            ": field 'particles[0].radius': must be positive, got -1");
   EXPECT_EQ(error_of("camera: {fx: -1}\n"),
             ": in 'camera': field 'fx': -1 must be a positive focal length");
-  EXPECT_NE(error_of("lights: []\n").find(": field 'lights': unknown key"), std::string::npos);
+  EXPECT_NE(error_of("lights: []\n").find(": field 'lights': unknown field"), std::string::npos);
 }
 
 }  // namespace
