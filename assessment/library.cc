@@ -1,8 +1,6 @@
 #include "assessment/library.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -10,14 +8,13 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/internal/json_reader.h"
+#include "common/read_file.h"
 #include "dmp/policy_io.h"
 
 namespace sagat::assessment {
 namespace {
 
 using nlohmann::json;
-
-const char* const kChecksumPrefix = "sha256:";
 
 using ::sagat::internal::JoinField;
 
@@ -153,7 +150,7 @@ json TaskJson(const TaskAffordance& e, const std::string& field) {
     ranked.push_back(r);
   }
   j["ranked_grasps"] = ranked;
-  json region = PoseJson(e.training_region.X_OR, field + ".training_region");
+  json region = PoseJson(e.training_region.X_OB, field + ".training_region");
   region["half_size"] = {Finite(e.training_region.half_size.x(), field + ".training_region"),
                          Finite(e.training_region.half_size.y(), field + ".training_region"),
                          Finite(e.training_region.half_size.z(), field + ".training_region")};
@@ -359,7 +356,7 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
   // G*, δ, camera, object, replays, provenance
   const std::string rf = JoinField(f, "training_region");
   const json& region = in.Object(j, f, "training_region");
-  e.training_region.X_OR = in.ReadPose(region, rf);
+  e.training_region.X_OB = in.ReadPose(region, rf);
   e.training_region.half_size = in.Vector(region, rf, "half_size", 3);
   std::string error;
   if (!e.training_region.IsValid(&error)) in.Fail(rf, error);
@@ -393,7 +390,7 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
 }
 
 std::string Checksum(const json& content) {
-  return kChecksumPrefix + internal::Sha256Hex(content.dump());
+  return internal::Sha256Text(content.dump());
 }
 
 }  // namespace
@@ -423,7 +420,7 @@ bool operator==(const TaskAffordance& a, const TaskAffordance& b) {
         x.success != y.success)
       return false;
   }
-  if (!same_pose(a.training_region.X_OR, b.training_region.X_OR) ||
+  if (!same_pose(a.training_region.X_OB, b.training_region.X_OB) ||
       a.training_region.half_size != b.training_region.half_size)
     return false;
   if (!(a.threshold == b.threshold)) return false;
@@ -519,12 +516,7 @@ void SaveLibrary(const std::string& path, const Library& library) {
 }
 
 Library LoadLibrary(const std::string& path) {
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream) ThrowInputError(path, "", "cannot open the library file");
-  std::ostringstream buffer;
-  buffer << stream.rdbuf();
-  if (stream.bad()) ThrowInputError(path, "", "cannot read the library file");
-  return LibraryFromJson(buffer.str(), path);
+  return LibraryFromJson(ReadWholeFile(path, "the library file"), path);
 }
 
 }  // namespace sagat::assessment

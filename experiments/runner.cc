@@ -96,11 +96,9 @@ TrialResult JudgeTrial(const scenarios::ObjectModel& object, const scenarios::Ta
     if (!run.record.frames.empty() && run.record.num_particles > 0) {
       const auto& fates = run.record.final_frame().fates;
       const double n = run.record.num_particles;
-      r.in_source = fates[static_cast<int>(physics::ParticleFate::kInSource)] / n;
-      r.in_target = fates[static_cast<int>(physics::ParticleFate::kInTarget)] / n;
-      r.spilled = (fates[static_cast<int>(physics::ParticleFate::kSpilledTable)] +
-                   fates[static_cast<int>(physics::ParticleFate::kSpilledFloor)]) /
-                  n;
+      r.in_source = physics::AtFate(fates, physics::ParticleFate::kInSource) / n;
+      r.in_target = physics::AtFate(fates, physics::ParticleFate::kInTarget) / n;
+      r.spilled = physics::Spilled(fates) / n;
     }
   } catch (const InputError& e) {
     r.status = "invalid_candidate";
@@ -162,7 +160,7 @@ std::vector<DemoSpatial> CalcDemoSpatial(const ExperimentConfig& config,
       for (const assessment::ExperiencedGrasp& g : entry.ranked_grasps) {
         if (g.id != a.grasp_id) continue;
         demo.d_h.push_back(
-            CalcSpatialDistance(*training, task.name, entry.training_region.X_OR * g.X_RG));
+            CalcSpatialDistance(*training, task.name, entry.training_region.X_OB * g.X_RG));
         break;
       }
     }
@@ -259,8 +257,7 @@ void SelectPicks(const ExperimentConfig& config, const ExperimentInputs& in,
   }
 
   // Algorithm 1 replayed on the stored rollouts
-  const assessment::GraspRegion region =
-      assessment::ToGraspRegion(in.objects[o]->spec.GraspRegion(task.name));
+  const scenarios::OrientedBox& region = in.objects[o]->spec.GraspRegion(task.name);
   std::vector<scenarios::GraspCandidate> ordered;
   for (const auto& oc : assessment::OrderCandidates(grasps, region, entry.ranked_grasps)) {
     ordered.push_back(oc.grasp);

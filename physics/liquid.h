@@ -15,6 +15,12 @@
 
 namespace sagat::physics {
 
+/// The spawn lattice's spacing terms (m), the one definition of them: the gap kept to the walls
+/// and the seeded jitter, so that neighbours stand 2 · radius + 2 · kSpawnGap apart. Every
+/// rollout spawns with them, and a cavity's capacity (scenarios/fill.h) counts with them.
+inline constexpr double kSpawnGap = 0.6e-3;
+inline constexpr double kSpawnJitter = 0.3e-3;
+
 /// Lattice points for `count` particles of `radius` inside a cavity, filled from the floor
 /// up, each at least radius + gap from the cavity's boundary; jittered by up to `jitter` (m)
 /// from `rng`. Positions are in the object frame.
@@ -38,6 +44,19 @@ inline constexpr int kNumParticleFates = 5;
 const char* FateName(ParticleFate fate);
 
 using FateCounts = std::array<int, kNumParticleFates>;
+
+/// The entry of `fate` in a per-fate array (FateCounts, or fractions): fates are read by name,
+/// never by a raw index.
+template <typename T>
+constexpr const T& AtFate(const std::array<T, kNumParticleFates>& per_fate, ParticleFate fate) {
+  return per_fate[static_cast<size_t>(fate)];
+}
+
+/// What was spilled: on the table plus on the floor.
+template <typename T>
+constexpr T Spilled(const std::array<T, kNumParticleFates>& per_fate) {
+  return AtFate(per_fate, ParticleFate::kSpilledTable) + AtFate(per_fate, ParticleFate::kSpilledFloor);
+}
 
 /// The scene regions that decide fates.
 struct FateRegions {

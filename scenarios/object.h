@@ -14,6 +14,10 @@
 #include "physics/shapes.h"
 #include "physics/world.h"
 
+namespace sagat::internal {
+class YamlFields;  // common/internal/yaml_fields.h
+}  // namespace sagat::internal
+
 namespace sagat::scenarios {
 
 /// The tasks an object file can name regions for.
@@ -23,13 +27,17 @@ inline const std::vector<std::string>& KnownTasks() {
 }
 
 /// An oriented box in the object frame: centre and axes X_OB, half extents (m). The grasp
-/// affordance region G* of a task is one. Value type.
+/// affordance region G* of a task is one, the one type of G* in sagat: candidates are pruned
+/// to it here (PruneToRegion, candidates.h) and assessment's one-shot ordering measures grasps
+/// in its frame (one_shot.h). Value type.
 struct OrientedBox {
   Pose X_OB = Pose::Identity();
-  Eigen::Vector3d half_size = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half_size{0.02, 0.02, 0.02};  ///< m, each > 0
 
   /// True if p_O lies inside (boundary included).
   bool Contains(const Eigen::Vector3d& p_O) const;
+  /// Whether the half sizes are positive and finite and X_OB is finite. Nullable: error.
+  bool IsValid(std::string* error) const;
 };
 
 /// A named semantic part of an object (body, handle, opening, bowl, stem, neck, spout...): a
@@ -140,8 +148,7 @@ std::shared_ptr<const ObjectModel> LoadObject(const std::string& path);
 
 /// Parses CupParams from YAML fields (shared by object and task files).
 namespace internal {
-class Fields;
-physics::CupParams ReadCupParams(const Fields& shape);
+physics::CupParams ReadCupParams(const ::sagat::internal::YamlFields& shape);
 }  // namespace internal
 
 }  // namespace sagat::scenarios
