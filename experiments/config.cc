@@ -8,8 +8,8 @@
 
 #include "assessment/library.h"
 #include "common/error.h"
-#include "scenarios/catalogue.h"
 #include "common/internal/yaml_fields.h"
+#include "scenarios/catalogue.h"
 
 namespace sagat::experiments {
 namespace {
@@ -111,6 +111,7 @@ bool ExperimentConfig::IsValid(std::string* error) const {
     return fail("perturbations.target_offset_mm",
                 "must be in [0, 100], got " + Str(p.target_offset * 1e3));
   }
+  if (seeds.empty()) return fail("seeds", "no seed");
   if (objects.empty()) return fail("objects", "no object");
   if (tasks.empty()) return fail("tasks", "no task");
   return true;
@@ -118,9 +119,9 @@ bool ExperimentConfig::IsValid(std::string* error) const {
 
 ExperimentConfig LoadExperimentConfig(const std::string& path, const std::string& scenarios_dir) {
   const YamlFields f = YamlFields::Load(path);
-  f.RejectUnknown({"name", "library", "objects", "tasks", "seed", "candidates", "trials",
-                   "random_orders", "particle_scale", "pictures", "perturbations", "objects_dir",
-                   "tasks_dir"});
+  f.RejectUnknown({"name", "library", "objects", "tasks", "seed", "seeds", "replicates",
+                   "candidates", "trials", "random_orders", "particle_scale", "pictures",
+                   "perturbations", "objects_dir", "tasks_dir"});
   const std::string dir = fs::path(path).parent_path().string();
   ExperimentConfig c;
   c.file = path;
@@ -130,12 +131,33 @@ ExperimentConfig LoadExperimentConfig(const std::string& path, const std::string
   c.objects_dir =
       f.Has("objects_dir") ? Resolve(f.String("objects_dir"), dir) : scenarios_dir + "/objects";
   c.tasks_dir = f.Has("tasks_dir") ? Resolve(f.String("tasks_dir"), dir) : scenarios_dir + "/tasks";
-  if (f.Has("seed")) {
+  if (f.Has("seed") + f.Has("seeds") + f.Has("replicates") > 1)
+    f.Fail("seeds", "give one of seed, seeds and replicates");
+  auto read_seed = [&](const YAML::Node& n, const std::string& field) {
     try {
-      c.seed = f.node()["seed"].as<uint64_t>();
+      return n.as<uint64_t>();
     } catch (const YAML::Exception&) {
-      f.Fail("seed", "expected a non-negative integer, got '" + f.node()["seed"].Scalar() + "'");
+      f.Fail(field, "expected a non-negative integer, got '" + n.Scalar() + "'");
     }
+  };
+  if (f.Has("seed")) c.seeds = {read_seed(f.node()["seed"], "seed")};
+  if (f.Has("seeds")) {
+    const YAML::Node n = f.node()["seeds"];
+    if (!n.IsSequence() || n.size() == 0) f.Fail("seeds", "expected a non-empty list of seeds");
+    c.seeds.clear();
+    for (size_t i = 0; i < n.size(); ++i) {
+      const std::string field = "seeds[" + std::to_string(i) + "]";
+      const uint64_t seed = read_seed(n[i], field);
+      if (std::find(c.seeds.begin(), c.seeds.end(), seed) != c.seeds.end())
+        f.Fail(field, "seed " + std::to_string(seed) + " is listed twice");
+      c.seeds.push_back(seed);
+    }
+  }
+  if (f.Has("replicates")) {
+    const int k = f.Int("replicates", 1);
+    if (k < 1 || k > 1000) f.Fail("replicates", "must be in [1, 1000], got " + std::to_string(k));
+    c.seeds.clear();
+    for (int i = 1; i <= k; ++i) c.seeds.push_back(static_cast<uint64_t>(i));
   }
   if (f.Has("candidates")) {
     const YamlFields cand = f.Child("candidates");
@@ -200,6 +222,13 @@ ExperimentConfig LoadExperimentConfig(const std::string& path, const std::string
   return c;
 }
 
+std::string DescribeSeeds(const ExperimentConfig& config) {
+  std::string text = config.seeds.size() == 1 ? "seed " : "seeds ";
+  for (size_t i = 0; i < config.seeds.size(); ++i)
+    text += (i ? ", " : "") + std::to_string(config.seeds[i]);
+  return text;
+}
+
 ExperimentConfig MakeQuick(ExperimentConfig c) {
   c.quick = true;
   if (c.objects.size() > 2) {
@@ -207,6 +236,7 @@ ExperimentConfig MakeQuick(ExperimentConfig c) {
     c.object_files.resize(2);
   }
   c.tasks.resize(1);
+  c.seeds.resize(1);
   c.candidates_in_region = std::min(c.candidates_in_region, 6);
   c.trials = std::min(c.trials, 3);
   c.random_orders = std::min(c.random_orders, 50);

@@ -10,7 +10,8 @@
 ///     objects: novel            # every catalogue object but the library's training object,
 ///                               # or a list of names / files
 ///     tasks: [pour, shake, handover]
-///     seed: 1
+///     seed: 1                   # or seeds: [1, 2, 3, 4, 5], or replicates: 5 (seeds 1…5):
+///                               # each object × task is run from every seed (replicates)
 ///     candidates: {in_region: 20, max_sample: 800}
 ///     trials: 20                # perturbed trials per pick
 ///     random_orders: 200        # seeded permutations for the random-order cost
@@ -57,7 +58,9 @@ struct ExperimentConfig {
   std::vector<std::string> object_files;  ///< resolved, one per object
   std::vector<std::string> tasks;         ///< task names or files as written
   std::string objects_dir, tasks_dir;     ///< the catalogue's folders used
-  uint64_t seed = 1;
+  /// The scene seeds: each object × task is evaluated once per seed (a replicate: its own
+  /// candidate sample, selection rollouts and trials). Non-empty, no repeats.
+  std::vector<uint64_t> seeds = {1};
   int candidates_in_region =
       20;                ///< G* candidates per object and task (fewer if the sampler finds fewer)
   int max_sample = 800;  ///< the most candidates sampled to find them
@@ -72,13 +75,16 @@ struct ExperimentConfig {
   bool IsValid(std::string* error) const;
 };
 
+/// "seed 1" or "seeds 1, 2, 3": how outputs name the replicates.
+std::string DescribeSeeds(const ExperimentConfig& config);
+
 /// Reads a configuration file.
 /// @param[in] scenarios_dir the shipped scenarios folder (default objects and tasks folders).
 /// @throws InputError naming the file, the field and the value.
 ExperimentConfig LoadExperimentConfig(const std::string& path, const std::string& scenarios_dir);
 
-/// The `--quick` variant: the first two objects, the first task, at most 6 candidates, 3
-/// trials per pick, 50 random orders, and particles scaled by at most 0.5.
+/// The `--quick` variant: the first two objects, the first task, the first seed, at most 6
+/// candidates, 3 trials per pick, 50 random orders, and particles scaled by at most 0.5.
 ExperimentConfig MakeQuick(ExperimentConfig config);
 
 }  // namespace sagat::experiments

@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <random>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -17,7 +18,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/pose.h"
-
+#include "common/rng.h"
 #include "experiments/plots.h"
 
 namespace sagat::experiments {
@@ -38,11 +39,9 @@ std::string Format(const char* format, ...) {
 
 std::string Percent(double fraction) { return Format("%.1f %%", 100 * fraction); }
 
-// arm 0 stand-alone, 1 +sagat (Algorithm 1), 2 +sagat arg max
-const ArmResult& Arm(const CellResult& cell, int arm) {
-  return arm == 0 ? cell.stand_alone : arm == 1 ? cell.sagat : cell.sagat_argmax;
-}
-const char* kArmNames[3] = {"stand-alone", "+sagat", "+sagat arg max"};
+// arm 0 stand-alone, 1 +sagat (Algorithm 1), 2 +sagat arg max, 3 oracle
+const ArmResult& Arm(const CellResult& cell, int arm) { return cell.arm(arm); }
+const char* kArmNames[kNumArms] = {"stand-alone", "+sagat", "+sagat arg max", "oracle"};
 
 // the cells' task names in the configuration's order
 std::vector<std::string> TaskNames(const ExperimentResult& r) {
@@ -85,6 +84,33 @@ double MeanOverTasks(const ExperimentResult& r, int arm) {
     ++counted;
   }
   return counted ? sum / counted : 0;
+}
+
+// The paired cells of arm b against arm a over the feasible cells that pass `keep`, grouped by
+// task (index in `tasks`; a single task when `task` is given).
+std::vector<PairedCell> PairedCells(const ExperimentResult& r,
+                                    const std::vector<std::string>& tasks, int a, int b,
+                                    const std::function<bool(const CellResult&)>& keep,
+                                    const std::string& task = "") {
+  std::vector<PairedCell> cells;
+  for (const CellResult& c : r.cells) {
+    if (c.infeasible || !keep(c) || (!task.empty() && c.task != task)) continue;
+    if (Arm(c, a).trials.empty() || Arm(c, b).trials.empty()) continue;
+    const int group =
+        static_cast<int>(std::find(tasks.begin(), tasks.end(), c.task) - tasks.begin());
+    cells.push_back({group, Arm(c, a).successes(), Arm(c, b).successes(),
+                     static_cast<int>(Arm(c, a).trials.size())});
+  }
+  return cells;
+}
+
+std::string FormatDifference(const PairedDifference& d) {
+  return Format("%+.1f points [%+.1f, %+.1f]", 100 * d.difference, 100 * d.low, 100 * d.high);
+}
+
+// The paper's novel objects (Table I of the paper is over these)
+bool IsPaperObject(const CellResult& c) {
+  return c.object == "travel_mug" || c.object == "measuring_spoon" || c.object == "glass";
 }
 
 // "handover on ashtray, pour on bowl": the infeasible cells of the result
@@ -214,7 +240,7 @@ json TrialJson(const CellResult& c, const ArmResult& arm, const TrialResult& t) 
 std::string TrialLines(const ExperimentResult& r) {
   std::string out;
   for (const CellResult& c : r.cells) {
-    for (int a = 0; a < 3; ++a) {
+    for (int a = 0; a < kNumArms; ++a) {
       for (const TrialResult& t : Arm(c, a).trials) out += TrialJson(c, Arm(c, a), t).dump() + "\n";
     }
   }
@@ -264,6 +290,10 @@ std::string CellLines(const ExperimentResult& r) {
               {"stand_alone", ArmJson(c.stand_alone)},
               {"sagat", ArmJson(c.sagat)},
               {"sagat_argmax", ArmJson(c.sagat_argmax)},
+              {"oracle", ArmJson(c.oracle)},
+              {"random_in_region", c.random_in_region},
+              {"seed", c.seed},
+              {"choice_exists", c.choice_exists()},
               {"auc", c.auc < 0 ? json(nullptr) : json(c.auc)},
               {"infeasible", c.infeasible}};
     out += j.dump() + "\n";
@@ -329,6 +359,63 @@ struct ReportContext {
 };
 
 }  // namespace
+
+double CalcSignTestP(int better, int worse) {
+  const int n = better + worse;
+  if (n == 0) return 1;
+  const int k = std::min(better, worse);
+  // Σ_{i ≤ k} C(n, i) / 2^n, in logs
+  double tail = 0;
+  for (int i = 0; i <= k; ++i) {
+    tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) -
+                     n * std::log(2.0));
+  }
+  return std::min(1.0, 2 * tail);
+}
+
+PairedDifference CalcPairedDifference(const std::vector<PairedCell>& cells, int resamples,
+                                      uint64_t seed) {
+  PairedDifference d;
+  std::map<int, std::vector<const PairedCell*>> groups;
+  for (const PairedCell& c : cells) {
+    if (c.trials <= 0) continue;
+    groups[c.group].push_back(&c);
+    ++d.cells;
+    d.better += c.successes_b > c.successes_a;
+    d.worse += c.successes_b < c.successes_a;
+  }
+  d.sign_p = CalcSignTestP(d.better, d.worse);
+  if (groups.empty()) return d;
+  // the mean over the groups of the pooled difference of the given cells
+  auto statistic = [&](const std::map<int, std::vector<const PairedCell*>>& g) {
+    double sum = 0;
+    for (const auto& [group, members] : g) {
+      double delta = 0, trials = 0;
+      for (const PairedCell* c : members) {
+        delta += c->successes_b - c->successes_a;
+        trials += c->trials;
+      }
+      sum += delta / trials;
+    }
+    return sum / g.size();
+  };
+  d.difference = statistic(groups);
+  std::mt19937_64 rng = MakeGenerator(seed);
+  std::vector<double> draws;
+  std::map<int, std::vector<const PairedCell*>> resample;
+  for (int b = 0; b < resamples; ++b) {
+    for (const auto& [group, members] : groups) {
+      auto& drawn = resample[group];
+      drawn.clear();
+      for (size_t i = 0; i < members.size(); ++i) drawn.push_back(members[rng() % members.size()]);
+    }
+    draws.push_back(statistic(resample));
+  }
+  std::sort(draws.begin(), draws.end());
+  d.low = draws[static_cast<size_t>(std::floor(0.025 * (draws.size() - 1)))];
+  d.high = draws[static_cast<size_t>(std::ceil(0.975 * (draws.size() - 1)))];
+  return d;
+}
 
 Rate CalcWilsonRate(int successes, int trials) {
   Rate r;
@@ -499,7 +586,7 @@ void WriteIntroduction(std::ostringstream& md, const ReportContext& x) {
   md << "# sagat experiment: " << cf.name << "\n\n";
   md << "Configuration `" << fs::path(cf.file).filename().string() << "`"
      << (cf.quick ? " (`--quick`)" : "") << ", library `"
-     << fs::path(cf.library).filename().string() << "`, seed " << cf.seed << ". "
+     << fs::path(cf.library).filename().string() << "`, " << DescribeSeeds(cf) << ". "
      << x.objects.size() << " object" << (x.objects.size() == 1 ? "" : "s") << " × "
      << x.tasks.size() << " task" << (x.tasks.size() == 1 ? "" : "s")
      << "; per object and task up to " << cf.candidates_in_region
@@ -533,7 +620,7 @@ void WriteIntroduction(std::ostringstream& md, const ReportContext& x) {
 void WriteTableOne(std::ostringstream& md, const ReportContext& x) {
   const ExperimentResult& r = x.result;
   md << "## Table I: task success\n\n";
-  md << "Success over the perturbed trials, pooled over the x.objects; Wilson 95 % intervals in "
+  md << "Success over the perturbed trials, pooled over the objects; Wilson 95 % intervals in "
         "brackets.\n\n";
   md << "| task | stand-alone | +sagat (Algorithm 1) | difference | +sagat fallbacks | +sagat "
         "arg max | difference |\n|---|---|---|---|---|---|---|\n";
@@ -547,10 +634,10 @@ void WriteTableOne(std::ostringstream& md, const ReportContext& x) {
     }
     md << "| " << task << " | " << FormatRate(a) << " | " << FormatRate(b) << " | "
        << Format("%+.1f points", 100 * (b.rate - a.rate)) << " | " << fallbacks << " of " << cells
-       << " x.objects | " << FormatRate(m) << " | "
-       << Format("%+.1f points", 100 * (m.rate - a.rate)) << " |\n";
+       << " objects | " << FormatRate(m) << " | " << Format("%+.1f points", 100 * (m.rate - a.rate))
+       << " |\n";
   }
-  md << "| mean over x.tasks | " << Percent(MeanOverTasks(r, 0)) << " | "
+  md << "| mean over tasks | " << Percent(MeanOverTasks(r, 0)) << " | "
      << Percent(MeanOverTasks(r, 1)) << " | "
      << Format("%+.1f points", 100 * (MeanOverTasks(r, 1) - MeanOverTasks(r, 0))) << " | | "
      << Percent(MeanOverTasks(r, 2)) << " | "
@@ -634,7 +721,7 @@ void WriteRejection(std::ostringstream& md, const ReportContext& x) {
        << n - c.selection_successes << " (" << Percent(double(n - c.selection_successes) / n)
        << ") |\n";
   }
-  md << "\n| task | rejected, all x.objects | failed, all x.objects |\n|---|---|---|\n";
+  md << "\n| task | rejected, all objects | failed, all objects |\n|---|---|---|\n";
   for (const std::string& task : x.tasks) {
     int n = 0, rejected = 0, failed = 0;
     for (const CellResult& c : r.cells) {
@@ -645,6 +732,86 @@ void WriteRejection(std::ostringstream& md, const ReportContext& x) {
     }
     md << "| " << task << " | " << FormatRate(CalcWilsonRate(rejected, n)) << " | "
        << FormatRate(CalcWilsonRate(failed, n)) << " |\n";
+  }
+}
+
+// Replicates, the oracle and random arms, paired differences with intervals, the cells, and
+// the paper's objects apart.
+void WritePairedSection(std::ostringstream& md, const ReportContext& x) {
+  const ExperimentResult& r = x.result;
+  const auto all = [](const CellResult&) { return true; };
+  const auto choice = [](const CellResult& c) { return c.choice_exists(); };
+  int differ = 0, none = 0, infeasible = 0, choices = 0;
+  for (const CellResult& c : r.cells) {
+    differ += c.stand_alone.candidate != c.sagat.candidate;
+    none += c.selection_successes == 0;
+    infeasible += c.infeasible;
+    choices += c.choice_exists();
+  }
+  md << "\n## Paired differences, bounds and replicates\n\n";
+  md << r.cells.size() << " cells (object × task × seed; " << DescribeSeeds(r.config)
+     << "): " << differ << " where stand-alone and +sagat pick different grasps, " << none
+     << " where no G* candidate succeeded in its selection rollout (no selector can help), "
+     << infeasible << " infeasible (nothing succeeded at all; left out), and " << choices
+     << " where a choice exists (some selection rollouts succeed and some fail).\n\n";
+  md << "*Oracle*: the best detector score among the candidates whose selection rollout "
+        "succeeded, judged in the same trials (an upper bound from this candidate set). *Random "
+        "in G\\**: the fraction of selection rollouts that succeeded (the expected success of a "
+        "uniformly random G* candidate in one nominal rollout; no trials).\n\n";
+  for (int scope = 0; scope < 3; ++scope) {
+    const std::function<bool(const CellResult&)> keep =
+        scope == 0   ? std::function<bool(const CellResult&)>(choice)
+        : scope == 1 ? std::function<bool(const CellResult&)>(all)
+                     : std::function<bool(const CellResult&)>(IsPaperObject);
+    md << (scope == 0   ? "**Where a choice exists** (the headline)"
+           : scope == 1 ? "**All feasible cells**"
+                        : "**The paper's objects** (travel mug, measuring spoon, glass)")
+       << ": difference to stand-alone in points, paired bootstrap 95 % interval over cells "
+          "(2000 resamples, within each task), cells where the arm did better / worse, exact "
+          "sign test.\n\n";
+    md << "| task | cells | stand-alone | +sagat − stand-alone | arg max − stand-alone | oracle "
+          "− stand-alone | random in G* | sign test (+sagat) "
+          "|\n|---|---|---|---|---|---|---|---|\n";
+    std::vector<std::string> rows = x.tasks;
+    rows.push_back("");  // the mean over the tasks
+    for (const std::string& task : rows) {
+      PairedDifference d[kNumArms];
+      for (int b = 1; b < kNumArms; ++b)
+        d[b] = CalcPairedDifference(PairedCells(r, x.tasks, 0, b, keep, task));
+      double sa = 0, random = 0;
+      int n = 0, groups = 0;
+      std::map<std::string, std::pair<double, int>> sa_by_task, random_by_task;
+      for (const CellResult& c : r.cells) {
+        if (c.infeasible || !keep(c) || (!task.empty() && c.task != task)) continue;
+        auto& s = sa_by_task[c.task];
+        s.first += c.stand_alone.trials.empty()
+                       ? 0
+                       : double(c.stand_alone.successes()) / c.stand_alone.trials.size();
+        s.second += 1;
+        random_by_task[c.task].first += c.random_in_region;
+        ++n;
+      }
+      for (const auto& [t, v] : sa_by_task) {
+        sa += v.first / v.second;
+        random += random_by_task[t].first / v.second;
+        ++groups;
+      }
+      if (n == 0) continue;
+      const auto diff = [&](const PairedDifference& p) {
+        return FormatDifference(p) + " " + std::to_string(p.better) + "/" +
+               std::to_string(p.worse) + (p.contains_zero() ? " (interval contains 0)" : "");
+      };
+      const double gap = d[3].difference;
+      md << "| " << (task.empty() ? "mean over tasks" : task) << " | " << n << " | "
+         << Percent(sa / groups) << " | " << diff(d[1]) << " | " << diff(d[2]) << " | "
+         << diff(d[3]) << " | " << Percent(random / groups) << " | "
+         << Format("p = %.3g", d[1].sign_p)
+         << (gap > 0 ? Format("; +sagat closes %.0f %% of the gap to the oracle",
+                              100 * d[1].difference / gap)
+                     : std::string())
+         << " |\n";
+    }
+    md << "\n";
   }
 }
 
@@ -715,7 +882,7 @@ void WriteEfficiency(std::ostringstream& md, const ReportContext& x) {
 void WriteRocSection(std::ostringstream& md, const ReportContext& x) {
   const ExperimentResult& r = x.result;
   md << "\n## ROC of confidence against success\n\n";
-  md << "Every selection rollout of the task (all x.objects): C against the ground truth of the "
+  md << "Every selection rollout of the task (all objects): C against the ground truth of the "
         "same "
         "rollout; δ is "
         "the library's operating point (accept when C > δ).\n\n";
@@ -731,7 +898,7 @@ void WriteRocSection(std::ostringstream& md, const ReportContext& x) {
         "all one class), and the pooled AUC's stratified bootstrap 95 % interval:\n\n";
   md << "| task | pooled AUC [95 %] |";
   for (const std::string& o : x.objects) md << " " << o << " |";
-  md << " min within | x.objects with both classes |\n|---|---|";
+  md << " min within | objects with both classes |\n|---|---|";
   for (size_t k = 0; k < x.objects.size(); ++k) md << "---|";
   md << "---|---|\n";
   for (const std::string& task : x.tasks) {
@@ -829,8 +996,9 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
   WriteTables(x, write);
   WritePlots(x, dir, &written);
   std::ostringstream md;
-  for (const auto section : {WriteIntroduction, WriteTableOne, WriteRejection, WriteSpatial,
-                             WriteEfficiency, WriteRocSection, WritePictures, WriteRecords}) {
+  for (const auto section :
+       {WriteIntroduction, WriteTableOne, WritePairedSection, WriteRejection, WriteSpatial,
+        WriteEfficiency, WriteRocSection, WritePictures, WriteRecords}) {
     section(md, x);
   }
   written.insert(written.begin(), dir + "/report.md");

@@ -12,6 +12,7 @@
 /// Wall-clock figures go to `timing.json` only, so the rest is bit-identical for the same
 /// configuration whatever the thread count.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,33 @@ Rate CalcWilsonRate(int successes, int trials);
 
 /// "5/20 = 25.0 % [11.2, 46.9]": how the report writes a rate.
 std::string FormatRate(const Rate& rate);
+
+/// One cell's successes of two arms in the same paired trials. Value type.
+struct PairedCell {
+  int group = 0;          ///< the stratum (the task): resampled within, averaged over
+  int successes_a = 0;    ///< the reference arm (e.g. stand-alone)
+  int successes_b = 0;    ///< the compared arm (e.g. +sagat)
+  int trials = 0;         ///< of each arm
+};
+
+/// The difference b − a of paired arms over cells. Value type.
+struct PairedDifference {
+  double difference = 0;     ///< mean over the groups of (Σ s_b − Σ s_a) / Σ trials
+  double low = 0, high = 0;  ///< 95 % percentile interval of a paired bootstrap over cells
+  int cells = 0;             ///< cells with trials
+  int better = 0, worse = 0;  ///< cells where b has more / fewer successes than a
+  double sign_p = 1;          ///< exact two-sided sign test over the cells that differ
+  bool contains_zero() const { return low <= 0 && high >= 0; }
+};
+
+/// The paired difference of `cells` with its bootstrap interval (`resamples` draws of the
+/// cells with replacement within each group, seeded by `seed`) and the exact sign test.
+PairedDifference CalcPairedDifference(const std::vector<PairedCell>& cells, int resamples = 2000,
+                                      uint64_t seed = 1);
+
+/// The exact two-sided sign test: the probability, with p = ½ per cell, of a split at least as
+/// uneven as `better` : `worse`.
+double CalcSignTestP(int better, int worse);
 
 /// Writes every output into `dir` (created if needed; each file atomically).
 /// @return the files written, report.md first.

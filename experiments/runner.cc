@@ -12,6 +12,8 @@
 
 #include "assessment/library.h"
 #include "assessment/one_shot.h"
+#include "batch/pool.h"
+#include "batch/progress.h"
 #include "common/checksum.h"
 #include "common/error.h"
 #include "common/rng.h"
@@ -20,9 +22,6 @@
 #include "scenarios/catalogue.h"
 #include "scenarios/fill.h"
 #include "scenarios/policy_rollout.h"
-
-#include "batch/pool.h"
-#include "batch/progress.h"
 
 namespace sagat::experiments {
 namespace {
@@ -34,11 +33,10 @@ double Since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// the spawn lattice's parameters of scenarios::RunRollout
-
-uint64_t CellStream(const ExperimentConfig& config, const std::string& object,
-                    const std::string& task, const std::string& what) {
-  return DeriveSeed(config.seed, Fnv1a64(what + "/" + object + "/" + task));
+// the random stream `what` of a cell: its scene seed, object and task
+uint64_t CellStream(uint64_t seed, const std::string& object, const std::string& task,
+                    const std::string& what) {
+  return DeriveSeed(seed, Fnv1a64(what + "/" + object + "/" + task));
 }
 
 // a uniform unit vector
@@ -132,7 +130,7 @@ ArmResult MakeArm(const std::string& name, const CellResult& cell, int candidate
 // one trial of one pick, run on the pool
 struct TrialItem {
   size_t cell = 0;
-  int arm = 0;  // 0 stand-alone, 1 +sagat, 2 +sagat arg max
+  int arm = 0;  // CellResult::arm
   int k = 0;
 };
 
@@ -177,57 +175,63 @@ std::vector<DemoSpatial> CalcDemoSpatial(const ExperimentConfig& config,
 void SampleCells(const ExperimentConfig& config, const ExperimentInputs& in,
                  ExperimentResult* out) {
   ExperimentResult& result = *out;
-  for (size_t o = 0; o < in.objects.size(); ++o) {
-    for (size_t t = 0; t < in.tasks.size(); ++t) {
-      const scenarios::TaskSpec& task = in.tasks[t];
-      CellResult cell;
-      cell.object_index = o;
-      cell.task_index = t;
-      cell.object = in.objects[o]->spec.name;
-      cell.object_file = config.object_files[o];
-      cell.task = task.name;
-      // the one fill rule (scenarios/fill.h), times the configuration's scale
-      const scenarios::FillChoice fill = scenarios::ChooseFill(*in.objects[o], task);
-      cell.capacity = fill.capacity;
-      cell.particles =
-          std::clamp(static_cast<int>(std::lround(fill.particles * config.particle_scale)),
-                     std::min(4, fill.particles), cell.capacity);
-      if (in.objects[o]->spec.grasp_region.count(task.name) ==
-          0) {  // the object does not afford it
-        result.skipped.push_back(
-            {cell.object, cell.task, "the object has no grasp region for the task"});
-        continue;
-      }
-      const scenarios::OrientedBox& box = in.objects[o]->spec.GraspRegion(task.name);
-      std::vector<scenarios::GraspCandidate> in_region;
-      for (int n = std::min(config.max_sample, 4 * config.candidates_in_region);;
-           n = std::min(config.max_sample, 2 * n)) {
-        scenarios::CandidateOptions sampler;
-        sampler.num_candidates = n;
-        const auto sampled =
-            scenarios::SampleAntipodalCandidates(*in.objects[o], task, sampler, config.seed);
-        cell.sampled = static_cast<int>(sampled.size());
-        in_region = scenarios::PruneToRegion(sampled, box);
-        cell.in_region_found = static_cast<int>(in_region.size());
-        if (static_cast<int>(in_region.size()) >= config.candidates_in_region ||
-            n >= config.max_sample || static_cast<int>(sampled.size()) < n) {
-          break;
+  for (size_t r = 0; r < config.seeds.size(); ++r) {
+    for (size_t o = 0; o < in.objects.size(); ++o) {
+      for (size_t t = 0; t < in.tasks.size(); ++t) {
+        const scenarios::TaskSpec& task = in.tasks[t];
+        CellResult cell;
+        cell.seed = config.seeds[r];
+        cell.seed_index = r;
+        cell.object_index = o;
+        cell.task_index = t;
+        cell.object = in.objects[o]->spec.name;
+        cell.object_file = config.object_files[o];
+        cell.task = task.name;
+        // the one fill rule (scenarios/fill.h), times the configuration's scale
+        const scenarios::FillChoice fill = scenarios::ChooseFill(*in.objects[o], task);
+        cell.capacity = fill.capacity;
+        cell.particles =
+            std::clamp(static_cast<int>(std::lround(fill.particles * config.particle_scale)),
+                       std::min(4, fill.particles), cell.capacity);
+        if (in.objects[o]->spec.grasp_region.count(task.name) ==
+            0) {  // the object does not afford it
+          if (r == 0)
+            result.skipped.push_back(
+                {cell.object, cell.task, "the object has no grasp region for the task", cell.seed});
+          continue;
         }
+        const scenarios::OrientedBox& box = in.objects[o]->spec.GraspRegion(task.name);
+        std::vector<scenarios::GraspCandidate> in_region;
+        for (int n = std::min(config.max_sample, 4 * config.candidates_in_region);;
+             n = std::min(config.max_sample, 2 * n)) {
+          scenarios::CandidateOptions sampler;
+          sampler.num_candidates = n;
+          const auto sampled =
+              scenarios::SampleAntipodalCandidates(*in.objects[o], task, sampler, cell.seed);
+          cell.sampled = static_cast<int>(sampled.size());
+          in_region = scenarios::PruneToRegion(sampled, box);
+          cell.in_region_found = static_cast<int>(in_region.size());
+          if (static_cast<int>(in_region.size()) >= config.candidates_in_region ||
+              n >= config.max_sample || static_cast<int>(sampled.size()) < n) {
+            break;
+          }
+        }
+        if (in_region.empty()) {  // nothing to choose from: not evaluated, and said so
+          result.skipped.push_back({cell.object, cell.task,
+                                    "no candidate in G* among the " + std::to_string(cell.sampled) +
+                                        " the sampler found",
+                                    cell.seed});
+          continue;
+        }
+        if (static_cast<int>(in_region.size()) > config.candidates_in_region)
+          in_region.resize(config.candidates_in_region);
+        for (const auto& g : in_region) {
+          assessment::CandidateEvaluation e;
+          e.grasp = g;
+          cell.candidates.push_back(e);
+        }
+        result.cells.push_back(std::move(cell));
       }
-      if (in_region.empty()) {  // nothing to choose from: not evaluated, and said so
-        result.skipped.push_back({cell.object, cell.task,
-                                  "no candidate in G* among the " + std::to_string(cell.sampled) +
-                                      " the sampler found"});
-        continue;
-      }
-      if (static_cast<int>(in_region.size()) > config.candidates_in_region)
-        in_region.resize(config.candidates_in_region);
-      for (const auto& g : in_region) {
-        assessment::CandidateEvaluation e;
-        e.grasp = g;
-        cell.candidates.push_back(e);
-      }
-      result.cells.push_back(std::move(cell));
     }
   }
 }
@@ -244,7 +248,7 @@ void SelectPicks(const ExperimentConfig& config, const ExperimentInputs& in,
   std::vector<scenarios::GraspCandidate> grasps;
   for (const auto& e : cell.candidates) grasps.push_back(e.grasp);
   cell.candidates =
-      assessment::ScoreCandidates(*in.objects[o], task, *entry.policy, &entry, grasps, config.seed,
+      assessment::ScoreCandidates(*in.objects[o], task, *entry.policy, &entry, grasps, cell.seed,
                                   options.threads, [&](size_t) { progress->Add(false); });
   const int n = static_cast<int>(cell.candidates.size());
   cell.exhaustive_rollouts = n;
@@ -273,7 +277,8 @@ void SelectPicks(const ExperimentConfig& config, const ExperimentInputs& in,
   cell.one_shot_rollouts = one_shot.num_rollouts;
 
   // random orders: rollouts until the first accepted candidate
-  std::mt19937_64 rng = MakeGenerator(CellStream(config, cell.object, cell.task, "random_order"));
+  std::mt19937_64 rng =
+      MakeGenerator(CellStream(cell.seed, cell.object, cell.task, "random_order"));
   std::vector<int> permutation(static_cast<size_t>(n));
   for (int p = 0; p < config.random_orders; ++p) {
     std::iota(permutation.begin(), permutation.end(), 0);
@@ -324,6 +329,26 @@ void SelectPicks(const ExperimentConfig& config, const ExperimentInputs& in,
   cell.sagat_argmax = MakeArm("sagat_argmax", cell, best, *in.objects[o]);
   cell.sagat_argmax.fallback = !cell.sagat_argmax.accepted;
 
+  // the oracle: the best detector score among the candidates whose selection rollout
+  // succeeded (none: no pick); a uniformly random G* candidate succeeds with their fraction
+  std::vector<scenarios::GraspCandidate> succeeded;
+  std::vector<int> succeeded_index;
+  for (int i = 0; i < n; ++i) {
+    const auto& e = cell.candidates[static_cast<size_t>(i)];
+    if (e.error.empty() && e.run.success.success) {
+      succeeded.push_back(e.grasp);
+      succeeded_index.push_back(i);
+    }
+  }
+  cell.random_in_region = n > 0 ? double(cell.selection_successes) / n : 0;
+  cell.oracle = ArmResult();
+  cell.oracle.arm = "oracle";
+  if (!succeeded.empty()) {
+    const auto top = scenarios::FindBaseline(succeeded, in.objects[o]->spec.GraspRegion(task.name));
+    SAGAT_DEMAND(top.has_value());
+    cell.oracle = MakeArm("oracle", cell, succeeded_index[*top], *in.objects[o]);
+  }
+
   // the within-object ROC AUC of the selection rollouts
   std::vector<double> scores;
   std::vector<bool> labels;
@@ -335,23 +360,29 @@ void SelectPicks(const ExperimentConfig& config, const ExperimentInputs& in,
   if (positives > 0 && positives < n) cell.auc = assessment::CalcRocAuc(scores, labels);
 }
 
-// 3. The perturbed trials of every pick; a pick shared by two arms runs once.
+// 3. The perturbed trials of every pick; a candidate picked by several arms runs once, and
+// the later arms take its trials (a trial depends only on the pick and k).
 void RunTrials(const ExperimentConfig& config, const ExperimentInputs& in,
                const RunOptions& options, batch::Progress* progress, ExperimentResult* out) {
   ExperimentResult& result = *out;
+  // the earlier arm with the same candidate, or −1
+  auto shared_with = [](const CellResult& cell, int arm) {
+    for (int b = 0; b < arm; ++b) {
+      if (cell.arm(b).candidate == cell.arm(arm).candidate) return b;
+    }
+    return -1;
+  };
   std::vector<TrialItem> items;
   std::vector<batch::WorkItem> work;
   for (size_t c = 0; c < result.cells.size(); ++c) {
     CellResult& cell = result.cells[c];
-    cell.stand_alone.trials.resize(static_cast<size_t>(config.trials));
-    cell.sagat.trials.resize(static_cast<size_t>(config.trials));
-    cell.sagat_argmax.trials.resize(static_cast<size_t>(config.trials));
-    const bool argmax_shared = cell.sagat_argmax.candidate == cell.stand_alone.candidate ||
-                               cell.sagat_argmax.candidate == cell.sagat.candidate;
-    for (int arm = 0; arm < 3; ++arm) {
-      if ((arm == 1 && cell.same_pick) || (arm == 2 && argmax_shared)) continue;
+    for (int arm = 0; arm < kNumArms; ++arm) {
+      if (cell.arm(arm).candidate < 0) continue;  // no pick (an oracle without a success)
+      cell.arm(arm).trials.resize(static_cast<size_t>(config.trials));
+      if (shared_with(cell, arm) >= 0) continue;
       for (int k = 0; k < config.trials; ++k) {
-        work.push_back({items.size(), cell.object + "/" + cell.task + "/" + std::to_string(arm) +
+        work.push_back({items.size(), cell.object + "/" + cell.task + "/" +
+                                          std::to_string(cell.seed) + "/" + std::to_string(arm) +
                                           "/" + std::to_string(k)});
         items.push_back({c, arm, k});
       }
@@ -368,11 +399,9 @@ void RunTrials(const ExperimentConfig& config, const ExperimentInputs& in,
       CellResult& cell = (*cells)[item.cell];
       const scenarios::ObjectModel& object = *objects[cell.object_index];
       const scenarios::TaskSpec task = CellTask(tasks[cell.task_index], cell.particles);
-      ArmResult& arm = item.arm == 0   ? cell.stand_alone
-                       : item.arm == 1 ? cell.sagat
-                                       : cell.sagat_argmax;
-      TrialParams params = DrawTrialParams(config, cell.object, cell.task, item.k, cell.particles,
-                                           cell.capacity, task.has_target);
+      ArmResult& arm = cell.arm(item.arm);
+      TrialParams params = DrawTrialParams(config, cell.seed, cell.object, cell.task, item.k,
+                                           cell.particles, cell.capacity, task.has_target);
       const assessment::CandidateEvaluation& pick =
           cell.candidates[static_cast<size_t>(arm.candidate)];
       while (params.seed == pick.seed)
@@ -397,20 +426,18 @@ void RunTrials(const ExperimentConfig& config, const ExperimentInputs& in,
       options.threads, [&](batch::ItemResult) { progress->Add(false); });
   result.timing.rollouts += static_cast<int>(work.size());
   for (CellResult& cell : result.cells) {
-    if (cell.same_pick) {
-      cell.sagat.trials = cell.stand_alone.trials;
+    for (int arm = 0; arm < kNumArms; ++arm) {
+      const int b = cell.arm(arm).candidate < 0 ? -1 : shared_with(cell, arm);
+      if (cell.arm(arm).candidate < 0) {  // no pick: its share of the progress is done
+        for (int k = 0; k < config.trials; ++k) progress->Add(false);
+      }
+      if (b < 0) continue;
+      cell.arm(arm).trials = cell.arm(b).trials;
       for (int k = 0; k < config.trials; ++k) progress->Add(false);
     }
-    // a shared arg-max pick takes the trials of the arm with the same candidate
-    if (cell.sagat_argmax.candidate == cell.sagat.candidate) {
-      cell.sagat_argmax.trials = cell.sagat.trials;
-      for (int k = 0; k < config.trials; ++k) progress->Add(false);
-    } else if (cell.sagat_argmax.candidate == cell.stand_alone.candidate) {
-      cell.sagat_argmax.trials = cell.stand_alone.trials;
-      for (int k = 0; k < config.trials; ++k) progress->Add(false);
-    }
-    cell.infeasible = cell.selection_successes == 0 && cell.stand_alone.successes() == 0 &&
-                      cell.sagat.successes() == 0 && cell.sagat_argmax.successes() == 0;
+    bool any = cell.selection_successes > 0;
+    for (int arm = 0; arm < kNumArms; ++arm) any = any || cell.arm(arm).successes() > 0;
+    cell.infeasible = !any;
   }
 }
 
@@ -470,12 +497,12 @@ int ArmResult::successes() const {
       std::count_if(trials.begin(), trials.end(), [](const TrialResult& t) { return t.success; }));
 }
 
-TrialParams DrawTrialParams(const ExperimentConfig& config, const std::string& object,
-                            const std::string& task, int k, int nominal_particles, int capacity,
-                            bool has_target) {
+TrialParams DrawTrialParams(const ExperimentConfig& config, uint64_t seed,
+                            const std::string& object, const std::string& task, int k,
+                            int nominal_particles, int capacity, bool has_target) {
   const PerturbationRanges& r = config.perturbations;
   std::mt19937_64 rng =
-      MakeGenerator(CellStream(config, object, task, "trial"), static_cast<uint64_t>(k));
+      MakeGenerator(CellStream(seed, object, task, "trial"), static_cast<uint64_t>(k));
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   auto uniform = [&](const Range& range) { return range.lo + (range.hi - range.lo) * unit(rng); };
   TrialParams p;
@@ -518,7 +545,7 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions&
   // one progress display over every rollout
   size_t total = 0;
   for (const CellResult& cell : result.cells) {
-    total += cell.candidates.size() + 3 * static_cast<size_t>(config.trials) +
+    total += cell.candidates.size() + kNumArms * static_cast<size_t>(config.trials) +
              (config.pictures && !options.pictures_dir.empty() ? 2 : 0);
   }
   batch::Progress progress(total, 0, options.progress, 10.0, "sagat experiment");

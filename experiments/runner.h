@@ -77,8 +77,8 @@ struct TrialResult {
 
 /// One arm of a cell. Value type.
 struct ArmResult {
-  std::string arm;     ///< "stand_alone", "sagat" or "sagat_argmax"
-  int candidate = -1;  ///< index into CellResult::candidates
+  std::string arm;     ///< "stand_alone", "sagat", "sagat_argmax" or "oracle"
+  int candidate = -1;  ///< index into CellResult::candidates; −1: no pick (no trials)
   std::string grasp_id;
   double confidence = 0;           ///< C of its selection rollout
   bool accepted = false;           ///< C > δ
@@ -91,9 +91,14 @@ struct ArmResult {
   int successes() const;
 };
 
-/// One object and task. Value type.
+/// The arms of a cell, in CellResult::arm's order.
+inline constexpr int kNumArms = 4;
+
+/// One object, task and scene seed (a replicate). Value type.
 struct CellResult {
   std::string object, object_file, task;
+  uint64_t seed = 1;        ///< the cell's scene seed (sampler, selection, trial draws)
+  size_t seed_index = 0;    ///< in the configuration's seeds
   size_t object_index = 0, task_index = 0;  ///< in the configuration's lists
   int capacity = 0;         ///< particles the object's cavity holds on the spawn lattice
   int particles = 0;        ///< nominal particles of its rollouts
@@ -112,6 +117,12 @@ struct CellResult {
   int selection_successes = 0;  ///< candidates whose selection rollout succeeded
   ArmResult stand_alone, sagat;
   ArmResult sagat_argmax;  ///< the arg-max variant (its trials shared with an arm of the same pick)
+  /// The upper bound from this candidate set: the best detector score among the candidates
+  /// whose selection rollout succeeded (candidate −1 when none did).
+  ArmResult oracle;
+  /// The expected success of a uniformly random G* candidate: the fraction of the selection
+  /// rollouts that succeeded (no extra rollouts).
+  double random_in_region = 0;
   bool same_pick = false;  ///< stand-alone and +sagat chose the same candidate
   /// ROC AUC of C against the selection rollouts' ground truth within this cell; −1 with one
   /// class only.
@@ -120,6 +131,16 @@ struct CellResult {
   /// any arm succeeded. Reported apart and left out of the task's rates, so that an object no
   /// grasp can serve counts against neither arm.
   bool infeasible = false;
+
+  /// Arm a: 0 stand-alone, 1 +sagat, 2 +sagat arg max, 3 oracle.
+  ArmResult& arm(int a) {
+    return a == 0 ? stand_alone : a == 1 ? sagat : a == 2 ? sagat_argmax : oracle;
+  }
+  const ArmResult& arm(int a) const { return const_cast<CellResult*>(this)->arm(a); }
+  /// A selector can matter here: some selection rollouts succeeded and some failed.
+  bool choice_exists() const {
+    return selection_successes > 0 && selection_successes < static_cast<int>(candidates.size());
+  }
 };
 
 /// Per task, the training object's reference for d_h. Value type.
@@ -132,6 +153,7 @@ struct DemoSpatial {
 /// An object and task that could not be evaluated. Value type.
 struct SkippedCell {
   std::string object, task, reason;
+  uint64_t seed = 1;  ///< the replicate it was found in
 };
 
 /// What RunExperiment did, besides the results. Not reproducible (wall-clock).
@@ -144,7 +166,7 @@ struct ExperimentTiming {
 /// Everything an experiment produced. Value type.
 struct ExperimentResult {
   ExperimentConfig config;
-  std::vector<CellResult> cells;  ///< objects × tasks, in the config's order
+  std::vector<CellResult> cells;  ///< seeds × objects × tasks, in the config's order
   std::vector<SkippedCell> skipped;  ///< cells without a candidate in G* (not in `cells`)
   std::vector<DemoSpatial> demo_spatial;
   ExperimentTiming timing;
@@ -164,7 +186,7 @@ struct RunOptions {
 ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions& options);
 
 /// The perturbation of trial k of a cell (see the file comment).
-TrialParams DrawTrialParams(const ExperimentConfig& config, const std::string& object,
+TrialParams DrawTrialParams(const ExperimentConfig& config, uint64_t seed, const std::string& object,
                             const std::string& task, int k, int nominal_particles, int capacity,
                             bool has_target);
 

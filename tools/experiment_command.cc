@@ -30,10 +30,10 @@ void Run(const ExperimentArgs& a) {
   rendering::ApplyRenderProcessSettings();
   std::printf(
       "sagat experiment: %s (%s%s), %zu objects x %zu tasks, up to %d candidates in G*, %d trials "
-      "per pick, seed %llu\n",
+      "per pick, %s\n",
       config.name.c_str(), a.config.c_str(), config.quick ? ", --quick" : "", config.objects.size(),
       config.tasks.size(), config.candidates_in_region, config.trials,
-      static_cast<unsigned long long>(config.seed));
+      experiments::DescribeSeeds(config).c_str());
   std::fflush(stdout);
   experiments::RunOptions options;
   options.threads = a.threads;

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include "common/error.h"
 #include "tests/test_util.h"
 
 #include "experiments/config.h"
@@ -268,6 +269,63 @@ TEST(ExperimentReport, InfeasibleCellsAreListedAndLeftOutOfTheRates) {
   EXPECT_NE(FormatTableOne(result).find("0/0 = 0.0 %"), std::string::npos);
 }
 
+// hand-computed cases of the exact sign test and the paired bootstrap
+TEST(ExperimentStatistics, SignTestAndPairedDifference) {
+  EXPECT_DOUBLE_EQ(CalcSignTestP(0, 0), 1.0);
+  EXPECT_NEAR(CalcSignTestP(5, 0), 2.0 / 32, 1e-12);       // 2 · (1/2)^5
+  EXPECT_NEAR(CalcSignTestP(1, 9), 2 * 11.0 / 1024, 1e-12);  // 2 · (C(10,0) + C(10,1)) / 2^10
+  EXPECT_DOUBLE_EQ(CalcSignTestP(3, 3), 1.0);
+  // every cell +4 of 16: the difference is 25 points whatever the resample
+  std::vector<PairedCell> same(6, PairedCell{0, 8, 12, 16});
+  const PairedDifference d = CalcPairedDifference(same);
+  EXPECT_DOUBLE_EQ(d.difference, 0.25);
+  EXPECT_DOUBLE_EQ(d.low, 0.25);
+  EXPECT_DOUBLE_EQ(d.high, 0.25);
+  EXPECT_EQ(d.better, 6);
+  EXPECT_FALSE(d.contains_zero());
+  // two groups (tasks): the mean of their pooled differences, +0.5 and −0.25
+  const PairedDifference m = CalcPairedDifference(
+      {{0, 0, 16, 16}, {0, 8, 8, 16}, {1, 16, 12, 16}, {1, 16, 12, 16}});
+  EXPECT_DOUBLE_EQ(m.difference, 0.5 * (16.0 / 32 - 8.0 / 32));
+  EXPECT_LE(m.low, m.difference);
+  EXPECT_GE(m.high, m.difference);
+  EXPECT_EQ(m.better, 1);
+  EXPECT_EQ(m.worse, 2);
+  // a mixed set straddles zero; the same seed gives the same interval
+  const std::vector<PairedCell> mixed = {{0, 0, 16, 16}, {0, 16, 0, 16}, {0, 8, 9, 16}};
+  const PairedDifference a = CalcPairedDifference(mixed), b = CalcPairedDifference(mixed);
+  EXPECT_TRUE(a.contains_zero());
+  EXPECT_EQ(a.low, b.low);
+  EXPECT_EQ(a.high, b.high);
+}
+
+TEST(ExperimentConfig, SeedsAndReplicatesAreRead) {
+  const std::string dir = ::testing::TempDir() + "experiment_seeds/";
+  fs::create_directories(dir);
+  auto load = [&](const std::string& extra) {
+    std::ofstream(dir + "c.yaml") << "library: " << kScenarios << "/libraries/blue_mug.json\n"
+                                  << "objects: [travel_mug]\ntasks: [pour]\n" << extra;
+    return LoadExperimentConfig(dir + "c.yaml", kScenarios);
+  };
+  EXPECT_EQ(load("").seeds, (std::vector<uint64_t>{1}));
+  EXPECT_EQ(load("seed: 7\n").seeds, (std::vector<uint64_t>{7}));
+  EXPECT_EQ(load("seeds: [3, 5]\n").seeds, (std::vector<uint64_t>{3, 5}));
+  EXPECT_EQ(load("replicates: 3\n").seeds, (std::vector<uint64_t>{1, 2, 3}));
+  EXPECT_EQ(DescribeSeeds(load("seeds: [3, 5]\n")), "seeds 3, 5");
+  for (const auto& [extra, field] : std::vector<std::pair<std::string, std::string>>{
+           {"seeds: [3, 3]\n", "seeds[1]"},
+           {"seed: 1\nseeds: [2]\n", "seeds"},
+           {"replicates: 0\n", "replicates"}}) {
+    try {
+      load(extra);
+      ADD_FAILURE() << extra;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("field '" + field + "'"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(MakeQuick(load("seeds: [3, 5]\n")).seeds, (std::vector<uint64_t>{3}));
+}
+
 TEST(ExperimentConfig, ErrorsNameTheFileTheFieldAndTheValue) {
   const std::string head = "library: " + kScenarios + "/libraries/blue_mug.json\ntasks: [pour]\n";
   struct Case {
@@ -326,15 +384,15 @@ TEST(ExperimentStatistics, WilsonIntervalAndTrialDraws) {
   ExperimentConfig c;
   c.objects = {"a"};
   c.tasks = {"pour"};
-  const TrialParams a = DrawTrialParams(c, "glass", "pour", 4, 100, 120, true);
-  const TrialParams b = DrawTrialParams(c, "glass", "pour", 4, 100, 120, true);
-  const TrialParams other = DrawTrialParams(c, "glass", "pour", 5, 100, 120, true);
+  const TrialParams a = DrawTrialParams(c, 1, "glass", "pour", 4, 100, 120, true);
+  const TrialParams b = DrawTrialParams(c, 1, "glass", "pour", 4, 100, 120, true);
+  const TrialParams other = DrawTrialParams(c, 1, "glass", "pour", 5, 100, 120, true);
   EXPECT_EQ(a.seed, b.seed);
   EXPECT_EQ(a.position_offset, b.position_offset);
   EXPECT_NE(a.seed, other.seed);
   EXPECT_GE(a.particles, 80);
   EXPECT_LE(a.particles, 100);
-  EXPECT_FALSE(DrawTrialParams(c, "glass", "shake", 4, 100, 120, false).moves_target);
+  EXPECT_FALSE(DrawTrialParams(c, 1, "glass", "shake", 4, 100, 120, false).moves_target);
 }
 
 }  // namespace
