@@ -81,28 +81,38 @@ TransferResult RunArgMaxTransfer(const std::vector<scenarios::GraspCandidate>& c
   return SelectArgMax(std::move(assessments), delta);
 }
 
-TransferResult SelectArgMax(std::vector<CandidateAssessment> assessments, double delta) {
+namespace {
+
+// The highest C among the eligible assessments (every one with an outcome, or only those above
+// δ); ties go to the lower order. Every assessment is marked accepted when C > δ.
+TransferResult SelectHighest(std::vector<CandidateAssessment> assessments, double delta,
+                             bool only_accepted) {
   SAGAT_THROW_UNLESS(!std::isnan(delta), delta);
   TransferResult result;
   result.delta = delta;
   result.num_rollouts = static_cast<int>(assessments.size());
   result.evaluated = std::move(assessments);
-  // arg max of C over every candidate with an outcome; ties go to the lower order
   for (size_t i = 0; i < result.evaluated.size(); ++i) {
     CandidateAssessment& a = result.evaluated[i];
     a.accepted = a.confidence.confidence > delta;
-    if (!(a.confidence.confidence > 0)) continue;
-    if (result.chosen < 0) {
-      result.chosen = static_cast<int>(i);
-      continue;
+    if (only_accepted ? !a.accepted : !(a.confidence.confidence > 0)) continue;
+    if (result.chosen >= 0) {
+      const CandidateAssessment& best = result.evaluated[static_cast<size_t>(result.chosen)];
+      if (!(a.confidence.confidence > best.confidence.confidence ||
+            (a.confidence.confidence == best.confidence.confidence && a.order < best.order)))
+        continue;
     }
-    const CandidateAssessment& best = result.evaluated[static_cast<size_t>(result.chosen)];
-    if (a.confidence.confidence > best.confidence.confidence ||
-        (a.confidence.confidence == best.confidence.confidence && a.order < best.order))
-      result.chosen = static_cast<int>(i);
+    result.chosen = static_cast<int>(i);
   }
   result.found = result.chosen >= 0;
   return result;
+}
+
+}  // namespace
+
+// arg max of C over every candidate with an outcome
+TransferResult SelectArgMax(std::vector<CandidateAssessment> assessments, double delta) {
+  return SelectHighest(std::move(assessments), delta, /*only_accepted=*/false);
 }
 
 TransferResult SelectFirstAboveDelta(std::vector<CandidateAssessment> ordered, double delta) {
@@ -123,28 +133,9 @@ TransferResult SelectFirstAboveDelta(std::vector<CandidateAssessment> ordered, d
   return result;
 }
 
+// arg max of C among the accepted (eq. 4)
 TransferResult SelectBest(std::vector<CandidateAssessment> assessments, double delta) {
-  SAGAT_THROW_UNLESS(!std::isnan(delta), delta);
-  TransferResult result;
-  result.delta = delta;
-  result.num_rollouts = static_cast<int>(assessments.size());
-  result.evaluated = std::move(assessments);
-  // arg max of C among the accepted; ties go to the lower order
-  for (size_t i = 0; i < result.evaluated.size(); ++i) {
-    CandidateAssessment& a = result.evaluated[i];
-    a.accepted = a.confidence.confidence > delta;
-    if (!a.accepted) continue;
-    if (!result.found) {
-      result.found = true;
-      result.chosen = static_cast<int>(i);
-      continue;
-    }
-    const CandidateAssessment& best = result.evaluated[static_cast<size_t>(result.chosen)];
-    if (a.confidence.confidence > best.confidence.confidence ||
-        (a.confidence.confidence == best.confidence.confidence && a.order < best.order))
-      result.chosen = static_cast<int>(i);
-  }
-  return result;
+  return SelectHighest(std::move(assessments), delta, /*only_accepted=*/true);
 }
 
 }  // namespace sagat::assessment
