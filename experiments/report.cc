@@ -437,6 +437,28 @@ std::string FormatRate(const Rate& r) {
                 100 * r.high);
 }
 
+std::string FormatHeadline(const ExperimentResult& r) {
+  const std::vector<std::string> tasks = TaskNames(r);
+  const auto choice = [](const CellResult& c) { return c.choice_exists(); };
+  int cells = 0;
+  for (const CellResult& c : r.cells) cells += !c.infeasible && c.choice_exists();
+  if (cells == 0) {
+    return "No cell has a choice (in every one the selection rollouts all succeed or all fail), "
+           "so no selector can differ from the stand-alone pick here.";
+  }
+  const PairedDifference sagat = CalcPairedDifference(PairedCells(r, tasks, 0, 1, choice));
+  const PairedDifference argmax = CalcPairedDifference(PairedCells(r, tasks, 0, 2, choice));
+  const PairedDifference oracle = CalcPairedDifference(PairedCells(r, tasks, 0, 3, choice));
+  return Format("Where a choice exists (%d of %zu cells, %s), +sagat (Algorithm 1) changes the "
+                "mean success over tasks by %s against the stand-alone pick (better in %d cells, "
+                "worse in %d, sign test p = %.3g; the 95 %% interval %s 0); the arg max of C by "
+                "%s; the oracle pick is %s above stand-alone.",
+                cells, r.cells.size(), DescribeSeeds(r.config).c_str(),
+                FormatDifference(sagat).c_str(), sagat.better, sagat.worse, sagat.sign_p,
+                sagat.contains_zero() ? "contains" : "excludes", FormatDifference(argmax).c_str(),
+                FormatDifference(oracle).c_str());
+}
+
 std::string FormatTableOne(const ExperimentResult& r) {
   std::string out = Format("  %-10s %-30s %-30s %-12s %-30s %s\n", "task", "stand-alone",
                            "+sagat (Alg. 1)", "difference", "+sagat arg max", "difference");
@@ -584,6 +606,9 @@ void WriteIntroduction(std::ostringstream& md, const ReportContext& x) {
   const ExperimentResult& r = x.result;
   const ExperimentConfig& cf = r.config;
   md << "# sagat experiment: " << cf.name << "\n\n";
+  md << "**Headline.** " << FormatHeadline(r)
+     << " The intervals of every arm, task and block of cells are under \"Paired differences\" "
+        "below.\n\n";
   md << "Configuration `" << fs::path(cf.file).filename().string() << "`"
      << (cf.quick ? " (`--quick`)" : "") << ", library `"
      << fs::path(cf.library).filename().string() << "`, " << DescribeSeeds(cf) << ". "
@@ -659,14 +684,19 @@ void WriteTableOne(std::ostringstream& md, const ReportContext& x) {
         "towards the paper's.\n\n";
   md << "![Table I](table1.png)\n\n";
 
+  const bool several_seeds = r.config.seeds.size() > 1;
   md << "### Per object\n\n";
-  md << "| task | object | stand-alone pick | stand-alone | +sagat pick | +sagat | difference "
-        "| arg-max pick | +sagat arg max |\n|---|---|---|---|---|---|---|---|---|\n";
+  md << (several_seeds ? "| task | object | seed " : "| task | object ")
+     << "| stand-alone pick | stand-alone | +sagat pick | +sagat | difference "
+        "| arg-max pick | +sagat arg max |\n|---|---|---|---|---|---|---|---|---|"
+     << (several_seeds ? "---|" : "") << "\n";
   for (const CellResult& c : r.cells) {
     const Rate a =
         CalcWilsonRate(c.stand_alone.successes(), static_cast<int>(c.stand_alone.trials.size()));
     const Rate b = CalcWilsonRate(c.sagat.successes(), static_cast<int>(c.sagat.trials.size()));
-    md << "| " << c.task << " | " << c.object << (c.infeasible ? " (infeasible)" : "") << " | `"
+    md << "| " << c.task << " | " << c.object << (c.infeasible ? " (infeasible)" : "") << " | ";
+    if (several_seeds) md << c.seed << " | ";
+    md << "`"
        << c.stand_alone.grasp_id << "` | " << FormatRate(a) << " | `" << c.sagat.grasp_id << "`"
        << (c.sagat.fallback ? " (fallback)" : "") << (c.same_pick ? " (same)" : "") << " | "
        << FormatRate(b) << " | " << Format("%+d", b.successes - a.successes) << " | `"
@@ -932,25 +962,28 @@ void WriteRocSection(std::ostringstream& md, const ReportContext& x) {
   md << "\n";
 }
 
-// the picks' contact sheets
+// the picks' contact sheets where they differ
 void WritePictures(std::ostringstream& md, const ReportContext& x) {
   const ExperimentResult& r = x.result;
   const ExperimentConfig& cf = r.config;
-  if (cf.pictures) {
-    md << "\n## Pictures\n\n";
-    md << "The selection rollout of each pick, as the robot's camera saw it (contact sheets; the "
-          "action region outlined).\n\n";
-    md << "| task | object | stand-alone | +sagat |\n|---|---|---|---|\n";
-    for (const CellResult& c : r.cells) {
-      if (c.stand_alone.contact_sheet.empty() && c.sagat.contact_sheet.empty()) continue;
-      const auto picture = [](const ArmResult& arm) {
-        return (arm.contact_sheet.empty() ? std::string("– (no task frames)")
-                                          : "![](pictures/" + arm.contact_sheet + ")") +
-               " `" + arm.grasp_id + "`";
-      };
-      md << "| " << c.task << " | " << c.object << " | " << picture(c.stand_alone) << " | "
-         << picture(c.sagat) << " |\n";
-    }
+  if (!cf.pictures) return;
+  const bool several_seeds = cf.seeds.size() > 1;
+  md << "\n## Pictures\n\n";
+  md << "The selection rollouts of the two picks of every cell where they differ, as the robot's "
+        "camera saw them (contact sheets; the action region outlined; each captioned with the "
+        "candidate, its C against delta and the ground truth).\n\n";
+  md << (several_seeds ? "| task | object | seed | stand-alone | +sagat |\n|---|---|---|---|---|\n"
+                       : "| task | object | stand-alone | +sagat |\n|---|---|---|---|\n");
+  for (const CellResult& c : r.cells) {
+    if (c.stand_alone.contact_sheet.empty() && c.sagat.contact_sheet.empty()) continue;
+    const auto picture = [](const ArmResult& arm) {
+      return (arm.contact_sheet.empty() ? std::string("– (no task frames)")
+                                        : "![](pictures/" + arm.contact_sheet + ")") +
+             " `" + arm.grasp_id + "`";
+    };
+    md << "| " << c.task << " | " << c.object << " | ";
+    if (several_seeds) md << c.seed << " | ";
+    md << picture(c.stand_alone) << " | " << picture(c.sagat) << " |\n";
   }
 }
 
@@ -1007,7 +1040,7 @@ std::vector<std::string> WriteExperimentReport(const ExperimentResult& r, const 
   json timing = {{"sampling_s", r.timing.sampling}, {"selection_s", r.timing.selection},
                  {"trials_s", r.timing.trials},     {"pictures_s", r.timing.pictures},
                  {"total_s", r.timing.total},       {"threads", r.timing.threads},
-                 {"rollouts", r.timing.rollouts}};
+                 {"rollouts", r.timing.rollouts},   {"resumed_trials", r.timing.resumed_trials}};
   write("timing.json", timing.dump(1) + "\n");
   return written;
 }

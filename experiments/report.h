@@ -67,6 +67,12 @@ double CalcSignTestP(int better, int worse);
 std::vector<std::string> WriteExperimentReport(const ExperimentResult& result,
                                                const std::string& dir);
 
+/// The headline in one sentence: over the cells where a choice exists (some selection rollouts
+/// succeed and some fail), the mean over tasks of +sagat (Algorithm 1) − stand-alone with its
+/// paired bootstrap interval and sign test, the arg max's and the oracle's, and whether the
+/// interval contains 0.
+std::string FormatHeadline(const ExperimentResult& result);
+
 /// Table I as text for the terminal: per task and the mean, the three arms.
 std::string FormatTableOne(const ExperimentResult& result);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -10,14 +11,20 @@
 #include <random>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "assessment/library.h"
 #include "assessment/one_shot.h"
 #include "batch/pool.h"
+#include "batch/results_file.h"
 #include "batch/progress.h"
 #include "common/checksum.h"
 #include "common/error.h"
+#include "common/read_file.h"
 #include "common/rng.h"
+#include "common/version.h"
 #include "physics/liquid.h"
+#include "rendering/media.h"
 #include "scenarios/candidates.h"
 #include "scenarios/catalogue.h"
 #include "scenarios/fill.h"
@@ -362,6 +369,51 @@ void SelectPicks(const ExperimentConfig& config, const ExperimentInputs& in,
 
 // 3. The perturbed trials of every pick; a candidate picked by several arms runs once, and
 // the later arms take its trials (a trial depends only on the pick and k).
+// Trial k of a cell's pick: the cell's draw, its seed never the selection rollout's.
+TrialParams DrawPickTrialParams(const ExperimentConfig& config, const CellResult& cell,
+                                const scenarios::TaskSpec& task,
+                                const assessment::CandidateEvaluation& pick, int k) {
+  TrialParams params = DrawTrialParams(config, cell.seed, cell.object, cell.task, k,
+                                       cell.particles, cell.capacity, task.has_target);
+  while (params.seed == pick.seed) params.seed = DeriveSeed(params.seed, 1);
+  return params;
+}
+
+// A trial's journal id: the cell and the pick (trials are shared by the arms of one pick).
+std::string TrialId(const CellResult& cell, const std::string& grasp_id, int k) {
+  return cell.object + "/" + cell.task + "/" + std::to_string(cell.seed) + "/" + grasp_id + "/" +
+         std::to_string(k);
+}
+
+// A trial's outcome as a journal line (its parameters are drawn again on reading).
+std::string TrialToJournal(const std::string& id, const TrialResult& t) {
+  const nlohmann::json j = {{"id", id},          {"status", t.status},
+                            {"success", t.success}, {"failed", t.failed},
+                            {"reasons", t.reasons}, {"in_target", t.in_target},
+                            {"in_source", t.in_source}, {"spilled", t.spilled}};
+  return j.dump();
+}
+
+// The trial of a journal line, with the parameters it was run with.
+TrialResult TrialFromJournal(const std::string& line, const TrialParams& params,
+                             const std::string& journal) {
+  try {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    TrialResult t;
+    t.params = params;
+    t.status = j.at("status").get<std::string>();
+    t.success = j.at("success").get<bool>();
+    t.failed = j.at("failed").get<std::vector<std::string>>();
+    t.reasons = j.at("reasons").get<std::vector<std::string>>();
+    t.in_target = j.at("in_target").get<double>();
+    t.in_source = j.at("in_source").get<double>();
+    t.spilled = j.at("spilled").get<double>();
+    return t;
+  } catch (const nlohmann::json::exception& e) {
+    ThrowInputError(journal, "trial", std::string("unreadable line: ") + e.what());
+  }
+}
+
 void RunTrials(const ExperimentConfig& config, const ExperimentInputs& in,
                const RunOptions& options, batch::Progress* progress, ExperimentResult* out) {
   ExperimentResult& result = *out;
@@ -372,18 +424,50 @@ void RunTrials(const ExperimentConfig& config, const ExperimentInputs& in,
     }
     return -1;
   };
+  // the journal: trials finished by an earlier run of the same inputs
+  batch::ResultsContent done;
+  std::unique_ptr<batch::ResultsAppender> journal;
+  if (!options.journal.empty()) {
+    const std::string hash = CalcExperimentInputHash(config);
+    if (options.resume) {
+      done = batch::ReadResults(options.journal);
+      if (done.exists && done.input_hash != hash) {
+        ThrowInputError(options.journal, "input_hash",
+                        "the journal was written for other inputs (" + done.input_hash +
+                            ", now " + hash + "): the configuration, library, objects or tasks "
+                            "changed; run without --resume to start afresh");
+      }
+    } else {
+      std::filesystem::remove(options.journal);
+    }
+    const nlohmann::json header = {{"format", batch::kResultsFormat},
+                                   {"input_hash", hash},
+                                   {"meta", {{"experiment", config.name}}}};
+    journal = std::make_unique<batch::ResultsAppender>(options.journal, header.dump());
+  }
   std::vector<TrialItem> items;
   std::vector<batch::WorkItem> work;
   for (size_t c = 0; c < result.cells.size(); ++c) {
     CellResult& cell = result.cells[c];
+    const scenarios::TaskSpec& task = in.tasks[cell.task_index];
     for (int arm = 0; arm < kNumArms; ++arm) {
       if (cell.arm(arm).candidate < 0) continue;  // no pick (an oracle without a success)
       cell.arm(arm).trials.resize(static_cast<size_t>(config.trials));
       if (shared_with(cell, arm) >= 0) continue;
+      const assessment::CandidateEvaluation& pick =
+          cell.candidates[static_cast<size_t>(cell.arm(arm).candidate)];
       for (int k = 0; k < config.trials; ++k) {
-        work.push_back({items.size(), cell.object + "/" + cell.task + "/" +
-                                          std::to_string(cell.seed) + "/" + std::to_string(arm) +
-                                          "/" + std::to_string(k)});
+        const std::string id = TrialId(cell, pick.grasp.id, k);
+        const auto found = done.by_id.find(id);
+        if (found != done.by_id.end()) {
+          cell.arm(arm).trials[static_cast<size_t>(k)] =
+              TrialFromJournal(found->second, DrawPickTrialParams(config, cell, task, pick, k),
+                               options.journal);
+          ++result.timing.resumed_trials;
+          progress->Add(false);
+          continue;
+        }
+        work.push_back({items.size(), id});
         items.push_back({c, arm, k});
       }
     }
@@ -400,15 +484,12 @@ void RunTrials(const ExperimentConfig& config, const ExperimentInputs& in,
       const scenarios::ObjectModel& object = *objects[cell.object_index];
       const scenarios::TaskSpec task = CellTask(tasks[cell.task_index], cell.particles);
       ArmResult& arm = cell.arm(item.arm);
-      TrialParams params = DrawTrialParams(config, cell.seed, cell.object, cell.task, item.k,
-                                           cell.particles, cell.capacity, task.has_target);
       const assessment::CandidateEvaluation& pick =
           cell.candidates[static_cast<size_t>(arm.candidate)];
-      while (params.seed == pick.seed)
-        params.seed = DeriveSeed(params.seed, 1);  // never the selection's
-      arm.trials[static_cast<size_t>(item.k)] =
-          JudgeTrial(object, task, *library.task(task.name).policy, pick.grasp, params);
-      return {w.id, "{}", false};
+      const TrialParams params = DrawPickTrialParams(config, cell, task, pick, item.k);
+      TrialResult& trial = arm.trials[static_cast<size_t>(item.k)];
+      trial = JudgeTrial(object, task, *library.task(task.name).policy, pick.grasp, params);
+      return {w.id, TrialToJournal(w.id, trial), false};
     }
     const ExperimentConfig& config;
     const assessment::Library& library;
@@ -423,7 +504,14 @@ void RunTrials(const ExperimentConfig& config, const ExperimentInputs& in,
         return std::make_unique<TrialWorker>(config, in.library, in.objects, in.tasks,
                                              &result.cells, items);
       },
-      options.threads, [&](batch::ItemResult) { progress->Add(false); });
+      options.threads, [&](batch::ItemResult r) {
+        if (journal) journal->Append(r.json);
+        progress->Add(false);
+      });
+  if (journal) {  // sorted by id: the same file however the run was cut
+    journal.reset();
+    batch::SortResultsFile(options.journal);
+  }
   result.timing.rollouts += static_cast<int>(work.size());
   for (CellResult& cell : result.cells) {
     for (int arm = 0; arm < kNumArms; ++arm) {
@@ -442,25 +530,61 @@ void RunTrials(const ExperimentConfig& config, const ExperimentInputs& in,
 }
 
 // 4. Each pick's selection rollout again (same seed, same rollout) with a contact sheet.
+// The caption of a pick's contact sheet: what was chosen, its confidence against δ and what
+// the ground truth said of its selection rollout.
+std::vector<std::string> SheetCaption(const CellResult& cell, const ArmResult& arm,
+                                      bool several_seeds) {
+  const assessment::CandidateEvaluation& pick = cell.candidates[static_cast<size_t>(arm.candidate)];
+  std::vector<std::string> lines = {
+      arm.arm + ": " + cell.object + ", " + cell.task +
+      (several_seeds ? ", seed " + std::to_string(cell.seed) : std::string()) + ", grasp " +
+      arm.grasp_id};
+  char line[128];
+  std::snprintf(line, sizeof(line), "C = %.4g %s delta = %.4g (%s)", arm.confidence,
+                arm.accepted ? ">" : "<=", cell.delta, arm.accepted ? "accepted" : "rejected");
+  lines.push_back(line);
+  const auto& success = pick.run.success;
+  std::string verdict = success.success ? "ground truth: success" : "ground truth: failure";
+  if (!success.success && !success.reasons.empty()) verdict += " (" + success.reasons.front() + ")";
+  if (!arm.trials.empty()) {
+    verdict += "; perturbed trials: " + std::to_string(arm.successes()) + "/" +
+               std::to_string(arm.trials.size()) + " succeed";
+  }
+  lines.push_back(verdict);
+  return lines;
+}
+
+// Contact sheets of the two picks of every cell where they differ, each captioned with the
+// candidate, C, δ and the ground truth (a cell with one pick shared by both arms draws none).
 void DrawPictures(const ExperimentInputs& in, const RunOptions& options, batch::Progress* progress,
                   ExperimentResult* out) {
   ExperimentResult& result = *out;
   fs::create_directories(options.pictures_dir);
+  const bool several_seeds = result.config.seeds.size() > 1;
   std::vector<batch::WorkItem> sheets;
   for (size_t c = 0; c < result.cells.size(); ++c) {
-    for (int arm = 0; arm < 2; ++arm)
-      sheets.push_back({2 * c + static_cast<size_t>(arm), std::to_string(2 * c + arm)});
+    const CellResult& cell = result.cells[c];
+    const bool both = !cell.same_pick && cell.stand_alone.candidate >= 0 && cell.sagat.candidate >= 0;
+    for (int arm = 0; arm < 2; ++arm) {
+      if (both) {
+        sheets.push_back({2 * c + static_cast<size_t>(arm), std::to_string(2 * c + arm)});
+      } else {
+        progress->Add(false);  // nothing to draw: its share of the progress is done
+      }
+    }
   }
   struct SheetWorker : batch::Worker {
     SheetWorker(const assessment::Library& l,
                 const std::vector<std::shared_ptr<const scenarios::ObjectModel>>& o,
                 const std::vector<scenarios::TaskSpec>& t, std::vector<CellResult>* c,
-                std::string d)
-        : library(l), objects(o), tasks(t), cells(c), dir(std::move(d)) {}
+                std::string d, bool s)
+        : library(l), objects(o), tasks(t), cells(c), dir(std::move(d)), several_seeds(s) {}
     batch::ItemResult Evaluate(const batch::WorkItem& w) override {
       CellResult& cell = (*cells)[w.index / 2];
       ArmResult& arm = w.index % 2 == 0 ? cell.stand_alone : cell.sagat;
-      arm.contact_sheet = cell.object + "_" + cell.task + "_" + arm.arm + ".png";
+      arm.contact_sheet = cell.object + "_" + cell.task +
+                          (several_seeds ? "_seed" + std::to_string(cell.seed) : "") + "_" +
+                          arm.arm + ".png";
       const scenarios::TaskSpec task = CellTask(tasks[cell.task_index], cell.particles);
       const assessment::TaskAffordance& entry = library.task(task.name);
       const assessment::CandidateScorer scorer(*objects[cell.object_index], task, *entry.policy,
@@ -470,7 +594,13 @@ void DrawPictures(const ExperimentInputs& in, const RunOptions& options, batch::
       const auto& pick = cell.candidates[static_cast<size_t>(arm.candidate)];
       scorer.Evaluate(pick.grasp, pick.seed, outputs);
       // a pick without task frames (e.g. unreachable) draws no sheet
-      if (!fs::exists(outputs.contact_sheet_path)) arm.contact_sheet.clear();
+      if (!fs::exists(outputs.contact_sheet_path)) {
+        arm.contact_sheet.clear();
+      } else {
+        rendering::WritePng(outputs.contact_sheet_path,
+                            rendering::AddCaption(rendering::ReadImage(outputs.contact_sheet_path),
+                                                  SheetCaption(cell, arm, several_seeds)));
+      }
       return {w.id, "{}", false};
     }
     rendering::CameraView view;
@@ -479,12 +609,13 @@ void DrawPictures(const ExperimentInputs& in, const RunOptions& options, batch::
     const std::vector<scenarios::TaskSpec>& tasks;
     std::vector<CellResult>* cells;
     std::string dir;
+    bool several_seeds;
   };
   batch::RunThreadPool(
       sheets,
       [&] {
         return std::make_unique<SheetWorker>(in.library, in.objects, in.tasks, &result.cells,
-                                             options.pictures_dir);
+                                             options.pictures_dir, several_seeds);
       },
       options.threads, [&](batch::ItemResult) { progress->Add(false); });
   result.timing.rollouts += static_cast<int>(sheets.size());
@@ -520,6 +651,23 @@ TrialParams DrawTrialParams(const ExperimentConfig& config, uint64_t seed,
   p.moves_target = has_target;
   if (has_target) p.target_offset = radius * Eigen::Vector2d(std::cos(phase), std::sin(phase));
   return p;
+}
+
+std::string CalcExperimentInputHash(const ExperimentConfig& config) {
+  std::string bytes = std::string("sagat ") + kVersion + "\n";
+  const auto add = [&](const std::string& file, const std::string& what) {
+    if (!file.empty()) bytes += file + "\n" + ReadWholeFile(file, what) + "\n";
+  };
+  add(config.file, "experiment configuration");
+  if (config.quick) bytes += "--quick\n";  // the file's configuration, cut down (MakeQuick)
+  add(config.library, "library");
+  for (const std::string& file : config.object_files) add(file, "object");
+  for (const std::string& name : config.tasks) {
+    const scenarios::TaskSpec task = scenarios::ResolveTask(name, config.tasks_dir);
+    add(task.file, "task");
+    add(task.arm_file, "arm");
+  }
+  return Fnv1a64Hex(bytes);
 }
 
 ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions& options) {

@@ -161,6 +161,7 @@ struct ExperimentTiming {
   double sampling = 0, selection = 0, trials = 0, pictures = 0, total = 0;  ///< s
   int threads = 0;
   int rollouts = 0;  ///< forward simulations run
+  int resumed_trials = 0;  ///< trials read from the journal instead of run
 };
 
 /// Everything an experiment produced. Value type.
@@ -177,7 +178,19 @@ struct RunOptions {
   int threads = 0;                ///< 0: all cores
   std::FILE* progress = nullptr;  ///< Nullable: where the progress display goes
   std::string pictures_dir;       ///< contact sheets go here when the config asks ("" none)
+  /// Every finished trial is appended here (batch results format, a checksum per line, the
+  /// inputs' hash in the header), so that a killed run can resume ("" none).
+  std::string journal;
+  /// Reuse the journal's trials instead of running them again (the selection rollouts, a third
+  /// of the work, are run again: they are deterministic). A journal written for other inputs
+  /// is an InputError; without `resume` an existing journal is started afresh.
+  bool resume = false;
 };
+
+/// The hash a trial journal is tied to: the configuration, the library, the objects' and the
+/// tasks' files and sagat's version.
+/// @throws InputError if one of the files cannot be read.
+std::string CalcExperimentInputHash(const ExperimentConfig& config);
 
 /// Runs the experiment (see the file comment).
 /// An object and task without any sampled candidate in G* is skipped (listed in `skipped`).

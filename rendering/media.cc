@@ -171,6 +171,25 @@ RgbImage MakeContactSheet(const std::vector<RgbImage>& frames, int columns, int 
   return out;
 }
 
+RgbImage AddCaption(const RgbImage& image, const std::vector<std::string>& lines,
+                    int line_height_px) {
+  if (image.empty()) ThrowInputError("", "image", "is empty");
+  if (line_height_px < 8) {
+    ThrowInputError("", "line_height_px", "must be at least 8, got " + std::to_string(line_height_px));
+  }
+  const int strip = static_cast<int>(lines.size()) * line_height_px;
+  RgbImage out(image.width, image.height + strip, 255);
+  cv::Mat canvas = Wrap(out);
+  Wrap(image).copyTo(canvas(cv::Rect(0, strip, image.width, image.height)));
+  const double scale = 0.5 * line_height_px / 18.0;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const cv::Point origin(4, static_cast<int>(i + 1) * line_height_px - line_height_px / 4);
+    cv::putText(canvas, lines[i], origin, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 1,
+                cv::LINE_AA);
+  }
+  return out;
+}
+
 void WritePng(const std::string& path, const RgbImage& image) {
   if (image.empty()) ThrowInputError(path, "image", "is empty");
   cv::Mat bgr;

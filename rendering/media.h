@@ -44,6 +44,12 @@ RgbImage MakeRenderPanels(const RenderedFrame& frame, int gap_px = 4);
 /// @throws InputError if there is no frame, the sizes differ or columns < 1.
 RgbImage MakeContactSheet(const std::vector<RgbImage>& frames, int columns, int gap_px = 2);
 
+/// The image below a white caption strip: one line of black text per entry of `lines`
+/// (OpenCV's Hershey font, ASCII), each `line_height_px` high, text cut at the image's width.
+/// @throws InputError if the image is empty or line_height_px < 8.
+RgbImage AddCaption(const RgbImage& image, const std::vector<std::string>& lines,
+                    int line_height_px = 18);
+
 /// Writes a PNG (through a temporary file renamed into place).
 /// @throws InputError naming the path if it cannot be encoded or written.
 void WritePng(const std::string& path, const RgbImage& image);

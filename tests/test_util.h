@@ -1,15 +1,19 @@
 #pragma once
 // Small helpers shared by the test suites.
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -55,6 +59,40 @@ inline CommandResult RunCommand(const std::string& command) {
   }
   std::remove(log.c_str());
   return {WEXITSTATUS(status), text.str()};
+}
+
+// The number of lines of a file (0 if it does not exist).
+inline size_t CountFileLines(const std::string& path) {
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return static_cast<size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// Starts `command` (through the shell, output discarded) and kills it with SIGKILL as soon as
+// `watched` has at least `lines` lines. Returns false if the command ended first or the lines
+// did not come within `give_up`.
+inline bool RunAndKillAtLines(const std::string& command, const std::string& watched,
+                              size_t lines,
+                              std::chrono::seconds give_up = std::chrono::seconds(300)) {
+  const pid_t pid = fork();
+  if (pid < 0) return false;
+  if (pid == 0) {
+    const std::string line = "exec " + command + " > /dev/null 2>&1";
+    execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  const auto deadline = std::chrono::steady_clock::now() + give_up;
+  while (CountFileLines(watched) < lines) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return false;
+    if (std::chrono::steady_clock::now() > deadline) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const bool reached = CountFileLines(watched) >= lines;
+  if (waitpid(pid, &status, WNOHANG) == pid) return false;
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return reached;
 }
 
 }  // namespace sagat::test

@@ -1,6 +1,7 @@
 // `sagat experiment`: the paper's evaluation in simulation (Table I, rejection rates, d_h,
 // one-shot efficiency, ROC), written as a report with CSV tables and the raw records.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -20,7 +21,7 @@ namespace {
 struct ExperimentArgs {
   std::string config, out;
   int threads = 0;
-  bool quick = false, quiet = false;
+  bool quick = false, quiet = false, resume = false;
 };
 
 void Run(const ExperimentArgs& a) {
@@ -39,6 +40,9 @@ void Run(const ExperimentArgs& a) {
   options.threads = a.threads;
   options.progress = a.quiet ? nullptr : stderr;
   options.pictures_dir = a.out + "/pictures";
+  options.journal = a.out + "/trials.journal";
+  options.resume = a.resume;
+  std::filesystem::create_directories(a.out);
   const experiments::ExperimentResult result = experiments::RunExperiment(config, options);
   const auto files = experiments::WriteExperimentReport(result, a.out);
   std::printf("Table I: success over perturbed trials (Wilson 95 %%)\n%s",
@@ -48,6 +52,7 @@ void Run(const ExperimentArgs& a) {
                 skip.reason.c_str());
   }
   std::printf("%s", experiments::FormatAucSummary(result).c_str());
+  std::printf("  %s\n", experiments::FormatHeadline(result).c_str());
   int fallbacks = 0;
   for (const auto& cell : result.cells) fallbacks += cell.sagat.fallback;
   std::printf(
@@ -55,6 +60,10 @@ void Run(const ExperimentArgs& a) {
       "tasks\n",
       fallbacks, result.cells.size());
   std::printf("  report %s (%zu files beside it)\n", files.front().c_str(), files.size() - 1);
+  if (a.resume) {
+    std::printf("  resumed: %d trials read from %s\n", result.timing.resumed_trials,
+                options.journal.c_str());
+  }
   std::printf("  time %.0f s for %d rollouts on %d threads (timing.json)\n", result.timing.total,
               result.timing.rollouts, result.timing.threads);
 }
@@ -75,6 +84,9 @@ void AddExperimentCommand(CLI::App* app) {
                 "two objects, one task, 6 candidates, 3 trials per pick, half the particles");
   cmd->add_option("--threads", args->threads, "threads (0: all cores)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress display");
+  cmd->add_flag("--resume", args->resume,
+                "continue a killed run in the same --out: its finished trials (OUT/trials.journal) "
+                "are read, not run again");
   cmd->callback([args] { Run(*args); });
 }
 

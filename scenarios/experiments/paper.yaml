@@ -5,11 +5,11 @@ name: paper
 library: ../libraries/blue_mug.json   # pour, shake and handover learnt on blue_mug (sagat learn, seed 1)
 objects: novel                        # every catalogue object but the library's training object
 tasks: [pour, shake, handover]
-seed: 1
+seeds: [1, 2, 3, 4, 5]     # replicates: each object x task from 5 scene seeds (fresh sample and selection each)
 candidates:
   in_region: 16      # G* candidates per object and task: the set both arms choose from
   max_sample: 600    # the most candidates the sampler draws to find them
-trials: 16           # perturbed trials per pick (both arms; a shared pick runs once)
+trials: 8            # perturbed trials per pick (every arm; a shared pick runs once)
 random_orders: 200   # seeded permutations for the random-order cost
 particle_scale: 1.0  # × the nominal particles (the training fill carried over by cavity capacity)
 pictures: true       # a contact sheet of each pick's selection rollout

@@ -19,6 +19,7 @@
 #include "experiments/config.h"
 #include "experiments/report.h"
 #include "experiments/runner.h"
+#include "rendering/media.h"
 
 namespace sagat::experiments {
 namespace {
@@ -80,14 +81,50 @@ TEST(Experiment, QuickRunsEndToEndAndWritesEveryOutput) {
                               "## One-shot efficiency", "## ROC", "## Pictures"}) {
     EXPECT_NE(report.find(section), std::string::npos) << section;
   }
+  // sheets of the two picks where they differ, captioned above the 3 x 4 frames
   for (const json& cell : ReadLines(dir + "/cells.jsonl")) {
     for (const char* arm : {"stand_alone", "sagat"}) {
       const std::string sheet = cell[arm]["contact_sheet"];
+      if (cell["same_pick"].get<bool>()) {
+        EXPECT_EQ(sheet, "") << "one pick for both arms";
+      }
       if (sheet.empty()) continue;  // a pick without task frames (unreachable) draws none
-      EXPECT_TRUE(fs::exists(dir + "/pictures/" + sheet)) << sheet;
+      ASSERT_TRUE(fs::exists(dir + "/pictures/" + sheet)) << sheet;
       EXPECT_NE(report.find("pictures/" + sheet), std::string::npos);
+      const rendering::RgbImage picture = rendering::ReadImage(dir + "/pictures/" + sheet);
+      EXPECT_EQ(picture.height, 3 * 240 + 2 * 2 + 3 * 18) << sheet;
     }
   }
+}
+
+// a run killed with SIGKILL during its trials resumes to the same report and records
+TEST(Experiment, KilledRunResumesToTheSameReport) {
+  const std::string& reference = QuickDir();
+  const std::string out = ::testing::TempDir() + "experiment_killed";
+  fs::remove_all(out);
+  const std::string command = std::string(SAGAT_BINARY) + " experiment --config " + kScenarios +
+                              "/experiments/quick.yaml --out " + out + " --quiet";
+  // the header and 4 trials in the journal, then the kill
+  ASSERT_TRUE(test::RunAndKillAtLines(command, out + "/trials.journal", 5));
+  ASSERT_FALSE(fs::exists(out + "/report.md"));
+  const CommandRun r = RunSagat(command.substr(std::string(SAGAT_BINARY).size() + 1) + " --resume");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("resumed: "), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("resumed: 0 trials"), std::string::npos) << r.output;
+  for (const char* name : {"report.md", "table1.csv", "efficiency.csv", "selection.jsonl",
+                           "trials.jsonl", "cells.jsonl", "trials.journal"}) {
+    EXPECT_EQ(Read(out + "/" + name), Read(reference + "/" + name)) << name;
+  }
+  // a journal of other inputs is refused, naming it
+  std::string journal = Read(out + "/trials.journal");
+  const size_t hash = journal.find("\"input_hash\":\"") + 14;
+  journal[hash] = journal[hash] == '0' ? '1' : '0';
+  std::ofstream(out + "/trials.journal") << journal;
+  const CommandRun refused =
+      RunSagat(command.substr(std::string(SAGAT_BINARY).size() + 1) + " --resume");
+  EXPECT_EQ(refused.code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("trials.journal"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find("input_hash"), std::string::npos) << refused.output;
 }
 
 TEST(Experiment, TablesAgreeWithTheRawRecords) {

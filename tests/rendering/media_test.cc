@@ -129,6 +129,22 @@ TEST(Media, ContactSheetAndPanels) {
   EXPECT_THROW(MakeContactSheet(frames, 3), InputError);
   EXPECT_THROW(MakeContactSheet({}, 3), InputError);
 
+  // a caption strip above the sheet: white, with dark text in each line, the sheet unchanged below
+  const RgbImage captioned = AddCaption(sheet, {"stand_alone: glass, pour", "C = 0.5"}, 18);
+  EXPECT_EQ(captioned.width, sheet.width);
+  EXPECT_EQ(captioned.height, sheet.height + 2 * 18);
+  EXPECT_EQ(captioned.at(12, 36), 100);  // the second frame, moved down by the strip
+  for (int line = 0; line < 2; ++line) {
+    int dark = 0;
+    for (int v = line * 18; v < (line + 1) * 18; ++v) {
+      for (int u = 0; u < captioned.width; ++u) dark += captioned.at(u, v) < 128;
+    }
+    EXPECT_GT(dark, 0) << "line " << line;
+  }
+  EXPECT_EQ(AddCaption(sheet, {}).height, sheet.height);
+  EXPECT_THROW(AddCaption(RgbImage(), {"x"}), InputError);
+  EXPECT_THROW(AddCaption(sheet, {"x"}, 4), InputError);
+
   const RgbImage panels = ConcatenateHorizontally({RgbImage(10, 6), RgbImage(7, 6)}, 4);
   EXPECT_EQ(panels.width, 21);
   EXPECT_THROW(ConcatenateHorizontally({RgbImage(10, 6), RgbImage(7, 5)}), InputError);
