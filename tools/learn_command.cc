@@ -32,6 +32,7 @@ struct LearnArgs {
   std::string outcome = "task_features";
   std::string divergence = "discrete";
   std::string position_unit = "image";
+  std::vector<double> friction_levels;  ///< pad μ per level (empty: the task's)
   bool quiet = false;
 };
 
@@ -107,12 +108,37 @@ class SampledGrasps {
   int draws_ = 0;
 };
 
+// The task at friction level `level` of `levels` (the task's own friction without levels).
+scenarios::TaskSpec AtFriction(const scenarios::TaskSpec& task, const std::vector<double>& levels, size_t level) {
+  scenarios::TaskSpec at = task;
+  if (level < levels.size()) at.gripper.friction = levels[level];
+  return at;
+}
+
+// The replay reached the task (it has task or hold frames to make an outcome of).
+bool HasTaskFrames(const assessment::CandidateEvaluation& e) {
+  return e.error.empty() && e.run.policy_ok &&
+         std::any_of(e.run.record.frames.begin(), e.run.record.frames.end(), [](const scenarios::RolloutFrame& f) {
+           return f.phase == scenarios::Phase::kTask || f.phase == scenarios::Phase::kHold;
+         });
+}
+
+// "0.3": a friction level as ids and notes spell it.
+std::string FormatNumber(double x) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", x);
+  return text;
+}
+
 void Run(const LearnArgs& a) {
   const auto object = LoadCatalogueObject(a.object);
   scenarios::TaskSpec task = scenarios::WithFill(*object, LoadCatalogueTask(a.task));
   if (!a.demo.empty()) task.policy.demo = a.demo;
   if (a.replicates < 3) ThrowInputError("", "--replicates", "need at least 3, got " + std::to_string(a.replicates));
   if (a.min_per_class < 1) ThrowInputError("", "--min-per-class", "need at least 1, got " + std::to_string(a.min_per_class));
+  for (const double mu : a.friction_levels) {
+    if (!(mu > 0) || !(mu <= 10)) ThrowInputError("", "--friction-levels", "a pad friction must be in (0, 10], got " + FormatNumber(mu));
+  }
   if (a.max_replays < 2 * a.min_per_class)
     ThrowInputError("", "--max-replays", "must be at least twice --min-per-class, got " + std::to_string(a.max_replays));
   // π from the demonstration
@@ -136,22 +162,24 @@ void Run(const LearnArgs& a) {
   // min_per_class members, replay further sampled candidates (more seeds as needed)
   std::vector<assessment::CandidateEvaluation> evaluations;
   int successes = 0, failures = 0;
+  // failures count when they have an outcome to score (not an unreachable candidate's)
+  const auto count = [&] {
+    successes = failures = 0;
+    for (const auto& e : evaluations) {
+      if (e.error.empty() && e.run.success.success) {
+        ++successes;
+      } else if (HasTaskFrames(e)) {
+        ++failures;
+      }
+    }
+    return successes >= a.min_per_class && failures >= a.min_per_class;
+  };
+  const scenarios::TaskSpec first_task = AtFriction(task, a.friction_levels, 0);
   for (;;) {
     const std::vector<scenarios::GraspCandidate> batch(grasps.begin() + evaluations.size(), grasps.end());
-    const auto more = ScoreAll(*object, task, policy, nullptr, batch, a.seed, a.threads, a.quiet);
+    const auto more = ScoreAll(*object, first_task, policy, nullptr, batch, a.seed, a.threads, a.quiet);
     evaluations.insert(evaluations.end(), more.begin(), more.end());
-    successes = failures = 0;
-    // failures count when they have an outcome to score (not an unreachable candidate's)
-    for (const auto& e : evaluations) {
-      const bool ok = e.error.empty() && e.run.success.success;
-      const bool has_frames = e.error.empty() && e.run.policy_ok &&
-                              std::any_of(e.run.record.frames.begin(), e.run.record.frames.end(), [](const scenarios::RolloutFrame& f) {
-                                return f.phase == scenarios::Phase::kTask || f.phase == scenarios::Phase::kHold;
-                              });
-      if (ok) ++successes;
-      else if (has_frames) ++failures;
-    }
-    if (successes >= a.min_per_class && failures >= a.min_per_class) break;
+    if (count()) break;
     if (static_cast<int>(evaluations.size()) >= a.max_replays) break;
     const size_t want = std::min<size_t>(12, static_cast<size_t>(a.max_replays) - evaluations.size());
     const auto next = sampler.Next(want, &used);
@@ -162,6 +190,38 @@ void Run(const LearnArgs& a) {
     std::fflush(stdout);
     grasps.insert(grasps.end(), next.begin(), next.end());
   }
+  // further friction levels while a class is short: the reachable grasps replayed again at
+  // that pad friction (up to max_replays per level), so that grasps that hold only by friction
+  // slip where the camera can see it
+  std::string friction_note;
+  const size_t nominal = evaluations.size();
+  for (size_t level = 1; level < a.friction_levels.size() && !count(); ++level) {
+    const scenarios::TaskSpec level_task = AtFriction(task, a.friction_levels, level);
+    std::vector<scenarios::GraspCandidate> again;
+    for (size_t i = 0; i < nominal; ++i) {
+      if (!HasTaskFrames(evaluations[i])) continue;
+      scenarios::GraspCandidate g = evaluations[i].grasp;
+      g.id += "@mu" + FormatNumber(a.friction_levels[level]);
+      again.push_back(g);
+    }
+    int run = 0;
+    for (size_t start = 0; start < again.size() && run < a.max_replays && !count(); start += 12) {
+      const size_t n = std::min<size_t>({12, again.size() - start, static_cast<size_t>(a.max_replays - run)});
+      if (!a.quiet)
+        std::printf("  %zu replays: %d successes, %d failures with an outcome; replaying %zu at pad friction %s\n",
+                    evaluations.size(), successes, failures, n, FormatNumber(a.friction_levels[level]).c_str());
+      std::fflush(stdout);
+      const std::vector<scenarios::GraspCandidate> batch(again.begin() + start, again.begin() + start + n);
+      const auto more = ScoreAll(*object, level_task, policy, nullptr, batch, a.seed, a.threads, a.quiet);
+      evaluations.insert(evaluations.end(), more.begin(), more.end());
+      run += static_cast<int>(n);
+    }
+    friction_note += (friction_note.empty() ? "" : "; ") + std::to_string(run) +
+                     " replays of reachable grasps at pad friction " + FormatNumber(a.friction_levels[level]) +
+                     " (ids @mu" + FormatNumber(a.friction_levels[level]) + ") after the " +
+                     std::to_string(nominal) + " at " + FormatNumber(first_task.gripper.friction);
+  }
+  count();
   assessment::OutcomeParams params;
   params.kind = assessment::ParseOutcomeKind(a.outcome, "--outcome");
   params.position_unit = assessment::ParsePositionUnit(a.position_unit, "--position-unit");
@@ -198,6 +258,7 @@ void Run(const LearnArgs& a) {
   inputs.provenance.demo_file = task.policy.demo;
   inputs.provenance.demo_checksum = Fnv1a64Hex(ReadWholeFile(task.policy.demo, "demonstration file"));
   inputs.provenance.generator = std::string("sagat ") + kVersion + " learn";
+  inputs.provenance.notes = friction_note;
   // the table first, so that a refusal still shows what the replays were
   std::printf("  %-22s %-8s %-16s %12s  %s\n", "grasp", "success", "status", "D (nearest)", "why not");
   const std::vector<assessment::Confidence> loo = assessment::CalcLeaveOneOutConfidences(replays, inputs.confidence_options);
@@ -254,6 +315,9 @@ void AddLearnCommand(CLI::App* app) {
   cmd->add_option("--plot", args->plot, "PNG of confidence against success with delta (default: the library's path with _<task>.png)");
   cmd->add_option("--outcome", args->outcome, "outcome representation: task_features, state_histogram or occupancy")->capture_default_str();
   cmd->add_option("--divergence", args->divergence, "D: discrete (KL over the bins) or knn (k-NN estimate on per-frame states)")->capture_default_str();
+  cmd->add_option("--friction-levels", args->friction_levels,
+                  "pad friction per level, e.g. 0.8,0.3: the replays run at the first; while a class is short, the reachable grasps are replayed at the next (up to --max-replays each)")
+      ->delimiter(',');
   cmd->add_option("--seed", args->seed, "seed of the sampler and of the scene every candidate starts from (the settled liquid)")->capture_default_str();
   cmd->add_option("--threads", args->threads, "threads (0: all cores)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress");

@@ -149,6 +149,31 @@ TEST(Cli, LearnScoreAndTransferHaveHelp) {
 
 namespace {
 
+// The training mug pours from every reachable grasp at the task's pad friction, so δ would have
+// no failure to learn from; at the next friction level the handle grasp slips and spills (the
+// physics decides, and the replay keeps its outcome), and δ is fitted with it.
+TEST(Cli, LearnReplaysAtTheNextFrictionLevelWhileAClassIsShort) {
+  const std::string out = ::testing::TempDir() + "learn_friction.json";
+  std::remove(out.c_str());
+  const Result r = RunSagat("learn --task pour --replicates 3 --min-per-class 1 --max-replays 3 "
+                            "--friction-levels 0.8,0.3 --threads 2 --quiet --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("handle_pinch@mu0.3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("at pad friction 0.3 (ids @mu0.3) after the 3 at 0.8"), std::string::npos)
+      << r.output;
+  // the slipped handle grasp is a failure with an outcome (status ok, not unreachable)
+  std::istringstream lines(r.output);
+  bool slipped = false;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("handle_pinch@mu0.3 ") == std::string::npos) continue;
+    slipped = line.find(" no ") != std::string::npos && line.find(" ok ") != std::string::npos;
+  }
+  EXPECT_TRUE(slipped) << r.output;
+  const Result bad = RunSagat("learn --task pour --friction-levels 0.8,-1 --out " + out);
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--friction-levels"), std::string::npos) << bad.output;
+}
+
 TEST(Cli, RenderDrawsARecordAtAChosenTime) {
   const std::string record = ::testing::TempDir() + "render_record.json";
   const Result r = RunSagat("rollout --object " + kScenarios + "objects/blue_mug.yaml --grasp " + kScenarios +
