@@ -146,7 +146,28 @@ struct ExperimentInputs {
   assessment::Library library;
   std::vector<std::shared_ptr<const scenarios::ObjectModel>> objects;
   std::vector<scenarios::TaskSpec> tasks;
+  std::string input_hash;        // CalcExperimentInputHash, when there is a journal
+  batch::ResultsContent resumed;  // the journal's trials (--resume)
 };
+
+// The journal of an earlier run, checked before any work: its trials with `resume`, else the
+// file is started afresh.
+void OpenJournal(const ExperimentConfig& config, const RunOptions& options, ExperimentInputs* in) {
+  if (options.journal.empty()) return;
+  in->input_hash = CalcExperimentInputHash(config);
+  if (!options.resume) {
+    std::filesystem::remove(options.journal);
+    return;
+  }
+  in->resumed = batch::ReadResults(options.journal);
+  if (in->resumed.exists && in->resumed.input_hash != in->input_hash) {
+    ThrowInputError(options.journal, "input_hash",
+                    "the journal was written for other inputs (" + in->resumed.input_hash +
+                        ", now " + in->input_hash +
+                        "): the configuration, library, objects or tasks changed; run without "
+                        "--resume to start afresh");
+  }
+}
 
 // Per task, d_h of the library's successful replays on the training object.
 std::vector<DemoSpatial> CalcDemoSpatial(const ExperimentConfig& config,
@@ -424,24 +445,12 @@ void RunTrials(const ExperimentConfig& config, const ExperimentInputs& in,
     }
     return -1;
   };
-  // the journal: trials finished by an earlier run of the same inputs
-  batch::ResultsContent done;
+  // the journal: trials finished by an earlier run of the same inputs (OpenJournal)
+  const batch::ResultsContent& done = in.resumed;
   std::unique_ptr<batch::ResultsAppender> journal;
   if (!options.journal.empty()) {
-    const std::string hash = CalcExperimentInputHash(config);
-    if (options.resume) {
-      done = batch::ReadResults(options.journal);
-      if (done.exists && done.input_hash != hash) {
-        ThrowInputError(options.journal, "input_hash",
-                        "the journal was written for other inputs (" + done.input_hash +
-                            ", now " + hash + "): the configuration, library, objects or tasks "
-                            "changed; run without --resume to start afresh");
-      }
-    } else {
-      std::filesystem::remove(options.journal);
-    }
     const nlohmann::json header = {{"format", batch::kResultsFormat},
-                                   {"input_hash", hash},
+                                   {"input_hash", in.input_hash},
                                    {"meta", {{"experiment", config.name}}}};
     journal = std::make_unique<batch::ResultsAppender>(options.journal, header.dump());
   }
@@ -685,6 +694,7 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions&
     in.objects.push_back(scenarios::LoadObject(file));
   for (const std::string& name : config.tasks)
     in.tasks.push_back(scenarios::ResolveTask(name, config.tasks_dir));
+  OpenJournal(config, options, &in);
   result.demo_spatial = CalcDemoSpatial(config, in);
 
   SampleCells(config, in, &result);
