@@ -22,32 +22,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-BatchFault ParseBatchFault(const std::string& name, const std::string& file,
-                           const std::string& field) {
-  if (name == "unstable") return BatchFault::kUnstable;
-  if (name == "integrator") return BatchFault::kIntegratorFailure;
-  if (name == "timeout") return BatchFault::kTimeout;
-  if (name == "exception") return BatchFault::kException;
-  ThrowInputError(
-      file, field,
-      "expected 'unstable', 'integrator', 'timeout' or 'exception', got '" + name + "'");
-}
-
-scenarios::InjectedFault ToInjectedFault(BatchFault fault) {
-  switch (fault) {
-    case BatchFault::kUnstable:
-      return scenarios::InjectedFault::kUnstable;
-    case BatchFault::kIntegratorFailure:
-      return scenarios::InjectedFault::kIntegratorFailure;
-    case BatchFault::kTimeout:
-      return scenarios::InjectedFault::kTimeout;
-    case BatchFault::kNone:
-    case BatchFault::kException:
-      break;
-  }
-  return scenarios::InjectedFault::kNone;
-}
-
 // Reads the fields of one job line.
 class JobReader {
  public:
@@ -151,7 +125,8 @@ class JobReader {
         Fail("faults", "expected {candidate id: fault}, got " + j_["faults"].dump());
       for (const auto& [id, value] : j_["faults"].items()) {
         if (!value.is_string()) Fail("faults." + id, "expected a string, got " + value.dump());
-        job.faults[id] = ParseBatchFault(value.get<std::string>(), path_, Field("faults." + id));
+        job.faults[id] =
+            scenarios::ParseInjectedFault(value.get<std::string>(), path_, Field("faults." + id));
       }
     }
     return job;
@@ -265,11 +240,6 @@ BatchPlan PlanBatch(const std::string& jobs_path, const std::vector<BatchJob>& j
   return plan;
 }
 
-bool IsFailureStatus(const std::string& status) {
-  return status == "sim_unstable" || status == "timed_out" || status == "integrator_failed" ||
-         status == "invalid_candidate" || status == "error";
-}
-
 namespace {
 
 class BatchWorker : public batch::Worker {
@@ -283,28 +253,30 @@ class BatchWorker : public batch::Worker {
     const BatchPlan::Job& job = plan_.jobs[item.job];
     json j;
     std::string candidate;
+    scenarios::RolloutStatus status = scenarios::RolloutStatus::kInvalidCandidate;
     if (item.rejected) {
       const scenarios::RejectedCandidate& r = job.rejected[item.index];
       candidate = r.id;
-      j["status"] = "invalid_candidate";
+      j["status"] = scenarios::StatusName(status);
       j["message"] = r.message;
     } else {
       const scenarios::GraspCandidate& grasp = job.candidates[item.index];
       candidate = grasp.id;
       const auto fault = job.spec.faults.find(grasp.id);
-      const BatchFault injected =
-          fault == job.spec.faults.end() ? BatchFault::kNone : fault->second;
+      EvaluationLimits limits;
+      limits.timeout_s = options_.timeout_s;
+      if (fault != job.spec.faults.end()) limits.fault = fault->second;
       const uint64_t seed = job.spec.seed;  // the job's scene
       try {
-        if (injected == BatchFault::kException) throw std::runtime_error("injected exception");
-        EvaluationLimits limits;
-        limits.timeout_s = options_.timeout_s;
-        limits.fault = ToInjectedFault(injected);
-        j = json::parse(
-            EvaluationToJson(Scorer(item.job).Evaluate(grasp, seed, {}, limits), false));
-      } catch (const std::exception& e) {
+        const CandidateEvaluation e = Scorer(item.job).Evaluate(grasp, seed, {}, limits);
+        status = e.status();
+        j = json::parse(EvaluationToJson(e, false));
+      } catch (const std::runtime_error& e) {
+        // the machinery failed for this candidate (a renderer, an injected exception): its
+        // result, and the batch goes on; a broken invariant (std::logic_error) ends the batch
+        status = scenarios::RolloutStatus::kError;
         j = json::object();
-        j["status"] = "error";
+        j["status"] = scenarios::StatusName(status);
         j["message"] = e.what();
         j["seed"] = seed;
       }
@@ -312,7 +284,7 @@ class BatchWorker : public batch::Worker {
     j["id"] = item.id;
     j["job"] = job.spec.id;
     j["candidate"] = candidate;
-    return {item.id, j.dump(), IsFailureStatus(j["status"].get<std::string>())};
+    return {item.id, j.dump(), scenarios::IsFailure(status)};
   }
 
  private:

@@ -45,9 +45,6 @@ struct CandidateSource {
   uint64_t sample_seed = 1;  ///< the sampler's seed
 };
 
-/// A fault a job injects into one candidate.
-enum class BatchFault { kNone, kUnstable, kIntegratorFailure, kTimeout, kException };
-
 /// One line of a jobs file, with its paths resolved. Value type.
 struct BatchJob {
   std::string id;
@@ -58,7 +55,7 @@ struct BatchJob {
   CandidateSource candidates;
   uint64_t seed = 1;
   int particles = -1;                        ///< the task's liquid particle count when ≥ 0
-  std::map<std::string, BatchFault> faults;  ///< by candidate id
+  std::map<std::string, scenarios::InjectedFault> faults;  ///< by candidate id
 };
 
 /// The catalogue folders that object and task names are looked up in.
@@ -106,13 +103,10 @@ struct BatchOptions {
 
 /// Workers for the pool: each owns a CameraView (so it must be created in the thread that
 /// uses it) and evaluates plan.items[item.index]. A result is the candidate's evaluation
-/// (EvaluationToJson without timing) with "id", "job" and "candidate"; rejected candidates,
-/// failed rollouts and exceptions are results with their status and message.
+/// (EvaluationToJson without timing) with "id", "job" and "candidate"; rejected candidates
+/// (invalid_candidate), failed rollouts and runtime errors (error) are results with their
+/// status and message, and a result is failed when scenarios::IsFailure(status).
 batch::WorkerFactory MakeBatchWorkerFactory(const BatchPlan& plan, const BatchOptions& options);
-
-/// The statuses that count as a failed rollout (not a task outcome such as a drop):
-/// sim_unstable, timed_out, integrator_failed, invalid_candidate, error.
-bool IsFailureStatus(const std::string& status);
 
 /// The work items of shard `shard` of `num_shards` (item k when k mod num_shards == shard),
 /// without those already in `done`. Their index points into plan.items.

@@ -45,7 +45,7 @@ struct LabelledReplay {
   uint64_t seed = 0;
   Outcome outcome;                  ///< made with the entry's outcome parameters
   bool success = false;             ///< the task's ground truth
-  std::string status = "ok";        ///< the rollout's status name
+  scenarios::RolloutStatus status = scenarios::RolloutStatus::kOk;  ///< the rollout's
 };
 
 /// What BuildTaskAffordance needs besides the replays. Value type.

@@ -161,12 +161,12 @@ json TaskJson(const TaskAffordance& e, const std::string& field) {
   json replays = json::array();
   for (size_t i = 0; i < e.replays.size(); ++i) {
     const ReplaySummary& r = e.replays[i];
-    replays.push_back(json{
-        {"grasp_id", r.grasp_id},
-        {"seed", r.seed},
-        {"success", r.success},
-        {"confidence", Finite(r.confidence, field + ".replays[" + std::to_string(i) + "]")},
-        {"status", r.status}});
+    replays.push_back(
+        json{{"grasp_id", r.grasp_id},
+             {"seed", r.seed},
+             {"success", r.success},
+             {"confidence", Finite(r.confidence, field + ".replays[" + std::to_string(i) + "]")},
+             {"status", scenarios::StatusName(r.status)}});
   }
   j["replays"] = replays;
   j["provenance"] = json{{"demo_file", e.provenance.demo_file},
@@ -373,7 +373,10 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
     r.seed = in.Unsigned(replays[i], g, "seed");
     r.success = in.Bool(replays[i], g, "success");
     r.confidence = in.Number(replays[i], g, "confidence");
-    r.status = in.String(replays[i], g, "status");
+    const std::string status = in.String(replays[i], g, "status");
+    if (!scenarios::ParseStatus(status, &r.status)) {
+      in.Fail(JoinField(g, "status"), "'" + status + "' is not a rollout status");
+    }
     e.replays.push_back(std::move(r));
   }
   const std::string pf = JoinField(f, "provenance");

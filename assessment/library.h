@@ -62,6 +62,7 @@
 #include "assessment/threshold.h"
 #include "dmp/dmp_policy.h"
 #include "rendering/camera.h"
+#include "scenarios/rollout.h"
 
 namespace sagat::assessment {
 
@@ -81,7 +82,7 @@ struct ReplaySummary {
   uint64_t seed = 0;
   bool success = false;
   double confidence = 0;  ///< leave-one-out C (learning.h)
-  std::string status;     ///< the rollout's status, e.g. "ok", "object_dropped"
+  scenarios::RolloutStatus status = scenarios::RolloutStatus::kOk;  ///< the rollout's
 };
 
 /// The object the library was learnt on. Value type.

@@ -54,10 +54,13 @@ CandidateEvaluation CandidateScorer::Evaluate(const scenarios::GraspCandidate& g
     }
     e.run = scenarios::RunTask(object_, task_, policy_, grasp, seed, options);
   } catch (const InputError& error) {
-    e.error = error.what();
+    // nothing could run: the status says why (a broken invariant or a failing renderer is not
+    // the candidate's and propagates)
+    e.run.record.status = scenarios::RolloutStatus::kInvalidInput;
+    e.run.record.message = error.what();
     return e;
   }
-  if (e.run.policy_ok && e.run.record.has_camera && !e.run.record.frames.empty()) {
+  if (e.run.record.has_camera && !e.run.record.frames.empty()) {
     e.outcome = CalcOutcome(e.run.record, params_);
   }
   if (entry_) {
@@ -84,13 +87,8 @@ std::vector<CandidateEvaluation> ScoreCandidates(
     batch::ItemResult Evaluate(const batch::WorkItem& item) override {
       const scenarios::GraspCandidate& grasp = candidates[item.index];
       CandidateEvaluation& evaluation = (*evaluations)[item.index];
-      try {
-        evaluation = scorer.Evaluate(grasp, seed);
-      } catch (const std::exception& e) {
-        evaluation.grasp = grasp;
-        evaluation.error = e.what();  // recorded; the others go on
-      }
-      return {item.id, "{}", !evaluation.error.empty()};
+      evaluation = scorer.Evaluate(grasp, seed);
+      return {item.id, "{}", scenarios::IsFailure(evaluation.status())};
     }
     rendering::CameraView view;
     CandidateScorer scorer;
@@ -106,10 +104,12 @@ std::vector<CandidateEvaluation> ScoreCandidates(
         return std::make_unique<ScoreWorker>(object, task, policy, entry, candidates, seed,
                                              &scenes, &evaluations);
       },
-      num_threads, [&](batch::ItemResult) {
+      num_threads,
+      [&](batch::ItemResult) {
         ++done;
         if (on_done) on_done(done);
-      });
+      },
+      batch::WorkerErrors::kPropagate);
   return evaluations;
 }
 
@@ -128,13 +128,8 @@ std::string EvaluationToJson(const CandidateEvaluation& e, bool include_timing) 
   j["kl"] = kl;
   j["accepted"] = e.accepted;
   const scenarios::RolloutRecord& r = e.run.record;
-  if (!e.error.empty()) {
-    j["status"] = "invalid_candidate";
-    j["message"] = e.error;
-  } else {
-    j["status"] = e.run.policy_ok ? scenarios::StatusName(r.status) : "integrator_failed";
-    j["message"] = e.run.policy_ok ? r.message : e.run.policy_message;
-  }
+  j["status"] = scenarios::StatusName(r.status);
+  j["message"] = r.message;
   j["success"] = {{"ok", e.run.success.success}, {"reasons", e.run.success.reasons}};
   json liquid;
   if (!r.frames.empty()) {

@@ -23,7 +23,10 @@
 
 namespace sagat::assessment {
 
-/// One candidate, forward simulated and judged. Value type.
+/// One candidate, forward simulated and judged. Value type. Its status and message are its
+/// record's (run.record): how the rollout ended, kInvalidCandidate for a grasp the gripper
+/// cannot take, kInvalidInput (with the InputError's message) for inputs that cannot be
+/// simulated at all.
 struct CandidateEvaluation {
   scenarios::GraspCandidate grasp;
   uint64_t seed = 0;
@@ -32,7 +35,8 @@ struct CandidateEvaluation {
   Outcome outcome;               ///< ᾱ (empty if the policy or the camera gave nothing)
   Confidence confidence;         ///< C and D against every stored α (zero without a library)
   bool accepted = false;         ///< C > δ
-  std::string error;             ///< why it could not be simulated at all ("" if it was)
+
+  scenarios::RolloutStatus status() const { return run.record.status; }
 };
 
 /// Limits on one candidate's rollout.
@@ -62,8 +66,10 @@ class CandidateScorer {
                   uint64_t scene_key = 0);
 
   /// Runs and judges one candidate in the scene of `seed`. Expected failures (a drop, a failed
-  /// integration) are in the result, and so is a candidate that cannot be simulated at all
-  /// (too wide: `error`); pictures and video on request.
+  /// integration, a grasp too wide for the gripper) are its status, and so is an InputError of
+  /// its inputs (kInvalidInput); pictures and video on request.
+  /// @throws std::runtime_error as RunRollout (a failing renderer, InjectedFault::kException);
+  ///   std::logic_error for a broken invariant (never a candidate's status).
   CandidateEvaluation Evaluate(const scenarios::GraspCandidate& grasp, uint64_t seed,
                                const scenarios::CameraOutputs& outputs = {},
                                const EvaluationLimits& limits = {}) const;
@@ -84,8 +90,10 @@ class CandidateScorer {
 
 /// Scores candidates on `num_threads` threads (0: all cores), each thread with its own
 /// CameraView and scorer, all in the scene of `seed` (settled once); the results come back in
-/// the candidates' order whatever the schedule, bit-identical for any thread count. `on_done` (Nullable) is called after each
-/// candidate, from one thread at a time, with the number done so far.
+/// the candidates' order whatever the schedule, bit-identical for any thread count. `on_done`
+/// (Nullable) is called after each candidate, from one thread at a time, with the number done so
+/// far.
+/// @throws what Evaluate() throws, after the running candidates finished (the pool stops).
 std::vector<CandidateEvaluation> ScoreCandidates(
     const scenarios::ObjectModel& object, const scenarios::TaskSpec& task,
     const dmp::DmpPolicy& policy, const TaskAffordance* entry,

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -65,7 +66,7 @@ MpiSession::~MpiSession() {
 
 PoolSummary RunMpiPool(const MpiSession& session, const std::vector<WorkItem>& items,
                        const WorkerFactory& make_worker,
-                       const std::function<void(ItemResult)>& on_result) {
+                       const std::function<void(ItemResult)>& on_result, WorkerErrors errors) {
   SAGAT_DEMAND(session.active() && session.size() >= 2);
   PoolSummary summary;
   summary.num_threads_given = session.size();
@@ -132,7 +133,9 @@ PoolSummary RunMpiPool(const MpiSession& session, const std::vector<WorkItem>& i
     ItemResult result;
     try {
       result = worker->Evaluate(item);
-    } catch (const std::exception& e) {
+    } catch (const std::runtime_error& e) {
+      // anything else (a std::logic_error) propagates: the command ends every rank
+      if (errors == WorkerErrors::kPropagate) throw;
       result = MakeErrorResult(item, e.what());
     }
     ++summary.evaluated;

@@ -39,10 +39,12 @@ class MpiSession {
 
 /// Runs the items over the ranks of an active session. Only rank 0's `items` are used: it
 /// sends each item (index and id) to the next free worker, whose Worker evaluates it; the
-/// other ranks may pass an empty list. `on_result` runs on rank 0 only.
+/// other ranks may pass an empty list. `on_result` runs on rank 0 only. A Worker's exception
+/// is handled as in RunThreadPool; one that propagates leaves RunMpiPool on its rank (the
+/// caller ends the job: MpiSession::Abort).
 /// @pre session.active() and session.size() ≥ 2.
 PoolSummary RunMpiPool(const MpiSession& session, const std::vector<WorkItem>& items,
                        const WorkerFactory& make_worker,
-                       const std::function<void(ItemResult)>& on_result);
+                       const std::function<void(ItemResult)>& on_result, WorkerErrors errors);
 
 }  // namespace sagat::batch

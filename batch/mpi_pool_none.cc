@@ -22,7 +22,7 @@ MpiSession::~MpiSession() = default;
 void MpiSession::Abort(int code) const { std::exit(code); }
 
 PoolSummary RunMpiPool(const MpiSession&, const std::vector<WorkItem>&, const WorkerFactory&,
-                       const std::function<void(ItemResult)>&) {
+                       const std::function<void(ItemResult)>&, WorkerErrors) {
   throw InputError("this sagat was built without MPI");
 }
 

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -18,7 +19,8 @@ ItemResult MakeErrorResult(const WorkItem& item, const std::string& message) {
 }
 
 PoolSummary RunThreadPool(const std::vector<WorkItem>& items, const WorkerFactory& make_worker,
-                          int num_threads, const std::function<void(ItemResult)>& on_result) {
+                          int num_threads, const std::function<void(ItemResult)>& on_result,
+                          WorkerErrors errors) {
   PoolSummary summary;
   summary.num_threads_given = num_threads;
   int threads = num_threads > 0 ? num_threads : static_cast<int>(std::thread::hardware_concurrency());
@@ -27,16 +29,21 @@ PoolSummary RunThreadPool(const std::vector<WorkItem>& items, const WorkerFactor
   std::atomic<size_t> next{0};
   std::atomic<bool> stop{false};
   std::mutex mutex;
-  std::exception_ptr sink_error;
+  std::exception_ptr error;  // the first one that stops the pool
+  auto fail = [&](std::exception_ptr e) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!error) error = e;
+    stop = true;
+  };
   auto deliver = [&](ItemResult result) {
     std::lock_guard<std::mutex> lock(mutex);
-    if (sink_error) return;
+    if (error) return;
     try {
       ++summary.evaluated;
       if (result.failed) ++summary.failed;
       on_result(std::move(result));
     } catch (...) {
-      sink_error = std::current_exception();
+      error = std::current_exception();
       stop = true;
     }
   };
@@ -45,9 +52,7 @@ PoolSummary RunThreadPool(const std::vector<WorkItem>& items, const WorkerFactor
     try {
       worker = make_worker();
     } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (!sink_error) sink_error = std::current_exception();
-      stop = true;
+      fail(std::current_exception());
       return;
     }
     // dynamic queue: each thread takes the next unclaimed item
@@ -55,10 +60,16 @@ PoolSummary RunThreadPool(const std::vector<WorkItem>& items, const WorkerFactor
       ItemResult result;
       try {
         result = worker->Evaluate(items[i]);
-      } catch (const std::exception& e) {
+      } catch (const std::runtime_error& e) {
+        if (errors == WorkerErrors::kPropagate) {
+          fail(std::current_exception());
+          return;
+        }
         result = MakeErrorResult(items[i], e.what());
       } catch (...) {
-        result = MakeErrorResult(items[i], "unknown exception");
+        // a std::logic_error (a broken invariant), or anything else, is never an item's failure
+        fail(std::current_exception());
+        return;
       }
       deliver(std::move(result));
     }
@@ -67,7 +78,7 @@ PoolSummary RunThreadPool(const std::vector<WorkItem>& items, const WorkerFactor
   for (int t = 1; t < threads; ++t) pool.emplace_back(run);
   run();
   for (auto& thread : pool) thread.join();
-  if (sink_error) std::rethrow_exception(sink_error);
+  if (error) std::rethrow_exception(error);
   return summary;
 }
 

@@ -36,8 +36,21 @@ class Worker {
 };
 using WorkerFactory = std::function<std::unique_ptr<Worker>()>;
 
-/// A result for an item whose evaluation threw: status "error" with the message.
+/// A result for an item whose evaluation threw: {"id", "status": "error", "message"} (the
+/// name of scenarios::RolloutStatus::kError).
 ItemResult MakeErrorResult(const WorkItem& item, const std::string& message);
+
+/// What a pool does with an exception out of Worker::Evaluate. A std::logic_error (a broken
+/// invariant) or anything that is not a std::runtime_error always propagates: it is never an
+/// item's failure.
+enum class WorkerErrors {
+  /// A std::runtime_error becomes the item's MakeErrorResult() and the pool goes on (a batch
+  /// that isolates a failing item).
+  kRecord,
+  /// The first exception stops the pool: no further item starts, and it is rethrown after the
+  /// running items finished.
+  kPropagate,
+};
 
 struct PoolSummary {
   int num_threads_given = 0;
@@ -47,10 +60,11 @@ struct PoolSummary {
 };
 
 /// Evaluates every item on `num_threads` threads (0: all cores). An exception thrown by a
-/// Worker becomes that item's error result; the pool goes on. `on_result` is called under a
-/// lock, so it may write to one file. If it throws (a full disk), the pool stops taking new
-/// items, finishes none of the others, and rethrows after joining.
+/// Worker is handled as `errors` says. `on_result` is called under a lock, so it may write to
+/// one file. If it or a Worker's factory throws (a full disk), the pool stops taking new items,
+/// delivers none of the others, and rethrows after joining; so does a propagated Worker error.
 PoolSummary RunThreadPool(const std::vector<WorkItem>& items, const WorkerFactory& make_worker,
-                          int num_threads, const std::function<void(ItemResult)>& on_result);
+                          int num_threads, const std::function<void(ItemResult)>& on_result,
+                          WorkerErrors errors);
 
 }  // namespace sagat::batch

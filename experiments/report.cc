@@ -229,7 +229,7 @@ json TrialJson(const CellResult& c, const ArmResult& arm, const TrialResult& t) 
       {"rotation_axis",
        angle > 0 ? ToVector(p.rotation_offset / angle) : std::vector<double>{0, 0, 0}},
       {"target_offset_mm", p.moves_target ? json(ToVector(p.target_offset * 1e3)) : json(nullptr)},
-      {"status", t.status},
+      {"status", scenarios::StatusName(t.status)},
       {"success", t.success},
       {"failed", t.failed},
       {"reasons", t.reasons},
@@ -319,7 +319,7 @@ RocData CalcRoc(const ExperimentResult& r, const std::string& task) {
     roc.delta = c.delta;
     for (const auto& e : c.candidates) {
       roc.confidence.push_back(e.confidence.confidence);
-      roc.success.push_back(e.error.empty() && e.run.success.success);
+      roc.success.push_back(e.run.success.success);
     }
   }
   for (const bool s : roc.success) (s ? roc.positives : roc.negatives)++;

@@ -85,7 +85,7 @@ TrialResult JudgeTrial(const scenarios::ObjectModel& object, const scenarios::Ta
   try {
     const scenarios::TaskRun run = scenarios::RunTask(object, PerturbTask(task, params), policy,
                                                       PerturbGrasp(pick, params), params.seed);
-    r.status = run.policy_ok ? scenarios::StatusName(run.record.status) : "integrator_failed";
+    r.status = run.record.status;
     r.success = run.success.success;
     for (const auto& c : run.success.criteria) {
       if (!c.passed) r.failed.push_back(c.name);
@@ -99,8 +99,8 @@ TrialResult JudgeTrial(const scenarios::ObjectModel& object, const scenarios::Ta
       r.spilled = physics::Spilled(fates) / n;
     }
   } catch (const InputError& e) {
-    r.status = "invalid_candidate";
-    r.failed = {"invalid_candidate"};
+    r.status = scenarios::RolloutStatus::kInvalidInput;
+    r.failed = {scenarios::StatusName(r.status)};
     r.reasons = {e.what()};
   }
   return r;
@@ -122,7 +122,7 @@ ArmResult MakeArm(const std::string& name, const CellResult& cell, int candidate
   arm.grasp_id = e.grasp.id;
   arm.confidence = e.confidence.confidence;
   arm.accepted = e.accepted;
-  arm.selection_success = e.error.empty() && e.run.success.success;
+  arm.selection_success = e.run.success.success;
   arm.d_h = CalcSpatialDistance(object, cell.task, e.grasp.X_OG);
   return arm;
 }
@@ -257,7 +257,7 @@ void SelectPicks(const ExperimentConfig& config, const ExperimentInputs& in,
     const auto& e = cell.candidates[static_cast<size_t>(i)];
     index_of[e.grasp.id] = i;
     if (!e.accepted) ++cell.rejected;
-    if (e.error.empty() && e.run.success.success) ++cell.selection_successes;
+    if (e.run.success.success) ++cell.selection_successes;
   }
 
   // Algorithm 1 replayed on the stored rollouts
@@ -335,7 +335,7 @@ void SelectPicks(const ExperimentConfig& config, const ExperimentInputs& in,
   std::vector<int> succeeded_index;
   for (int i = 0; i < n; ++i) {
     const auto& e = cell.candidates[static_cast<size_t>(i)];
-    if (e.error.empty() && e.run.success.success) {
+    if (e.run.success.success) {
       succeeded.push_back(e.grasp);
       succeeded_index.push_back(i);
     }
@@ -354,7 +354,7 @@ void SelectPicks(const ExperimentConfig& config, const ExperimentInputs& in,
   std::vector<bool> labels;
   for (const auto& e : cell.candidates) {
     scores.push_back(e.confidence.confidence);
-    labels.push_back(e.error.empty() && e.run.success.success);
+    labels.push_back(e.run.success.success);
   }
   const int positives = static_cast<int>(std::count(labels.begin(), labels.end(), true));
   if (positives > 0 && positives < n) cell.auc = assessment::CalcRocAuc(scores, labels);
@@ -423,7 +423,8 @@ void RunTrials(const ExperimentConfig& config, const ExperimentInputs& in,
         return std::make_unique<TrialWorker>(config, in.library, in.objects, in.tasks,
                                              &result.cells, items);
       },
-      options.threads, [&](batch::ItemResult) { progress->Add(false); });
+      options.threads, [&](batch::ItemResult) { progress->Add(false); },
+      batch::WorkerErrors::kPropagate);
   result.timing.rollouts += static_cast<int>(work.size());
   for (CellResult& cell : result.cells) {
     for (int arm = 0; arm < kNumArms; ++arm) {
@@ -486,7 +487,8 @@ void DrawPictures(const ExperimentInputs& in, const RunOptions& options, batch::
         return std::make_unique<SheetWorker>(in.library, in.objects, in.tasks, &result.cells,
                                              options.pictures_dir);
       },
-      options.threads, [&](batch::ItemResult) { progress->Add(false); });
+      options.threads, [&](batch::ItemResult) { progress->Add(false); },
+      batch::WorkerErrors::kPropagate);
   result.timing.rollouts += static_cast<int>(sheets.size());
 }
 

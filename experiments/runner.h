@@ -68,7 +68,8 @@ struct TrialParams {
 /// One perturbed trial of a pick. Value type.
 struct TrialResult {
   TrialParams params;
-  std::string status;  ///< the rollout's status ("invalid_candidate" if it could not run)
+  /// the rollout's status (kInvalidInput with the InputError as its reason if it could not run)
+  scenarios::RolloutStatus status = scenarios::RolloutStatus::kOk;
   bool success = false;
   std::vector<std::string> failed;                   ///< names of the failed ground-truth criteria
   std::vector<std::string> reasons;                  ///< their texts

@@ -224,8 +224,8 @@ GraspEvaluation Evaluate(const std::vector<Box>& object_boxes, const Box& table,
                          double width, const CandidateOptions& options) {
   GraspEvaluation e;
   const physics::GripperParams& gripper = task.gripper;
-  const double w = width > 0 ? width : gripper.max_opening;
-  if (w > gripper.max_opening + 1e-9) {
+  const double w = CalcOpening(width, gripper);
+  if (!FitsGripper(width, gripper)) {
     e.check = CandidateCheck::kTooWide;
     return e;
   }

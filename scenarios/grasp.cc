@@ -7,6 +7,14 @@ namespace sagat::scenarios {
 
 using ::sagat::internal::YamlFields;
 
+double CalcOpening(double width, const physics::GripperParams& gripper) {
+  return width > 0 ? width : gripper.max_opening;
+}
+
+bool FitsGripper(double width, const physics::GripperParams& gripper) {
+  return CalcOpening(width, gripper) <= gripper.max_opening + 1e-9;
+}
+
 GraspCandidate LoadGraspFile(const std::string& path) {
   const YamlFields f = YamlFields::Load(path);
   f.RejectUnknown({"id", "position", "orientation", "width", "score"});

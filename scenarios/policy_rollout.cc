@@ -66,12 +66,11 @@ TaskRun RunTask(const ObjectModel& object, const TaskSpec& task, const dmp::DmpP
   run.X_OA = motion.X_OA;
   run.hold_extension = motion.hold_extension;
   if (!motion.ok) {
-    run.policy_ok = false;
-    run.policy_message = motion.message;
+    run.record.status = RolloutStatus::kIntegratorFailed;
+    run.record.message = motion.message;
     run.record.task = task;
     run.record.grasp = grasp;
     run.record.seed = seed;
-    run.record.message = "policy: " + run.policy_message;
     run.success = EvaluateSuccess(run.record, task, object);
     return run;
   }
@@ -79,8 +78,9 @@ TaskRun RunTask(const ObjectModel& object, const TaskSpec& task, const dmp::DmpP
   run.duration = run.trajectory.duration();
   // the arm must be able to follow the hand path, or nothing is simulated (an injected physics
   // fault runs the physics whatever the arm: it tests the batch's fault paths)
-  const bool physics_fault =
-      options.fault == InjectedFault::kUnstable || options.fault == InjectedFault::kTimeout;
+  const bool physics_fault = options.fault == InjectedFault::kUnstable ||
+                             options.fault == InjectedFault::kTimeout ||
+                             options.fault == InjectedFault::kException;
   if (!task.arm_file.empty() && !physics_fault) {
     const kinematics::ReachResult reach = kinematics::CheckPathReachable(
         *LoadArmOnce(task.arm_file), run.trajectory.times(), run.trajectory.poses());

@@ -43,10 +43,10 @@ Pose CalcTaskStart(const TaskSpec& task, const GraspCandidate& grasp);
 /// pose; also where the demonstrations' waypoints end (sagat demo).
 Pose CalcTaskGoal(const TaskSpec& task, const Pose& X_WE_start);
 
-/// Everything one task run produced. Value type.
+/// Everything one task run produced. Value type. Its status is the record's: kIntegratorFailed
+/// (the policy's integration failed, the message says why, nothing was simulated), kUnreachable,
+/// kInvalidCandidate (RunRollout) or what the physics did.
 struct TaskRun {
-  bool policy_ok = true;       ///< false if the DMP integration failed (nothing was simulated)
-  std::string policy_message;  ///< why it failed
   Pose X_WE_start = Pose::Identity();
   Pose X_WE_goal = Pose::Identity();  ///< the hand at the policy's goal
   Pose X_OA = Pose::Identity();       ///< the action-region frame (object-frame policies)
@@ -63,7 +63,7 @@ struct TaskRun {
 
 /// Runs the policy from the candidate and judges the rollout (see the file comment).
 /// Deterministic: the same inputs and seed give a bit-identical record (timing aside).
-/// @throws InputError as RunRollout for inputs that cannot be simulated at all.
+/// @throws InputError and std::runtime_error as RunRollout.
 TaskRun RunTask(const ObjectModel& object, const TaskSpec& task, const dmp::DmpPolicy& policy,
                 const GraspCandidate& grasp, uint64_t seed, const RolloutOptions& options = {});
 

@@ -62,6 +62,22 @@ TrajectoryFrame ParseTrajectoryFrame(const std::string& name) {
   ThrowInputError("", "--trajectory-frame", "expected 'world' or 'relative', got '" + name + "'");
 }
 
+namespace {
+constexpr RolloutStatus kStatuses[] = {RolloutStatus::kOk,
+                                       RolloutStatus::kGraspMissed,
+                                       RolloutStatus::kObjectDropped,
+                                       RolloutStatus::kSimUnstable,
+                                       RolloutStatus::kTimedOut,
+                                       RolloutStatus::kUnreachable,
+                                       RolloutStatus::kIntegratorFailed,
+                                       RolloutStatus::kInvalidCandidate,
+                                       RolloutStatus::kInvalidInput,
+                                       RolloutStatus::kError};
+constexpr InjectedFault kFaults[] = {InjectedFault::kNone, InjectedFault::kUnstable,
+                                     InjectedFault::kIntegratorFailure, InjectedFault::kTimeout,
+                                     InjectedFault::kException};
+}  // namespace
+
 const char* StatusName(RolloutStatus status) {
   switch (status) {
     case RolloutStatus::kOk:
@@ -76,8 +92,45 @@ const char* StatusName(RolloutStatus status) {
       return "timed_out";
     case RolloutStatus::kUnreachable:
       return "unreachable";
+    case RolloutStatus::kIntegratorFailed:
+      return "integrator_failed";
+    case RolloutStatus::kInvalidCandidate:
+      return "invalid_candidate";
+    case RolloutStatus::kInvalidInput:
+      return "invalid_input";
+    case RolloutStatus::kError:
+      return "error";
   }
   return "unknown";
+}
+
+bool ParseStatus(const std::string& name, RolloutStatus* status) {
+  SAGAT_DEMAND(status != nullptr);
+  for (const RolloutStatus s : kStatuses) {
+    if (name == StatusName(s)) {
+      *status = s;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool IsFailure(RolloutStatus status) {
+  switch (status) {
+    case RolloutStatus::kOk:
+    case RolloutStatus::kGraspMissed:
+    case RolloutStatus::kObjectDropped:
+    case RolloutStatus::kUnreachable:
+      return false;
+    case RolloutStatus::kSimUnstable:
+    case RolloutStatus::kTimedOut:
+    case RolloutStatus::kIntegratorFailed:
+    case RolloutStatus::kInvalidCandidate:
+    case RolloutStatus::kInvalidInput:
+    case RolloutStatus::kError:
+      return true;
+  }
+  return true;
 }
 
 const char* InjectedFaultName(InjectedFault fault) {
@@ -90,17 +143,20 @@ const char* InjectedFaultName(InjectedFault fault) {
       return "integrator";
     case InjectedFault::kTimeout:
       return "timeout";
+    case InjectedFault::kException:
+      return "exception";
   }
   return "unknown";
 }
 
-InjectedFault ParseInjectedFault(const std::string& name) {
-  for (InjectedFault f : {InjectedFault::kNone, InjectedFault::kUnstable,
-                          InjectedFault::kIntegratorFailure, InjectedFault::kTimeout}) {
+InjectedFault ParseInjectedFault(const std::string& name, const std::string& file,
+                                 const std::string& field) {
+  for (const InjectedFault f : kFaults) {
     if (name == InjectedFaultName(f)) return f;
   }
-  ThrowInputError("", "fault",
-                  "expected 'none', 'unstable', 'integrator' or 'timeout', got '" + name + "'");
+  ThrowInputError(
+      file, field,
+      "expected 'none', 'unstable', 'integrator', 'timeout' or 'exception', got '" + name + "'");
 }
 
 const char* PhaseName(Phase phase) {
@@ -528,12 +584,16 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
   record.grasp = grasp;
   record.trajectory_frame = frame;
   record.trajectory_duration = trajectory.duration();
-  const double opening = grasp.width > 0 ? grasp.width : task.gripper.max_opening;
-  if (opening > task.gripper.max_opening + 1e-9) {
-    ThrowInputError("", "width",
-                    "grasp " + grasp.id + " opens " + std::to_string(opening) +
-                        " m, more than the gripper's " + std::to_string(task.gripper.max_opening) +
-                        " m");
+  if (options.fault == InjectedFault::kException) throw std::runtime_error("injected exception");
+  // a candidate the gripper cannot take is its status; nothing is simulated
+  if (!FitsGripper(grasp.width, task.gripper)) {
+    record.status = RolloutStatus::kInvalidCandidate;
+    record.message = FormatInputError(
+        "", "width",
+        "grasp " + grasp.id + " opens " + std::to_string(CalcOpening(grasp.width, task.gripper)) +
+            " m, more than the gripper's " + std::to_string(task.gripper.max_opening) + " m");
+    record.timing.total = Seconds(start);
+    return record;
   }
 
   // the settled scene: shared, or settled here
@@ -563,7 +623,7 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
   // a fresh world continues from the settled state; the stages step while it stays stable
   RolloutRun run(object, task, grasp, trajectory, frame, scene, seed, options, &record);
   run.ReplaySettle(scene);
-  run.Close(opening);
+  run.Close(CalcOpening(grasp.width, task.gripper));
   run.FollowTrajectory();
   run.Hold();
   run.Finish();

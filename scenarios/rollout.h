@@ -39,16 +39,34 @@ const char* TrajectoryFrameName(TrajectoryFrame frame);
 /// @throws InputError for a name other than "world" or "relative".
 TrajectoryFrame ParseTrajectoryFrame(const std::string& name);
 
-/// The outcome class of a rollout. Failures of one candidate are statuses, not exceptions.
+/// How one candidate's evaluation ended: the one status of every record, report and result
+/// line (ceres' `termination_type`; the message beside it says why). Failures of one candidate
+/// are statuses, never exceptions.
 enum class RolloutStatus {
-  kOk,             ///< ran to the end with the object in the hand
-  kGraspMissed,    ///< the pads closed on nothing
-  kObjectDropped,  ///< the object left the hand
-  kSimUnstable,    ///< a non-finite or exploding state; the rollout stopped there
-  kTimedOut,       ///< the wall-clock deadline passed; the rollout stopped there
-  kUnreachable,    ///< the task's arm cannot follow the hand path; nothing was simulated
+  kOk,                ///< ran to the end with the object in the hand
+  kGraspMissed,       ///< the pads closed on nothing
+  kObjectDropped,     ///< the object left the hand
+  kSimUnstable,       ///< a non-finite or exploding state; the rollout stopped there
+  kTimedOut,          ///< the wall-clock deadline passed; the rollout stopped there
+  kUnreachable,       ///< the task's arm cannot follow the hand path; nothing was simulated
+  kIntegratorFailed,  ///< the policy's integration (CVODE) failed; nothing was simulated
+  /// the candidate itself cannot run (wider than the gripper opens, a malformed entry of a
+  /// candidates file); nothing was simulated
+  kInvalidCandidate,
+  /// the candidate's inputs cannot be simulated (an InputError: e.g. no cavity for the liquid,
+  /// a swept value out of range); nothing was simulated
+  kInvalidInput,
+  kError,  ///< its evaluation threw a runtime error (a batch records it and goes on)
 };
+/// The status's name in files: "ok", "grasp_missed", "object_dropped", "sim_unstable",
+/// "timed_out", "unreachable", "integrator_failed", "invalid_candidate", "invalid_input", "error".
 const char* StatusName(RolloutStatus status);
+/// The status of a name StatusName() gives; false (status untouched) for any other.
+bool ParseStatus(const std::string& name, RolloutStatus* status);
+/// Whether the rollout failed as a simulation (sim_unstable, timed_out, integrator_failed,
+/// invalid_candidate, invalid_input, error), as opposed to a task outcome (ok, grasp_missed,
+/// object_dropped, unreachable).
+bool IsFailure(RolloutStatus status);
 
 enum class Phase : uint8_t { kSettle, kClose, kTask, kHold };
 const char* PhaseName(Phase phase);
@@ -81,16 +99,20 @@ struct SceneState {
 using FrameObserver = std::function<void(const SceneState&)>;
 
 /// Faults injected on purpose, to test that a batch records them and goes on. Each one
-/// drives the real failure path: the stability check, CVODE's step limit, the deadline.
+/// drives the real failure path: the stability check, CVODE's step limit, the deadline, an
+/// exception out of the rollout.
 enum class InjectedFault {
   kNone,
-  kUnstable,          ///< the object is thrown at 1000× the speed limit at the first task step
-  kIntegratorFailure, ///< the policy is integrated with a CVODE step limit of 1 (RunTask)
-  kTimeout,           ///< the deadline is the start time
+  kUnstable,           ///< the object is thrown at 1000× the speed limit at the first task step
+  kIntegratorFailure,  ///< the policy is integrated with a CVODE step limit of 1 (RunTask)
+  kTimeout,            ///< the deadline is the start time
+  kException,          ///< RunRollout throws std::runtime_error("injected exception")
 };
+/// "none", "unstable", "integrator", "timeout" or "exception".
 const char* InjectedFaultName(InjectedFault fault);
-/// @throws InputError for a name other than "none", "unstable", "integrator", "timeout".
-InjectedFault ParseInjectedFault(const std::string& name);
+/// @throws InputError naming `file` (may be empty) and `field` for any other name.
+InjectedFault ParseInjectedFault(const std::string& name, const std::string& file = "",
+                                 const std::string& field = "fault");
 
 /// The liquid settled in the object at rest on the table, before any gripper: the start that
 /// every candidate of one scene (object, task, seed) shares. Made by SettleScene(); immutable,
@@ -184,8 +206,11 @@ struct RolloutRecord {
 /// shown to the observer and the camera like the others. Deterministic: the same inputs and
 /// seed give a bit-identical record (timing aside), whatever else runs in other threads, and
 /// whether the scene was settled here or shared.
-/// @throws InputError for inputs that cannot be simulated at all (no cavity for the liquid, an
-///   opening wider than the gripper); expected failures are statuses in the record.
+/// A grasp wider than the gripper opens (FitsGripper) is a record with status kInvalidCandidate
+/// and no frames.
+/// @throws InputError for a scene that cannot be simulated at all (no cavity for the liquid);
+///   expected failures are statuses in the record.
+/// @throws std::runtime_error for options.fault kException, or a failing renderer.
 RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
                          const GraspCandidate& grasp, const PoseTrajectory& trajectory,
                          TrajectoryFrame frame, uint64_t seed, const RolloutOptions& options = {});

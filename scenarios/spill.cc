@@ -174,7 +174,7 @@ SpillReport SpillRecorder::Finish(const RolloutRecord& record, const ObjectModel
   r.object = record.object_name;
   r.grasp_id = record.grasp.id;
   r.seed = record.seed;
-  r.status = StatusName(record.status);
+  r.status = record.status;
   r.message = record.message;
   r.volume = volume;
   r.task_start = record.task_start_time;
@@ -281,32 +281,21 @@ SpillReport RunSpill(const ObjectModel& object, const TaskSpec& task, const Gras
       }
     }
     RolloutRecord record;
+    SuccessReport verdict;
     if (motion.policy) {
       TaskRun run = RunTask(object, task, *motion.policy, grasp, seed, rollout);
-      report.success = run.success.success;
-      report.reasons = run.success.reasons;
       record = std::move(run.record);
-      if (!run.policy_ok) {
-        report = recorder.Finish(record, object, volume, options);
-        report.status = "integrator_failed";
-        report.message = run.policy_message;
-      }
+      verdict = std::move(run.success);
     } else {
       record = RunRollout(object, task, grasp, motion.trajectory, motion.frame, seed, rollout);
-      const SuccessReport verdict = EvaluateSuccess(record, task, object);
-      report.success = verdict.success;
-      report.reasons = verdict.reasons;
+      verdict = EvaluateSuccess(record, task, object);
     }
-    if (report.status == "ok") {
-      const bool success = report.success;
-      std::vector<std::string> reasons = std::move(report.reasons);
-      report = recorder.Finish(record, object, volume, options);
-      report.success = success;
-      report.reasons = std::move(reasons);
-      if (record.frames.empty()) report.message = record.message;
-    }
+    // the report carries the record's status and message, whatever they are
+    report = recorder.Finish(record, object, volume, options);
+    report.success = verdict.success;
+    report.reasons = std::move(verdict.reasons);
   } catch (const InputError& e) {
-    report.status = "invalid_input";
+    report.status = RolloutStatus::kInvalidInput;
     report.message = e.what();
   }
   report.object = object.spec.name;
@@ -332,14 +321,8 @@ std::vector<SpillReport> RunPours(size_t count, const std::vector<std::string>& 
         : pour(p), reports(r) {}
     batch::ItemResult Evaluate(const batch::WorkItem& item) override {
       SpillReport& report = (*reports)[item.index];
-      try {
-        report = pour(item.index);
-      } catch (const std::exception& e) {
-        report.label = item.id;
-        report.status = "error";
-        report.message = e.what();  // recorded; the others go on
-      }
-      return {item.id, "{}", !report.ok()};
+      report = pour(item.index);
+      return {item.id, "{}", IsFailure(report.status)};
     }
     const std::function<SpillReport(size_t)>& pour;
     std::vector<SpillReport>* reports;
@@ -348,7 +331,8 @@ std::vector<SpillReport> RunPours(size_t count, const std::vector<std::string>& 
       items, [&] { return std::make_unique<PourWorker>(pour, &reports); }, num_threads,
       [&](batch::ItemResult) {
         if (on_done) on_done();
-      });
+      },
+      batch::WorkerErrors::kPropagate);
   return reports;
 }
 
@@ -483,7 +467,7 @@ std::vector<SpillReport> RunSpillSweep(const ObjectModel& object, const TaskSpec
         } catch (const InputError& e) {
           report.object = object.spec.name;
           report.grasp_id = grasp.id;
-          report.status = "invalid_input";
+          report.status = RolloutStatus::kInvalidInput;
           report.message = e.what();
         }
         report.label = labels[i];
@@ -501,7 +485,7 @@ std::string SpillReportToJson(const SpillReport& r, bool with_series) {
   j["grasp"] = r.grasp_id;
   j["label"] = r.label;
   j["seed"] = r.seed;
-  j["status"] = r.status;
+  j["status"] = StatusName(r.status);
   j["success"] = r.success;
   j["reasons"] = r.reasons;
   j["message"] = r.message;
@@ -592,12 +576,12 @@ std::string SpillTableCsv(const std::vector<SpillReport>& reports) {
         row, sizeof(row),
         "%s,%s,%s,%d,%d,%.4f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.4f,%.3f,%.3f,%.2f,"
         "%.1f,%d,%d,%d,%d,",
-        r.label.c_str(), r.grasp_id.c_str(), r.status.c_str(), r.success ? 1 : 0, r.volume.particles, r.volume.fill,
-        r.volume.fill_ml, r.poured_ml, r.spilled_ml, r.spilled_table_ml, r.spilled_floor_ml,
-        r.in_flight_ml, r.volume.fill_ml - r.left_source_ml,
+        r.label.c_str(), r.grasp_id.c_str(), StatusName(r.status), r.success ? 1 : 0,
+        r.volume.particles, r.volume.fill, r.volume.fill_ml, r.poured_ml, r.spilled_ml,
+        r.spilled_table_ml, r.spilled_floor_ml, r.in_flight_ml, r.volume.fill_ml - r.left_source_ml,
         100 * physics::AtFate(r.final_fractions, ParticleFate::kInTarget),
-        100 * physics::Spilled(r.final_fractions), r.spilled_share, r.pour_start,
-        r.pour_end, r.peak_outflow_ml_s, r.max_tilt * kDeg, r.left_by_side[0], r.left_by_side[1],
+        100 * physics::Spilled(r.final_fractions), r.spilled_share, r.pour_start, r.pour_end,
+        r.peak_outflow_ml_s, r.max_tilt * kDeg, r.left_by_side[0], r.left_by_side[1],
         r.left_by_side[2], r.left_by_side[3]);
     out << row << '"' << message << "\"\n";
   }
@@ -833,7 +817,7 @@ rendering::Plot MakeSpillBarPlot(const std::vector<SpillReport>& reports,
   poured.label = "in the target";
   poured.color = FateColor(ParticleFate::kInTarget);
   for (const SpillReport& r : reports) {
-    chart.categories.push_back(r.ok() ? r.label : r.label + " (" + r.status + ")");
+    chart.categories.push_back(r.ok() ? r.label : r.label + " (" + StatusName(r.status) + ")");
     spilled.values.push_back(100 * physics::Spilled(r.final_fractions));
     poured.values.push_back(100 * physics::AtFate(r.final_fractions, ParticleFate::kInTarget));
   }

@@ -101,7 +101,7 @@ struct SpillOptions {
 struct SpillReport {
   std::string object, grasp_id, label;  ///< label: the candidate or the sweep point
   uint64_t seed = 0;
-  std::string status = "ok";  ///< a RolloutStatus name, "integrator_failed" or "invalid_input"
+  RolloutStatus status = RolloutStatus::kOk;  ///< the rollout's, or kInvalidInput
   std::string message;
   /// The task's ground truth on the rollout (scenarios/success.h), false if it did not run.
   bool success = false;
@@ -128,7 +128,7 @@ struct SpillReport {
   double rate_window = 0;                           ///< s, of the outflow rate's average
   std::array<int, kNumRimSides> spilled_by_side{};  ///< spilled particles by exit side
   std::array<int, kNumRimSides> left_by_side{};     ///< every exit by side
-  bool ok() const { return status == "ok"; }
+  bool ok() const { return status == RolloutStatus::kOk; }
 };
 
 /// Collects the liquid's history through the rollout's observer
@@ -175,15 +175,17 @@ struct SpillMedia {
 
 /// Runs one pour in the scene of `seed` and analyses it. Expected failures (a drop, an unstable
 /// simulation, a failed integration, a grasp the gripper cannot take) are the report's status,
-/// not exceptions. `scenes` (Nullable) shares the settled scene with other pours of this object
-/// and task.
+/// not exceptions; so is an InputError of its inputs (kInvalidInput). `scenes` (Nullable) shares
+/// the settled scene with other pours of this object and task.
+/// @throws std::runtime_error and std::logic_error as RunRollout.
 SpillReport RunSpill(const ObjectModel& object, const TaskSpec& task, const GraspCandidate& grasp,
                      const SpillMotion& motion, uint64_t seed, const SpillOptions& options = {},
                      const SpillMedia& media = {}, SceneCache* scenes = nullptr);
 
 /// Pours from each candidate on `num_threads` threads (0: all cores), all from the scene of
 /// `seed` (settled once); reports in the candidates' order, identical whatever the thread
-/// count. `on_done` (nullable) is called after each.
+/// count. `on_done` (nullable) is called after each. What RunSpill throws stops the pours and
+/// is rethrown.
 std::vector<SpillReport> RunSpillCandidates(const ObjectModel& object, const TaskSpec& task,
                                             const std::vector<GraspCandidate>& candidates,
                                             const SpillMotion& motion, uint64_t seed,

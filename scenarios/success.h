@@ -76,7 +76,8 @@ struct PourJudgement {
 PourJudgement FindPourJudgement(const RolloutRecord& record);
 
 /// Evaluates `record` against the thresholds of `task` (usually record.task).
-/// A record without frames (nothing ran) fails with the reason "no frames".
+/// A record without frames (nothing ran) fails: by its status when that is not kOk
+/// ("status integrator_failed (why)"), else with the reason "no frames".
 /// @param[in] object the object of the rollout (its parts give the handover receiver's part;
 ///   its collision boxes close the pads).
 SuccessReport EvaluateSuccess(const RolloutRecord& record, const TaskSpec& task,

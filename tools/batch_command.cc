@@ -103,7 +103,8 @@ void PrintSummary(const batch::ResultsContent& content, const std::string& path,
     const nlohmann::json j = nlohmann::json::parse(line);
     const std::string status = j.value("status", "?");
     ++by_status[status];
-    failed += assessment::IsFailureStatus(status);
+    scenarios::RolloutStatus parsed = scenarios::RolloutStatus::kError;
+    failed += !scenarios::ParseStatus(status, &parsed) || scenarios::IsFailure(parsed);
     const bool ok = j.contains("success") && j["success"].value("ok", false);
     succeeded += ok;
     JobSummary& job = jobs[j.value("job", "?")];
@@ -130,6 +131,10 @@ void PrintSummary(const batch::ResultsContent& content, const std::string& path,
 
 void RunBatch(const BatchArgs& a, const batch::MpiSession* mpi);
 
+// a candidate's runtime error is its result (the worker records it with its seed); a broken
+// invariant ends the batch
+constexpr batch::WorkerErrors kWorkerErrors = batch::WorkerErrors::kRecord;
+
 void Run(const BatchArgs& a) {
   if (!batch::LaunchedUnderMpi()) return RunBatch(a, nullptr);
   const batch::MpiSession mpi(nullptr, nullptr);
@@ -151,7 +156,7 @@ void RunBatch(const BatchArgs& a, const batch::MpiSession* mpi) {
   options.timeout_s = a.timeout_s;
   const auto make_worker = assessment::MakeBatchWorkerFactory(plan, options);
   if (is_worker_rank) {
-    batch::RunMpiPool(*mpi, {}, make_worker, nullptr);
+    batch::RunMpiPool(*mpi, {}, make_worker, nullptr, kWorkerErrors);
     return;
   }
   const Shard shard = FindShard(a.shard);
@@ -192,7 +197,8 @@ void RunBatch(const BatchArgs& a, const batch::MpiSession* mpi) {
   std::fflush(stdout);
 
   if (todo.empty() && mpi != nullptr) {
-    batch::RunMpiPool(*mpi, {}, make_worker, nullptr);  // nothing to do: release the workers
+    // nothing to do: release the workers
+    batch::RunMpiPool(*mpi, {}, make_worker, nullptr, kWorkerErrors);
   }
   if (!todo.empty()) {
     batch::ResultsAppender appender(out, HeaderJson(plan));
@@ -205,9 +211,9 @@ void RunBatch(const BatchArgs& a, const batch::MpiSession* mpi) {
       std::printf("  %d MPI ranks: rank 0 hands out the work and writes, %d run rollouts\n",
                   mpi->size(), mpi->size() - 1);
       std::fflush(stdout);
-      batch::RunMpiPool(*mpi, todo, make_worker, on_result);
+      batch::RunMpiPool(*mpi, todo, make_worker, on_result, kWorkerErrors);
     } else {
-      batch::RunThreadPool(todo, make_worker, a.threads, on_result);
+      batch::RunThreadPool(todo, make_worker, a.threads, on_result, kWorkerErrors);
     }
     progress.Finish();
   } else if (!existing.exists) {

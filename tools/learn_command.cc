@@ -143,11 +143,12 @@ void Run(const LearnArgs& a) {
     successes = failures = 0;
     // failures count when they have an outcome to score (not an unreachable candidate's)
     for (const auto& e : evaluations) {
-      const bool ok = e.error.empty() && e.run.success.success;
-      const bool has_frames = e.error.empty() && e.run.policy_ok &&
-                              std::any_of(e.run.record.frames.begin(), e.run.record.frames.end(), [](const scenarios::RolloutFrame& f) {
-                                return f.phase == scenarios::Phase::kTask || f.phase == scenarios::Phase::kHold;
-                              });
+      const bool ok = e.run.success.success;
+      const bool has_frames = std::any_of(e.run.record.frames.begin(), e.run.record.frames.end(),
+                                          [](const scenarios::RolloutFrame& f) {
+                                            return f.phase == scenarios::Phase::kTask ||
+                                                   f.phase == scenarios::Phase::kHold;
+                                          });
       if (ok) ++successes;
       else if (has_frames) ++failures;
     }
@@ -168,8 +169,10 @@ void Run(const LearnArgs& a) {
   // the time resolution: samples_per_period per period of the demonstrated motion, seen in the
   // demonstrated grasp's replay
   double period = 0;
+  // (not from a demonstrated grasp that could not run at all)
   if (params.kind == assessment::OutcomeKind::kTaskFeatures && !evaluations.empty() &&
-      evaluations.front().error.empty()) {
+      evaluations.front().status() != scenarios::RolloutStatus::kInvalidInput &&
+      evaluations.front().status() != scenarios::RolloutStatus::kInvalidCandidate) {
     const scenarios::RolloutRecord& demo_record = evaluations.front().run.record;
     period = assessment::CalcMotionPeriod(demo_record);
     params.time_bins = assessment::ChooseTimeBins(
@@ -180,10 +183,10 @@ void Run(const LearnArgs& a) {
     assessment::LabelledReplay r;
     r.grasp = e.grasp;
     r.seed = e.seed;
-    const bool has_frames = e.error.empty() && e.run.policy_ok && e.run.record.has_camera && !e.run.record.frames.empty();
+    const bool has_frames = e.run.record.has_camera && !e.run.record.frames.empty();
     r.outcome = has_frames ? assessment::CalcOutcome(e.run.record, params) : assessment::Outcome{};
-    r.success = e.error.empty() && e.run.success.success;
-    r.status = e.error.empty() ? scenarios::StatusName(e.run.record.status) : "invalid_candidate";
+    r.success = e.run.success.success;
+    r.status = e.status();
     replays.push_back(r);
   }
   assessment::LearningInputs inputs(task.name, policy);
@@ -204,8 +207,9 @@ void Run(const LearnArgs& a) {
   for (size_t i = 0; i < replays.size(); ++i) {
     const auto& reasons = evaluations[i].run.success.reasons;
     const double d = loo[i].best >= 0 ? loo[i].kl[static_cast<size_t>(loo[i].best)] : std::numeric_limits<double>::infinity();
-    std::printf("  %-22s %-8s %-16s %12.4g  %s\n", replays[i].grasp.id.c_str(), replays[i].success ? "yes" : "no",
-                replays[i].status.c_str(), d, reasons.empty() ? "" : reasons.front().c_str());
+    std::printf("  %-22s %-8s %-16s %12.4g  %s\n", replays[i].grasp.id.c_str(),
+                replays[i].success ? "yes" : "no", scenarios::StatusName(replays[i].status), d,
+                reasons.empty() ? "" : reasons.front().c_str());
   }
   const assessment::TaskAffordance entry = assessment::BuildTaskAffordance(inputs, replays);
   // a library may hold several tasks: keep the others of an existing file

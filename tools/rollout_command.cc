@@ -36,11 +36,15 @@ struct RolloutArgs {
 };
 
 void PrintSummary(const scenarios::RolloutRecord& r, const std::string& out) {
-  const auto& f = r.final_frame();
   std::printf("sagat rollout: %s, grasp %s, seed %llu\n", r.object_name.c_str(), r.grasp.id.c_str(),
               static_cast<unsigned long long>(r.seed));
   std::printf("  status        %s%s%s\n", scenarios::StatusName(r.status),
               r.message.empty() ? "" : ": ", r.message.c_str());
+  if (r.frames.empty()) {  // e.g. a grasp too wide for the gripper: nothing was simulated
+    std::printf("  record        %s (nothing simulated)\n", out.c_str());
+    return;
+  }
+  const auto& f = r.final_frame();
   std::printf("  liquid (%d)   in source %d | in target %d | table %d | floor %d | in flight %d\n",
               r.num_particles, AtFate(f.fates, Fate::kInSource), AtFate(f.fates, Fate::kInTarget),
               AtFate(f.fates, Fate::kSpilledTable), AtFate(f.fates, Fate::kSpilledFloor),
@@ -95,6 +99,7 @@ void Run(const RolloutArgs& a) {
       scenarios::RunRollout(*object, task, grasp, trajectory, frame, a.seed, options);
   scenarios::WriteRecord(a.out, record);
   PrintSummary(record, a.out);
+  if (scenarios::IsFailure(record.status)) SetExitCode(kExitFailure);
 }
 
 }  // namespace

@@ -49,7 +49,7 @@ void Run(const ScoreArgs& a) {
   for (const auto& e : evaluations) {
     accepted += e.accepted;
     in_region += e.in_region;
-    succeeded += e.error.empty() && e.run.success.success;
+    succeeded += e.run.success.success;
   }
   std::printf("  %4s %-14s %6s %12s %8s %8s %-15s %s\n", "rank", "candidate", "in G*", "confidence",
               "accepted", "success", "status", "in target / spilled");
@@ -62,11 +62,10 @@ void Run(const ScoreArgs& a) {
       in_target = double(f[1]) / rec.num_particles;
       spilled = double(f[2] + f[3]) / rec.num_particles;
     }
-    std::printf("  %4zu %-14s %6s %12.4g %8s %8s %-15s %3.0f %% / %3.0f %%\n", r + 1, e.grasp.id.c_str(),
-                e.in_region ? "yes" : "no", e.confidence.confidence, e.accepted ? "yes" : "no",
-                e.error.empty() && e.run.success.success ? "yes" : "no",
-                e.error.empty() ? scenarios::StatusName(rec.status) : "invalid",
-                100 * in_target, 100 * spilled);
+    std::printf("  %4zu %-14s %6s %12.4g %8s %8s %-15s %3.0f %% / %3.0f %%\n", r + 1,
+                e.grasp.id.c_str(), e.in_region ? "yes" : "no", e.confidence.confidence,
+                e.accepted ? "yes" : "no", e.run.success.success ? "yes" : "no",
+                scenarios::StatusName(rec.status), 100 * in_target, 100 * spilled);
   }
   std::printf("  %d of %zu accepted (C > delta), %d in G*, %d succeed by the ground truth\n", accepted,
               evaluations.size(), in_region, succeeded);
@@ -76,7 +75,7 @@ void Run(const ScoreArgs& a) {
     std::vector<bool> labels;
     for (const auto& e : evaluations) {
       scores.push_back(e.confidence.confidence);
-      labels.push_back(e.error.empty() && e.run.success.success);
+      labels.push_back(e.run.success.success);
     }
     double low = 0, high = 0;
     assessment::CalcAucInterval(scores, labels, 2000, 0.95, 1, &low, &high);

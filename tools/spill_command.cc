@@ -56,8 +56,8 @@ std::string Seconds(double t) {
 void PrintReport(const scenarios::SpillReport& r) {
   const scenarios::LiquidVolume& v = r.volume;
   const double fill = v.fill_ml > 0 ? v.fill_ml : 1;
-  std::printf("  status        %s%s%s\n", r.status.c_str(), r.message.empty() ? "" : ": ",
-              r.message.c_str());
+  std::printf("  status        %s%s%s\n", scenarios::StatusName(r.status),
+              r.message.empty() ? "" : ": ", r.message.c_str());
   if (r.frames.empty()) return;
   std::printf("  fill          %s settled to %.1f cm (%.0f %% of the cavity; %.3f mL a particle)\n",
               Ml(v.fill_ml).c_str(), 100 * v.level, 100 * v.fill_ml / v.cavity_ml,
@@ -97,13 +97,13 @@ void PrintTable(const std::vector<scenarios::SpillReport>& reports, const char* 
   for (const scenarios::SpillReport& r : reports) {
     successes += r.success;
     if (r.frames.empty()) {
-      std::printf("  %-16s %-15s %7s %s\n", r.label.c_str(), r.status.c_str(), "no",
+      std::printf("  %-16s %-15s %7s %s\n", r.label.c_str(), scenarios::StatusName(r.status), "no",
                   r.message.c_str());
       continue;
     }
     std::printf("  %-16s %-15s %7s %9d %8.1f %9.1f %10.1f %9.1f %7.2f %7.2f %9.0f\n",
-                r.label.c_str(), r.status.c_str(), r.success ? "yes" : "no", r.volume.particles,
-                r.volume.fill_ml, r.poured_ml, r.spilled_ml,
+                r.label.c_str(), scenarios::StatusName(r.status), r.success ? "yes" : "no",
+                r.volume.particles, r.volume.fill_ml, r.poured_ml, r.spilled_ml,
                 100 * physics::Spilled(r.final_fractions), r.pour_start, r.pour_end,
                 r.peak_outflow_ml_s);
   }

@@ -42,8 +42,8 @@ void PrintRun(const scenarios::TaskRun& run, const dmp::DmpPolicy& policy, const
               r.object_name.c_str(), r.grasp.id.c_str(), static_cast<unsigned long long>(r.seed));
   std::printf("  policy        %s DMP (%d basis) from %s, %.2f s\n", dmp::DmpKindName(policy.kind()),
               policy.num_basis(), policy_source.c_str(), run.duration);
-  if (!run.policy_ok) {
-    std::printf("  policy failed %s\n", run.policy_message.c_str());
+  if (r.status == scenarios::RolloutStatus::kIntegratorFailed) {
+    std::printf("  policy failed %s\n", r.message.c_str());
   } else if (r.frames.empty()) {
     std::printf("  status        %s: %s (nothing simulated)\n", scenarios::StatusName(r.status),
                 r.message.c_str());
@@ -91,10 +91,12 @@ void Run(const TaskRunArgs& a) {
     options.camera_view = view.get();
   }
   const scenarios::TaskRun run = scenarios::RunTask(*object, task, policy, grasp, a.seed, options);
-  if (!a.out.empty() && run.policy_ok) scenarios::WriteRecord(a.out, run.record);
+  // a failed integration planned no motion: there is no rollout to record
+  const bool has_record = run.record.status != scenarios::RolloutStatus::kIntegratorFailed;
+  if (!a.out.empty() && has_record) scenarios::WriteRecord(a.out, run.record);
   if (!a.success_out.empty()) WriteFileAtomically(a.success_out, scenarios::SuccessToJson(run.success) + "\n");
   PrintRun(run, policy, a.policy.empty() ? task.policy.demo : a.policy);
-  if (!a.out.empty() && run.policy_ok) std::printf("  record        %s\n", a.out.c_str());
+  if (!a.out.empty() && has_record) std::printf("  record        %s\n", a.out.c_str());
   if (!run.success.success) SetExitCode(kExitFailure);
 }
 

@@ -29,7 +29,7 @@ std::vector<LabelledReplay> Replays(const OutcomeParams& params) {
     r.success = i < 6;
     r.outcome = r.success ? CalcOutcome(PourTrack(60 + 3 * i, 1.0 + 0.02 * i), params)
                           : CalcOutcome(PourTrack(-60 - 10 * i, -1.2), params);
-    r.status = "ok";
+    r.status = scenarios::RolloutStatus::kOk;
     replays.push_back(r);
   }
   return replays;

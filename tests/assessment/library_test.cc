@@ -146,6 +146,17 @@ TEST(Library, AMissingFieldIsNamedEvenWithAValidChecksum) {
   EXPECT_NE(policy_error.find("weights"), std::string::npos) << policy_error;
 }
 
+TEST(Library, AReplayStatusIsARolloutStatus) {
+  json root = json::parse(LibraryToJson(TwoTaskLibrary()));
+  EXPECT_EQ(root["content"]["tasks"]["pour"]["replays"][1]["status"], "object_dropped");
+  root["content"]["tasks"]["pour"]["replays"][1]["status"] = "crashed";
+  const std::string error = ErrorOf(Resigned(root));
+  EXPECT_NE(
+      error.find("field 'content.tasks.pour.replays[1].status': 'crashed' is not a rollout status"),
+      std::string::npos)
+      << error;
+}
+
 TEST(Library, AMissingTaskIsAnInputErrorNamingTheTasksThere) {
   Library library = LibraryFromJson(LibraryToJson(TwoTaskLibrary()), "lib.json");
   EXPECT_EQ(library.task("pour").task, "pour");

@@ -37,7 +37,8 @@ TEST(Scoring, PourConfidenceSeparatesSuccessFromFailureOnHeldOutCandidates) {
   std::vector<double> confidence;
   std::vector<bool> success;
   for (const auto& e : evaluations) {
-    ASSERT_TRUE(e.error.empty()) << e.error;
+    ASSERT_NE(e.status(), scenarios::RolloutStatus::kInvalidInput) << e.run.record.message;
+    ASSERT_NE(e.status(), scenarios::RolloutStatus::kInvalidCandidate) << e.run.record.message;
     confidence.push_back(e.confidence.confidence);
     success.push_back(e.run.success.success);
   }

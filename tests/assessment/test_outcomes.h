@@ -84,7 +84,8 @@ inline TaskAffordance MakeEntry(const std::string& task = "pour") {
   e.threshold.num_success = 3;
   e.threshold.num_failure = 1;
   e.training_object = {"blue_mug", "scenarios/objects/blue_mug.yaml"};
-  e.replays = {{"g0", 1000, true, 12.5, "ok"}, {"bad", 1003, false, 0.25, "ok"}};
+  e.replays = {{"g0", 1000, true, 12.5, scenarios::RolloutStatus::kOk},
+               {"bad", 1003, false, 0.25, scenarios::RolloutStatus::kObjectDropped}};
   e.provenance.demo_file = "scenarios/demos/pour.csv";
   e.provenance.demo_checksum = "fnv1a64:0123456789abcdef";
   e.provenance.seeds = {1000, 1001, 1002, 18446744073709551615ull};

@@ -18,6 +18,7 @@ class DropWorker : public Worker {
  public:
   ItemResult Evaluate(const WorkItem& item) override {
     if (item.id == "throws") throw std::runtime_error("injected failure");
+    if (item.id == "broken") throw std::logic_error("broken invariant");
     std::mt19937_64 rng = MakeGenerator(42, item.index);
     const double height = std::uniform_real_distribution<double>(0.05, 0.3)(rng);
     physics::World world(physics::PhysicsSettings{}, item.index);
@@ -46,11 +47,13 @@ std::vector<WorkItem> Items(int n) {
   return items;
 }
 
-std::map<std::string, std::string> RunPool(const std::vector<WorkItem>& items, int threads, PoolSummary* summary = nullptr) {
+std::map<std::string, std::string> RunPool(const std::vector<WorkItem>& items, int threads,
+                                           PoolSummary* summary = nullptr,
+                                           WorkerErrors errors = WorkerErrors::kRecord) {
   std::map<std::string, std::string> results;
   const PoolSummary s = RunThreadPool(
       items, [] { return std::make_unique<DropWorker>(); }, threads,
-      [&](ItemResult r) { results[r.id] = r.json; });
+      [&](ItemResult r) { results[r.id] = r.json; }, errors);
   if (summary) *summary = s;
   return results;
 }
@@ -82,6 +85,28 @@ TEST(ThreadPool, AThrowingItemIsRecordedAndTheRestGoOn) {
   }
 }
 
+TEST(ThreadPool, PropagateStopsThePoolAtAThrowingItemAndRethrows) {
+  auto items = Items(8);
+  items[1].id = "throws";
+  for (const int threads : {1, 2}) {
+    try {
+      RunPool(items, threads, nullptr, WorkerErrors::kPropagate);
+      ADD_FAILURE() << "no exception on " << threads << " threads";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "injected failure");
+    }
+  }
+}
+
+// A broken invariant is never an item's failure, whatever the pool records.
+TEST(ThreadPool, ALogicErrorAlwaysPropagates) {
+  auto items = Items(6);
+  items[3].id = "broken";
+  for (const WorkerErrors errors : {WorkerErrors::kRecord, WorkerErrors::kPropagate}) {
+    EXPECT_THROW(RunPool(items, 2, nullptr, errors), std::logic_error);
+  }
+}
+
 TEST(ThreadPool, AFailingSinkStopsThePoolAndRethrows) {
   const auto items = Items(8);
   int delivered = 0;
@@ -89,7 +114,8 @@ TEST(ThreadPool, AFailingSinkStopsThePoolAndRethrows) {
                    items, [] { return std::make_unique<DropWorker>(); }, 2,
                    [&](ItemResult) {
                      if (++delivered == 3) throw std::runtime_error("disk full");
-                   }),
+                   },
+                   WorkerErrors::kRecord),
                std::runtime_error);
   EXPECT_LE(delivered, 4);
 }

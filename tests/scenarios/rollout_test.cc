@@ -176,11 +176,16 @@ TEST(Rollout, FreezingTheTargetPileKeepsThePourOutcome) {
   EXPECT_NEAR(frozen.mean_z, live.mean_z, 1.5e-3);
 }
 
-TEST(Rollout, TooWideAGraspIsBadInput) {
+TEST(Rollout, TooWideAGraspIsAnInvalidCandidateWithNothingSimulated) {
   const Fixture& s = Shared();
   GraspCandidate wide = s.handle;
   wide.width = 0.5;
-  EXPECT_THROW(RunRollout(*s.mug, s.task, wide, s.pour, TrajectoryFrame::kWorld, 1), InputError);
+  const RolloutRecord r = RunRollout(*s.mug, s.task, wide, s.pour, TrajectoryFrame::kWorld, 1);
+  EXPECT_EQ(r.status, RolloutStatus::kInvalidCandidate);
+  EXPECT_TRUE(IsFailure(r.status));
+  EXPECT_TRUE(r.frames.empty());
+  EXPECT_NE(r.message.find("opens 0.500000 m, more than the gripper's"), std::string::npos)
+      << r.message;
 }
 
 }  // namespace

@@ -58,7 +58,7 @@ SpillReport* SpillTest::report_ = nullptr;
 
 TEST_F(SpillTest, FractionsSumToOneAtEveryFrame) {
   const SpillReport& r = *report_;
-  ASSERT_EQ(r.status, "ok") << r.message;
+  ASSERT_EQ(r.status, RolloutStatus::kOk) << r.message;
   ASSERT_GT(r.frames.size(), 100u);
   for (const SpillFrame& f : r.frames) {
     EXPECT_EQ(std::accumulate(f.fates.begin(), f.fates.end(), 0), kParticles) << "t = " << f.t;
@@ -152,7 +152,7 @@ TEST(Spill, PourIntoATargetWiderThanTheStreamSpillsAlmostNothing) {
   p.task.target_shape.bottom_radius = 0.10;
   p.task.target_shape.top_radius = 0.12;
   const SpillReport r = RunSpill(*p.object, p.task, p.grasp, p.motion, 3);
-  ASSERT_EQ(r.status, "ok") << r.message;
+  ASSERT_EQ(r.status, RolloutStatus::kOk) << r.message;
   EXPECT_GT(r.left_source_ml, 0.8 * r.volume.fill_ml);
   EXPECT_LE(r.spilled_ml, 0.02 * r.volume.fill_ml);
   EXPECT_GT(r.poured_ml, 0.95 * r.left_source_ml);
@@ -162,7 +162,7 @@ TEST(Spill, PourBesideTheTargetSpillsAtLeast90PercentOfWhatLeft) {
   Pour p = StandardPour();
   p.task.X_WT.translation().x() += 0.30;  // the hand still pours where the target was
   const SpillReport r = RunSpill(*p.object, p.task, p.grasp, p.motion, 3);
-  ASSERT_EQ(r.status, "ok") << r.message;
+  ASSERT_EQ(r.status, RolloutStatus::kOk) << r.message;
   EXPECT_GT(r.left_source_ml, 0.5 * r.volume.fill_ml);
   EXPECT_GE(r.spilled_share, 0.9);
   EXPECT_GE(r.spilled_ml, 0.9 * r.left_source_ml);
@@ -179,14 +179,14 @@ TEST(Spill, CandidatesOnTwoThreadsEqualOneThreadAndBadOnesAreRows) {
   const auto one = RunSpillCandidates(*p.object, p.task, candidates, p.motion, 7, {}, 1);
   const auto two = RunSpillCandidates(*p.object, p.task, candidates, p.motion, 7, {}, 2);
   ASSERT_EQ(one.size(), 2u);
-  EXPECT_EQ(one[0].status, "ok") << one[0].message;
-  EXPECT_EQ(one[1].status, "invalid_input");
+  EXPECT_EQ(one[0].status, RolloutStatus::kOk) << one[0].message;
+  EXPECT_EQ(one[1].status, RolloutStatus::kInvalidCandidate);
   EXPECT_NE(one[1].message.find("width"), std::string::npos) << one[1].message;
   for (size_t i = 0; i < one.size(); ++i) {
     EXPECT_EQ(SpillReportToJson(one[i]), SpillReportToJson(two[i])) << candidates[i].id;
   }
   const std::string csv = SpillTableCsv(one);
-  EXPECT_NE(csv.find("\ntoo_wide,too_wide,invalid_input,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\ntoo_wide,too_wide,invalid_candidate,"), std::string::npos) << csv;
 }
 
 TEST(Spill, FillMapsToParticlesUpToTheCavitysCapacity) {

@@ -130,11 +130,21 @@ TEST(Success, PourIsJudgedWhenTheSourceHasStoppedEmptyingAndTheLiquidRests) {
 
 TEST(Success, RecordWithoutFramesFails) {
   RolloutRecord r;
-  r.message = "policy: CVODE failed";
+  r.message = "nothing ran";
   const SuccessReport s = EvaluateSuccess(r, Task("pour"), Mug());
   EXPECT_FALSE(s.success);
   ASSERT_EQ(s.reasons.size(), 1u);
-  EXPECT_EQ(s.reasons[0], "no frames (policy: CVODE failed)");
+  EXPECT_EQ(s.reasons[0], "no frames (nothing ran)");
+}
+
+TEST(Success, RecordWithoutFramesFailsByItsStatus) {
+  RolloutRecord r;
+  r.status = RolloutStatus::kIntegratorFailed;
+  r.message = "CVODE failed";
+  const SuccessReport s = EvaluateSuccess(r, Task("pour"), Mug());
+  EXPECT_FALSE(s.success);
+  ASSERT_EQ(s.reasons.size(), 1u);
+  EXPECT_EQ(s.reasons[0], "status integrator_failed (CVODE failed)");
 }
 
 // --- shake ---

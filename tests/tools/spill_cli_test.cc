@@ -94,11 +94,11 @@ TEST(SpillCli, CandidatesGiveATableAndABarChartWithFailuresAsRows) {
   const auto r = RunSagat("spill --object blue_mug --candidates " + file +
                           " --particles 40 --quiet --out " + out);
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("invalid_input"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("invalid_candidate"), std::string::npos) << r.output;
   const std::string csv = Read(out + "/candidates.csv");
   EXPECT_EQ(Lines(csv), 3) << csv;
   EXPECT_NE(csv.find("\nhandle,handle,ok,"), std::string::npos) << csv;
-  EXPECT_NE(csv.find("\ntoo_wide,too_wide,invalid_input,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\ntoo_wide,too_wide,invalid_candidate,"), std::string::npos) << csv;
   const sagat::rendering::RgbImage bars = sagat::rendering::ReadImage(out + "/candidates.png");
   EXPECT_EQ(bars.width, 1000);
   EXPECT_EQ(bars.height, 560);
