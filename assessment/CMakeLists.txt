@@ -28,5 +28,6 @@ sagat_add_module(assessment
     sagat::batch
     Eigen3::Eigen
   PRIVATE_DEPS
+    sagat::plot
     nlohmann_json::nlohmann_json
     OpenSSL::Crypto)

@@ -12,6 +12,7 @@ sagat_add_module(experiments
     Eigen3::Eigen
   PRIVATE_DEPS
     sagat::batch
+    sagat::plot
     sagat::rendering
     nlohmann_json::nlohmann_json
     yaml-cpp)

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The experiment's figures (PNG, through rendering/plot.h).
+/// The experiment's figures (PNG, through plot/plot.h).
 
 #include <string>
 #include <vector>

@@ -6,10 +6,9 @@ sagat_add_module(rendering
     camera_view.cc
     labels.cc
     media.cc
-    plot.cc
     renderer.cc
     segmentation.cc
     shapes.cc
   PUBLIC_DEPS sagat::common
-  PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_freetype PkgConfig::OSMESA
+  PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio PkgConfig::OSMESA
                Threads::Threads)

@@ -25,7 +25,7 @@ set(SAGAT_SCENARIOS_SOURCES
 )
 # floor-2 modules that exist in this tree
 # batch (floor 2, added after this folder) runs the spill analysis's pours on threads
-set(scenario_deps sagat::common sagat::batch yaml-cpp nlohmann_json::nlohmann_json)
+set(scenario_deps sagat::common sagat::batch sagat::plot yaml-cpp nlohmann_json::nlohmann_json)
 foreach(module dmp physics rendering kinematics)
   if(TARGET sagat_${module})
     list(APPEND scenario_deps sagat::${module})

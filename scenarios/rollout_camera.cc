@@ -173,7 +173,7 @@ void RolloutCamera::Observe(const SceneState& state) {
   times_.push_back(state.frame->t);
   occupancy_.push_back(CalcOccupancy(view_->mask()));
   if (!wants_pictures) return;
-  const rendering::RgbImage overlay =
+  const RgbImage overlay =
       rendering::DrawOverlay(view_->frame().rgb, &view_->mask(), state.frame->t);
   if (!outputs_.frames_dir.empty()) {
     char name[32];
@@ -190,7 +190,7 @@ void RolloutCamera::Finish() {
     // evenly spaced frames, first and last included
     const int wanted =
         std::max(1, std::min<int>(outputs_.contact_sheet_frames, sheet_frames_.size()));
-    std::vector<rendering::RgbImage> picked;
+    std::vector<RgbImage> picked;
     for (int i = 0; i < wanted; ++i) {
       const size_t index = wanted == 1 ? 0 : i * (sheet_frames_.size() - 1) / (wanted - 1);
       picked.push_back(sheet_frames_[index]);

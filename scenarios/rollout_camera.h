@@ -76,7 +76,7 @@ class RolloutCamera {
   rendering::MeshId palm_, pad_;
   bool gripper_uploaded_ = false;
   std::unique_ptr<rendering::VideoWriter> video_;
-  std::vector<rendering::RgbImage> sheet_frames_;
+  std::vector<RgbImage> sheet_frames_;
   std::vector<rendering::ActionRegionState> states_;
   std::vector<double> times_;
   std::vector<std::vector<float>> occupancy_;

@@ -588,7 +588,7 @@ std::string SpillTableCsv(const std::vector<SpillReport>& reports) {
   return out.str();
 }
 
-rendering::PlotColor FateColor(ParticleFate fate) {
+plot::PlotColor FateColor(ParticleFate fate) {
   switch (fate) {
     case ParticleFate::kInSource:
       return {0, 114, 178};  // blue
@@ -606,16 +606,15 @@ rendering::PlotColor FateColor(ParticleFate fate) {
 
 namespace {
 
-void AddPourMarks(const SpillReport& r, rendering::Plot* plot) {
+void AddPourMarks(const SpillReport& r, plot::Plot* plot) {
   if (r.pour_start >= 0) {
-    plot->reference_lines.push_back(
-        {rendering::ReferenceLine::kVertical, r.pour_start, "pour starts"});
-    plot->reference_lines.push_back({rendering::ReferenceLine::kVertical, r.pour_end, "ends"});
+    plot->reference_lines.push_back({plot::ReferenceLine::kVertical, r.pour_start, "pour starts"});
+    plot->reference_lines.push_back({plot::ReferenceLine::kVertical, r.pour_end, "ends"});
   }
 }
 
 // the time axis spans the record
-void FitTime(const SpillReport& r, rendering::Plot* plot) {
+void FitTime(const SpillReport& r, plot::Plot* plot) {
   if (r.frames.size() < 2) return;
   plot->x_axis.min = r.frames.front().t;
   plot->x_axis.max = r.frames.back().t;
@@ -624,15 +623,15 @@ void FitTime(const SpillReport& r, rendering::Plot* plot) {
 std::string Subtitle(const SpillReport& r) { return r.object + ", grasp " + r.grasp_id; }
 
 // one quantity of the frames over time, with the pour's start and end
-rendering::Plot TimeSeriesPlot(const SpillReport& r, const std::string& title,
-                               const std::string& y_label, const std::string& label,
-                               const rendering::PlotColor& color,
-                               const std::function<double(const SpillFrame&)>& value) {
-  rendering::Plot plot;
+plot::Plot TimeSeriesPlot(const SpillReport& r, const std::string& title,
+                          const std::string& y_label, const std::string& label,
+                          const plot::PlotColor& color,
+                          const std::function<double(const SpillFrame&)>& value) {
+  plot::Plot plot;
   plot.title = title + Subtitle(r);
   plot.x_axis.label = "time (s)";
   plot.y_axis.label = y_label;
-  rendering::LineSeries series;
+  plot::LineSeries series;
   series.label = label;
   series.color = color;
   for (const SpillFrame& f : r.frames) {
@@ -640,7 +639,7 @@ rendering::Plot TimeSeriesPlot(const SpillReport& r, const std::string& title,
     series.y.push_back(value(f));
   }
   plot.lines.push_back(series);
-  plot.legend = rendering::LegendPosition::kUpperLeft;
+  plot.legend = plot::LegendPosition::kUpperLeft;
   AddPourMarks(r, &plot);
   FitTime(r, &plot);
   return plot;
@@ -648,13 +647,13 @@ rendering::Plot TimeSeriesPlot(const SpillReport& r, const std::string& title,
 
 }  // namespace
 
-rendering::Plot MakeFatePlot(const SpillReport& r) {
-  rendering::Plot plot;
+plot::Plot MakeFatePlot(const SpillReport& r) {
+  plot::Plot plot;
   plot.title = "Where the liquid is: " + Subtitle(r);
   plot.x_axis.label = "time (s)";
   plot.y_axis = {"share of the liquid", 0, 1};
-  plot.legend = rendering::LegendPosition::kOutsideRight;
-  rendering::StackedArea area;
+  plot.legend = plot::LegendPosition::kOutsideRight;
+  plot::StackedArea area;
   // bottom to top: target, table, floor, in flight, source
   const ParticleFate order[] = {ParticleFate::kInTarget, ParticleFate::kSpilledTable,
                                 ParticleFate::kSpilledFloor, ParticleFate::kInFlight,
@@ -677,7 +676,7 @@ rendering::Plot MakeFatePlot(const SpillReport& r) {
   return plot;
 }
 
-rendering::Plot MakeOutflowPlot(const SpillReport& r) {
+plot::Plot MakeOutflowPlot(const SpillReport& r) {
   char label[96];
   std::snprintf(label, sizeof(label), "%.2f s average (peak %.0f mL/s)", r.rate_window,
                 r.peak_outflow_ml_s);
@@ -686,14 +685,14 @@ rendering::Plot MakeOutflowPlot(const SpillReport& r) {
                         [](const SpillFrame& f) { return f.outflow_ml_s; });
 }
 
-rendering::Plot MakeLandingPlot(const SpillReport& r, const TaskSpec& task) {
-  rendering::Plot plot;
+plot::Plot MakeLandingPlot(const SpillReport& r, const TaskSpec& task) {
+  plot::Plot plot;
   plot.title = "Where the spilled liquid landed (top view)";
-  plot.legend = rendering::LegendPosition::kOutsideRight;
+  plot.legend = plot::LegendPosition::kOutsideRight;
   plot.x_axis.label = "world x (cm)";
   plot.y_axis.label = "world y (cm)";
   plot.equal_aspect = true;
-  rendering::PlotPolygon table;
+  plot::PlotPolygon table;
   const Eigen::Vector2d lo = 100 * (task.table.center - task.table.half_size);
   const Eigen::Vector2d hi = 100 * (task.table.center + task.table.half_size);
   table.points = {{lo.x(), lo.y()}, {hi.x(), lo.y()}, {hi.x(), hi.y()}, {lo.x(), hi.y()}};
@@ -704,17 +703,17 @@ rendering::Plot MakeLandingPlot(const SpillReport& r, const TaskSpec& task) {
     plot.circles.push_back({100 * r.X_WT.translation().head<2>(), 100 * r.target_radius,
                             FateColor(ParticleFate::kInTarget), false, 2, "target rim"});
   }
-  rendering::LineSeries rest, path;
+  plot::LineSeries rest, path;
   rest.x = {100 * task.X_WO.translation().x()};
   rest.y = {100 * task.X_WO.translation().y()};
-  rest.line = rendering::LineStyle::kNone;
-  rest.marker = rendering::MarkerShape::kCross;
+  rest.line = plot::LineStyle::kNone;
+  rest.marker = plot::MarkerShape::kCross;
   rest.marker_size = 5;
-  rest.color = rendering::PlotColor(60, 60, 60);
+  rest.color = plot::PlotColor(60, 60, 60);
   rest.label = "source at rest";
   path.label = "source during the pour";
-  path.color = rendering::PlotColor(60, 60, 60);
-  path.line = rendering::LineStyle::kDashed;
+  path.color = plot::PlotColor(60, 60, 60);
+  path.line = plot::LineStyle::kDashed;
   path.line_width = 1.5;
   for (const SpillFrame& f : r.frames) {
     if (r.pour_start < 0 || f.t < r.pour_start || f.t > r.pour_end) continue;
@@ -726,9 +725,9 @@ rendering::Plot MakeLandingPlot(const SpillReport& r, const TaskSpec& task) {
   const ParticleFate shown[] = {ParticleFate::kSpilledTable, ParticleFate::kSpilledFloor,
                                 ParticleFate::kInFlight, ParticleFate::kInTarget};
   for (const ParticleFate fate : shown) {
-    rendering::LineSeries points;
-    points.line = rendering::LineStyle::kNone;
-    points.marker = rendering::MarkerShape::kCircle;
+    plot::LineSeries points;
+    points.line = plot::LineStyle::kNone;
+    points.marker = plot::MarkerShape::kCircle;
     points.marker_size = fate == ParticleFate::kInTarget ? 2 : 3;
     points.color = FateColor(fate);
     int count = 0;
@@ -747,32 +746,32 @@ rendering::Plot MakeLandingPlot(const SpillReport& r, const TaskSpec& task) {
   return plot;
 }
 
-rendering::Plot MakeRimExitPlot(const SpillReport& r, const ObjectModel& object) {
-  rendering::Plot plot;
+plot::Plot MakeRimExitPlot(const SpillReport& r, const ObjectModel& object) {
+  plot::Plot plot;
   plot.title = "Where the liquid crossed the rim (object frame, top view)";
   plot.x_axis.label = "object x (cm), handle along +x";
   plot.y_axis.label = "object y (cm)";
   plot.equal_aspect = true;
-  plot.legend = rendering::LegendPosition::kOutsideRight;
+  plot.legend = plot::LegendPosition::kOutsideRight;
   const Eigen::AlignedBox3d& b = object.geometry.cavity.bounds();
   const double rim = 0.25 * (b.sizes().x() + b.sizes().y());
   plot.circles.push_back({100 * b.center().head<2>(), 100 * rim, {90, 90, 90}, false, 2, "rim"});
   // the sides' borders (±45°, ±135°)
   for (const double a : {M_PI / 4, 3 * M_PI / 4, -M_PI / 4, -3 * M_PI / 4}) {
-    rendering::PlotPolygon border;
+    plot::PlotPolygon border;
     border.points = {{0, 0}, {100 * 1.6 * rim * std::cos(a), 100 * 1.6 * rim * std::sin(a)}};
     border.closed = false;
     border.color = {190, 190, 190};
-    border.line = rendering::LineStyle::kDotted;
+    border.line = plot::LineStyle::kDotted;
     border.line_width = 1;
     plot.polygons.push_back(border);
   }
   const ParticleFate shown[] = {ParticleFate::kInTarget, ParticleFate::kSpilledTable,
                                 ParticleFate::kSpilledFloor, ParticleFate::kInFlight};
   for (const ParticleFate fate : shown) {
-    rendering::LineSeries points;
-    points.line = rendering::LineStyle::kNone;
-    points.marker = rendering::MarkerShape::kCircle;
+    plot::LineSeries points;
+    points.line = plot::LineStyle::kNone;
+    points.marker = plot::MarkerShape::kCircle;
     points.marker_size = 3;
     points.color = FateColor(fate);
     for (const ParticleExit& e : r.exits) {
@@ -797,21 +796,19 @@ rendering::Plot MakeRimExitPlot(const SpillReport& r, const ObjectModel& object)
   return plot;
 }
 
-rendering::Plot MakeTiltPlot(const SpillReport& r) {
+plot::Plot MakeTiltPlot(const SpillReport& r) {
   const std::string label =
       "tilt (max " + std::to_string(static_cast<int>(std::lround(r.max_tilt * kDeg))) + "°)";
   return TimeSeriesPlot(r, "Tilt of the container: ", "tilt from upright (°)", label,
-                        rendering::PaletteColor(7),
-                        [](const SpillFrame& f) { return f.tilt * kDeg; });
+                        plot::PaletteColor(7), [](const SpillFrame& f) { return f.tilt * kDeg; });
 }
 
-rendering::Plot MakeSpillBarPlot(const std::vector<SpillReport>& reports,
-                                 const std::string& title) {
-  rendering::Plot plot;
+plot::Plot MakeSpillBarPlot(const std::vector<SpillReport>& reports, const std::string& title) {
+  plot::Plot plot;
   plot.title = title;
   plot.y_axis.label = "share of the liquid (%)";
-  rendering::BarChart chart;
-  rendering::BarSeries spilled, poured;
+  plot::BarChart chart;
+  plot::BarSeries spilled, poured;
   spilled.label = "spilled (table + floor)";
   spilled.color = FateColor(ParticleFate::kSpilledFloor);
   poured.label = "in the target";
@@ -823,14 +820,14 @@ rendering::Plot MakeSpillBarPlot(const std::vector<SpillReport>& reports,
   }
   chart.series = {spilled, poured};
   plot.bars.push_back(chart);
-  plot.legend = rendering::LegendPosition::kOutsideRight;
+  plot.legend = plot::LegendPosition::kOutsideRight;
   plot.y_axis.min = 0;
   plot.y_axis.max = 100;
   return plot;
 }
 
-rendering::Plot MakeSweepPlot(const std::vector<SpillReport>& reports, const SpillSweep& sweep) {
-  rendering::Plot plot;
+plot::Plot MakeSweepPlot(const std::vector<SpillReport>& reports, const SpillSweep& sweep) {
+  plot::Plot plot;
   plot.title = "Spill against " + sweep.parameter;
   const std::map<std::string, std::string> axis_names = {
       {"fill", "fill (share of the particles the cavity holds as spawned)"},
@@ -842,17 +839,17 @@ rendering::Plot MakeSweepPlot(const std::vector<SpillReport>& reports, const Spi
   const auto name = axis_names.find(sweep.parameter);
   plot.x_axis.label = name != axis_names.end() ? name->second : sweep.parameter;
   plot.y_axis = {"share of the liquid (%)", -2, 102};  // room for the 0 and 100 % lines
-  rendering::LineSeries spilled, poured, left;
+  plot::LineSeries spilled, poured, left;
   spilled.label = "spilled (table + floor)";
   spilled.color = FateColor(ParticleFate::kSpilledFloor);
-  spilled.marker = rendering::MarkerShape::kCircle;
+  spilled.marker = plot::MarkerShape::kCircle;
   poured.label = "in the target";
   poured.color = FateColor(ParticleFate::kInTarget);
-  poured.marker = rendering::MarkerShape::kSquare;
+  poured.marker = plot::MarkerShape::kSquare;
   left.label = "left the source";
   left.color = FateColor(ParticleFate::kInSource);
-  left.marker = rendering::MarkerShape::kTriangle;
-  left.line = rendering::LineStyle::kDashed;
+  left.marker = plot::MarkerShape::kTriangle;
+  left.line = plot::LineStyle::kDashed;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (size_t i = 0; i < reports.size() && i < sweep.values.size(); ++i) {
     const SpillReport& r = reports[i];
@@ -865,7 +862,7 @@ rendering::Plot MakeSweepPlot(const std::vector<SpillReport>& reports, const Spi
     left.y.push_back(has ? 100 * (1 - in_source) : nan);
   }
   plot.lines = {spilled, poured, left};
-  plot.legend = rendering::LegendPosition::kOutsideRight;
+  plot.legend = plot::LegendPosition::kOutsideRight;
   return plot;
 }
 
@@ -873,11 +870,11 @@ void WriteSpillPlots(const SpillReport& report, const ObjectModel& object, const
                      const std::string& dir) {
   EnsureDirectory(dir);
   const std::vector<std::string>& files = SpillPlotFiles();
-  rendering::WritePlotPng(dir + "/" + files[0], MakeFatePlot(report), 1000, 520);
-  rendering::WritePlotPng(dir + "/" + files[1], MakeOutflowPlot(report), 900, 500);
-  rendering::WritePlotPng(dir + "/" + files[2], MakeLandingPlot(report, task), 1000, 640);
-  rendering::WritePlotPng(dir + "/" + files[3], MakeRimExitPlot(report, object), 1000, 640);
-  rendering::WritePlotPng(dir + "/" + files[4], MakeTiltPlot(report), 900, 500);
+  plot::WritePlotPng(dir + "/" + files[0], MakeFatePlot(report), 1000, 520);
+  plot::WritePlotPng(dir + "/" + files[1], MakeOutflowPlot(report), 900, 500);
+  plot::WritePlotPng(dir + "/" + files[2], MakeLandingPlot(report, task), 1000, 640);
+  plot::WritePlotPng(dir + "/" + files[3], MakeRimExitPlot(report, object), 1000, 640);
+  plot::WritePlotPng(dir + "/" + files[4], MakeTiltPlot(report), 900, 500);
 }
 
 }  // namespace sagat::scenarios

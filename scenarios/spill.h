@@ -2,7 +2,7 @@
 /// @file
 /// Pouring-spill analysis: how much liquid a pour moved where, when, and from which side of
 /// the rim it left, from the particles of a real rollout; with the report's JSON, its plots
-/// (rendering/plot.h) and the runs across grasp candidates and across a parameter.
+/// (plot/plot.h) and the runs across grasp candidates and across a parameter.
 ///
 /// Volumes. The liquid's volume is what it fills of the source at rest: at the start of the
 /// task (after settling and the grasp) the level is the 95th percentile of the particle
@@ -32,8 +32,8 @@
 #include "common/trajectory.h"
 #include "dmp/dmp_policy.h"
 #include "physics/liquid.h"
+#include "plot/plot.h"
 #include "rendering/camera_view.h"
-#include "rendering/plot.h"
 #include "scenarios/grasp.h"
 #include "scenarios/object.h"
 #include "scenarios/rollout.h"
@@ -225,19 +225,19 @@ std::string SpillReportToJson(const SpillReport& report, bool with_series = true
 std::string SpillTableCsv(const std::vector<SpillReport>& reports);
 
 /// The colour of each fate in the plots and the video (index: physics::ParticleFate).
-rendering::PlotColor FateColor(physics::ParticleFate fate);
+plot::PlotColor FateColor(physics::ParticleFate fate);
 
 /// The plots of one pour: the fate fractions over time stacked, the outflow rate, the top view
 /// of where the spilled liquid landed, the rim exits in the object frame, the tilt over time.
-rendering::Plot MakeFatePlot(const SpillReport& report);
-rendering::Plot MakeOutflowPlot(const SpillReport& report);
-rendering::Plot MakeLandingPlot(const SpillReport& report, const TaskSpec& task);
-rendering::Plot MakeRimExitPlot(const SpillReport& report, const ObjectModel& object);
-rendering::Plot MakeTiltPlot(const SpillReport& report);
+plot::Plot MakeFatePlot(const SpillReport& report);
+plot::Plot MakeOutflowPlot(const SpillReport& report);
+plot::Plot MakeLandingPlot(const SpillReport& report, const TaskSpec& task);
+plot::Plot MakeRimExitPlot(const SpillReport& report, const ObjectModel& object);
+plot::Plot MakeTiltPlot(const SpillReport& report);
 /// Spilled and poured share per report (candidates, or sweep points as categories).
-rendering::Plot MakeSpillBarPlot(const std::vector<SpillReport>& reports, const std::string& title);
+plot::Plot MakeSpillBarPlot(const std::vector<SpillReport>& reports, const std::string& title);
 /// Spilled and poured (% of the fill) against the swept parameter.
-rendering::Plot MakeSweepPlot(const std::vector<SpillReport>& reports, const SpillSweep& sweep);
+plot::Plot MakeSweepPlot(const std::vector<SpillReport>& reports, const SpillSweep& sweep);
 
 /// The PNG files WriteSpillPlots() writes into a folder, in order.
 inline const std::vector<std::string>& SpillPlotFiles() {

@@ -39,7 +39,7 @@ void WritePanels(const rendering::Camera& camera, const rendering::RenderedFrame
   rendering::MaskImage mask;
   rendering::LabelSegmenter().Segment(frame, &mask);
   const rendering::ActionRegionState state = rendering::CalcActionRegionState(mask);
-  const rendering::RgbImage panels = rendering::MakeRenderPanels(frame);
+  const RgbImage panels = rendering::MakeRenderPanels(frame);
   rendering::WritePng(out, panels);
 
   std::printf("sagat render: wrote %s (%d x %d px: colour | labels | depth), camera %d x %d\n",

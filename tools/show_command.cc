@@ -241,7 +241,7 @@ void Run(const ShowArgs& a) {
   const double distance = 1.1 * radius / std::sin(0.5 * 2 * std::atan(0.5 * a.height / (525.0 * a.height / 480)));
   const Eigen::Vector3d oblique = Eigen::Vector3d(-0.6, -0.5, 0.62).normalized();
   rendering::RenderedFrame frame;
-  std::vector<rendering::RgbImage> panels;
+  std::vector<RgbImage> panels;
   const rendering::Camera side = rendering::MakeKinectCamera(a.width, a.height, rendering::LookAt(center + distance * oblique, center));
   renderer.Render(side, scene, &frame);
   panels.push_back(frame.rgb);

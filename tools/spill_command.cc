@@ -9,14 +9,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include "batch/progress.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/pose.h"
 #include "common/trajectory.h"
-#include "physics/liquid.h"
 #include "dmp/policy_io.h"
+#include "physics/liquid.h"
+#include "plot/plot.h"
 #include "rendering/camera_view.h"
-#include "rendering/plot.h"
 #include "rendering/renderer.h"
 #include "scenarios/fill.h"
 #include "scenarios/grasp.h"
@@ -24,8 +25,6 @@
 #include "scenarios/spill.h"
 #include "tools/assessment_support.h"
 #include "tools/command.h"
-
-#include "batch/progress.h"
 
 namespace sagat::tools {
 namespace {
@@ -174,7 +173,7 @@ void Run(const SpillArgs& a) {
     progress.Finish();
     WriteFileAtomically(dir + "candidates.csv", scenarios::SpillTableCsv(reports));
     WriteFileAtomically(dir + "candidates.json", SummariesJson(reports));
-    rendering::WritePlotPng(
+    plot::WritePlotPng(
         dir + "candidates.png",
         scenarios::MakeSpillBarPlot(reports, "Spill per candidate: " + object->spec.name), 1000,
         560);
@@ -212,8 +211,7 @@ void Run(const SpillArgs& a) {
     const std::string name = "sweep_" + sweep.parameter;
     WriteFileAtomically(dir + name + ".csv", scenarios::SpillTableCsv(reports));
     WriteFileAtomically(dir + name + ".json", SummariesJson(reports));
-    rendering::WritePlotPng(dir + name + ".png", scenarios::MakeSweepPlot(reports, sweep), 900,
-                            500);
+    plot::WritePlotPng(dir + name + ".png", scenarios::MakeSweepPlot(reports, sweep), 900, 500);
     std::printf("  sweep of %s over %zu values\n", sweep.parameter.c_str(), reports.size());
     PrintTable(reports, sweep.parameter.c_str());
     written += ", " + name + ".{csv,json,png}";

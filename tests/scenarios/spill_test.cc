@@ -64,8 +64,8 @@ TEST_F(SpillTest, FractionsSumToOneAtEveryFrame) {
     EXPECT_EQ(std::accumulate(f.fates.begin(), f.fates.end(), 0), kParticles) << "t = " << f.t;
   }
   // and the stacked plot's layers add up to 1 at every sample
-  const rendering::Plot plot = MakeFatePlot(r);
-  const rendering::StackedArea& area = plot.areas.at(0);
+  const plot::Plot plot = MakeFatePlot(r);
+  const plot::StackedArea& area = plot.areas.at(0);
   for (size_t i = 0; i < area.x.size(); ++i) {
     double total = 0;
     for (const auto& layer : area.layers) total += layer[i];
@@ -135,7 +135,7 @@ TEST_F(SpillTest, PlotsExistWithTheirSizeAndAreNotBlank) {
   for (size_t i = 0; i < SpillPlotFiles().size(); ++i) {
     const std::string path = dir + "/" + SpillPlotFiles()[i];
     ASSERT_TRUE(std::filesystem::exists(path)) << path;
-    const rendering::RgbImage image = rendering::ReadImage(path);
+    const RgbImage image = rendering::ReadImage(path);
     EXPECT_EQ(image.width, sizes[i][0]) << path;
     EXPECT_EQ(image.height, sizes[i][1]) << path;
     size_t ink = 0;

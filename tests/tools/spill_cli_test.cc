@@ -99,7 +99,7 @@ TEST(SpillCli, CandidatesGiveATableAndABarChartWithFailuresAsRows) {
   EXPECT_EQ(Lines(csv), 3) << csv;
   EXPECT_NE(csv.find("\nhandle,handle,ok,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\ntoo_wide,too_wide,invalid_candidate,"), std::string::npos) << csv;
-  const sagat::rendering::RgbImage bars = sagat::rendering::ReadImage(out + "/candidates.png");
+  const sagat::RgbImage bars = sagat::rendering::ReadImage(out + "/candidates.png");
   EXPECT_EQ(bars.width, 1000);
   EXPECT_EQ(bars.height, 560);
 }

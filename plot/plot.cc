@@ -1,4 +1,4 @@
-#include "rendering/plot.h"
+#include "plot/plot.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,12 +8,13 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/freetype.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "common/atomic_file.h"
 #include "common/error.h"
-#include "rendering/media.h"
 
-namespace sagat::rendering {
+namespace sagat::plot {
 namespace {
 
 constexpr const char* kFontFile = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
@@ -907,7 +908,10 @@ Eigen::Vector2d PlotLayout::ToPixel(double x, double y) const {
   return {u, v};
 }
 
-RgbImage DrawPlot(const Plot& plot, int width, int height, PlotLayout* layout_out) {
+namespace {
+
+// The plot's pixels in R, G, B order.
+cv::Mat Paint(const Plot& plot, int width, int height, PlotLayout* layout_out) {
   Validate(plot, width, height);
   PlotPainter painter(plot, width, height);
   painter.FindDataRanges();
@@ -919,13 +923,24 @@ RgbImage DrawPlot(const Plot& plot, int width, int height, PlotLayout* layout_ou
   painter.DrawAnnotations(image);
   painter.DrawAxes(image);
   painter.DrawLegend(image);
+  return image;
+}
+
+}  // namespace
+
+RgbImage DrawPlot(const Plot& plot, int width, int height, PlotLayout* layout_out) {
+  const cv::Mat image = Paint(plot, width, height, layout_out);
   RgbImage out(width, height);
   std::copy(image.data, image.data + out.data.size(), out.data.begin());
   return out;
 }
 
 void WritePlotPng(const std::string& path, const Plot& plot, int width, int height) {
-  WritePng(path, DrawPlot(plot, width, height));
+  cv::Mat bgr;
+  cv::cvtColor(Paint(plot, width, height, nullptr), bgr, cv::COLOR_RGB2BGR);
+  std::vector<unsigned char> bytes;
+  if (!cv::imencode(".png", bgr, bytes)) ThrowInputError(path, "plot", "PNG encoding failed");
+  WriteFileAtomically(path, std::string(bytes.begin(), bytes.end()));
 }
 
-}  // namespace sagat::rendering
+}  // namespace sagat::plot

@@ -1,5 +1,5 @@
 // Plots drawn with OpenCV: size, content where the data says, determinism, bad input.
-#include "rendering/plot.h"
+#include "plot/plot.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -13,7 +13,7 @@
 #include "rendering/media.h"
 #include "tests/test_util.h"
 
-namespace sagat::rendering {
+namespace sagat::plot {
 namespace {
 
 const PlotColor kWhite(255, 255, 255);
@@ -26,7 +26,7 @@ PlotColor PixelAt(const RgbImage& image, const Eigen::Vector2d& p) {
 // With SAGAT_PLOT_TEST_OUT=DIR set, the pictures are kept there for a look.
 void Keep(const std::string& name, const RgbImage& image) {
   if (const char* dir = std::getenv("SAGAT_PLOT_TEST_OUT"))
-    WritePng(std::string(dir) + "/" + name, image);
+    rendering::WritePng(std::string(dir) + "/" + name, image);
 }
 
 double InkFraction(const RgbImage& image) {
@@ -174,7 +174,7 @@ TEST(Plot, SamePlotGivesTheSamePngBytes) {
   const std::string bytes_b((std::istreambuf_iterator<char>(fb)), std::istreambuf_iterator<char>());
   EXPECT_GT(bytes_a.size(), 5000u);
   EXPECT_EQ(bytes_a, bytes_b);
-  const RgbImage read = ReadImage(a);
+  const RgbImage read = rendering::ReadImage(a);
   EXPECT_EQ(read.width, 800);
   EXPECT_EQ(read.height, 500);
   EXPECT_EQ(read, DrawPlot(TwoLines(), 800, 500));
@@ -192,4 +192,4 @@ TEST(Plot, BadInputNamesTheField) {
 }
 
 }  // namespace
-}  // namespace sagat::rendering
+}  // namespace sagat::plot

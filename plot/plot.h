@@ -7,16 +7,16 @@
 ///
 /// A plot is a value (Plot) filled by the caller and drawn at a given size:
 /// @code
-///   rendering::Plot plot;
+///   plot::Plot plot;
 ///   plot.title = "ROC, pour";
 ///   plot.x_axis = {"false-positive rate", 0, 1};
 ///   plot.y_axis = {"true-positive rate", 0, 1};
-///   rendering::LineSeries roc;
+///   plot::LineSeries roc;
 ///   roc.label = "state histogram (AUC 0.97)";
-///   roc.x = fpr;  roc.y = tpr;  roc.marker = rendering::MarkerShape::kCircle;
+///   roc.x = fpr;  roc.y = tpr;  roc.marker = plot::MarkerShape::kCircle;
 ///   plot.lines.push_back(roc);
-///   plot.reference_lines.push_back({rendering::ReferenceLine::kVertical, 0.1, "δ = 2.81"});
-///   rendering::WritePlotPng("roc.png", plot, 800, 600);
+///   plot.reference_lines.push_back({plot::ReferenceLine::kVertical, 0.1, "δ = 2.81"});
+///   plot::WritePlotPng("roc.png", plot, 800, 600);
 /// @endcode
 /// Drawing order: grid, stacked areas, bars, polygons, circles, lines (with error bars or
 /// bands), reference lines, notes, axes, title, legend. Text is UTF-8 (δ, μ, °, ² and so on are
@@ -30,9 +30,9 @@
 
 #include <Eigen/Core>
 
-#include "rendering/image.h"
+#include "common/image.h"
 
-namespace sagat::rendering {
+namespace sagat::plot {
 
 /// An 8-bit RGB colour.
 using PlotColor = Eigen::Matrix<std::uint8_t, 3, 1>;
@@ -199,7 +199,8 @@ struct PlotLayout {
 ///   where it must be (bars, areas).
 RgbImage DrawPlot(const Plot& plot, int width, int height, PlotLayout* layout = nullptr);
 
-/// DrawPlot() written as a PNG (atomically). @throws InputError as DrawPlot() and WritePng().
+/// DrawPlot() written as a PNG (atomically). @throws InputError as DrawPlot(), or naming the
+///   path if it cannot be encoded or written.
 void WritePlotPng(const std::string& path, const Plot& plot, int width = 800, int height = 500);
 
-}  // namespace sagat::rendering
+}  // namespace sagat::plot
