@@ -1,5 +1,6 @@
-# Self-assessment: outcomes, KL confidence, δ, the task-affordance library, one-shot ordering
-# and Algorithm 1.
+# Floor 4: self-assessment: outcomes, KL confidence, δ, the task-affordance library, one-shot
+# ordering and Algorithm 1; forward simulation of candidates for scoring; batch jobs.
+# May include: floors 1-3.
 find_package(OpenSSL REQUIRED)  # SHA-256 for the library checksum (libssl-dev)
 if(NOT TARGET OpenSSL::Crypto)
   message(FATAL_ERROR "assessment: OpenSSL::Crypto not found (install libssl-dev)")

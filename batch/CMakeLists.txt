@@ -1,4 +1,5 @@
-# Parallel and distributed execution of independent work items, with checkpointed results.
+# Floor 2: parallel and distributed execution of independent work items (threads, MPI ranks),
+# with checkpointed results and progress; no domain types. May include: common.
 set(batch_sources pool.cc progress.cc results_file.cc mpi_launch.cc)
 set(batch_deps)
 if(MPI_CXX_FOUND)

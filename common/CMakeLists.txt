@@ -2,7 +2,8 @@
 # and written atomically, checksums, error tiers, seeded RNG streams and the version
 # (common/version.h, generated from the project's VERSION); in internal/, the JSON and YAML
 # field readers that name the file, the field and the value (their users link nlohmann_json
-# or yaml-cpp).
+# or yaml-cpp); images as values (image.h).
+# May include: no other module (Eigen; yaml-cpp privately).
 configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/common/version.h @ONLY)
 sagat_add_module(common
   SOURCES

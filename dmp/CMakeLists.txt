@@ -1,4 +1,5 @@
-# Task policies: DMPs fitted to one demonstration, integrated with SUNDIALS CVODE.
+# Floor 2: task policies: DMPs fitted to one demonstration, integrated with SUNDIALS CVODE.
+# May include: common.
 sagat_add_module(dmp
   SOURCES
     dmp_policy.cc

@@ -1,4 +1,5 @@
-# Experiments: the paper's evaluation in simulation (configuration, runner, report).
+# Floor 5: the paper's evaluation in simulation (configuration, runner, report).
+# May include: floors 1-4; not analysis/ (its neighbour on this floor).
 sagat_add_module(experiments
   SOURCES
     config.cc

@@ -1,6 +1,7 @@
 # Floor 2: one Bullet world per rollout (bodies, hollow containers, the friction-limited gripper,
 # liquid particles, captured and restored states) and the liquid's bookkeeping: the spawn lattice
 # and its constants, particle fates and how they are read (liquid.h).
+# May include: common (Bullet in .cc files only).
 sagat_add_module(physics
   SOURCES
     geometry.cc

@@ -1,5 +1,6 @@
-# The camera view: OSMesa rendering with an exact label buffer, segmentation, the action-region
-# state, pictures and videos.
+# Floor 2: the camera view: OSMesa rendering with an exact label buffer, segmentation, the
+# action-region state, pictures and videos. May include: common (OSMesa and OpenCV in .cc
+# files only). Plots are plot/'s.
 sagat_add_module(rendering
   SOURCES
     camera.cc

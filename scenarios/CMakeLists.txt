@@ -1,4 +1,7 @@
-# Scenario descriptions, their YAML loaders, and the rollout.
+# Floor 3: scenario descriptions and their YAML loaders, success criteria, candidates, the one
+# status of a candidate (rollout.h), and the rollout composing floors 1-2.
+# May include: common, dmp, physics, rendering, kinematics; not batch or plot (analyses over
+# rollouts live in analysis/).
 set(SAGAT_SCENARIOS_SOURCES
   # camera and scene files (rendering issue)
   camera_file.cc
@@ -20,12 +23,9 @@ set(SAGAT_SCENARIOS_SOURCES
   success.cc
   task_motion.cc
   fill.cc
-  # the pouring-spill analysis (issue 8)
-  spill.cc
 )
 # floor-2 modules that exist in this tree
-# batch (floor 2, added after this folder) runs the spill analysis's pours on threads
-set(scenario_deps sagat::common sagat::batch sagat::plot yaml-cpp nlohmann_json::nlohmann_json)
+set(scenario_deps sagat::common yaml-cpp nlohmann_json::nlohmann_json)
 foreach(module dmp physics rendering kinematics)
   if(TARGET sagat_${module})
     list(APPEND scenario_deps sagat::${module})

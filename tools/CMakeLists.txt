@@ -1,4 +1,5 @@
-# The `sagat` command. One source file per subcommand; main() only dispatches.
+# Floor 6: the `sagat` command. One source file per subcommand; main() only dispatches.
+# May include: every module.
 add_executable(sagat
   sagat.cc
   render_command.cc
@@ -16,7 +17,7 @@ add_executable(sagat
   batch_command.cc
   bench_command.cc
   experiment_command.cc)
-target_link_libraries(sagat PRIVATE sagat::rendering sagat::plot sagat::kinematics sagat::common sagat::dmp sagat::scenarios sagat::assessment sagat::experiments sagat::batch CLI11::CLI11)
+target_link_libraries(sagat PRIVATE sagat::analysis sagat::rendering sagat::plot sagat::kinematics sagat::common sagat::dmp sagat::scenarios sagat::assessment sagat::experiments sagat::batch CLI11::CLI11)
 sagat_set_warnings(sagat)
 # where `sagat objects`, `candidates` and `show` find the shipped catalogue and tasks
 target_compile_definitions(sagat PRIVATE SAGAT_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "analysis/spill.h"
 #include "batch/progress.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
@@ -22,7 +23,6 @@
 #include "scenarios/fill.h"
 #include "scenarios/grasp.h"
 #include "scenarios/policy_rollout.h"
-#include "scenarios/spill.h"
 #include "tools/assessment_support.h"
 #include "tools/command.h"
 
@@ -52,8 +52,8 @@ std::string Seconds(double t) {
   return text;
 }
 
-void PrintReport(const scenarios::SpillReport& r) {
-  const scenarios::LiquidVolume& v = r.volume;
+void PrintReport(const analysis::SpillReport& r) {
+  const analysis::LiquidVolume& v = r.volume;
   const double fill = v.fill_ml > 0 ? v.fill_ml : 1;
   std::printf("  status        %s%s%s\n", scenarios::StatusName(r.status),
               r.message.empty() ? "" : ": ", r.message.c_str());
@@ -80,20 +80,20 @@ void PrintReport(const scenarios::SpillReport& r) {
   }
   std::printf("  tilt          max %.0f deg\n", r.max_tilt * 180 / M_PI);
   std::printf("  rim exits     ");
-  for (int s = 0; s < scenarios::kNumRimSides; ++s) {
+  for (int s = 0; s < analysis::kNumRimSides; ++s) {
     std::printf("%s%s %d (%d spilled)", s ? " | " : "",
-                scenarios::RimSideName(static_cast<scenarios::RimSide>(s)), r.left_by_side[s],
+                analysis::RimSideName(static_cast<analysis::RimSide>(s)), r.left_by_side[s],
                 r.spilled_by_side[s]);
   }
   std::printf("\n");
 }
 
-void PrintTable(const std::vector<scenarios::SpillReport>& reports, const char* first_column) {
+void PrintTable(const std::vector<analysis::SpillReport>& reports, const char* first_column) {
   std::printf("  %-16s %-15s %7s %9s %8s %9s %10s %9s %7s %7s %9s\n", first_column, "status",
               "success", "particles", "fill mL", "poured mL", "spilled mL", "spilled %", "start s",
               "end s", "peak mL/s");
   int successes = 0;
-  for (const scenarios::SpillReport& r : reports) {
+  for (const analysis::SpillReport& r : reports) {
     successes += r.success;
     if (r.frames.empty()) {
       std::printf("  %-16s %-15s %7s %s\n", r.label.c_str(), scenarios::StatusName(r.status), "no",
@@ -109,11 +109,11 @@ void PrintTable(const std::vector<scenarios::SpillReport>& reports, const char* 
   std::printf("  %d of %zu succeed by the task's ground truth\n", successes, reports.size());
 }
 
-std::string SummariesJson(const std::vector<scenarios::SpillReport>& reports) {
+std::string SummariesJson(const std::vector<analysis::SpillReport>& reports) {
   std::string text = "[\n";
   for (size_t i = 0; i < reports.size(); ++i) {
     text +=
-        scenarios::SpillReportToJson(reports[i], false) + (i + 1 < reports.size() ? ",\n" : "\n");
+        analysis::SpillReportToJson(reports[i], false) + (i + 1 < reports.size() ? ",\n" : "\n");
   }
   return text + "]\n";
 }
@@ -125,7 +125,7 @@ void Run(const SpillArgs& a) {
   if (a.particles > 0 && a.fill > 0)
     ThrowInputError("", "--fill", "give --fill or --particles, not both");
   task = scenarios::WithFill(*object, task, {a.particles > 0 ? a.particles : -1, a.fill});
-  const scenarios::LiquidVolume volume = scenarios::CalcLiquidVolume(*object, task);
+  const analysis::LiquidVolume volume = analysis::CalcLiquidVolume(*object, task);
   std::vector<scenarios::GraspCandidate> candidates;
   scenarios::GraspCandidate grasp;
   if (!a.candidates.empty()) {
@@ -136,12 +136,12 @@ void Run(const SpillArgs& a) {
     grasp.id = "grasp_pose";
     grasp.X_OG = ParsePose(a.grasp_pose, "--grasp-pose");
   }
-  std::vector<scenarios::SpillSweep> sweeps;
-  for (const std::string& s : a.sweeps) sweeps.push_back(scenarios::ParseSpillSweep(s));
+  std::vector<analysis::SpillSweep> sweeps;
+  for (const std::string& s : a.sweeps) sweeps.push_back(analysis::ParseSpillSweep(s));
   if (!sweeps.empty() && !candidates.empty()) {
     ThrowInputError("", "--sweep", "a sweep runs one grasp; give --grasp or --grasp-pose");
   }
-  scenarios::SpillMotion motion;
+  analysis::SpillMotion motion;
   std::unique_ptr<dmp::DmpPolicy> policy;
   std::string motion_source;
   if (!a.trajectory.empty()) {
@@ -168,14 +168,14 @@ void Run(const SpillArgs& a) {
 
   if (!candidates.empty()) {
     batch::Progress progress(candidates.size(), 0, a.quiet ? nullptr : stderr, 10.0, "  poured");
-    const auto reports = scenarios::RunSpillCandidates(*object, task, candidates, motion, a.seed,
-                                                       {}, a.threads, [&] { progress.Add(false); });
+    const auto reports = analysis::RunSpillCandidates(*object, task, candidates, motion, a.seed, {},
+                                                      a.threads, [&] { progress.Add(false); });
     progress.Finish();
-    WriteFileAtomically(dir + "candidates.csv", scenarios::SpillTableCsv(reports));
+    WriteFileAtomically(dir + "candidates.csv", analysis::SpillTableCsv(reports));
     WriteFileAtomically(dir + "candidates.json", SummariesJson(reports));
     plot::WritePlotPng(
         dir + "candidates.png",
-        scenarios::MakeSpillBarPlot(reports, "Spill per candidate: " + object->spec.name), 1000,
+        analysis::MakeSpillBarPlot(reports, "Spill per candidate: " + object->spec.name), 1000,
         560);
     std::printf("  %zu candidates\n", reports.size());
     PrintTable(reports, "candidate");
@@ -185,33 +185,33 @@ void Run(const SpillArgs& a) {
 
   // the one grasp, with its plots and video
   std::unique_ptr<rendering::CameraView> view;
-  scenarios::SpillMedia media;
+  analysis::SpillMedia media;
   if (!a.no_video) {
     view = std::make_unique<rendering::CameraView>();
     media.view = view.get();
     media.video_path = dir + "spill.mp4";
   }
-  const scenarios::SpillReport report =
-      scenarios::RunSpill(*object, task, grasp, motion, a.seed, {}, media);
+  const analysis::SpillReport report =
+      analysis::RunSpill(*object, task, grasp, motion, a.seed, {}, media);
   std::printf("  grasp         %s\n", grasp.id.c_str());
   PrintReport(report);
-  WriteFileAtomically(dir + "spill.json", scenarios::SpillReportToJson(report) + "\n");
+  WriteFileAtomically(dir + "spill.json", analysis::SpillReportToJson(report) + "\n");
   std::string written = dir + "spill.json";
   if (!report.frames.empty()) {
-    scenarios::WriteSpillPlots(report, *object, task, a.out);
-    for (const std::string& file : scenarios::SpillPlotFiles()) written += ", " + file;
+    analysis::WriteSpillPlots(report, *object, task, a.out);
+    for (const std::string& file : analysis::SpillPlotFiles()) written += ", " + file;
     if (!a.no_video) written += ", spill.mp4";
   }
   std::fflush(stdout);
-  for (const scenarios::SpillSweep& sweep : sweeps) {
+  for (const analysis::SpillSweep& sweep : sweeps) {
     batch::Progress progress(sweep.values.size(), 0, a.quiet ? nullptr : stderr, 10.0, "  poured");
-    const auto reports = scenarios::RunSpillSweep(*object, task, grasp, motion, sweep, a.seed, {},
-                                                  a.threads, [&] { progress.Add(false); });
+    const auto reports = analysis::RunSpillSweep(*object, task, grasp, motion, sweep, a.seed, {},
+                                                 a.threads, [&] { progress.Add(false); });
     progress.Finish();
     const std::string name = "sweep_" + sweep.parameter;
-    WriteFileAtomically(dir + name + ".csv", scenarios::SpillTableCsv(reports));
+    WriteFileAtomically(dir + name + ".csv", analysis::SpillTableCsv(reports));
     WriteFileAtomically(dir + name + ".json", SummariesJson(reports));
-    plot::WritePlotPng(dir + name + ".png", scenarios::MakeSweepPlot(reports, sweep), 900, 500);
+    plot::WritePlotPng(dir + name + ".png", analysis::MakeSweepPlot(reports, sweep), 900, 500);
     std::printf("  sweep of %s over %zu values\n", sweep.parameter.c_str(), reports.size());
     PrintTable(reports, sweep.parameter.c_str());
     written += ", " + name + ".{csv,json,png}";

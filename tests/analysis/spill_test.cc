@@ -1,6 +1,6 @@
 // The spill analysis on real pours (Bullet, the blue mug's handle pinch, the demonstrated
 // pour): bookkeeping, volumes, a wide target, a target moved aside, plots, determinism.
-#include "scenarios/spill.h"
+#include "analysis/spill.h"
 
 #include <cmath>
 #include <filesystem>
@@ -16,8 +16,16 @@
 #include "scenarios/task.h"
 #include "tests/test_util.h"
 
-namespace sagat::scenarios {
+namespace sagat::analysis {
 namespace {
+
+using scenarios::DefaultPourTask;
+using scenarios::GraspCandidate;
+using scenarios::LoadGraspFile;
+using scenarios::LoadObject;
+using scenarios::ObjectModel;
+using scenarios::RolloutStatus;
+using scenarios::TaskSpec;
 
 const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios/";
 constexpr int kParticles = 100;  // fewer than the task's 300: every claim holds with 100
@@ -198,8 +206,9 @@ TEST(Spill, FillMapsToParticlesUpToTheCavitysCapacity) {
   ApplySweepValue("fill", 0.6, *p.object, &task, nullptr);
   EXPECT_EQ(task.particles, static_cast<int>(std::lround(0.6 * v.capacity)));
   for (const double bad : {1.2, 0.0}) {
-    EXPECT_NE(test::ErrorOf([&] { ApplySweepValue("fill", bad, *p.object, &task, nullptr); })
-                  .find("field 'fill': must be in (0, 1]"),
+    EXPECT_NE(test::ErrorOf([&] {
+                ApplySweepValue("fill", bad, *p.object, &task, nullptr);
+              }).find("field 'fill': must be in (0, 1]"),
               std::string::npos)
         << bad;
   }
@@ -221,4 +230,4 @@ TEST(Spill, SweepsParse) {
 }
 
 }  // namespace
-}  // namespace sagat::scenarios
+}  // namespace sagat::analysis

@@ -1,4 +1,4 @@
-#include "scenarios/spill.h"
+#include "analysis/spill.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "batch/pool.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/rng.h"
@@ -19,9 +20,24 @@
 #include "scenarios/policy_rollout.h"
 #include "scenarios/success.h"
 
-#include "batch/pool.h"
+namespace sagat::analysis {
 
-namespace sagat::scenarios {
+using scenarios::CheckFillFraction;
+using scenarios::FrameObserver;
+using scenarios::GoalFrame;
+using scenarios::GraspCandidate;
+using scenarios::ObjectModel;
+using scenarios::Phase;
+using scenarios::RolloutOptions;
+using scenarios::RolloutRecord;
+using scenarios::RolloutStatus;
+using scenarios::SceneCache;
+using scenarios::SceneState;
+using scenarios::SettledScene;
+using scenarios::SuccessReport;
+using scenarios::TaskRun;
+using scenarios::TaskSpec;
+
 namespace {
 
 using physics::ParticleFate;
@@ -877,4 +893,4 @@ void WriteSpillPlots(const SpillReport& report, const ObjectModel& object, const
   plot::WritePlotPng(dir + "/" + files[4], MakeTiltPlot(report), 900, 500);
 }
 
-}  // namespace sagat::scenarios
+}  // namespace sagat::analysis

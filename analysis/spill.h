@@ -40,7 +40,7 @@
 #include "scenarios/scene_cache.h"
 #include "scenarios/task.h"
 
-namespace sagat::scenarios {
+namespace sagat::analysis {
 
 /// The liquid's volume model (see the file comment).
 struct LiquidVolume {
@@ -57,7 +57,8 @@ struct LiquidVolume {
 /// The cavity, capacity and particle count of `task.particles` in the object (no level yet:
 /// SpillRecorder::Finish measures it).
 /// @throws InputError if the object has no cavity or it holds no particle of the liquid's radius.
-LiquidVolume CalcLiquidVolume(const ObjectModel& object, const TaskSpec& task);
+LiquidVolume CalcLiquidVolume(const scenarios::ObjectModel& object,
+                              const scenarios::TaskSpec& task);
 
 /// The volume of the cavity below height `z` of the object frame (mL), from a 1 mm grid scaled
 /// to the cavity's own volume.
@@ -101,7 +102,8 @@ struct SpillOptions {
 struct SpillReport {
   std::string object, grasp_id, label;  ///< label: the candidate or the sweep point
   uint64_t seed = 0;
-  RolloutStatus status = RolloutStatus::kOk;  ///< the rollout's, or kInvalidInput
+  scenarios::RolloutStatus status =
+      scenarios::RolloutStatus::kOk;  ///< the rollout's, or kInvalidInput
   std::string message;
   /// The task's ground truth on the rollout (scenarios/success.h), false if it did not run.
   bool success = false;
@@ -128,20 +130,20 @@ struct SpillReport {
   double rate_window = 0;                           ///< s, of the outflow rate's average
   std::array<int, kNumRimSides> spilled_by_side{};  ///< spilled particles by exit side
   std::array<int, kNumRimSides> left_by_side{};     ///< every exit by side
-  bool ok() const { return status == RolloutStatus::kOk; }
+  bool ok() const { return status == scenarios::RolloutStatus::kOk; }
 };
 
 /// Collects the liquid's history through the rollout's observer
-/// (RolloutOptions::observer = recorder.observer()).
+/// (scenarios::RolloutOptions::observer = recorder.observer()).
 class SpillRecorder {
  public:
-  void Observe(const SceneState& state);
-  /// A FrameObserver calling Observe(); the recorder must outlive the rollout.
-  FrameObserver observer();
+  void Observe(const scenarios::SceneState& state);
+  /// A scenarios::FrameObserver calling Observe(); the recorder must outlive the rollout.
+  scenarios::FrameObserver observer();
   /// The report of the finished rollout (its status, times and final state); measures the
   /// settled level in `object`'s cavity and completes the volume.
-  SpillReport Finish(const RolloutRecord& record, const ObjectModel& object, LiquidVolume volume,
-                     const SpillOptions& options = {}) const;
+  SpillReport Finish(const scenarios::RolloutRecord& record, const scenarios::ObjectModel& object,
+                     LiquidVolume volume, const SpillOptions& options = {}) const;
 
  private:
   struct Frame {
@@ -163,7 +165,7 @@ class SpillRecorder {
 struct SpillMotion {
   const dmp::DmpPolicy* policy = nullptr;  ///< Nullable: then `trajectory`
   PoseTrajectory trajectory;
-  TrajectoryFrame frame = TrajectoryFrame::kWorld;
+  scenarios::TrajectoryFrame frame = scenarios::TrajectoryFrame::kWorld;
 };
 
 /// What to draw while running one pour. Empty video path: no camera.
@@ -178,19 +180,20 @@ struct SpillMedia {
 /// not exceptions; so is an InputError of its inputs (kInvalidInput). `scenes` (Nullable) shares
 /// the settled scene with other pours of this object and task.
 /// @throws std::runtime_error and std::logic_error as RunRollout.
-SpillReport RunSpill(const ObjectModel& object, const TaskSpec& task, const GraspCandidate& grasp,
-                     const SpillMotion& motion, uint64_t seed, const SpillOptions& options = {},
-                     const SpillMedia& media = {}, SceneCache* scenes = nullptr);
+SpillReport RunSpill(const scenarios::ObjectModel& object, const scenarios::TaskSpec& task,
+                     const scenarios::GraspCandidate& grasp, const SpillMotion& motion,
+                     uint64_t seed, const SpillOptions& options = {}, const SpillMedia& media = {},
+                     scenarios::SceneCache* scenes = nullptr);
 
 /// Pours from each candidate on `num_threads` threads (0: all cores), all from the scene of
 /// `seed` (settled once); reports in the candidates' order, identical whatever the thread
 /// count. `on_done` (nullable) is called after each. What RunSpill throws stops the pours and
 /// is rethrown.
-std::vector<SpillReport> RunSpillCandidates(const ObjectModel& object, const TaskSpec& task,
-                                            const std::vector<GraspCandidate>& candidates,
-                                            const SpillMotion& motion, uint64_t seed,
-                                            const SpillOptions& options, int num_threads,
-                                            const std::function<void()>& on_done = nullptr);
+std::vector<SpillReport> RunSpillCandidates(
+    const scenarios::ObjectModel& object, const scenarios::TaskSpec& task,
+    const std::vector<scenarios::GraspCandidate>& candidates, const SpillMotion& motion,
+    uint64_t seed, const SpillOptions& options, int num_threads,
+    const std::function<void()>& on_done = nullptr);
 
 /// A parameter swept over values: fill (fraction of the cavity), speed (the motion played
 /// `speed` times faster), target_dx / target_dy (m, the target moved while the pour keeps
@@ -206,15 +209,17 @@ SpillSweep ParseSpillSweep(const std::string& text);
 /// The task (and motion) with the swept parameter set to `value`. Nullable: motion, except
 /// for speed.
 /// @throws InputError as CheckFillFraction and ChooseFill (fill.h), or for a non-positive speed.
-void ApplySweepValue(const std::string& parameter, double value, const ObjectModel& object,
-                     TaskSpec* task, SpillMotion* motion);
+void ApplySweepValue(const std::string& parameter, double value,
+                     const scenarios::ObjectModel& object, scenarios::TaskSpec* task,
+                     SpillMotion* motion);
 
 /// Runs one grasp at every value of the sweep on `num_threads` threads; the same seed for all
 /// (only the parameter changes). Reports in the values' order, labelled "NAME=VALUE".
-std::vector<SpillReport> RunSpillSweep(const ObjectModel& object, const TaskSpec& task,
-                                       const GraspCandidate& grasp, const SpillMotion& motion,
-                                       const SpillSweep& sweep, uint64_t seed,
-                                       const SpillOptions& options, int num_threads,
+std::vector<SpillReport> RunSpillSweep(const scenarios::ObjectModel& object,
+                                       const scenarios::TaskSpec& task,
+                                       const scenarios::GraspCandidate& grasp,
+                                       const SpillMotion& motion, const SpillSweep& sweep,
+                                       uint64_t seed, const SpillOptions& options, int num_threads,
                                        const std::function<void()>& on_done = nullptr);
 
 /// The report as JSON (format "sagat.spill/1"); `with_series` adds the per-frame series, the
@@ -231,8 +236,8 @@ plot::PlotColor FateColor(physics::ParticleFate fate);
 /// of where the spilled liquid landed, the rim exits in the object frame, the tilt over time.
 plot::Plot MakeFatePlot(const SpillReport& report);
 plot::Plot MakeOutflowPlot(const SpillReport& report);
-plot::Plot MakeLandingPlot(const SpillReport& report, const TaskSpec& task);
-plot::Plot MakeRimExitPlot(const SpillReport& report, const ObjectModel& object);
+plot::Plot MakeLandingPlot(const SpillReport& report, const scenarios::TaskSpec& task);
+plot::Plot MakeRimExitPlot(const SpillReport& report, const scenarios::ObjectModel& object);
 plot::Plot MakeTiltPlot(const SpillReport& report);
 /// Spilled and poured share per report (candidates, or sweep points as categories).
 plot::Plot MakeSpillBarPlot(const std::vector<SpillReport>& reports, const std::string& title);
@@ -247,7 +252,7 @@ inline const std::vector<std::string>& SpillPlotFiles() {
 }
 /// Writes the five plots of one pour into `dir` (created if missing).
 /// @throws InputError if a file cannot be written.
-void WriteSpillPlots(const SpillReport& report, const ObjectModel& object, const TaskSpec& task,
-                     const std::string& dir);
+void WriteSpillPlots(const SpillReport& report, const scenarios::ObjectModel& object,
+                     const scenarios::TaskSpec& task, const std::string& dir);
 
-}  // namespace sagat::scenarios
+}  // namespace sagat::analysis

@@ -1,0 +1,1 @@
+sagat_add_test(analysis/spill LIBS sagat::analysis sagat::rendering)
