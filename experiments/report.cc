@@ -113,13 +113,23 @@ bool IsPaperObject(const CellResult& c) {
   return c.object == "travel_mug" || c.object == "measuring_spoon" || c.object == "glass";
 }
 
-// "handover on ashtray, pour on bowl": the infeasible cells of the result
+// "handover on ashtray, pour on bowl": the infeasible cells of the result, each object and task
+// once (with several seeds: "pour on bowl (seeds 1, 3)")
 std::string InfeasibleList(const ExperimentResult& r) {
-  std::string list;
+  std::vector<std::pair<std::string, std::string>> order;  // (task on object, seeds)
   for (const CellResult& c : r.cells) {
     if (!c.infeasible) continue;
+    const std::string name = c.task + " on " + c.object;
+    auto it = std::find_if(order.begin(), order.end(), [&](const auto& e) { return e.first == name; });
+    if (it == order.end()) it = order.insert(order.end(), {name, ""});
+    it->second += (it->second.empty() ? "" : ", ") + std::to_string(c.seed);
+  }
+  std::string list;
+  for (const auto& [name, seeds] : order) {
     if (!list.empty()) list += ", ";
-    list += c.task + " on " + c.object;
+    list += name;
+    if (r.config.seeds.size() > 1)
+      list += (seeds.find(',') == std::string::npos ? " (seed " : " (seeds ") + seeds + ")";
   }
   return list;
 }
@@ -229,7 +239,7 @@ json TrialJson(const CellResult& c, const ArmResult& arm, const TrialResult& t) 
       {"rotation_axis",
        angle > 0 ? ToVector(p.rotation_offset / angle) : std::vector<double>{0, 0, 0}},
       {"target_offset_mm", p.moves_target ? json(ToVector(p.target_offset * 1e3)) : json(nullptr)},
-      {"status", t.status},
+      {"status", scenarios::StatusName(t.status)},
       {"success", t.success},
       {"failed", t.failed},
       {"reasons", t.reasons},
@@ -319,7 +329,7 @@ RocData CalcRoc(const ExperimentResult& r, const std::string& task) {
     roc.delta = c.delta;
     for (const auto& e : c.candidates) {
       roc.confidence.push_back(e.confidence.confidence);
-      roc.success.push_back(e.error.empty() && e.run.success.success);
+      roc.success.push_back(e.run.success.success);
     }
   }
   for (const bool s : roc.success) (s ? roc.positives : roc.negatives)++;
@@ -498,8 +508,9 @@ std::string FormatAucSummary(const ExperimentResult& r) {
     }
     out += Format("  ROC AUC %-9s pooled %s (%d / %d); within object: ", task.c_str(),
                   pooled.c_str(), roc.positives, roc.negatives);
-    out += both ? Format("min %.3f, mean %.3f over %d objects with both classes\n", min_within,
-                         sum / both, both)
+    out += both ? Format("min %.3f, mean %.3f over %d %s with both classes\n", min_within,
+                         sum / both, both,
+                         r.config.seeds.size() > 1 ? "cells (object x seed)" : "objects")
                 : std::string("no object has both classes\n");
   }
   return out;

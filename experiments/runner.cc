@@ -92,7 +92,7 @@ TrialResult JudgeTrial(const scenarios::ObjectModel& object, const scenarios::Ta
   try {
     const scenarios::TaskRun run = scenarios::RunTask(object, PerturbTask(task, params), policy,
                                                       PerturbGrasp(pick, params), params.seed);
-    r.status = run.policy_ok ? scenarios::StatusName(run.record.status) : "integrator_failed";
+    r.status = run.record.status;
     r.success = run.success.success;
     for (const auto& c : run.success.criteria) {
       if (!c.passed) r.failed.push_back(c.name);
@@ -106,8 +106,8 @@ TrialResult JudgeTrial(const scenarios::ObjectModel& object, const scenarios::Ta
       r.spilled = physics::Spilled(fates) / n;
     }
   } catch (const InputError& e) {
-    r.status = "invalid_candidate";
-    r.failed = {"invalid_candidate"};
+    r.status = scenarios::RolloutStatus::kInvalidInput;
+    r.failed = {scenarios::StatusName(r.status)};
     r.reasons = {e.what()};
   }
   return r;
@@ -129,7 +129,7 @@ ArmResult MakeArm(const std::string& name, const CellResult& cell, int candidate
   arm.grasp_id = e.grasp.id;
   arm.confidence = e.confidence.confidence;
   arm.accepted = e.accepted;
-  arm.selection_success = e.error.empty() && e.run.success.success;
+  arm.selection_success = e.run.success.success;
   arm.d_h = CalcSpatialDistance(object, cell.task, e.grasp.X_OG);
   return arm;
 }
@@ -285,7 +285,7 @@ void SelectPicks(const ExperimentConfig& config, const ExperimentInputs& in,
     const auto& e = cell.candidates[static_cast<size_t>(i)];
     index_of[e.grasp.id] = i;
     if (!e.accepted) ++cell.rejected;
-    if (e.error.empty() && e.run.success.success) ++cell.selection_successes;
+    if (e.run.success.success) ++cell.selection_successes;
   }
 
   // Algorithm 1 replayed on the stored rollouts
@@ -363,7 +363,7 @@ void SelectPicks(const ExperimentConfig& config, const ExperimentInputs& in,
   std::vector<int> succeeded_index;
   for (int i = 0; i < n; ++i) {
     const auto& e = cell.candidates[static_cast<size_t>(i)];
-    if (e.error.empty() && e.run.success.success) {
+    if (e.run.success.success) {
       succeeded.push_back(e.grasp);
       succeeded_index.push_back(i);
     }
@@ -382,7 +382,7 @@ void SelectPicks(const ExperimentConfig& config, const ExperimentInputs& in,
   std::vector<bool> labels;
   for (const auto& e : cell.candidates) {
     scores.push_back(e.confidence.confidence);
-    labels.push_back(e.error.empty() && e.run.success.success);
+    labels.push_back(e.run.success.success);
   }
   const int positives = static_cast<int>(std::count(labels.begin(), labels.end(), true));
   if (positives > 0 && positives < n) cell.auc = assessment::CalcRocAuc(scores, labels);
@@ -408,7 +408,7 @@ std::string TrialId(const CellResult& cell, const std::string& grasp_id, int k) 
 
 // A trial's outcome as a journal line (its parameters are drawn again on reading).
 std::string TrialToJournal(const std::string& id, const TrialResult& t) {
-  const nlohmann::json j = {{"id", id},          {"status", t.status},
+  const nlohmann::json j = {{"id", id},          {"status", scenarios::StatusName(t.status)},
                             {"success", t.success}, {"failed", t.failed},
                             {"reasons", t.reasons}, {"in_target", t.in_target},
                             {"in_source", t.in_source}, {"spilled", t.spilled}};
@@ -422,7 +422,9 @@ TrialResult TrialFromJournal(const std::string& line, const TrialParams& params,
     const nlohmann::json j = nlohmann::json::parse(line);
     TrialResult t;
     t.params = params;
-    t.status = j.at("status").get<std::string>();
+    if (!scenarios::ParseStatus(j.at("status").get<std::string>(), &t.status)) {
+      ThrowInputError(journal, "status", "unknown status '" + j.at("status").get<std::string>() + "'");
+    }
     t.success = j.at("success").get<bool>();
     t.failed = j.at("failed").get<std::vector<std::string>>();
     t.reasons = j.at("reasons").get<std::vector<std::string>>();
@@ -513,10 +515,12 @@ void RunTrials(const ExperimentConfig& config, const ExperimentInputs& in,
         return std::make_unique<TrialWorker>(config, in.library, in.objects, in.tasks,
                                              &result.cells, items);
       },
-      options.threads, [&](batch::ItemResult r) {
+      options.threads,
+      [&](batch::ItemResult r) {
         if (journal) journal->Append(r.json);
         progress->Add(false);
-      });
+      },
+      batch::WorkerErrors::kPropagate);
   if (journal) {  // sorted by id: the same file however the run was cut
     journal.reset();
     batch::SortResultsFile(options.journal);
@@ -626,7 +630,8 @@ void DrawPictures(const ExperimentInputs& in, const RunOptions& options, batch::
         return std::make_unique<SheetWorker>(in.library, in.objects, in.tasks, &result.cells,
                                              options.pictures_dir, several_seeds);
       },
-      options.threads, [&](batch::ItemResult) { progress->Add(false); });
+      options.threads, [&](batch::ItemResult) { progress->Add(false); },
+      batch::WorkerErrors::kPropagate);
   result.timing.rollouts += static_cast<int>(sheets.size());
 }
 

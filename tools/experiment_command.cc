@@ -1,5 +1,6 @@
 // `sagat experiment`: the paper's evaluation in simulation (Table I, rejection rates, d_h,
 // one-shot efficiency, ROC), written as a report with CSV tables and the raw records.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -47,9 +48,19 @@ void Run(const ExperimentArgs& a) {
   const auto files = experiments::WriteExperimentReport(result, a.out);
   std::printf("Table I: success over perturbed trials (Wilson 95 %%)\n%s",
               experiments::FormatTableOne(result).c_str());
+  // each object and task once, with the seeds it was not evaluated in
+  std::vector<std::pair<const experiments::SkippedCell*, std::string>> skipped;
   for (const auto& skip : result.skipped) {
-    std::printf("  not evaluated: %s on %s (%s)\n", skip.task.c_str(), skip.object.c_str(),
-                skip.reason.c_str());
+    auto it = std::find_if(skipped.begin(), skipped.end(), [&](const auto& e) {
+      return e.first->task == skip.task && e.first->object == skip.object;
+    });
+    if (it == skipped.end()) it = skipped.insert(skipped.end(), {&skip, ""});
+    it->second += (it->second.empty() ? "" : ", ") + std::to_string(skip.seed);
+  }
+  for (const auto& [skip, seeds] : skipped) {
+    std::printf("  not evaluated: %s on %s (%s)%s\n", skip->task.c_str(), skip->object.c_str(),
+                skip->reason.c_str(),
+                config.seeds.size() > 1 ? (" in seeds " + seeds).c_str() : "");
   }
   std::printf("%s", experiments::FormatAucSummary(result).c_str());
   std::printf("  %s\n", experiments::FormatHeadline(result).c_str());

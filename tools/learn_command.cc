@@ -117,8 +117,7 @@ scenarios::TaskSpec AtFriction(const scenarios::TaskSpec& task, const std::vecto
 
 // The replay reached the task (it has task or hold frames to make an outcome of).
 bool HasTaskFrames(const assessment::CandidateEvaluation& e) {
-  return e.error.empty() && e.run.policy_ok &&
-         std::any_of(e.run.record.frames.begin(), e.run.record.frames.end(), [](const scenarios::RolloutFrame& f) {
+  return std::any_of(e.run.record.frames.begin(), e.run.record.frames.end(), [](const scenarios::RolloutFrame& f) {
            return f.phase == scenarios::Phase::kTask || f.phase == scenarios::Phase::kHold;
          });
 }
@@ -166,7 +165,7 @@ void Run(const LearnArgs& a) {
   const auto count = [&] {
     successes = failures = 0;
     for (const auto& e : evaluations) {
-      if (e.error.empty() && e.run.success.success) {
+      if (e.run.success.success) {
         ++successes;
       } else if (HasTaskFrames(e)) {
         ++failures;
@@ -228,8 +227,10 @@ void Run(const LearnArgs& a) {
   // the time resolution: samples_per_period per period of the demonstrated motion, seen in the
   // demonstrated grasp's replay
   double period = 0;
+  // (not from a demonstrated grasp that could not run at all)
   if (params.kind == assessment::OutcomeKind::kTaskFeatures && !evaluations.empty() &&
-      evaluations.front().error.empty()) {
+      evaluations.front().status() != scenarios::RolloutStatus::kInvalidInput &&
+      evaluations.front().status() != scenarios::RolloutStatus::kInvalidCandidate) {
     const scenarios::RolloutRecord& demo_record = evaluations.front().run.record;
     period = assessment::CalcMotionPeriod(demo_record);
     params.time_bins = assessment::ChooseTimeBins(
@@ -240,10 +241,10 @@ void Run(const LearnArgs& a) {
     assessment::LabelledReplay r;
     r.grasp = e.grasp;
     r.seed = e.seed;
-    const bool has_frames = e.error.empty() && e.run.policy_ok && e.run.record.has_camera && !e.run.record.frames.empty();
+    const bool has_frames = e.run.record.has_camera && !e.run.record.frames.empty();
     r.outcome = has_frames ? assessment::CalcOutcome(e.run.record, params) : assessment::Outcome{};
-    r.success = e.error.empty() && e.run.success.success;
-    r.status = e.error.empty() ? scenarios::StatusName(e.run.record.status) : "invalid_candidate";
+    r.success = e.run.success.success;
+    r.status = e.status();
     replays.push_back(r);
   }
   assessment::LearningInputs inputs(task.name, policy);
@@ -265,8 +266,9 @@ void Run(const LearnArgs& a) {
   for (size_t i = 0; i < replays.size(); ++i) {
     const auto& reasons = evaluations[i].run.success.reasons;
     const double d = loo[i].best >= 0 ? loo[i].kl[static_cast<size_t>(loo[i].best)] : std::numeric_limits<double>::infinity();
-    std::printf("  %-22s %-8s %-16s %12.4g  %s\n", replays[i].grasp.id.c_str(), replays[i].success ? "yes" : "no",
-                replays[i].status.c_str(), d, reasons.empty() ? "" : reasons.front().c_str());
+    std::printf("  %-22s %-8s %-16s %12.4g  %s\n", replays[i].grasp.id.c_str(),
+                replays[i].success ? "yes" : "no", scenarios::StatusName(replays[i].status), d,
+                reasons.empty() ? "" : reasons.front().c_str());
   }
   const assessment::TaskAffordance entry = assessment::BuildTaskAffordance(inputs, replays);
   // a library may hold several tasks: keep the others of an existing file

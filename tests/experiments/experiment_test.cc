@@ -91,7 +91,7 @@ TEST(Experiment, QuickRunsEndToEndAndWritesEveryOutput) {
       if (sheet.empty()) continue;  // a pick without task frames (unreachable) draws none
       ASSERT_TRUE(fs::exists(dir + "/pictures/" + sheet)) << sheet;
       EXPECT_NE(report.find("pictures/" + sheet), std::string::npos);
-      const rendering::RgbImage picture = rendering::ReadImage(dir + "/pictures/" + sheet);
+      const RgbImage picture = rendering::ReadImage(dir + "/pictures/" + sheet);
       EXPECT_EQ(picture.height, 3 * 240 + 2 * 2 + 3 * 18) << sheet;
     }
   }

@@ -1,6 +1,6 @@
 // The spill analysis on real pours (Bullet, the blue mug's handle pinch, the demonstrated
 // pour): bookkeeping, volumes, a wide target, a target moved aside, plots, determinism.
-#include "scenarios/spill.h"
+#include "analysis/spill.h"
 
 #include <cmath>
 #include <filesystem>
@@ -16,8 +16,16 @@
 #include "scenarios/task.h"
 #include "tests/test_util.h"
 
-namespace sagat::scenarios {
+namespace sagat::analysis {
 namespace {
+
+using scenarios::DefaultPourTask;
+using scenarios::GraspCandidate;
+using scenarios::LoadGraspFile;
+using scenarios::LoadObject;
+using scenarios::ObjectModel;
+using scenarios::RolloutStatus;
+using scenarios::TaskSpec;
 
 const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios/";
 constexpr int kParticles = 100;  // fewer than the task's 300: every claim holds with 100
@@ -58,14 +66,14 @@ SpillReport* SpillTest::report_ = nullptr;
 
 TEST_F(SpillTest, FractionsSumToOneAtEveryFrame) {
   const SpillReport& r = *report_;
-  ASSERT_EQ(r.status, "ok") << r.message;
+  ASSERT_EQ(r.status, RolloutStatus::kOk) << r.message;
   ASSERT_GT(r.frames.size(), 100u);
   for (const SpillFrame& f : r.frames) {
     EXPECT_EQ(std::accumulate(f.fates.begin(), f.fates.end(), 0), kParticles) << "t = " << f.t;
   }
   // and the stacked plot's layers add up to 1 at every sample
-  const rendering::Plot plot = MakeFatePlot(r);
-  const rendering::StackedArea& area = plot.areas.at(0);
+  const plot::Plot plot = MakeFatePlot(r);
+  const plot::StackedArea& area = plot.areas.at(0);
   for (size_t i = 0; i < area.x.size(); ++i) {
     double total = 0;
     for (const auto& layer : area.layers) total += layer[i];
@@ -135,7 +143,7 @@ TEST_F(SpillTest, PlotsExistWithTheirSizeAndAreNotBlank) {
   for (size_t i = 0; i < SpillPlotFiles().size(); ++i) {
     const std::string path = dir + "/" + SpillPlotFiles()[i];
     ASSERT_TRUE(std::filesystem::exists(path)) << path;
-    const rendering::RgbImage image = rendering::ReadImage(path);
+    const RgbImage image = rendering::ReadImage(path);
     EXPECT_EQ(image.width, sizes[i][0]) << path;
     EXPECT_EQ(image.height, sizes[i][1]) << path;
     size_t ink = 0;
@@ -152,7 +160,7 @@ TEST(Spill, PourIntoATargetWiderThanTheStreamSpillsAlmostNothing) {
   p.task.target_shape.bottom_radius = 0.10;
   p.task.target_shape.top_radius = 0.12;
   const SpillReport r = RunSpill(*p.object, p.task, p.grasp, p.motion, 3);
-  ASSERT_EQ(r.status, "ok") << r.message;
+  ASSERT_EQ(r.status, RolloutStatus::kOk) << r.message;
   EXPECT_GT(r.left_source_ml, 0.8 * r.volume.fill_ml);
   EXPECT_LE(r.spilled_ml, 0.02 * r.volume.fill_ml);
   EXPECT_GT(r.poured_ml, 0.95 * r.left_source_ml);
@@ -162,7 +170,7 @@ TEST(Spill, PourBesideTheTargetSpillsAtLeast90PercentOfWhatLeft) {
   Pour p = StandardPour();
   p.task.X_WT.translation().x() += 0.30;  // the hand still pours where the target was
   const SpillReport r = RunSpill(*p.object, p.task, p.grasp, p.motion, 3);
-  ASSERT_EQ(r.status, "ok") << r.message;
+  ASSERT_EQ(r.status, RolloutStatus::kOk) << r.message;
   EXPECT_GT(r.left_source_ml, 0.5 * r.volume.fill_ml);
   EXPECT_GE(r.spilled_share, 0.9);
   EXPECT_GE(r.spilled_ml, 0.9 * r.left_source_ml);
@@ -179,14 +187,14 @@ TEST(Spill, CandidatesOnTwoThreadsEqualOneThreadAndBadOnesAreRows) {
   const auto one = RunSpillCandidates(*p.object, p.task, candidates, p.motion, 7, {}, 1);
   const auto two = RunSpillCandidates(*p.object, p.task, candidates, p.motion, 7, {}, 2);
   ASSERT_EQ(one.size(), 2u);
-  EXPECT_EQ(one[0].status, "ok") << one[0].message;
-  EXPECT_EQ(one[1].status, "invalid_input");
+  EXPECT_EQ(one[0].status, RolloutStatus::kOk) << one[0].message;
+  EXPECT_EQ(one[1].status, RolloutStatus::kInvalidCandidate);
   EXPECT_NE(one[1].message.find("width"), std::string::npos) << one[1].message;
   for (size_t i = 0; i < one.size(); ++i) {
     EXPECT_EQ(SpillReportToJson(one[i]), SpillReportToJson(two[i])) << candidates[i].id;
   }
   const std::string csv = SpillTableCsv(one);
-  EXPECT_NE(csv.find("\ntoo_wide,too_wide,invalid_input,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\ntoo_wide,too_wide,invalid_candidate,"), std::string::npos) << csv;
 }
 
 TEST(Spill, FillMapsToParticlesUpToTheCavitysCapacity) {
@@ -198,8 +206,9 @@ TEST(Spill, FillMapsToParticlesUpToTheCavitysCapacity) {
   ApplySweepValue("fill", 0.6, *p.object, &task, nullptr);
   EXPECT_EQ(task.particles, static_cast<int>(std::lround(0.6 * v.capacity)));
   for (const double bad : {1.2, 0.0}) {
-    EXPECT_NE(test::ErrorOf([&] { ApplySweepValue("fill", bad, *p.object, &task, nullptr); })
-                  .find("field 'fill': must be in (0, 1]"),
+    EXPECT_NE(test::ErrorOf([&] {
+                ApplySweepValue("fill", bad, *p.object, &task, nullptr);
+              }).find("field 'fill': must be in (0, 1]"),
               std::string::npos)
         << bad;
   }
@@ -221,4 +230,4 @@ TEST(Spill, SweepsParse) {
 }
 
 }  // namespace
-}  // namespace sagat::scenarios
+}  // namespace sagat::analysis

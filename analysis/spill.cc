@@ -1,4 +1,4 @@
-#include "scenarios/spill.h"
+#include "analysis/spill.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "batch/pool.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/rng.h"
@@ -19,9 +20,24 @@
 #include "scenarios/policy_rollout.h"
 #include "scenarios/success.h"
 
-#include "batch/pool.h"
+namespace sagat::analysis {
 
-namespace sagat::scenarios {
+using scenarios::CheckFillFraction;
+using scenarios::FrameObserver;
+using scenarios::GoalFrame;
+using scenarios::GraspCandidate;
+using scenarios::ObjectModel;
+using scenarios::Phase;
+using scenarios::RolloutOptions;
+using scenarios::RolloutRecord;
+using scenarios::RolloutStatus;
+using scenarios::SceneCache;
+using scenarios::SceneState;
+using scenarios::SettledScene;
+using scenarios::SuccessReport;
+using scenarios::TaskRun;
+using scenarios::TaskSpec;
+
 namespace {
 
 using physics::ParticleFate;
@@ -174,7 +190,7 @@ SpillReport SpillRecorder::Finish(const RolloutRecord& record, const ObjectModel
   r.object = record.object_name;
   r.grasp_id = record.grasp.id;
   r.seed = record.seed;
-  r.status = StatusName(record.status);
+  r.status = record.status;
   r.message = record.message;
   r.volume = volume;
   r.task_start = record.task_start_time;
@@ -281,32 +297,21 @@ SpillReport RunSpill(const ObjectModel& object, const TaskSpec& task, const Gras
       }
     }
     RolloutRecord record;
+    SuccessReport verdict;
     if (motion.policy) {
       TaskRun run = RunTask(object, task, *motion.policy, grasp, seed, rollout);
-      report.success = run.success.success;
-      report.reasons = run.success.reasons;
       record = std::move(run.record);
-      if (!run.policy_ok) {
-        report = recorder.Finish(record, object, volume, options);
-        report.status = "integrator_failed";
-        report.message = run.policy_message;
-      }
+      verdict = std::move(run.success);
     } else {
       record = RunRollout(object, task, grasp, motion.trajectory, motion.frame, seed, rollout);
-      const SuccessReport verdict = EvaluateSuccess(record, task, object);
-      report.success = verdict.success;
-      report.reasons = verdict.reasons;
+      verdict = EvaluateSuccess(record, task, object);
     }
-    if (report.status == "ok") {
-      const bool success = report.success;
-      std::vector<std::string> reasons = std::move(report.reasons);
-      report = recorder.Finish(record, object, volume, options);
-      report.success = success;
-      report.reasons = std::move(reasons);
-      if (record.frames.empty()) report.message = record.message;
-    }
+    // the report carries the record's status and message, whatever they are
+    report = recorder.Finish(record, object, volume, options);
+    report.success = verdict.success;
+    report.reasons = std::move(verdict.reasons);
   } catch (const InputError& e) {
-    report.status = "invalid_input";
+    report.status = RolloutStatus::kInvalidInput;
     report.message = e.what();
   }
   report.object = object.spec.name;
@@ -332,14 +337,8 @@ std::vector<SpillReport> RunPours(size_t count, const std::vector<std::string>& 
         : pour(p), reports(r) {}
     batch::ItemResult Evaluate(const batch::WorkItem& item) override {
       SpillReport& report = (*reports)[item.index];
-      try {
-        report = pour(item.index);
-      } catch (const std::exception& e) {
-        report.label = item.id;
-        report.status = "error";
-        report.message = e.what();  // recorded; the others go on
-      }
-      return {item.id, "{}", !report.ok()};
+      report = pour(item.index);
+      return {item.id, "{}", IsFailure(report.status)};
     }
     const std::function<SpillReport(size_t)>& pour;
     std::vector<SpillReport>* reports;
@@ -348,7 +347,8 @@ std::vector<SpillReport> RunPours(size_t count, const std::vector<std::string>& 
       items, [&] { return std::make_unique<PourWorker>(pour, &reports); }, num_threads,
       [&](batch::ItemResult) {
         if (on_done) on_done();
-      });
+      },
+      batch::WorkerErrors::kPropagate);
   return reports;
 }
 
@@ -483,7 +483,7 @@ std::vector<SpillReport> RunSpillSweep(const ObjectModel& object, const TaskSpec
         } catch (const InputError& e) {
           report.object = object.spec.name;
           report.grasp_id = grasp.id;
-          report.status = "invalid_input";
+          report.status = RolloutStatus::kInvalidInput;
           report.message = e.what();
         }
         report.label = labels[i];
@@ -501,7 +501,7 @@ std::string SpillReportToJson(const SpillReport& r, bool with_series) {
   j["grasp"] = r.grasp_id;
   j["label"] = r.label;
   j["seed"] = r.seed;
-  j["status"] = r.status;
+  j["status"] = StatusName(r.status);
   j["success"] = r.success;
   j["reasons"] = r.reasons;
   j["message"] = r.message;
@@ -592,19 +592,19 @@ std::string SpillTableCsv(const std::vector<SpillReport>& reports) {
         row, sizeof(row),
         "%s,%s,%s,%d,%d,%.4f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.4f,%.3f,%.3f,%.2f,"
         "%.1f,%d,%d,%d,%d,",
-        r.label.c_str(), r.grasp_id.c_str(), r.status.c_str(), r.success ? 1 : 0, r.volume.particles, r.volume.fill,
-        r.volume.fill_ml, r.poured_ml, r.spilled_ml, r.spilled_table_ml, r.spilled_floor_ml,
-        r.in_flight_ml, r.volume.fill_ml - r.left_source_ml,
+        r.label.c_str(), r.grasp_id.c_str(), StatusName(r.status), r.success ? 1 : 0,
+        r.volume.particles, r.volume.fill, r.volume.fill_ml, r.poured_ml, r.spilled_ml,
+        r.spilled_table_ml, r.spilled_floor_ml, r.in_flight_ml, r.volume.fill_ml - r.left_source_ml,
         100 * physics::AtFate(r.final_fractions, ParticleFate::kInTarget),
-        100 * physics::Spilled(r.final_fractions), r.spilled_share, r.pour_start,
-        r.pour_end, r.peak_outflow_ml_s, r.max_tilt * kDeg, r.left_by_side[0], r.left_by_side[1],
+        100 * physics::Spilled(r.final_fractions), r.spilled_share, r.pour_start, r.pour_end,
+        r.peak_outflow_ml_s, r.max_tilt * kDeg, r.left_by_side[0], r.left_by_side[1],
         r.left_by_side[2], r.left_by_side[3]);
     out << row << '"' << message << "\"\n";
   }
   return out.str();
 }
 
-rendering::PlotColor FateColor(ParticleFate fate) {
+plot::PlotColor FateColor(ParticleFate fate) {
   switch (fate) {
     case ParticleFate::kInSource:
       return {0, 114, 178};  // blue
@@ -622,16 +622,15 @@ rendering::PlotColor FateColor(ParticleFate fate) {
 
 namespace {
 
-void AddPourMarks(const SpillReport& r, rendering::Plot* plot) {
+void AddPourMarks(const SpillReport& r, plot::Plot* plot) {
   if (r.pour_start >= 0) {
-    plot->reference_lines.push_back(
-        {rendering::ReferenceLine::kVertical, r.pour_start, "pour starts"});
-    plot->reference_lines.push_back({rendering::ReferenceLine::kVertical, r.pour_end, "ends"});
+    plot->reference_lines.push_back({plot::ReferenceLine::kVertical, r.pour_start, "pour starts"});
+    plot->reference_lines.push_back({plot::ReferenceLine::kVertical, r.pour_end, "ends"});
   }
 }
 
 // the time axis spans the record
-void FitTime(const SpillReport& r, rendering::Plot* plot) {
+void FitTime(const SpillReport& r, plot::Plot* plot) {
   if (r.frames.size() < 2) return;
   plot->x_axis.min = r.frames.front().t;
   plot->x_axis.max = r.frames.back().t;
@@ -640,15 +639,15 @@ void FitTime(const SpillReport& r, rendering::Plot* plot) {
 std::string Subtitle(const SpillReport& r) { return r.object + ", grasp " + r.grasp_id; }
 
 // one quantity of the frames over time, with the pour's start and end
-rendering::Plot TimeSeriesPlot(const SpillReport& r, const std::string& title,
-                               const std::string& y_label, const std::string& label,
-                               const rendering::PlotColor& color,
-                               const std::function<double(const SpillFrame&)>& value) {
-  rendering::Plot plot;
+plot::Plot TimeSeriesPlot(const SpillReport& r, const std::string& title,
+                          const std::string& y_label, const std::string& label,
+                          const plot::PlotColor& color,
+                          const std::function<double(const SpillFrame&)>& value) {
+  plot::Plot plot;
   plot.title = title + Subtitle(r);
   plot.x_axis.label = "time (s)";
   plot.y_axis.label = y_label;
-  rendering::LineSeries series;
+  plot::LineSeries series;
   series.label = label;
   series.color = color;
   for (const SpillFrame& f : r.frames) {
@@ -656,7 +655,7 @@ rendering::Plot TimeSeriesPlot(const SpillReport& r, const std::string& title,
     series.y.push_back(value(f));
   }
   plot.lines.push_back(series);
-  plot.legend = rendering::LegendPosition::kUpperLeft;
+  plot.legend = plot::LegendPosition::kUpperLeft;
   AddPourMarks(r, &plot);
   FitTime(r, &plot);
   return plot;
@@ -664,13 +663,13 @@ rendering::Plot TimeSeriesPlot(const SpillReport& r, const std::string& title,
 
 }  // namespace
 
-rendering::Plot MakeFatePlot(const SpillReport& r) {
-  rendering::Plot plot;
+plot::Plot MakeFatePlot(const SpillReport& r) {
+  plot::Plot plot;
   plot.title = "Where the liquid is: " + Subtitle(r);
   plot.x_axis.label = "time (s)";
   plot.y_axis = {"share of the liquid", 0, 1};
-  plot.legend = rendering::LegendPosition::kOutsideRight;
-  rendering::StackedArea area;
+  plot.legend = plot::LegendPosition::kOutsideRight;
+  plot::StackedArea area;
   // bottom to top: target, table, floor, in flight, source
   const ParticleFate order[] = {ParticleFate::kInTarget, ParticleFate::kSpilledTable,
                                 ParticleFate::kSpilledFloor, ParticleFate::kInFlight,
@@ -693,7 +692,7 @@ rendering::Plot MakeFatePlot(const SpillReport& r) {
   return plot;
 }
 
-rendering::Plot MakeOutflowPlot(const SpillReport& r) {
+plot::Plot MakeOutflowPlot(const SpillReport& r) {
   char label[96];
   std::snprintf(label, sizeof(label), "%.2f s average (peak %.0f mL/s)", r.rate_window,
                 r.peak_outflow_ml_s);
@@ -702,14 +701,14 @@ rendering::Plot MakeOutflowPlot(const SpillReport& r) {
                         [](const SpillFrame& f) { return f.outflow_ml_s; });
 }
 
-rendering::Plot MakeLandingPlot(const SpillReport& r, const TaskSpec& task) {
-  rendering::Plot plot;
+plot::Plot MakeLandingPlot(const SpillReport& r, const TaskSpec& task) {
+  plot::Plot plot;
   plot.title = "Where the spilled liquid landed (top view)";
-  plot.legend = rendering::LegendPosition::kOutsideRight;
+  plot.legend = plot::LegendPosition::kOutsideRight;
   plot.x_axis.label = "world x (cm)";
   plot.y_axis.label = "world y (cm)";
   plot.equal_aspect = true;
-  rendering::PlotPolygon table;
+  plot::PlotPolygon table;
   const Eigen::Vector2d lo = 100 * (task.table.center - task.table.half_size);
   const Eigen::Vector2d hi = 100 * (task.table.center + task.table.half_size);
   table.points = {{lo.x(), lo.y()}, {hi.x(), lo.y()}, {hi.x(), hi.y()}, {lo.x(), hi.y()}};
@@ -720,17 +719,17 @@ rendering::Plot MakeLandingPlot(const SpillReport& r, const TaskSpec& task) {
     plot.circles.push_back({100 * r.X_WT.translation().head<2>(), 100 * r.target_radius,
                             FateColor(ParticleFate::kInTarget), false, 2, "target rim"});
   }
-  rendering::LineSeries rest, path;
+  plot::LineSeries rest, path;
   rest.x = {100 * task.X_WO.translation().x()};
   rest.y = {100 * task.X_WO.translation().y()};
-  rest.line = rendering::LineStyle::kNone;
-  rest.marker = rendering::MarkerShape::kCross;
+  rest.line = plot::LineStyle::kNone;
+  rest.marker = plot::MarkerShape::kCross;
   rest.marker_size = 5;
-  rest.color = rendering::PlotColor(60, 60, 60);
+  rest.color = plot::PlotColor(60, 60, 60);
   rest.label = "source at rest";
   path.label = "source during the pour";
-  path.color = rendering::PlotColor(60, 60, 60);
-  path.line = rendering::LineStyle::kDashed;
+  path.color = plot::PlotColor(60, 60, 60);
+  path.line = plot::LineStyle::kDashed;
   path.line_width = 1.5;
   for (const SpillFrame& f : r.frames) {
     if (r.pour_start < 0 || f.t < r.pour_start || f.t > r.pour_end) continue;
@@ -742,9 +741,9 @@ rendering::Plot MakeLandingPlot(const SpillReport& r, const TaskSpec& task) {
   const ParticleFate shown[] = {ParticleFate::kSpilledTable, ParticleFate::kSpilledFloor,
                                 ParticleFate::kInFlight, ParticleFate::kInTarget};
   for (const ParticleFate fate : shown) {
-    rendering::LineSeries points;
-    points.line = rendering::LineStyle::kNone;
-    points.marker = rendering::MarkerShape::kCircle;
+    plot::LineSeries points;
+    points.line = plot::LineStyle::kNone;
+    points.marker = plot::MarkerShape::kCircle;
     points.marker_size = fate == ParticleFate::kInTarget ? 2 : 3;
     points.color = FateColor(fate);
     int count = 0;
@@ -763,32 +762,32 @@ rendering::Plot MakeLandingPlot(const SpillReport& r, const TaskSpec& task) {
   return plot;
 }
 
-rendering::Plot MakeRimExitPlot(const SpillReport& r, const ObjectModel& object) {
-  rendering::Plot plot;
+plot::Plot MakeRimExitPlot(const SpillReport& r, const ObjectModel& object) {
+  plot::Plot plot;
   plot.title = "Where the liquid crossed the rim (object frame, top view)";
   plot.x_axis.label = "object x (cm), handle along +x";
   plot.y_axis.label = "object y (cm)";
   plot.equal_aspect = true;
-  plot.legend = rendering::LegendPosition::kOutsideRight;
+  plot.legend = plot::LegendPosition::kOutsideRight;
   const Eigen::AlignedBox3d& b = object.geometry.cavity.bounds();
   const double rim = 0.25 * (b.sizes().x() + b.sizes().y());
   plot.circles.push_back({100 * b.center().head<2>(), 100 * rim, {90, 90, 90}, false, 2, "rim"});
   // the sides' borders (±45°, ±135°)
   for (const double a : {M_PI / 4, 3 * M_PI / 4, -M_PI / 4, -3 * M_PI / 4}) {
-    rendering::PlotPolygon border;
+    plot::PlotPolygon border;
     border.points = {{0, 0}, {100 * 1.6 * rim * std::cos(a), 100 * 1.6 * rim * std::sin(a)}};
     border.closed = false;
     border.color = {190, 190, 190};
-    border.line = rendering::LineStyle::kDotted;
+    border.line = plot::LineStyle::kDotted;
     border.line_width = 1;
     plot.polygons.push_back(border);
   }
   const ParticleFate shown[] = {ParticleFate::kInTarget, ParticleFate::kSpilledTable,
                                 ParticleFate::kSpilledFloor, ParticleFate::kInFlight};
   for (const ParticleFate fate : shown) {
-    rendering::LineSeries points;
-    points.line = rendering::LineStyle::kNone;
-    points.marker = rendering::MarkerShape::kCircle;
+    plot::LineSeries points;
+    points.line = plot::LineStyle::kNone;
+    points.marker = plot::MarkerShape::kCircle;
     points.marker_size = 3;
     points.color = FateColor(fate);
     for (const ParticleExit& e : r.exits) {
@@ -813,40 +812,38 @@ rendering::Plot MakeRimExitPlot(const SpillReport& r, const ObjectModel& object)
   return plot;
 }
 
-rendering::Plot MakeTiltPlot(const SpillReport& r) {
+plot::Plot MakeTiltPlot(const SpillReport& r) {
   const std::string label =
       "tilt (max " + std::to_string(static_cast<int>(std::lround(r.max_tilt * kDeg))) + "°)";
   return TimeSeriesPlot(r, "Tilt of the container: ", "tilt from upright (°)", label,
-                        rendering::PaletteColor(7),
-                        [](const SpillFrame& f) { return f.tilt * kDeg; });
+                        plot::PaletteColor(7), [](const SpillFrame& f) { return f.tilt * kDeg; });
 }
 
-rendering::Plot MakeSpillBarPlot(const std::vector<SpillReport>& reports,
-                                 const std::string& title) {
-  rendering::Plot plot;
+plot::Plot MakeSpillBarPlot(const std::vector<SpillReport>& reports, const std::string& title) {
+  plot::Plot plot;
   plot.title = title;
   plot.y_axis.label = "share of the liquid (%)";
-  rendering::BarChart chart;
-  rendering::BarSeries spilled, poured;
+  plot::BarChart chart;
+  plot::BarSeries spilled, poured;
   spilled.label = "spilled (table + floor)";
   spilled.color = FateColor(ParticleFate::kSpilledFloor);
   poured.label = "in the target";
   poured.color = FateColor(ParticleFate::kInTarget);
   for (const SpillReport& r : reports) {
-    chart.categories.push_back(r.ok() ? r.label : r.label + " (" + r.status + ")");
+    chart.categories.push_back(r.ok() ? r.label : r.label + " (" + StatusName(r.status) + ")");
     spilled.values.push_back(100 * physics::Spilled(r.final_fractions));
     poured.values.push_back(100 * physics::AtFate(r.final_fractions, ParticleFate::kInTarget));
   }
   chart.series = {spilled, poured};
   plot.bars.push_back(chart);
-  plot.legend = rendering::LegendPosition::kOutsideRight;
+  plot.legend = plot::LegendPosition::kOutsideRight;
   plot.y_axis.min = 0;
   plot.y_axis.max = 100;
   return plot;
 }
 
-rendering::Plot MakeSweepPlot(const std::vector<SpillReport>& reports, const SpillSweep& sweep) {
-  rendering::Plot plot;
+plot::Plot MakeSweepPlot(const std::vector<SpillReport>& reports, const SpillSweep& sweep) {
+  plot::Plot plot;
   plot.title = "Spill against " + sweep.parameter;
   const std::map<std::string, std::string> axis_names = {
       {"fill", "fill (share of the particles the cavity holds as spawned)"},
@@ -858,17 +855,17 @@ rendering::Plot MakeSweepPlot(const std::vector<SpillReport>& reports, const Spi
   const auto name = axis_names.find(sweep.parameter);
   plot.x_axis.label = name != axis_names.end() ? name->second : sweep.parameter;
   plot.y_axis = {"share of the liquid (%)", -2, 102};  // room for the 0 and 100 % lines
-  rendering::LineSeries spilled, poured, left;
+  plot::LineSeries spilled, poured, left;
   spilled.label = "spilled (table + floor)";
   spilled.color = FateColor(ParticleFate::kSpilledFloor);
-  spilled.marker = rendering::MarkerShape::kCircle;
+  spilled.marker = plot::MarkerShape::kCircle;
   poured.label = "in the target";
   poured.color = FateColor(ParticleFate::kInTarget);
-  poured.marker = rendering::MarkerShape::kSquare;
+  poured.marker = plot::MarkerShape::kSquare;
   left.label = "left the source";
   left.color = FateColor(ParticleFate::kInSource);
-  left.marker = rendering::MarkerShape::kTriangle;
-  left.line = rendering::LineStyle::kDashed;
+  left.marker = plot::MarkerShape::kTriangle;
+  left.line = plot::LineStyle::kDashed;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (size_t i = 0; i < reports.size() && i < sweep.values.size(); ++i) {
     const SpillReport& r = reports[i];
@@ -881,7 +878,7 @@ rendering::Plot MakeSweepPlot(const std::vector<SpillReport>& reports, const Spi
     left.y.push_back(has ? 100 * (1 - in_source) : nan);
   }
   plot.lines = {spilled, poured, left};
-  plot.legend = rendering::LegendPosition::kOutsideRight;
+  plot.legend = plot::LegendPosition::kOutsideRight;
   return plot;
 }
 
@@ -889,11 +886,11 @@ void WriteSpillPlots(const SpillReport& report, const ObjectModel& object, const
                      const std::string& dir) {
   EnsureDirectory(dir);
   const std::vector<std::string>& files = SpillPlotFiles();
-  rendering::WritePlotPng(dir + "/" + files[0], MakeFatePlot(report), 1000, 520);
-  rendering::WritePlotPng(dir + "/" + files[1], MakeOutflowPlot(report), 900, 500);
-  rendering::WritePlotPng(dir + "/" + files[2], MakeLandingPlot(report, task), 1000, 640);
-  rendering::WritePlotPng(dir + "/" + files[3], MakeRimExitPlot(report, object), 1000, 640);
-  rendering::WritePlotPng(dir + "/" + files[4], MakeTiltPlot(report), 900, 500);
+  plot::WritePlotPng(dir + "/" + files[0], MakeFatePlot(report), 1000, 520);
+  plot::WritePlotPng(dir + "/" + files[1], MakeOutflowPlot(report), 900, 500);
+  plot::WritePlotPng(dir + "/" + files[2], MakeLandingPlot(report, task), 1000, 640);
+  plot::WritePlotPng(dir + "/" + files[3], MakeRimExitPlot(report, object), 1000, 640);
+  plot::WritePlotPng(dir + "/" + files[4], MakeTiltPlot(report), 900, 500);
 }
 
-}  // namespace sagat::scenarios
+}  // namespace sagat::analysis
