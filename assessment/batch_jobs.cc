@@ -13,8 +13,8 @@
 #include "common/error.h"
 #include "common/read_file.h"
 #include "rendering/camera_view.h"
-#include "scenarios/fill.h"
 #include "scenarios/catalogue.h"
+#include "scenarios/fill.h"
 
 namespace sagat::assessment {
 namespace {
@@ -191,7 +191,8 @@ BatchPlan PlanBatch(const std::string& jobs_path, const std::vector<BatchJob>& j
       if (!object) object = scenarios::LoadObject(spec.object);
       job.object = object;
       auto task = tasks.find(spec.task);
-      if (task == tasks.end()) task = tasks.emplace(spec.task, scenarios::LoadTaskSpec(spec.task)).first;
+      if (task == tasks.end())
+        task = tasks.emplace(spec.task, scenarios::LoadTaskSpec(spec.task)).first;
       job.task = task->second;
       job.task = scenarios::WithFill(*job.object, job.task, {spec.particles, 0});
       auto& library = libraries[spec.library];
@@ -301,7 +302,7 @@ class BatchWorker : public batch::Worker {
   const BatchPlan& plan_;
   BatchOptions options_;
   std::shared_ptr<scenarios::SceneCache> scenes_;  // shared by the threads, one scene per job
-  rendering::CameraView view_;  // this thread's OSMesa context
+  rendering::CameraView view_;                     // this thread's OSMesa context
   std::map<size_t, std::unique_ptr<CandidateScorer>> scorers_;
 };
 

@@ -28,12 +28,11 @@
 #include <vector>
 
 #include "assessment/library.h"
+#include "batch/pool.h"
 #include "scenarios/candidates.h"
 #include "scenarios/object.h"
 #include "scenarios/rollout.h"
 #include "scenarios/task.h"
-
-#include "batch/pool.h"
 
 namespace sagat::assessment {
 
@@ -54,7 +53,7 @@ struct BatchJob {
   std::string library;  ///< library file
   CandidateSource candidates;
   uint64_t seed = 1;
-  int particles = -1;                        ///< the task's liquid particle count when ≥ 0
+  int particles = -1;  ///< the task's liquid particle count when ≥ 0
   std::map<std::string, scenarios::InjectedFault> faults;  ///< by candidate id
 };
 

@@ -48,8 +48,8 @@ double CalcKlDivergence(const Eigen::Ref<const Eigen::VectorXd>& alpha,
 
 /// Options of the k-NN estimator. Value type.
 struct KnnKlOptions {
-  int k = 1;                  ///< neighbour rank, ≥ 1
-  double min_distance = 1e-9; ///< floor on ρ_k and ν_k, > 0
+  int k = 1;                   ///< neighbour rank, ≥ 1
+  double min_distance = 1e-9;  ///< floor on ρ_k and ν_k, > 0
 
   bool IsValid(std::string* error) const;  ///< Nullable: error.
 };
@@ -76,8 +76,8 @@ DivergenceKind ParseDivergenceKind(const std::string& name, const std::string& w
 /// How confidence is computed. Value type, stored in the library.
 struct ConfidenceOptions {
   DivergenceKind divergence = DivergenceKind::kDiscrete;
-  KnnKlOptions knn;             ///< for kKnn
-  double min_divergence = 1e-9; ///< D_min > 0: C = 1 / max(D, D_min) (raw form)
+  KnnKlOptions knn;                 ///< for kKnn
+  double min_divergence = 1e-9;     ///< D_min > 0: C = 1 / max(D, D_min) (raw form)
   double reference_divergence = 0;  ///< D_ref ≥ 0; > 0: C = 1 / (1 + D / D_ref)
 
   bool IsValid(std::string* error) const;  ///< Nullable: error.

@@ -43,8 +43,8 @@ namespace sagat::assessment {
 struct LabelledReplay {
   scenarios::GraspCandidate grasp;  ///< X_OG on the training object
   uint64_t seed = 0;
-  Outcome outcome;                  ///< made with the entry's outcome parameters
-  bool success = false;             ///< the task's ground truth
+  Outcome outcome;       ///< made with the entry's outcome parameters
+  bool success = false;  ///< the task's ground truth
   scenarios::RolloutStatus status = scenarios::RolloutStatus::kOk;  ///< the rollout's
 };
 
@@ -61,7 +61,7 @@ struct LearningInputs {
   scenarios::OrientedBox training_region;  ///< G* on the training object
   rendering::Camera camera;
   ObjectReference training_object;
-  Provenance provenance;  ///< its seeds are filled from the replays if empty
+  Provenance provenance;              ///< its seeds are filled from the replays if empty
   bool normalise_confidence = false;  ///< store D_ref (file comment)
   int min_per_class = 1;              ///< successes and failures δ needs, each ≥ 1
   int max_outcomes = 0;               ///< the most outcomes A keeps (0: all)

@@ -278,8 +278,8 @@ ConfidenceThreshold ReadThreshold(const Reader& in, const json& j, const std::st
   t.num_success = in.Integer(j, f, "num_success");
   t.num_failure = in.Integer(j, f, "num_failure");
   t.iterations = in.Integer(j, f, "iterations");
-  t.num_fitted = j.contains("num_fitted") ? in.Integer(j, f, "num_fitted")
-                                          : t.num_success + t.num_failure;
+  t.num_fitted =
+      j.contains("num_fitted") ? in.Integer(j, f, "num_fitted") : t.num_success + t.num_failure;
   if (!(t.log_c_scale > 0)) in.Fail(JoinField(f, "log_c_scale"), "must be positive");
   if (!(t.delta >= 0)) in.Fail(JoinField(f, "delta"), "must be ≥ 0");
   return t;
@@ -305,7 +305,8 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
                         const std::string& key) {
   TaskAffordance e;
   e.task = in.String(j, f, "task");
-  if (e.task != key) in.Fail(JoinField(f, "task"), "is '" + e.task + "' under the key '" + key + "'");
+  if (e.task != key)
+    in.Fail(JoinField(f, "task"), "is '" + e.task + "' under the key '" + key + "'");
   // π
   const json& policy = in.Object(j, f, "policy");
   try {
@@ -324,8 +325,7 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
     StoredOutcome stored;
     stored.grasp_id = in.String(s, g, "grasp_id");
     stored.seed = in.Unsigned(s, g, "seed");
-    stored.outcome.distribution =
-        in.Vector(s, g, "distribution", e.outcome_params.num_bins());
+    stored.outcome.distribution = in.Vector(s, g, "distribution", e.outcome_params.num_bins());
     for (Eigen::Index k = 0; k < stored.outcome.distribution.size(); ++k) {
       if (!(stored.outcome.distribution[k] > 0))
         in.Fail(JoinField(g, "distribution"), "entry " + std::to_string(k) + " is not positive");
@@ -392,9 +392,7 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
   return e;
 }
 
-std::string Checksum(const json& content) {
-  return internal::Sha256Text(content.dump());
-}
+std::string Checksum(const json& content) { return internal::Sha256Text(content.dump()); }
 
 }  // namespace
 
@@ -428,9 +426,8 @@ bool operator==(const TaskAffordance& a, const TaskAffordance& b) {
     return false;
   if (!(a.threshold == b.threshold)) return false;
   const rendering::Camera &c = a.camera, &d = b.camera;
-  if (c.width != d.width || c.height != d.height || c.fx != d.fx || c.fy != d.fy ||
-      c.cx != d.cx || c.cy != d.cy || c.near != d.near || c.far != d.far ||
-      !same_pose(c.X_WC, d.X_WC))
+  if (c.width != d.width || c.height != d.height || c.fx != d.fx || c.fy != d.fy || c.cx != d.cx ||
+      c.cy != d.cy || c.near != d.near || c.far != d.far || !same_pose(c.X_WC, d.X_WC))
     return false;
   if (a.training_object.name != b.training_object.name ||
       a.training_object.file != b.training_object.file)
@@ -452,9 +449,9 @@ const TaskAffordance& Library::task(const std::string& name) const {
   if (it != tasks.end()) return it->second;
   std::string names;
   for (const auto& [key, entry] : tasks) names += (names.empty() ? "" : ", ") + key;
-  ThrowInputError(file, "tasks." + name,
-                  "the library has no task '" + name + "' (it has: " +
-                      (names.empty() ? "none" : names) + ")");
+  ThrowInputError(
+      file, "tasks." + name,
+      "the library has no task '" + name + "' (it has: " + (names.empty() ? "none" : names) + ")");
 }
 
 std::string LibraryToJson(const Library& library) {

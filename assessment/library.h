@@ -102,15 +102,15 @@ struct Provenance {
 
 /// One task's entry of the library. Value type.
 struct TaskAffordance {
-  std::string task;                    ///< the task's name, e.g. "pour"
+  std::string task;                      ///< the task's name, e.g. "pour"
   std::optional<dmp::DmpPolicy> policy;  ///< π; required in a saved library
-  OutcomeParams outcome_params;        ///< how rollouts become outcomes
+  OutcomeParams outcome_params;          ///< how rollouts become outcomes
   ConfidenceOptions confidence_options;
-  std::vector<StoredOutcome> successes;       ///< A
+  std::vector<StoredOutcome> successes;         ///< A
   std::vector<ExperiencedGrasp> ranked_grasps;  ///< R, best first (RankExperiences)
-  scenarios::OrientedBox training_region;  ///< G* on the training object
-  ConfidenceThreshold threshold;       ///< δ and its classifier
-  rendering::Camera camera;            ///< the camera the outcomes were seen with
+  scenarios::OrientedBox training_region;       ///< G* on the training object
+  ConfidenceThreshold threshold;                ///< δ and its classifier
+  rendering::Camera camera;                     ///< the camera the outcomes were seen with
   ObjectReference training_object;
   std::vector<ReplaySummary> replays;
   Provenance provenance;

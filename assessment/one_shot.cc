@@ -55,7 +55,8 @@ double CalcTransformDistance(const Pose& X_RG_a, const Pose& X_RG_b,
   const Eigen::Quaterniond q_b(X_RG_b.linear());
   double angle = AngleBetween(q_a, q_b);
   if (options.roll_symmetric) {
-    const Eigen::Quaterniond q_b_rolled = q_b * Eigen::Quaterniond(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()));
+    const Eigen::Quaterniond q_b_rolled =
+        q_b * Eigen::Quaterniond(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()));
     angle = std::min(angle, AngleBetween(q_a, q_b_rolled));
   }
   return dp.norm() + options.rotation_weight * angle / kPi;
@@ -79,8 +80,8 @@ std::vector<OrderedCandidate> OrderCandidates(
   CheckOptions(options);
   // the reference entries: the top-k successful ones, or the top-k of all if none succeeded
   std::vector<const ExperiencedGrasp*> references;
-  const bool any_success =
-      std::any_of(ranked.begin(), ranked.end(), [](const ExperiencedGrasp& e) { return e.success; });
+  const bool any_success = std::any_of(ranked.begin(), ranked.end(),
+                                       [](const ExperiencedGrasp& e) { return e.success; });
   for (const ExperiencedGrasp& e : ranked) {
     if (static_cast<int>(references.size()) == options.top_k) break;
     if (e.success || !any_success) references.push_back(&e);
@@ -96,11 +97,12 @@ std::vector<OrderedCandidate> OrderCandidates(
       o.distances.push_back(CalcTransformDistance(o.X_RG, r->X_RG, region.half_size, options));
   }
   // lexicographic on the distances, then id, then input position
-  std::sort(ordered.begin(), ordered.end(), [](const OrderedCandidate& a, const OrderedCandidate& b) {
-    if (a.distances != b.distances) return a.distances < b.distances;
-    if (a.grasp.id != b.grasp.id) return a.grasp.id < b.grasp.id;
-    return a.index < b.index;
-  });
+  std::sort(ordered.begin(), ordered.end(),
+            [](const OrderedCandidate& a, const OrderedCandidate& b) {
+              if (a.distances != b.distances) return a.distances < b.distances;
+              if (a.grasp.id != b.grasp.id) return a.grasp.id < b.grasp.id;
+              return a.index < b.index;
+            });
   return ordered;
 }
 

@@ -68,10 +68,10 @@ std::vector<ExperiencedGrasp> RankExperiences(std::vector<ExperiencedGrasp> expe
 
 /// A candidate placed in the one-shot order. Value type.
 struct OrderedCandidate {
-  int index = 0;                 ///< position in the input list
+  int index = 0;  ///< position in the input list
   scenarios::GraspCandidate grasp;
-  Pose X_RG = Pose::Identity();  ///< the candidate relative to its region
-  std::vector<double> distances; ///< to the top-k entries of R used, best-ranked first
+  Pose X_RG = Pose::Identity();   ///< the candidate relative to its region
+  std::vector<double> distances;  ///< to the top-k entries of R used, best-ranked first
 };
 
 /// Orders candidates by their likeness to the ranked experiences (see the file comment).

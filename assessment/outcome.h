@@ -99,25 +99,25 @@ inline constexpr int kNumTaskFeatures = 7;
 /// How a rollout becomes a distribution. Value type, stored in the library.
 struct OutcomeParams {
   OutcomeKind kind = OutcomeKind::kStateHistogram;
-  int time_bins = 8;          ///< > 0
-  int occupancy_rows = 6;     ///< pooled grid; divides kOccupancyRows (12)
-  int occupancy_columns = 8;  ///< pooled grid; divides kOccupancyColumns (16)
-  int u_bins = 8;             ///< centroid u histogram over [0, width), > 0
-  int v_bins = 8;             ///< centroid v histogram over [0, height), > 0
-  int orientation_bins = 8;   ///< over [−π/2, π/2], > 0
-  int area_bins = 8;          ///< √area_fraction over [0, √max_area_fraction], > 0
+  int time_bins = 8;               ///< > 0
+  int occupancy_rows = 6;          ///< pooled grid; divides kOccupancyRows (12)
+  int occupancy_columns = 8;       ///< pooled grid; divides kOccupancyColumns (16)
+  int u_bins = 8;                  ///< centroid u histogram over [0, width), > 0
+  int v_bins = 8;                  ///< centroid v histogram over [0, height), > 0
+  int orientation_bins = 8;        ///< over [−π/2, π/2], > 0
+  int area_bins = 8;               ///< √area_fraction over [0, √max_area_fraction], > 0
   double max_area_fraction = 0.1;  ///< in (0, 1]; larger areas go in the last bin
-  double epsilon = 1e-3;      ///< additive smoothing ε, > 0 and finite
+  double epsilon = 1e-3;           ///< additive smoothing ε, > 0 and finite
   // task features (kTaskFeatures); bandwidths > 0, ranges ≥ bandwidth
   PositionUnit position_unit = PositionUnit::kImage;
   double position_bandwidth = 0.02;  ///< x₁, x₂ (unit ℓ; 0.02 ≈ 16 mm at the 0.8 m camera)
   double position_range = 0.3;       ///< x₁, x₂
-  double hand_bandwidth = 0.01;      ///< x₃, x₄ (unit ℓ; ≈ 8 mm, the shake's 10 mm slip limit)
-  double hand_range = 0.06;          ///< x₃, x₄
-  double area_bandwidth = 0.1;       ///< x₅ (log ratio)
-  double area_range = 1.0;           ///< x₅
+  double hand_bandwidth = 0.01;  ///< x₃, x₄ (unit ℓ; ≈ 8 mm, the shake's 10 mm slip limit)
+  double hand_range = 0.06;      ///< x₃, x₄
+  double area_bandwidth = 0.1;   ///< x₅ (log ratio)
+  double area_range = 1.0;       ///< x₅
   double orientation_bandwidth = 0.17453292519943295;  ///< x₆, rad (10°)
-  double liquid_bandwidth = 0.05;    ///< x₇ (fraction of the particles)
+  double liquid_bandwidth = 0.05;                      ///< x₇ (fraction of the particles)
 
   /// True when every field is usable; else false and a message naming the first bad field.
   /// Nullable: error.
@@ -160,8 +160,8 @@ bool operator==(const Outcome& a, const Outcome& b);
 /// The action region over one task, as recorded by the camera: the raw material of an outcome,
 /// independent of the rollout (tests and other sources of frames fill it directly). Value type.
 struct ActionRegionTrack {
-  int image_width = 320;   ///< pixels
-  int image_height = 240;  ///< pixels
+  int image_width = 320;    ///< pixels
+  int image_height = 240;   ///< pixels
   std::vector<double> tau;  ///< normalised task time of each frame, in [0, 1]
   std::vector<rendering::ActionRegionState> states;  ///< per frame
   /// Per frame, scenarios::kOccupancyRows × kOccupancyColumns coverages in [0, 1] (row-major,
@@ -208,7 +208,6 @@ int ChooseTimeBins(double period, double span, int samples_per_period = 4, int m
 /// @param[in] alpha a distribution (entries ≥ 0, sum 1), dim n.
 /// @param[in] epsilon ε > 0.
 /// @throws InputError if ε ≤ 0 or not finite, or an entry is negative or not finite.
-Eigen::VectorXd SmoothDistribution(const Eigen::Ref<const Eigen::VectorXd>& alpha,
-                                   double epsilon);
+Eigen::VectorXd SmoothDistribution(const Eigen::Ref<const Eigen::VectorXd>& alpha, double epsilon);
 
 }  // namespace sagat::assessment

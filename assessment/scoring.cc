@@ -4,8 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/error.h"
 #include "batch/pool.h"
+#include "common/error.h"
 #include "scenarios/candidates.h"
 
 namespace sagat::assessment {
@@ -25,16 +25,15 @@ CandidateScorer::CandidateScorer(const scenarios::ObjectModel& object,
   if (entry_) params_ = entry_->outcome_params;
 }
 
-CandidateEvaluation CandidateScorer::Evaluate(const scenarios::GraspCandidate& grasp,
-                                              uint64_t seed,
+CandidateEvaluation CandidateScorer::Evaluate(const scenarios::GraspCandidate& grasp, uint64_t seed,
                                               const scenarios::CameraOutputs& outputs,
                                               const EvaluationLimits& limits) const {
   CandidateEvaluation e;
   e.grasp = grasp;
   e.seed = seed;
   const auto region = object_.spec.grasp_region.find(task_.name);
-  e.in_region = region != object_.spec.grasp_region.end() &&
-                scenarios::InGraspRegion(region->second, grasp);
+  e.in_region =
+      region != object_.spec.grasp_region.end() && scenarios::InGraspRegion(region->second, grasp);
   scenarios::RolloutOptions options;
   options.camera_view = view_;
   options.camera = entry_ ? entry_->camera : task_.camera;
@@ -80,8 +79,9 @@ std::vector<CandidateEvaluation> ScoreCandidates(
   std::vector<CandidateEvaluation> evaluations(candidates.size());
   // one camera view and scorer per thread; each writes only its items' slots
   struct ScoreWorker : batch::Worker {
-    ScoreWorker(const scenarios::ObjectModel& o, const scenarios::TaskSpec& t, const dmp::DmpPolicy& p,
-                const TaskAffordance* e, const std::vector<scenarios::GraspCandidate>& c, uint64_t s,
+    ScoreWorker(const scenarios::ObjectModel& o, const scenarios::TaskSpec& t,
+                const dmp::DmpPolicy& p, const TaskAffordance* e,
+                const std::vector<scenarios::GraspCandidate>& c, uint64_t s,
                 scenarios::SceneCache* scenes, std::vector<CandidateEvaluation>* out)
         : scorer(o, t, p, e, &view, scenes), candidates(c), seed(s), evaluations(out) {}
     batch::ItemResult Evaluate(const batch::WorkItem& item) override {
@@ -101,8 +101,8 @@ std::vector<CandidateEvaluation> ScoreCandidates(
   batch::RunThreadPool(
       items,
       [&] {
-        return std::make_unique<ScoreWorker>(object, task, policy, entry, candidates, seed,
-                                             &scenes, &evaluations);
+        return std::make_unique<ScoreWorker>(object, task, policy, entry, candidates, seed, &scenes,
+                                             &evaluations);
       },
       num_threads,
       [&](batch::ItemResult) {
@@ -143,8 +143,10 @@ std::string EvaluationToJson(const CandidateEvaluation& e, bool include_timing) 
   j["liquid"] = liquid;
   j["seed"] = e.seed;
   if (include_timing) {
-    j["timing"] = {{"total_s", r.timing.total}, {"physics_task_s", r.timing.task},
-                   {"camera_s", r.timing.observer}, {"steps", r.timing.steps}};
+    j["timing"] = {{"total_s", r.timing.total},
+                   {"physics_task_s", r.timing.task},
+                   {"camera_s", r.timing.observer},
+                   {"steps", r.timing.steps}};
   }
   return j.dump();
 }

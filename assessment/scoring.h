@@ -8,8 +8,8 @@
 
 #include <cstdint>
 #include <functional>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "assessment/library.h"
 #include "assessment/transfer.h"
@@ -30,11 +30,11 @@ namespace sagat::assessment {
 struct CandidateEvaluation {
   scenarios::GraspCandidate grasp;
   uint64_t seed = 0;
-  bool in_region = false;        ///< inside the object's G* for the task
-  scenarios::TaskRun run;        ///< the rollout record and its ground truth
-  Outcome outcome;               ///< ᾱ (empty if the policy or the camera gave nothing)
-  Confidence confidence;         ///< C and D against every stored α (zero without a library)
-  bool accepted = false;         ///< C > δ
+  bool in_region = false;  ///< inside the object's G* for the task
+  scenarios::TaskRun run;  ///< the rollout record and its ground truth
+  Outcome outcome;         ///< ᾱ (empty if the policy or the camera gave nothing)
+  Confidence confidence;   ///< C and D against every stored α (zero without a library)
+  bool accepted = false;   ///< C > δ
 
   scenarios::RolloutStatus status() const { return run.record.status; }
 };
@@ -48,8 +48,8 @@ struct EvaluationLimits {
 };
 
 /// Scores candidates of one object and task against one library entry. Holds immutable
-/// references (and a thread-safe scene cache); one per thread, each with its own CameraView (OSMesa contexts never change
-/// threads). The entry may be null when learning (no A yet: confidence 0).
+/// references (and a thread-safe scene cache); one per thread, each with its own CameraView (OSMesa
+/// contexts never change threads). The entry may be null when learning (no A yet: confidence 0).
 ///
 /// The seed names the scene: the liquid's initial state, spawned from it and settled in the
 /// object at rest. Candidates evaluated with one seed start from the same settled liquid, so

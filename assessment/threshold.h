@@ -20,9 +20,9 @@
 ///
 /// Operating point: δ = the confidence where p = ½, log δ = μ + s (−b₀ / b₁), fitted only on a
 /// positive slope: if b₁ ≤ 0 (confidence does not rise with success on these replays) there is
-/// no operating point to trust and FitThreshold refuses (InputError, with the slope and AUC). The Youden-optimal
-/// threshold (maximum of TPR − FPR for the rule C > t, t at the geometric midpoints between
-/// consecutive distinct training confidences) is stored alongside for reference.
+/// no operating point to trust and FitThreshold refuses (InputError, with the slope and AUC). The
+/// Youden-optimal threshold (maximum of TPR − FPR for the rule C > t, t at the geometric midpoints
+/// between consecutive distinct training confidences) is stored alongside for reference.
 ///
 /// AUC: the Mann–Whitney statistic P(C_success > C_failure) + ½ P(equal), from mid-ranks, with a
 /// stratified percentile bootstrap interval (CalcAucInterval): B resamples, each drawing the
@@ -42,14 +42,14 @@ inline constexpr double kMinConfidence = 1e-9;
 
 /// Options of FitThreshold. Value type.
 struct ThresholdOptions {
-  double l2 = 1e-2;          ///< λ ≥ 0 on the slope b₁
-  int max_iterations = 100;  ///< Newton iterations, ≥ 1
-  double tolerance = 1e-12;  ///< stop when the Newton step's max-norm falls below it
-  bool balanced = true;              ///< class weights n / (2 n_class)
-  bool fit_only_with_outcome = true; ///< fit on the C > 0 rollouts (see the file comment)
-  int bootstrap_resamples = 2000;  ///< B of the AUC interval, ≥ 1
-  double interval_level = 0.95;    ///< the interval's coverage, in (0, 1)
-  uint64_t bootstrap_seed = 1;     ///< the resampling stream's seed
+  double l2 = 1e-2;                   ///< λ ≥ 0 on the slope b₁
+  int max_iterations = 100;           ///< Newton iterations, ≥ 1
+  double tolerance = 1e-12;           ///< stop when the Newton step's max-norm falls below it
+  bool balanced = true;               ///< class weights n / (2 n_class)
+  bool fit_only_with_outcome = true;  ///< fit on the C > 0 rollouts (see the file comment)
+  int bootstrap_resamples = 2000;     ///< B of the AUC interval, ≥ 1
+  double interval_level = 0.95;       ///< the interval's coverage, in (0, 1)
+  uint64_t bootstrap_seed = 1;        ///< the resampling stream's seed
 
   bool IsValid(std::string* error) const;  ///< Nullable: error.
 };
@@ -69,8 +69,8 @@ struct ConfidenceThreshold {
   double auc_high = 0;
   int num_success = 0;
   int num_failure = 0;
-  int iterations = 0;           ///< Newton iterations used
-  int num_fitted = 0;           ///< rollouts the logistic model was fitted on
+  int iterations = 0;  ///< Newton iterations used
+  int num_fitted = 0;  ///< rollouts the logistic model was fitted on
 
   /// p(success | C) = σ(b₀ + b₁ (log max(C, kMinConfidence) − μ) / s).
   double CalcProbability(double confidence) const;

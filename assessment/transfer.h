@@ -42,16 +42,16 @@ using ForwardSimulator = std::function<Outcome(const scenarios::GraspCandidate&)
 
 /// One candidate scored against the library. Value type.
 struct CandidateAssessment {
-  int order = 0;                    ///< position in the list that was given (0 = first)
+  int order = 0;  ///< position in the list that was given (0 = first)
   scenarios::GraspCandidate grasp;
-  Confidence confidence;            ///< C, and D against every α ∈ A (in A's order)
-  bool accepted = false;            ///< C > δ
+  Confidence confidence;  ///< C, and D against every α ∈ A (in A's order)
+  bool accepted = false;  ///< C > δ
 };
 
 /// What a transfer decided. Value type.
 struct TransferResult {
-  bool found = false;  ///< a candidate passed δ
-  int chosen = -1;     ///< index into `evaluated` of the choice; −1 for none
+  bool found = false;    ///< a candidate passed δ
+  int chosen = -1;       ///< index into `evaluated` of the choice; −1 for none
   int num_rollouts = 0;  ///< forward simulations spent
   double delta = 0;      ///< the δ used
   std::vector<CandidateAssessment> evaluated;  ///< in the order they were simulated
@@ -78,8 +78,8 @@ TransferResult RunOneShotTransfer(const std::vector<scenarios::GraspCandidate>& 
 /// The exhaustive variant: every candidate is simulated; the arg max of C with C > delta.
 /// @throws as RunOneShotTransfer.
 TransferResult RunExhaustiveTransfer(const std::vector<scenarios::GraspCandidate>& candidates,
-                                     const ForwardSimulator& simulate,
-                                     const TaskAffordance& entry, double delta);
+                                     const ForwardSimulator& simulate, const TaskAffordance& entry,
+                                     double delta);
 
 /// The arg-max variant (see the file comment): every candidate is simulated.
 /// @throws as RunOneShotTransfer.

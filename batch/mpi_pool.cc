@@ -87,7 +87,8 @@ PoolSummary RunMpiPool(const MpiSession& session, const std::vector<WorkItem>& i
       int size = 0;
       MPI_Get_count(&status, MPI_CHAR, &size);
       std::string bytes(static_cast<size_t>(size), '\0');
-      MPI_Recv(bytes.data(), size, MPI_CHAR, status.MPI_SOURCE, kTagResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      MPI_Recv(bytes.data(), size, MPI_CHAR, status.MPI_SOURCE, kTagResult, MPI_COMM_WORLD,
+               MPI_STATUS_IGNORE);
       ItemResult result;
       if (Unpack(bytes, &result) && error.empty()) {
         ++summary.evaluated;
@@ -118,7 +119,8 @@ PoolSummary RunMpiPool(const MpiSession& session, const std::vector<WorkItem>& i
   std::unique_ptr<Worker> worker = make_worker();
   std::string message = Pack(nullptr);
   for (;;) {
-    MPI_Send(message.data(), static_cast<int>(message.size()), MPI_CHAR, 0, kTagResult, MPI_COMM_WORLD);
+    MPI_Send(message.data(), static_cast<int>(message.size()), MPI_CHAR, 0, kTagResult,
+             MPI_COMM_WORLD);
     MPI_Status status;
     MPI_Probe(0, kTagWork, MPI_COMM_WORLD, &status);
     int size = 0;

@@ -1,9 +1,8 @@
 // The MPI pool of a build without MPI: never active; refuses to run under mpirun.
 #include <cstdlib>
 
-#include "common/error.h"
-
 #include "batch/mpi_pool.h"
+#include "common/error.h"
 
 namespace sagat::batch {
 

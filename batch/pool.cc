@@ -23,8 +23,10 @@ PoolSummary RunThreadPool(const std::vector<WorkItem>& items, const WorkerFactor
                           WorkerErrors errors) {
   PoolSummary summary;
   summary.num_threads_given = num_threads;
-  int threads = num_threads > 0 ? num_threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(std::max<size_t>(1, items.size()))));
+  int threads =
+      num_threads > 0 ? num_threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads =
+      std::max(1, std::min<int>(threads, static_cast<int>(std::max<size_t>(1, items.size()))));
   summary.num_threads_used = threads;
   std::atomic<size_t> next{0};
   std::atomic<bool> stop{false};

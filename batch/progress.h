@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <mutex>
 #include <string>
-#include <string>
 
 namespace sagat::batch {
 

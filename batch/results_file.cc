@@ -1,7 +1,6 @@
 #include "batch/results_file.h"
 
 #include <fcntl.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -9,6 +8,7 @@
 #include <fstream>
 
 #include <nlohmann/json.hpp>
+#include <sys/stat.h>
 
 #include "common/atomic_file.h"
 #include "common/checksum.h"
@@ -36,13 +36,15 @@ void WriteAll(int fd, const std::string& bytes, const std::string& path) {
 
 std::string AddChecksum(const std::string& json_object) {
   SAGAT_DEMAND(!json_object.empty() && json_object.back() == '}');
-  return json_object.substr(0, json_object.size() - 1) + kChecksumKey + Fnv1a64Hex(json_object) + "\"}";
+  return json_object.substr(0, json_object.size() - 1) + kChecksumKey + Fnv1a64Hex(json_object) +
+         "\"}";
 }
 
 bool VerifyChecksum(const std::string& line) {
   if (line.size() < kChecksumSuffix + 2) return false;
   const size_t at = line.size() - kChecksumSuffix;
-  if (line.compare(at, 13, kChecksumKey) != 0 || line.compare(line.size() - 2, 2, "\"}") != 0) return false;
+  if (line.compare(at, 13, kChecksumKey) != 0 || line.compare(line.size() - 2, 2, "\"}") != 0)
+    return false;
   const std::string original = line.substr(0, at) + "}";
   return line.compare(at + 13, 16, Fnv1a64Hex(original)) == 0;
 }
@@ -59,8 +61,9 @@ ResultsContent ReadResults(const std::string& path) {
   try {
     const nlohmann::json header = nlohmann::json::parse(line);
     if (header.value("format", "") != kResultsFormat) {
-      ThrowInputError(path, "format", "expected '" + std::string(kResultsFormat) + "', got '" +
-                                          header.value("format", "") + "'");
+      ThrowInputError(path, "format",
+                      "expected '" + std::string(kResultsFormat) + "', got '" +
+                          header.value("format", "") + "'");
     }
     content.input_hash = header.value("input_hash", "");
     content.header = line;
@@ -83,11 +86,14 @@ ResultsContent ReadResults(const std::string& path) {
   return content;
 }
 
-ResultsAppender::ResultsAppender(const std::string& path, const std::string& header_json) : path_(path) {
+ResultsAppender::ResultsAppender(const std::string& path, const std::string& header_json)
+    : path_(path) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) ThrowInputError(path, "", std::string("cannot open the results file: ") + std::strerror(errno));
+  if (fd_ < 0)
+    ThrowInputError(path, "", std::string("cannot open the results file: ") + std::strerror(errno));
   struct stat info {};
-  if (::fstat(fd_, &info) != 0) ThrowInputError(path, "", std::string("cannot stat: ") + std::strerror(errno));
+  if (::fstat(fd_, &info) != 0)
+    ThrowInputError(path, "", std::string("cannot stat: ") + std::strerror(errno));
   if (info.st_size == 0) {
     WriteAll(fd_, header_json + "\n", path_);
     ::fsync(fd_);
@@ -108,7 +114,8 @@ ResultsAppender::~ResultsAppender() {
 
 void ResultsAppender::Append(const std::string& json_object) {
   WriteAll(fd_, AddChecksum(json_object) + "\n", path_);
-  if (::fdatasync(fd_) != 0) ThrowInputError(path_, "", std::string("cannot sync: ") + std::strerror(errno));
+  if (::fdatasync(fd_) != 0)
+    ThrowInputError(path_, "", std::string("cannot sync: ") + std::strerror(errno));
 }
 
 size_t SortResultsFile(const std::string& path) {
@@ -130,12 +137,14 @@ size_t MergeResultsFiles(const std::vector<std::string>& inputs, const std::stri
       merged.header = c.header;
       merged.input_hash = c.input_hash;
     } else if (c.input_hash != merged.input_hash) {
-      ThrowInputError(path, "input_hash", "'" + c.input_hash + "' differs from '" + merged.input_hash +
-                                              "' of " + inputs.front() + ": not shards of one batch");
+      ThrowInputError(path, "input_hash",
+                      "'" + c.input_hash + "' differs from '" + merged.input_hash + "' of " +
+                          inputs.front() + ": not shards of one batch");
     }
     for (const auto& [id, line] : c.by_id) {
       const auto [it, inserted] = merged.by_id.emplace(id, line);
-      if (!inserted && it->second != line) ThrowInputError(path, id, "conflicts with another shard's result");
+      if (!inserted && it->second != line)
+        ThrowInputError(path, id, "conflicts with another shard's result");
     }
   }
   std::string text = merged.header + "\n";

@@ -26,9 +26,9 @@ bool VerifyChecksum(const std::string& line);
 struct ResultsContent {
   bool exists = false;
   std::string input_hash;
-  std::string header;                         ///< the header line as written
-  std::map<std::string, std::string> by_id;   ///< the valid lines by id
-  size_t invalid_lines = 0;                   ///< torn or edited lines (skipped)
+  std::string header;                        ///< the header line as written
+  std::map<std::string, std::string> by_id;  ///< the valid lines by id
+  size_t invalid_lines = 0;                  ///< torn or edited lines (skipped)
 };
 
 /// Reads a results file. A missing file is empty (exists = false).

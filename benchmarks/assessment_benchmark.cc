@@ -2,9 +2,9 @@
 // A (ScoreOutcome), for each representation and divergence; and making the outcome itself
 // from a 160-frame track (about a 4.8 s task and hold at 30 Hz). The task features use 36 time
 // bins (a 2 Hz shake at 4 samples per period) and a gripper track and liquid fraction.
-#include <benchmark/benchmark.h>
-
 #include <cmath>
+
+#include <benchmark/benchmark.h>
 
 #include "assessment/transfer.h"
 #include "scenarios/rollout_camera.h"
@@ -42,9 +42,8 @@ TaskAffordance Entry(OutcomeKind kind, DivergenceKind divergence) {
   if (kind == OutcomeKind::kTaskFeatures) e.outcome_params.time_bins = 36;
   e.confidence_options.divergence = divergence;
   for (int i = 0; i < 9; ++i) {
-    e.successes.push_back(
-        {"g" + std::to_string(i), static_cast<uint64_t>(i),
-         CalcOutcome(Track(60 + 2 * i, 1.0 + 0.01 * i), e.outcome_params)});
+    e.successes.push_back({"g" + std::to_string(i), static_cast<uint64_t>(i),
+                           CalcOutcome(Track(60 + 2 * i, 1.0 + 0.01 * i), e.outcome_params)});
   }
   return e;
 }
@@ -65,8 +64,7 @@ void MakeOutcome(benchmark::State& state, OutcomeKind kind) {
 
 BENCHMARK_CAPTURE(ScoreOne, histogram_discrete, OutcomeKind::kStateHistogram,
                   DivergenceKind::kDiscrete);
-BENCHMARK_CAPTURE(ScoreOne, occupancy_discrete, OutcomeKind::kOccupancy,
-                  DivergenceKind::kDiscrete);
+BENCHMARK_CAPTURE(ScoreOne, occupancy_discrete, OutcomeKind::kOccupancy, DivergenceKind::kDiscrete);
 BENCHMARK_CAPTURE(ScoreOne, knn_states, OutcomeKind::kStateHistogram, DivergenceKind::kKnn);
 BENCHMARK_CAPTURE(ScoreOne, task_features_discrete, OutcomeKind::kTaskFeatures,
                   DivergenceKind::kDiscrete);

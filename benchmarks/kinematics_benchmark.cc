@@ -8,7 +8,6 @@
 #include <benchmark/benchmark.h>
 
 #include "common/trajectory.h"
-
 #include "kinematics/arm_file.h"
 #include "kinematics/reach.h"
 

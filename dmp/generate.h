@@ -86,9 +86,9 @@ struct DmpRollout {
 /// Rolls `policy` out from X_WE_start towards the goal (anchor) X_WG.
 ///
 /// The system starts at rest at X_WE_start; a discrete policy stays there for its demonstrated
-/// rest (DmpPolicySpec::start_rest, scaled with the duration) before it moves. Deterministic: the same inputs give bit-identical
-/// output. Thread-safe: every call owns its integrator and its SUNContext; the policy is only
-/// read.
+/// rest (DmpPolicySpec::start_rest, scaled with the duration) before it moves. Deterministic: the
+/// same inputs give bit-identical output. Thread-safe: every call owns its integrator and its
+/// SUNContext; the policy is only read.
 /// @param[in] policy the fitted DMP.
 /// @param[in] X_WE_start start pose of the end effector E in the world W.
 /// @param[in] X_WG goal pose (discrete) or anchor pose (rhythmic) in W.

@@ -120,7 +120,8 @@ std::string InfeasibleList(const ExperimentResult& r) {
   for (const CellResult& c : r.cells) {
     if (!c.infeasible) continue;
     const std::string name = c.task + " on " + c.object;
-    auto it = std::find_if(order.begin(), order.end(), [&](const auto& e) { return e.first == name; });
+    auto it =
+        std::find_if(order.begin(), order.end(), [&](const auto& e) { return e.first == name; });
     if (it == order.end()) it = order.insert(order.end(), {name, ""});
     it->second += (it->second.empty() ? "" : ", ") + std::to_string(c.seed);
   }
@@ -459,14 +460,14 @@ std::string FormatHeadline(const ExperimentResult& r) {
   const PairedDifference sagat = CalcPairedDifference(PairedCells(r, tasks, 0, 1, choice));
   const PairedDifference argmax = CalcPairedDifference(PairedCells(r, tasks, 0, 2, choice));
   const PairedDifference oracle = CalcPairedDifference(PairedCells(r, tasks, 0, 3, choice));
-  return Format("Where a choice exists (%d of %zu cells, %s), +sagat (Algorithm 1) changes the "
-                "mean success over tasks by %s against the stand-alone pick (better in %d cells, "
-                "worse in %d, sign test p = %.3g; the 95 %% interval %s 0); the arg max of C by "
-                "%s; the oracle pick is %s above stand-alone.",
-                cells, r.cells.size(), DescribeSeeds(r.config).c_str(),
-                FormatDifference(sagat).c_str(), sagat.better, sagat.worse, sagat.sign_p,
-                sagat.contains_zero() ? "contains" : "excludes", FormatDifference(argmax).c_str(),
-                FormatDifference(oracle).c_str());
+  return Format(
+      "Where a choice exists (%d of %zu cells, %s), +sagat (Algorithm 1) changes the "
+      "mean success over tasks by %s against the stand-alone pick (better in %d cells, "
+      "worse in %d, sign test p = %.3g; the 95 %% interval %s 0); the arg max of C by "
+      "%s; the oracle pick is %s above stand-alone.",
+      cells, r.cells.size(), DescribeSeeds(r.config).c_str(), FormatDifference(sagat).c_str(),
+      sagat.better, sagat.worse, sagat.sign_p, sagat.contains_zero() ? "contains" : "excludes",
+      FormatDifference(argmax).c_str(), FormatDifference(oracle).c_str());
 }
 
 std::string FormatTableOne(const ExperimentResult& r) {
@@ -508,10 +509,10 @@ std::string FormatAucSummary(const ExperimentResult& r) {
     }
     out += Format("  ROC AUC %-9s pooled %s (%d / %d); within object: ", task.c_str(),
                   pooled.c_str(), roc.positives, roc.negatives);
-    out += both ? Format("min %.3f, mean %.3f over %d %s with both classes\n", min_within,
-                         sum / both, both,
-                         r.config.seeds.size() > 1 ? "cells (object x seed)" : "objects")
-                : std::string("no object has both classes\n");
+    out +=
+        both ? Format("min %.3f, mean %.3f over %d %s with both classes\n", min_within, sum / both,
+                      both, r.config.seeds.size() > 1 ? "cells (object x seed)" : "objects")
+             : std::string("no object has both classes\n");
   }
   return out;
 }
@@ -707,9 +708,8 @@ void WriteTableOne(std::ostringstream& md, const ReportContext& x) {
     const Rate b = CalcWilsonRate(c.sagat.successes(), static_cast<int>(c.sagat.trials.size()));
     md << "| " << c.task << " | " << c.object << (c.infeasible ? " (infeasible)" : "") << " | ";
     if (several_seeds) md << c.seed << " | ";
-    md << "`"
-       << c.stand_alone.grasp_id << "` | " << FormatRate(a) << " | `" << c.sagat.grasp_id << "`"
-       << (c.sagat.fallback ? " (fallback)" : "") << (c.same_pick ? " (same)" : "") << " | "
+    md << "`" << c.stand_alone.grasp_id << "` | " << FormatRate(a) << " | `" << c.sagat.grasp_id
+       << "`" << (c.sagat.fallback ? " (fallback)" : "") << (c.same_pick ? " (same)" : "") << " | "
        << FormatRate(b) << " | " << Format("%+d", b.successes - a.successes) << " | `"
        << c.sagat_argmax.grasp_id << "`" << (c.sagat_argmax.accepted ? "" : " (below δ)") << " | "
        << FormatRate(CalcWilsonRate(c.sagat_argmax.successes(),

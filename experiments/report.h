@@ -36,17 +36,17 @@ std::string FormatRate(const Rate& rate);
 
 /// One cell's successes of two arms in the same paired trials. Value type.
 struct PairedCell {
-  int group = 0;          ///< the stratum (the task): resampled within, averaged over
-  int successes_a = 0;    ///< the reference arm (e.g. stand-alone)
-  int successes_b = 0;    ///< the compared arm (e.g. +sagat)
-  int trials = 0;         ///< of each arm
+  int group = 0;        ///< the stratum (the task): resampled within, averaged over
+  int successes_a = 0;  ///< the reference arm (e.g. stand-alone)
+  int successes_b = 0;  ///< the compared arm (e.g. +sagat)
+  int trials = 0;       ///< of each arm
 };
 
 /// The difference b − a of paired arms over cells. Value type.
 struct PairedDifference {
-  double difference = 0;     ///< mean over the groups of (Σ s_b − Σ s_a) / Σ trials
-  double low = 0, high = 0;  ///< 95 % percentile interval of a paired bootstrap over cells
-  int cells = 0;             ///< cells with trials
+  double difference = 0;      ///< mean over the groups of (Σ s_b − Σ s_a) / Σ trials
+  double low = 0, high = 0;   ///< 95 % percentile interval of a paired bootstrap over cells
+  int cells = 0;              ///< cells with trials
   int better = 0, worse = 0;  ///< cells where b has more / fewer successes than a
   double sign_p = 1;          ///< exact two-sided sign test over the cells that differ
   bool contains_zero() const { return low <= 0 && high >= 0; }

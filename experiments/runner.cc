@@ -16,8 +16,8 @@
 #include "assessment/library.h"
 #include "assessment/one_shot.h"
 #include "batch/pool.h"
-#include "batch/results_file.h"
 #include "batch/progress.h"
+#include "batch/results_file.h"
 #include "common/checksum.h"
 #include "common/error.h"
 #include "common/read_file.h"
@@ -146,7 +146,7 @@ struct ExperimentInputs {
   assessment::Library library;
   std::vector<std::shared_ptr<const scenarios::ObjectModel>> objects;
   std::vector<scenarios::TaskSpec> tasks;
-  std::string input_hash;        // CalcExperimentInputHash, when there is a journal
+  std::string input_hash;         // CalcExperimentInputHash, when there is a journal
   batch::ResultsContent resumed;  // the journal's trials (--resume)
 };
 
@@ -394,8 +394,8 @@ void SelectPicks(const ExperimentConfig& config, const ExperimentInputs& in,
 TrialParams DrawPickTrialParams(const ExperimentConfig& config, const CellResult& cell,
                                 const scenarios::TaskSpec& task,
                                 const assessment::CandidateEvaluation& pick, int k) {
-  TrialParams params = DrawTrialParams(config, cell.seed, cell.object, cell.task, k,
-                                       cell.particles, cell.capacity, task.has_target);
+  TrialParams params = DrawTrialParams(config, cell.seed, cell.object, cell.task, k, cell.particles,
+                                       cell.capacity, task.has_target);
   while (params.seed == pick.seed) params.seed = DeriveSeed(params.seed, 1);
   return params;
 }
@@ -408,10 +408,14 @@ std::string TrialId(const CellResult& cell, const std::string& grasp_id, int k) 
 
 // A trial's outcome as a journal line (its parameters are drawn again on reading).
 std::string TrialToJournal(const std::string& id, const TrialResult& t) {
-  const nlohmann::json j = {{"id", id},          {"status", scenarios::StatusName(t.status)},
-                            {"success", t.success}, {"failed", t.failed},
-                            {"reasons", t.reasons}, {"in_target", t.in_target},
-                            {"in_source", t.in_source}, {"spilled", t.spilled}};
+  const nlohmann::json j = {{"id", id},
+                            {"status", scenarios::StatusName(t.status)},
+                            {"success", t.success},
+                            {"failed", t.failed},
+                            {"reasons", t.reasons},
+                            {"in_target", t.in_target},
+                            {"in_source", t.in_source},
+                            {"spilled", t.spilled}};
   return j.dump();
 }
 
@@ -423,7 +427,8 @@ TrialResult TrialFromJournal(const std::string& line, const TrialParams& params,
     TrialResult t;
     t.params = params;
     if (!scenarios::ParseStatus(j.at("status").get<std::string>(), &t.status)) {
-      ThrowInputError(journal, "status", "unknown status '" + j.at("status").get<std::string>() + "'");
+      ThrowInputError(journal, "status",
+                      "unknown status '" + j.at("status").get<std::string>() + "'");
     }
     t.success = j.at("success").get<bool>();
     t.failed = j.at("failed").get<std::vector<std::string>>();
@@ -471,9 +476,8 @@ void RunTrials(const ExperimentConfig& config, const ExperimentInputs& in,
         const std::string id = TrialId(cell, pick.grasp.id, k);
         const auto found = done.by_id.find(id);
         if (found != done.by_id.end()) {
-          cell.arm(arm).trials[static_cast<size_t>(k)] =
-              TrialFromJournal(found->second, DrawPickTrialParams(config, cell, task, pick, k),
-                               options.journal);
+          cell.arm(arm).trials[static_cast<size_t>(k)] = TrialFromJournal(
+              found->second, DrawPickTrialParams(config, cell, task, pick, k), options.journal);
           ++result.timing.resumed_trials;
           progress->Add(false);
           continue;
@@ -577,7 +581,8 @@ void DrawPictures(const ExperimentInputs& in, const RunOptions& options, batch::
   std::vector<batch::WorkItem> sheets;
   for (size_t c = 0; c < result.cells.size(); ++c) {
     const CellResult& cell = result.cells[c];
-    const bool both = !cell.same_pick && cell.stand_alone.candidate >= 0 && cell.sagat.candidate >= 0;
+    const bool both =
+        !cell.same_pick && cell.stand_alone.candidate >= 0 && cell.sagat.candidate >= 0;
     for (int arm = 0; arm < 2; ++arm) {
       if (both) {
         sheets.push_back({2 * c + static_cast<size_t>(arm), std::to_string(2 * c + arm)});

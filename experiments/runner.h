@@ -8,12 +8,12 @@
 ///     lie in G* (or `max_sample` were drawn); the first ones in G*, in sampler order, are the
 ///     candidate set.
 ///  2. Selection: every candidate is forward simulated once with the camera and scored
-///     against the library (assessment::ScoreCandidates: one scene, settled from the seed, for the cell). This
-///     one pass gives the rejection rate (C ≤ δ), the ROC data (C against the ground truth of
-///     that rollout), the one-shot cost (Algorithm 1, assessment::RunOneShotTransfer, replayed
-///     on these rollouts: its callback returns the stored outcome, which is what simulating
-///     again with the same seed would give), the random-order cost (seeded permutations) and
-///     the exhaustive cost (all of them).
+///     against the library (assessment::ScoreCandidates: one scene, settled from the seed, for the
+///     cell). This one pass gives the rejection rate (C ≤ δ), the ROC data (C against the ground
+///     truth of that rollout), the one-shot cost (Algorithm 1, assessment::RunOneShotTransfer,
+///     replayed on these rollouts: its callback returns the stored outcome, which is what
+///     simulating again with the same seed would give), the random-order cost (seeded permutations)
+///     and the exhaustive cost (all of them).
 ///  3. The picks. Stand-alone: the highest detector score (scenarios::FindBaseline). +sagat:
 ///     the grasp Algorithm 1 returns (the paper: the first above δ in the one-shot order); when
 ///     no candidate passes δ, the highest-confidence candidate (ties: the earlier in the
@@ -23,10 +23,10 @@
 ///  4. Judging: each pick runs in `trials` perturbed trials, without the camera, judged by the
 ///     task's ground truth. Trial k of a cell has the same perturbation for both arms (paired):
 ///     gripper friction μ, fill (× the nominal particle count), the trial seed (its own
-///     scene: the particles' spawn jitter), a grasp pose error (a translation and a rotation in the grasp frame)
-///     and, for tasks with a target, the target moved on the table. Trial seeds are derived
-///     from the config seed, the object, the task and k, and never equal the pick's selection
-///     seed.
+///     scene: the particles' spawn jitter), a grasp pose error (a translation and a rotation in the
+///     grasp frame) and, for tasks with a target, the target moved on the table. Trial seeds are
+///     derived from the config seed, the object, the task and k, and never equal the pick's
+///     selection seed.
 ///  5. Infeasible cells: when neither a selection rollout nor any trial of any arm succeeds, the
 ///     cell is flagged `infeasible`; Table I's rates leave it out (the report lists it).
 ///
@@ -47,7 +47,6 @@
 
 #include "assessment/scoring.h"
 #include "assessment/transfer.h"
-
 #include "experiments/config.h"
 
 namespace sagat::experiments {
@@ -98,8 +97,8 @@ inline constexpr int kNumArms = 4;
 /// One object, task and scene seed (a replicate). Value type.
 struct CellResult {
   std::string object, object_file, task;
-  uint64_t seed = 1;        ///< the cell's scene seed (sampler, selection, trial draws)
-  size_t seed_index = 0;    ///< in the configuration's seeds
+  uint64_t seed = 1;      ///< the cell's scene seed (sampler, selection, trial draws)
+  size_t seed_index = 0;  ///< in the configuration's seeds
   size_t object_index = 0, task_index = 0;  ///< in the configuration's lists
   int capacity = 0;         ///< particles the object's cavity holds on the spawn lattice
   int particles = 0;        ///< nominal particles of its rollouts
@@ -161,14 +160,14 @@ struct SkippedCell {
 struct ExperimentTiming {
   double sampling = 0, selection = 0, trials = 0, pictures = 0, total = 0;  ///< s
   int threads = 0;
-  int rollouts = 0;  ///< forward simulations run
+  int rollouts = 0;        ///< forward simulations run
   int resumed_trials = 0;  ///< trials read from the journal instead of run
 };
 
 /// Everything an experiment produced. Value type.
 struct ExperimentResult {
   ExperimentConfig config;
-  std::vector<CellResult> cells;  ///< seeds × objects × tasks, in the config's order
+  std::vector<CellResult> cells;     ///< seeds × objects × tasks, in the config's order
   std::vector<SkippedCell> skipped;  ///< cells without a candidate in G* (not in `cells`)
   std::vector<DemoSpatial> demo_spatial;
   ExperimentTiming timing;
@@ -200,8 +199,8 @@ std::string CalcExperimentInputHash(const ExperimentConfig& config);
 ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions& options);
 
 /// The perturbation of trial k of a cell (see the file comment).
-TrialParams DrawTrialParams(const ExperimentConfig& config, uint64_t seed, const std::string& object,
-                            const std::string& task, int k, int nominal_particles, int capacity,
-                            bool has_target);
+TrialParams DrawTrialParams(const ExperimentConfig& config, uint64_t seed,
+                            const std::string& object, const std::string& task, int k,
+                            int nominal_particles, int capacity, bool has_target);
 
 }  // namespace sagat::experiments

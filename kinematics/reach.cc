@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "common/error.h"
-
 #include "kinematics/internal/kdl_arm.h"
 
 namespace sagat::kinematics {

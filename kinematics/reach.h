@@ -10,7 +10,6 @@
 #include <Eigen/Core>
 
 #include "common/pose.h"
-
 #include "kinematics/arm.h"
 
 namespace sagat::kinematics {

@@ -55,7 +55,8 @@ constexpr const T& AtFate(const std::array<T, kNumParticleFates>& per_fate, Part
 /// What was spilled: on the table plus on the floor.
 template <typename T>
 constexpr T Spilled(const std::array<T, kNumParticleFates>& per_fate) {
-  return AtFate(per_fate, ParticleFate::kSpilledTable) + AtFate(per_fate, ParticleFate::kSpilledFloor);
+  return AtFate(per_fate, ParticleFate::kSpilledTable) +
+         AtFate(per_fate, ParticleFate::kSpilledFloor);
 }
 
 /// The scene regions that decide fates.

@@ -29,14 +29,13 @@ bool CupParams::IsValid(std::string* error) const {
     s << "bar: dimensions must be positive";
   else if (has_neck && !(neck.shoulder > 0 && neck.height > 0 && neck.radius > wall &&
                          neck.radius < top_radius))
-    s << "neck: need positive shoulder and height, wall (" << wall << ") < radius ("
-      << neck.radius << ") < top_radius (" << top_radius << ")";
+    s << "neck: need positive shoulder and height, wall (" << wall << ") < radius (" << neck.radius
+      << ") < top_radius (" << top_radius << ")";
   else if (has_neck && (has_handle || has_bar || has_spout))
     s << "neck: a bottle has no handle, bar or spout";
   else if (has_spout && !(spout.length > 0 && spout.width > 0 && spout.thickness > 0 &&
                           spout.wall_height > 0 && spout.width < 1.5 * top_radius))
-    s << "spout: need positive dimensions and width (" << spout.width
-      << ") below 1.5 top_radius";
+    s << "spout: need positive dimensions and width (" << spout.width << ") below 1.5 top_radius";
   if (error) *error = s.str();
   return s.str().empty();
 }
@@ -115,16 +114,15 @@ ObjectGeometry BuildCup(const CupParams& p, const std::string& what,
     const double z_top = z0 + p.height;
     BoxPiece floor;
     floor.X_OB.translation() = Eigen::Vector3d(-0.5 * (r_in + x_end), 0, z_top - 0.5 * s.thickness);
-    floor.half_extents = Eigen::Vector3d(0.5 * (x_end - r_in), 0.5 * s.width + s.thickness,
-                                         0.5 * s.thickness);
+    floor.half_extents =
+        Eigen::Vector3d(0.5 * (x_end - r_in), 0.5 * s.width + s.thickness, 0.5 * s.thickness);
     boxes.push_back(floor);
     for (const double side : {1.0, -1.0}) {
       BoxPiece wall;
-      wall.X_OB.translation() = Eigen::Vector3d(-0.5 * (r_in + x_end),
-                                                side * 0.5 * (s.width + s.thickness),
-                                                z_top + 0.5 * s.wall_height);
-      wall.half_extents = Eigen::Vector3d(0.5 * (x_end - r_in), 0.5 * s.thickness,
-                                          0.5 * s.wall_height);
+      wall.X_OB.translation() = Eigen::Vector3d(
+          -0.5 * (r_in + x_end), side * 0.5 * (s.width + s.thickness), z_top + 0.5 * s.wall_height);
+      wall.half_extents =
+          Eigen::Vector3d(0.5 * (x_end - r_in), 0.5 * s.thickness, 0.5 * s.wall_height);
       boxes.push_back(wall);
     }
   }

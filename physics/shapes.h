@@ -62,9 +62,9 @@ struct CupParams {
   double bar_length = 0.1;
   double bar_width = 0.012;
   double bar_thickness = 0.004;
-  bool has_neck = false;     ///< a bottle: shoulder and neck above `height`
+  bool has_neck = false;  ///< a bottle: shoulder and neck above `height`
   NeckParams neck;
-  bool has_spout = false;    ///< a pitcher's spout at the rim along −x
+  bool has_spout = false;  ///< a pitcher's spout at the rim along −x
   SpoutParams spout;
 
   /// Height of the mouth (the rim, or the top of the neck) above the cup's base (m).

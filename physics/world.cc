@@ -40,18 +40,20 @@ constexpr int kParticleGroup = 1 << 6;
 
 }  // namespace
 
-GripperGeometry CalcGripperGeometry(const GripperParams& gripper, const Pose& X_WE, double opening) {
+GripperGeometry CalcGripperGeometry(const GripperParams& gripper, const Pose& X_WE,
+                                    double opening) {
   GripperGeometry g;
   g.pad_half_extents = 0.5 * gripper.pad_size;
   const Eigen::Vector3d& pad_half = g.pad_half_extents;
-  g.palm_half_extents = Eigen::Vector3d(pad_half.x() + 0.005,
-                                        0.5 * gripper.max_opening + gripper.pad_size.y() + 0.004, 0.01);
+  g.palm_half_extents = Eigen::Vector3d(
+      pad_half.x() + 0.005, 0.5 * gripper.max_opening + gripper.pad_size.y() + 0.004, 0.01);
   Pose X_EP = Pose::Identity();
   X_EP.translation() = Eigen::Vector3d(0, 0, -(pad_half.z() + 0.015 + 0.01));
   g.X_W_palm = X_WE * X_EP;
   for (int i = 0; i < 2; ++i) {
     Pose X_EPad = Pose::Identity();
-    X_EPad.translation() = Eigen::Vector3d(0, (i == 0 ? 1 : -1) * (0.5 * opening + pad_half.y()), 0);
+    X_EPad.translation() =
+        Eigen::Vector3d(0, (i == 0 ? 1 : -1) * (0.5 * opening + pad_half.y()), 0);
     g.X_W_pad[i] = X_WE * X_EPad;
   }
   return g;

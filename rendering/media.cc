@@ -175,7 +175,8 @@ RgbImage AddCaption(const RgbImage& image, const std::vector<std::string>& lines
                     int line_height_px) {
   if (image.empty()) ThrowInputError("", "image", "is empty");
   if (line_height_px < 8) {
-    ThrowInputError("", "line_height_px", "must be at least 8, got " + std::to_string(line_height_px));
+    ThrowInputError("", "line_height_px",
+                    "must be at least 8, got " + std::to_string(line_height_px));
   }
   const int strip = static_cast<int>(lines.size()) * line_height_px;
   RgbImage out(image.width, image.height + strip, 255);

@@ -35,13 +35,13 @@ namespace sagat::scenarios {
 /// Why a candidate was refused.
 enum class CandidateCheck {
   kOk,
-  kNoOppositeContact,  ///< the closing line leaves no second surface within the opening
-  kTooWide,            ///< the contacts are further apart than the gripper opens
+  kNoOppositeContact,    ///< the closing line leaves no second surface within the opening
+  kTooWide,              ///< the contacts are further apart than the gripper opens
   kOutsideFrictionCone,  ///< a contact normal lies outside the friction cone of the closing axis
-  kPadsCollide,        ///< a pad overlaps the object where it opens
-  kClosingBlocked,     ///< the pads meet the object away from the intended contacts (or push it)
-  kPalmCollides,       ///< the palm overlaps the object
-  kTableCollision,     ///< a pad (open or closing) or the palm reaches into the table
+  kPadsCollide,          ///< a pad overlaps the object where it opens
+  kClosingBlocked,       ///< the pads meet the object away from the intended contacts (or push it)
+  kPalmCollides,         ///< the palm overlaps the object
+  kTableCollision,       ///< a pad (open or closing) or the palm reaches into the table
 };
 inline constexpr int kNumCandidateChecks = 8;
 /// "ok", "no_opposite_contact", "too_wide", "outside_friction_cone", "pads_collide",
@@ -50,19 +50,19 @@ const char* CandidateCheckName(CandidateCheck check);
 
 /// Options of EvaluateGrasp() and SampleAntipodalCandidates(). Defaults inline.
 struct CandidateOptions {
-  int num_candidates = 100;        ///< accepted candidates wanted (SampleAntipodalCandidates)
-  int max_surface_points = 0;      ///< surface points tried before giving up; 0: 40 × num_candidates
-  int approaches_per_pair = 6;     ///< approach directions per contact pair, evenly around y_E
-  double friction = -1;            ///< μ of the friction cone; < 0: the task gripper's friction
+  int num_candidates = 100;     ///< accepted candidates wanted (SampleAntipodalCandidates)
+  int max_surface_points = 0;   ///< surface points tried before giving up; 0: 40 × num_candidates
+  int approaches_per_pair = 6;  ///< approach directions per contact pair, evenly around y_E
+  double friction = -1;         ///< μ of the friction cone; < 0: the task gripper's friction
   /// The closing axis is drawn within this fraction of the friction cone's half-angle
   /// atan μ around the first contact's normal.
   double axis_spread = 0.7;
   double preshape_clearance = 0.006;  ///< opening beyond the contact distance on each side (m)
   double contact_tolerance = 1.5e-3;  ///< how far a pad may meet the object before its contact (m)
-  double palm_clearance = 1e-3;    ///< smallest gap between the palm and the object (m)
-  double table_clearance = 2e-3;   ///< smallest gap between the gripper and the table top (m)
-  double com_scale = 0.05;         ///< L of the centre-of-mass factor (m)
-  double clearance_scale = 0.01;   ///< c0 of the clearance factor (m)
+  double palm_clearance = 1e-3;       ///< smallest gap between the palm and the object (m)
+  double table_clearance = 2e-3;      ///< smallest gap between the gripper and the table top (m)
+  double com_scale = 0.05;            ///< L of the centre-of-mass factor (m)
+  double clearance_scale = 0.01;      ///< c0 of the clearance factor (m)
 
   /// @return false with a message naming the first bad field. Nullable: error.
   bool IsValid(std::string* error) const;
@@ -71,12 +71,14 @@ struct CandidateOptions {
 /// What EvaluateGrasp() found for one gripper pose.
 struct GraspEvaluation {
   CandidateCheck check = CandidateCheck::kOk;
-  std::array<Eigen::Vector3d, 2> p_O_contact{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  ///< pad +y, pad −y (O)
-  std::array<Eigen::Vector3d, 2> n_O_contact{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  ///< outward surface normals
-  double cone_angle = 0;     ///< the larger angle between a contact normal and the closing axis (rad)
-  double com_distance = 0;   ///< distance from the centre of mass to the closing line (m)
-  double clearance = 0;      ///< how far the palm can advance along z_E before touching (m, capped)
-  double quality = 0;        ///< the score below, in [0, 1]; 0 unless check is kOk
+  std::array<Eigen::Vector3d, 2> p_O_contact{Eigen::Vector3d::Zero(),
+                                             Eigen::Vector3d::Zero()};  ///< pad +y, pad −y (O)
+  std::array<Eigen::Vector3d, 2> n_O_contact{Eigen::Vector3d::Zero(),
+                                             Eigen::Vector3d::Zero()};  ///< outward surface normals
+  double cone_angle = 0;  ///< the larger angle between a contact normal and the closing axis (rad)
+  double com_distance = 0;  ///< distance from the centre of mass to the closing line (m)
+  double clearance = 0;     ///< how far the palm can advance along z_E before touching (m, capped)
+  double quality = 0;       ///< the score below, in [0, 1]; 0 unless check is kOk
 };
 
 /// Checks a gripper pose X_OG with opening `width` (0: the gripper's largest) on an object
@@ -105,10 +107,10 @@ GraspEvaluation EvaluateGrasp(const ObjectModel& object, const TaskSpec& task, c
 struct SamplingReport {
   uint64_t seed = 0;
   CandidateOptions options;
-  double friction_used = 0;     ///< μ of the cone
-  int surface_points = 0;       ///< points drawn on the surface
-  int pairs = 0;                ///< contact pairs found by the closing-line cast
-  int tested = 0;               ///< poses evaluated (pairs × approaches)
+  double friction_used = 0;  ///< μ of the cone
+  int surface_points = 0;    ///< points drawn on the surface
+  int pairs = 0;             ///< contact pairs found by the closing-line cast
+  int tested = 0;            ///< poses evaluated (pairs × approaches)
   int accepted = 0;
   std::array<int, kNumCandidateChecks> rejected{};  ///< per CandidateCheck (kOk unused)
 };
@@ -129,8 +131,10 @@ struct SamplingReport {
 /// the same seed gives the same candidates, and a larger num_candidates only appends.
 /// @param[out] report Nullable: what was done.
 /// @throws InputError if the options are invalid or the object has no collision boxes.
-std::vector<GraspCandidate> SampleAntipodalCandidates(const ObjectModel& object, const TaskSpec& task,
-                                                      const CandidateOptions& options, uint64_t seed,
+std::vector<GraspCandidate> SampleAntipodalCandidates(const ObjectModel& object,
+                                                      const TaskSpec& task,
+                                                      const CandidateOptions& options,
+                                                      uint64_t seed,
                                                       SamplingReport* report = nullptr);
 
 /// True if the grasp centre (the origin of E, X_OG's translation) lies in G*.
@@ -193,8 +197,8 @@ struct DetectorImport {
   /// format's default (Contact-GraspNet 0.1034, the Franka hand's base-to-fingertip-centre
   /// distance it uses; GPD 0, its grasp position taken as the centre).
   double tool_offset = std::numeric_limits<double>::quiet_NaN();
-  char closing_axis = 'x';       ///< Contact-GraspNet style: 'x' or 'y' of H closes
-  std::string id_prefix = "det"; ///< candidates are named <prefix><line number>
+  char closing_axis = 'x';        ///< Contact-GraspNet style: 'x' or 'y' of H closes
+  std::string id_prefix = "det";  ///< candidates are named <prefix><line number>
 };
 
 /// The tool offset a DetectorImport uses for a format.

@@ -14,7 +14,8 @@ std::vector<std::string> ListObjectFiles(const std::string& objects_dir) {
   if (!fs::is_directory(objects_dir, ec)) ThrowInputError(objects_dir, "", "no such object folder");
   std::vector<std::string> files;
   for (const auto& entry : fs::directory_iterator(objects_dir, ec)) {
-    if (entry.is_regular_file() && entry.path().extension() == ".yaml") files.push_back(entry.path().string());
+    if (entry.is_regular_file() && entry.path().extension() == ".yaml")
+      files.push_back(entry.path().string());
   }
   std::sort(files.begin(), files.end());
   return files;
@@ -32,8 +33,9 @@ std::string ResolveObjectFile(const std::string& name_or_path, const std::string
       names += (names.empty() ? "" : ", ") + fs::path(f).stem().string();
     }
   }
-  ThrowInputError("", "--object", "'" + name_or_path + "' is neither a file nor an object of the catalogue " +
-                                      objects_dir + " (" + (names.empty() ? "empty" : names) + ")");
+  ThrowInputError("", "--object",
+                  "'" + name_or_path + "' is neither a file nor an object of the catalogue " +
+                      objects_dir + " (" + (names.empty() ? "empty" : names) + ")");
 }
 
 TaskSpec ResolveTask(const std::string& name_or_path, const std::string& tasks_dir) {
@@ -45,8 +47,9 @@ TaskSpec ResolveTask(const std::string& name_or_path, const std::string& tasks_d
   if (name_or_path == "pour") return DefaultPourTask();
   std::string list;
   for (const auto& t : KnownTasks()) list += (list.empty() ? "" : ", ") + t;
-  ThrowInputError("", "--task", "'" + name_or_path + "' is neither a task file nor a task of " + tasks_dir +
-                                    " (" + list + ")");
+  ThrowInputError("", "--task",
+                  "'" + name_or_path + "' is neither a task file nor a task of " + tasks_dir +
+                      " (" + list + ")");
 }
 
 CatalogueEntry DescribeObject(const ObjectModel& model) {
@@ -76,8 +79,8 @@ std::string FormatBox(const OrientedBox& box) {
   const Eigen::Vector3d c = 100 * box.X_OB.translation();
   const Eigen::Vector3d h = 100 * box.half_size;
   char text[160];
-  std::snprintf(text, sizeof(text), "centre (%.1f, %.1f, %.1f) cm, half (%.1f, %.1f, %.1f) cm", c.x(),
-                c.y(), c.z(), h.x(), h.y(), h.z());
+  std::snprintf(text, sizeof(text), "centre (%.1f, %.1f, %.1f) cm, half (%.1f, %.1f, %.1f) cm",
+                c.x(), c.y(), c.z(), h.x(), h.y(), h.z());
   std::string out = text;
   const double angle = Eigen::AngleAxisd(box.X_OB.rotation()).angle();
   if (angle > 1e-6) {

@@ -28,9 +28,9 @@ TaskSpec ResolveTask(const std::string& name_or_path, const std::string& tasks_d
 struct CatalogueEntry {
   std::string name;
   std::string file;
-  std::string shape;          ///< e.g. "cup + handle", "mesh (200 boxes)"
-  double mass = 0;            ///< kg
-  double cavity_volume = 0;   ///< m³
+  std::string shape;         ///< e.g. "cup + handle", "mesh (200 boxes)"
+  double mass = 0;           ///< kg
+  double cavity_volume = 0;  ///< m³
   std::vector<std::string> parts;
   std::string description;
 };

@@ -42,9 +42,8 @@ std::vector<Waypoint> PourWaypoints(const Pose& X_WE0, double lift = 0.13, doubl
 /// orientation stays that of X_WE0. With the defaults: 5 cycles of ±5 cm at 2 Hz along y,
 /// extremes from 1.25 s to 3.5 s, 4.25 s in all.
 /// @throws InputError for a non-positive amplitude, period or cycle count, or a zero axis.
-std::vector<Waypoint> ShakeWaypoints(const Pose& X_WE0, double lift = 0.12,
-                                     double amplitude = 0.05, double period = 0.5,
-                                     int cycles = 5,
+std::vector<Waypoint> ShakeWaypoints(const Pose& X_WE0, double lift = 0.12, double amplitude = 0.05,
+                                     double period = 0.5, int cycles = 5,
                                      const Eigen::Vector3d& axis = Eigen::Vector3d::UnitY());
 
 /// A handover: lift 6 cm in 0.7 s, carry the object to the handover pose in 1.5 s and hold

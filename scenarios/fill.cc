@@ -103,7 +103,8 @@ FillChoice ChooseFill(const ObjectModel& object, const TaskSpec& task, const Fil
     choice.rule = "depth";
     return choice;
   }
-  const double carried = double(task.particles) * choice.capacity / std::max(1, choice.training_capacity);
+  const double carried =
+      double(task.particles) * choice.capacity / std::max(1, choice.training_capacity);
   choice.particles = std::clamp(static_cast<int>(std::lround(carried)), 1,
                                 std::min(task.particles, choice.capacity));
   choice.rule = "capacity";

@@ -52,7 +52,8 @@ void CheckFillFraction(double fill);
 /// @throws InputError naming the object file if the object holds no particle but the task or
 ///   the request wants liquid, or if the requested count does not fit; naming "fill" for a
 ///   fraction outside (0, 1].
-FillChoice ChooseFill(const ObjectModel& object, const TaskSpec& task, const FillRequest& request = {});
+FillChoice ChooseFill(const ObjectModel& object, const TaskSpec& task,
+                      const FillRequest& request = {});
 
 /// The task with its particle count set by ChooseFill.
 TaskSpec WithFill(const ObjectModel& object, const TaskSpec& task, const FillRequest& request = {});

@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "common/error.h"
-#include "common/mesh.h"
 #include "common/internal/yaml_fields.h"
+#include "common/mesh.h"
 
 namespace sagat::scenarios {
 
@@ -131,7 +131,8 @@ ObjectPart ReadPart(const YamlFields& f) {
   part.X_OP = MakePose(f.Vector3("center"), ReadOrientation(f, "orientation"));
   if (type == "box") {
     part.kind = ObjectPart::Kind::kBox;
-    if (f.Has("radius") || f.Has("half_height")) f.Fail("type", "a box has half_size, not radius or half_height");
+    if (f.Has("radius") || f.Has("half_height"))
+      f.Fail("type", "a box has half_size, not radius or half_height");
     part.half_size = PositiveVector3(f, "half_size");
   } else if (type == "cylinder") {
     part.kind = ObjectPart::Kind::kCylinder;
@@ -155,8 +156,10 @@ OrientedBox ReadGraspRegion(const YamlFields& f, const std::vector<ObjectPart>& 
   if (f.Has("part")) {
     f.RejectUnknown({"part", "margin"});
     const std::string name = f.String("part");
-    const auto it = std::find_if(parts.begin(), parts.end(), [&](const ObjectPart& p) { return p.name == name; });
-    if (it == parts.end()) f.Fail("part", "unknown part '" + name + "' (parts: " + PartList(parts) + ")");
+    const auto it = std::find_if(parts.begin(), parts.end(),
+                                 [&](const ObjectPart& p) { return p.name == name; });
+    if (it == parts.end())
+      f.Fail("part", "unknown part '" + name + "' (parts: " + PartList(parts) + ")");
     const double margin = f.Double("margin", 0.0);
     if (margin < 0) f.Fail("margin", "must be ≥ 0");
     return BoxAroundPart(*it, margin);
@@ -189,7 +192,8 @@ void CompleteParts(ObjectSpec* spec, const physics::ObjectGeometry* geometry) {
         opening.name = "opening";
         opening.kind = ObjectPart::Kind::kCylinder;
         const double r = 0.25 * (c.sizes().x() + c.sizes().y());
-        opening.X_OP.translation() << c.center().x(), c.center().y(), geometry->cavity.rim_z() - 0.002;
+        opening.X_OP.translation() << c.center().x(), c.center().y(),
+            geometry->cavity.rim_z() - 0.002;
         opening.half_size = Eigen::Vector3d(r, r, 0.005);
         spec->parts.push_back(opening);
       }
@@ -198,11 +202,14 @@ void CompleteParts(ObjectSpec* spec, const physics::ObjectGeometry* geometry) {
       return;  // a mesh: completed once its geometry is built
     }
   }
-  for (const auto& [task, part] : DeriveActionRegions(spec->parts)) spec->action_region.emplace(task, part);
-  for (const auto& [task, box] : DeriveGraspRegions(spec->parts, what)) spec->grasp_region.emplace(task, box);
+  for (const auto& [task, part] : DeriveActionRegions(spec->parts))
+    spec->action_region.emplace(task, part);
+  for (const auto& [task, box] : DeriveGraspRegions(spec->parts, what))
+    spec->grasp_region.emplace(task, box);
   for (const auto& [task, part] : spec->action_region) {
     if (spec->FindPart(part) == nullptr) {
-      ThrowInputError(what, "action_region." + task, "unknown part '" + part + "' (parts: " + PartList(spec->parts) + ")");
+      ThrowInputError(what, "action_region." + task,
+                      "unknown part '" + part + "' (parts: " + PartList(spec->parts) + ")");
     }
   }
 }
@@ -252,7 +259,8 @@ ObjectSpec LoadObjectSpec(const std::string& path) {
   // semantic parts, then the regions that name them
   for (const YamlFields& item : f.Items("parts")) {
     ObjectPart part = internal::ReadPart(item);
-    if (spec.FindPart(part.name) != nullptr) item.Fail("name", "duplicate part '" + part.name + "'");
+    if (spec.FindPart(part.name) != nullptr)
+      item.Fail("name", "duplicate part '" + part.name + "'");
     spec.parts.push_back(std::move(part));
   }
   if (f.Has("parts") && spec.parts.empty()) f.Fail("parts", "empty list");
@@ -266,7 +274,8 @@ ObjectSpec LoadObjectSpec(const std::string& path) {
     if (!a.node().IsMap()) f.Fail("action_region", "expected a mapping task: part");
     for (const auto& entry : a.node()) {
       const std::string task = entry.first.Scalar();
-      if (!internal::IsKnownTask(task)) a.Fail(task, "unknown task (known: " + internal::KnownTaskList() + ")");
+      if (!internal::IsKnownTask(task))
+        a.Fail(task, "unknown task (known: " + internal::KnownTaskList() + ")");
       const std::string part = a.String(task);
       if (parts_known && spec.FindPart(part) == nullptr) {
         a.Fail(task, "unknown part '" + part + "' (parts: " + internal::PartList(spec.parts) + ")");
@@ -279,7 +288,8 @@ ObjectSpec LoadObjectSpec(const std::string& path) {
     if (!g.node().IsMap()) f.Fail("grasp_region", "expected a mapping task: box");
     for (const auto& entry : g.node()) {
       const std::string task = entry.first.Scalar();
-      if (!internal::IsKnownTask(task)) g.Fail(task, "unknown task (known: " + internal::KnownTaskList() + ")");
+      if (!internal::IsKnownTask(task))
+        g.Fail(task, "unknown task (known: " + internal::KnownTaskList() + ")");
       spec.grasp_region[task] = internal::ReadGraspRegion(g.Child(task), spec.parts);
     }
   }
@@ -314,7 +324,8 @@ bool ObjectPart::Contains(const Eigen::Vector3d& p_O, double margin) const {
   if (kind == Kind::kBox) {
     return (p_P.cwiseAbs().array() <= (half_size.array() + margin)).all();
   }
-  return p_P.head<2>().norm() <= half_size.x() + margin && std::abs(p_P.z()) <= half_size.z() + margin;
+  return p_P.head<2>().norm() <= half_size.x() + margin &&
+         std::abs(p_P.z()) <= half_size.z() + margin;
 }
 
 double ObjectPart::CalcVolume() const {
@@ -343,16 +354,20 @@ const ObjectPart* ObjectSpec::FindPart(const std::string& part_name) const {
 const ObjectPart& ObjectSpec::ActionRegionPart(const std::string& task) const {
   const std::string what = file.empty() ? name : file;
   const auto it = action_region.find(task);
-  if (it == action_region.end()) ThrowInputError(what, "action_region." + task, "no action region for task '" + task + "'");
+  if (it == action_region.end())
+    ThrowInputError(what, "action_region." + task, "no action region for task '" + task + "'");
   const ObjectPart* part = FindPart(it->second);
-  if (part == nullptr) ThrowInputError(what, "action_region." + task, "unknown part '" + it->second + "' (parts: " + internal::PartList(parts) + ")");
+  if (part == nullptr)
+    ThrowInputError(what, "action_region." + task,
+                    "unknown part '" + it->second + "' (parts: " + internal::PartList(parts) + ")");
   return *part;
 }
 
 const OrientedBox& ObjectSpec::GraspRegion(const std::string& task) const {
   const auto it = grasp_region.find(task);
   if (it == grasp_region.end()) {
-    ThrowInputError(file.empty() ? name : file, "grasp_region." + task, "no grasp region for task '" + task + "'");
+    ThrowInputError(file.empty() ? name : file, "grasp_region." + task,
+                    "no grasp region for task '" + task + "'");
   }
   return it->second;
 }
@@ -376,14 +391,18 @@ std::vector<ObjectPart> DeriveCupParts(const physics::CupParams& cup) {
   parts.push_back(cylinder("opening", z_mouth - 0.007, z_mouth + 0.003, r_mouth));
   if (cup.has_handle) {
     const physics::HandleParams& h = cup.handle;
-    const double r_low = cup.bottom_radius + (cup.top_radius - cup.bottom_radius) * h.z_low / cup.height;
-    const double r_high = cup.bottom_radius + (cup.top_radius - cup.bottom_radius) * h.z_high / cup.height;
+    const double r_low =
+        cup.bottom_radius + (cup.top_radius - cup.bottom_radius) * h.z_low / cup.height;
+    const double r_high =
+        cup.bottom_radius + (cup.top_radius - cup.bottom_radius) * h.z_high / cup.height;
     const double x_in = std::min(r_low, r_high);
     const double x_out = 0.5 * (r_low + r_high) + h.reach + 0.5 * h.thickness;
     ObjectPart p;
     p.name = "handle";
-    p.X_OP.translation() = Eigen::Vector3d(0.5 * (x_in + x_out), 0, z0 + 0.5 * (h.z_low + h.z_high));
-    p.half_size = Eigen::Vector3d(0.5 * (x_out - x_in), 0.5 * h.width, 0.5 * (h.z_high - h.z_low + h.thickness));
+    p.X_OP.translation() =
+        Eigen::Vector3d(0.5 * (x_in + x_out), 0, z0 + 0.5 * (h.z_low + h.z_high));
+    p.half_size = Eigen::Vector3d(0.5 * (x_out - x_in), 0.5 * h.width,
+                                  0.5 * (h.z_high - h.z_low + h.thickness));
     parts.push_back(p);
   }
   if (cup.has_bar) {
@@ -391,8 +410,10 @@ std::vector<ObjectPart> DeriveCupParts(const physics::CupParams& cup) {
     p.name = "handle";
     const double x_in = cup.top_radius;
     const double x_out = cup.top_radius - 0.5 * cup.wall + cup.bar_length;
-    p.X_OP.translation() = Eigen::Vector3d(0.5 * (x_in + x_out), 0, z0 + cup.height - 0.5 * cup.bar_thickness);
-    p.half_size = Eigen::Vector3d(0.5 * (x_out - x_in), 0.5 * cup.bar_width, 0.5 * cup.bar_thickness);
+    p.X_OP.translation() =
+        Eigen::Vector3d(0.5 * (x_in + x_out), 0, z0 + cup.height - 0.5 * cup.bar_thickness);
+    p.half_size =
+        Eigen::Vector3d(0.5 * (x_out - x_in), 0.5 * cup.bar_width, 0.5 * cup.bar_thickness);
     parts.push_back(p);
   }
   if (cup.has_stem) parts.push_back(cylinder("stem", 0, z0, cup.stem.foot_radius));
@@ -404,8 +425,10 @@ std::vector<ObjectPart> DeriveCupParts(const physics::CupParams& cup) {
     ObjectPart p;
     p.name = "spout";
     const double x_in = cup.top_radius, x_out = cup.top_radius + s.length;
-    p.X_OP.translation() = Eigen::Vector3d(-0.5 * (x_in + x_out), 0, z0 + cup.height + 0.5 * (s.wall_height - s.thickness));
-    p.half_size = Eigen::Vector3d(0.5 * s.length, 0.5 * s.width + s.thickness, 0.5 * (s.wall_height + s.thickness));
+    p.X_OP.translation() = Eigen::Vector3d(-0.5 * (x_in + x_out), 0,
+                                           z0 + cup.height + 0.5 * (s.wall_height - s.thickness));
+    p.half_size = Eigen::Vector3d(0.5 * s.length, 0.5 * s.width + s.thickness,
+                                  0.5 * (s.wall_height + s.thickness));
     parts.push_back(p);
   }
   return parts;
@@ -413,14 +436,17 @@ std::vector<ObjectPart> DeriveCupParts(const physics::CupParams& cup) {
 
 std::map<std::string, std::string> DeriveActionRegions(const std::vector<ObjectPart>& parts) {
   auto has = [&](const std::string& name) {
-    return std::any_of(parts.begin(), parts.end(), [&](const ObjectPart& p) { return p.name == name; });
+    return std::any_of(parts.begin(), parts.end(),
+                       [&](const ObjectPart& p) { return p.name == name; });
   };
   const std::string body = has("body") ? "body" : (has("bowl") ? "bowl" : "");
   std::map<std::string, std::string> regions;
   if (has("opening")) regions["pour"] = "opening";
   if (!body.empty()) regions["shake"] = body;
-  if (has("handle")) regions["handover"] = "handle";
-  else if (!body.empty()) regions["handover"] = body;
+  if (has("handle"))
+    regions["handover"] = "handle";
+  else if (!body.empty())
+    regions["handover"] = body;
   return regions;
 }
 
@@ -434,7 +460,10 @@ std::map<std::string, OrientedBox> DeriveGraspRegions(const std::vector<ObjectPa
     if (p.name == "handle") handle = &p;
     all.extend(p.CalcBounds());
   }
-  if (body == nullptr) ThrowInputError(what, "parts", "no 'body' or 'bowl' part to derive grasp regions from (parts: " + internal::PartList(parts) + ")");
+  if (body == nullptr)
+    ThrowInputError(what, "parts",
+                    "no 'body' or 'bowl' part to derive grasp regions from (parts: " +
+                        internal::PartList(parts) + ")");
   constexpr double kMargin = 0.01;
   const Eigen::AlignedBox3d b = body->CalcBounds();
   OrientedBox whole;
@@ -450,15 +479,18 @@ std::map<std::string, OrientedBox> DeriveGraspRegions(const std::vector<ObjectPa
     const double r = 0.5 * b.sizes().x();
     const double x_low = b.min().x() - kMargin, x_high = b.center().x() + 0.3 * r;
     handover.X_OB.translation() << 0.5 * (x_low + x_high), b.center().y(), b.center().z();
-    handover.half_size << 0.5 * (x_high - x_low), 0.5 * b.sizes().y() + kMargin, 0.5 * b.sizes().z() + kMargin;
+    handover.half_size << 0.5 * (x_high - x_low), 0.5 * b.sizes().y() + kMargin,
+        0.5 * b.sizes().z() + kMargin;
   } else {
     // the top of the object (its rim or neck); the receiver takes the body below, clear of
     // the pads by kReceiverGap, and needs at least kMinReceiverHeight of it
     const double z_high = all.max().z();
-    const double z_low = z_high - std::max(kHandoverBandFraction * all.sizes().z(), kMinHandoverBand);
+    const double z_low =
+        z_high - std::max(kHandoverBandFraction * all.sizes().z(), kMinHandoverBand);
     if (z_low - kReceiverGap - b.min().z() < kMinReceiverHeight) return regions;  // no handover
     handover.X_OB.translation() << b.center().x(), b.center().y(), 0.5 * (z_low + z_high + kMargin);
-    handover.half_size << 0.5 * b.sizes().x() + kMargin, 0.5 * b.sizes().y() + kMargin, 0.5 * (z_high + kMargin - z_low);
+    handover.half_size << 0.5 * b.sizes().x() + kMargin, 0.5 * b.sizes().y() + kMargin,
+        0.5 * (z_high + kMargin - z_low);
   }
   regions["handover"] = handover;
   return regions;

@@ -113,9 +113,9 @@ std::map<std::string, std::string> DeriveActionRegions(const std::vector<ObjectP
 /// centre, plus the criterion's 1 cm clearance). An object whose body leaves less than
 /// kMinReceiverHeight for the receiver has no handover G*.
 inline constexpr double kHandoverBandFraction = 0.2;
-inline constexpr double kMinHandoverBand = 0.015;  ///< m
-inline constexpr double kReceiverGap = 0.025;      ///< m
-inline constexpr double kMinReceiverHeight = 0.02; ///< m
+inline constexpr double kMinHandoverBand = 0.015;   ///< m
+inline constexpr double kReceiverGap = 0.025;       ///< m
+inline constexpr double kMinReceiverHeight = 0.02;  ///< m
 
 /// Default G* per task, from the parts: pour and shake → the handle grown by 1 cm when there
 /// is one, else the whole body grown by 1 cm; handover → the side of the body away from the

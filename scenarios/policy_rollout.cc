@@ -21,7 +21,9 @@ std::shared_ptr<const kinematics::ArmModel> LoadArmOnce(const std::string& file)
   std::lock_guard<std::mutex> lock(mutex);
   auto it = arms.find(file);
   if (it == arms.end()) {
-    it = arms.emplace(file, std::make_shared<const kinematics::ArmModel>(kinematics::LoadArmModel(file))).first;
+    it = arms.emplace(file,
+                      std::make_shared<const kinematics::ArmModel>(kinematics::LoadArmModel(file)))
+             .first;
   }
   return it->second;
 }
@@ -100,7 +102,8 @@ TaskRun RunTask(const ObjectModel& object, const TaskSpec& task, const dmp::DmpP
     }
   }
   // the rollout and its ground truth
-  run.record = RunRollout(object, task, grasp, run.trajectory, TrajectoryFrame::kWorld, seed, options);
+  run.record =
+      RunRollout(object, task, grasp, run.trajectory, TrajectoryFrame::kWorld, seed, options);
   run.success = EvaluateSuccess(run.record, task, object);
   return run;
 }

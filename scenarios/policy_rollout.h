@@ -55,8 +55,8 @@ struct TaskRun {
   /// record's status is kUnreachable, its message names the time and the joint, and nothing
   /// was simulated.
   bool reachable = true;
-  double duration = 0;         ///< s of the trajectory
-  PoseTrajectory trajectory;   ///< X_WE(t) from the policy (empty if it failed)
+  double duration = 0;        ///< s of the trajectory
+  PoseTrajectory trajectory;  ///< X_WE(t) from the policy (empty if it failed)
   RolloutRecord record;
   SuccessReport success;
 };

@@ -27,14 +27,14 @@ void WriteRecord(const std::string& path, const RolloutRecord& record);
 
 /// One recorded frame and what is needed to rebuild its scene. Value type.
 struct RecordedFrame {
-  std::string object_file;   ///< the object the rollout ran (as recorded)
-  std::string task_file;     ///< "" for the built-in pour
-  double t = 0;              ///< s, the frame's time (the nearest to the one asked for)
-  int index = 0;             ///< of the frame
+  std::string object_file;  ///< the object the rollout ran (as recorded)
+  std::string task_file;    ///< "" for the built-in pour
+  double t = 0;             ///< s, the frame's time (the nearest to the one asked for)
+  int index = 0;            ///< of the frame
   Pose X_WO = Pose::Identity();
   bool has_gripper = false;
   Pose X_WE = Pose::Identity();
-  double opening = 0;        ///< m between the pads
+  double opening = 0;  ///< m between the pads
   /// World positions of the particles at that frame; empty if the record has none
   /// (`sagat rollout --record-particles` stores them).
   std::vector<Eigen::Vector3d> particles;

@@ -21,7 +21,8 @@ std::string FolderOf(const std::string& path) {
 
 Eigen::Vector3f ReadColor(const YamlFields& f, const std::string& key) {
   const Eigen::Vector3d c = f.Vector3(key);
-  if (c.minCoeff() < 0 || c.maxCoeff() > 1) f.Fail(key, f.Child(key).Text() + " must lie in [0, 1]");
+  if (c.minCoeff() < 0 || c.maxCoeff() > 1)
+    f.Fail(key, f.Child(key).Text() + " must lie in [0, 1]");
   return c.cast<float>();
 }
 

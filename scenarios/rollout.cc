@@ -532,9 +532,9 @@ std::shared_ptr<const SettledScene> SettleScene(const ObjectModel& object, const
   world.AddObject(object.BodyDesc(), X_WO);
   // the scene's own stream: the same seed also drives e.g. the candidate sampler
   std::mt19937_64 rng = MakeGenerator(DeriveSeed(seed, kSceneStream), 1);
-  std::vector<Eigen::Vector3d> particles = physics::SpawnInCavity(
-      object.geometry.cavity, task.particles, task.liquid.radius, physics::kSpawnGap,
-      physics::kSpawnJitter, &rng);
+  std::vector<Eigen::Vector3d> particles =
+      physics::SpawnInCavity(object.geometry.cavity, task.particles, task.liquid.radius,
+                             physics::kSpawnGap, physics::kSpawnJitter, &rng);
   for (auto& p : particles) p = X_WO * p;
   world.AddParticles(particles, task.liquid);
   scene->num_particles = static_cast<int>(particles.size());

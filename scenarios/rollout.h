@@ -125,12 +125,12 @@ struct SettledScene {
   int num_particles = 0;
   RolloutStatus status = RolloutStatus::kOk;  ///< kOk, or kSimUnstable with a message
   std::string message;
-  Pose X_WO = Pose::Identity();     ///< the object at the end of the settle
-  physics::WorldState state;        ///< the object and the liquid at the end of the settle
-  std::vector<int> resting_frames;  ///< per particle: consecutive frames at rest in the target
+  Pose X_WO = Pose::Identity();      ///< the object at the end of the settle
+  physics::WorldState state;         ///< the object and the liquid at the end of the settle
+  std::vector<int> resting_frames;   ///< per particle: consecutive frames at rest in the target
   std::vector<RolloutFrame> frames;  ///< the settle's recorded frames
   std::vector<std::vector<Eigen::Vector3d>> particle_positions;  ///< per frame, world
-  std::vector<std::vector<physics::ParticleFate>> fates;        ///< per frame
+  std::vector<std::vector<physics::ParticleFate>> fates;         ///< per frame
   double build_seconds = 0, settle_seconds = 0;  ///< wall clock; not part of the result
 };
 
@@ -214,6 +214,5 @@ struct RolloutRecord {
 RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
                          const GraspCandidate& grasp, const PoseTrajectory& trajectory,
                          TrajectoryFrame frame, uint64_t seed, const RolloutOptions& options = {});
-
 
 }  // namespace sagat::scenarios

@@ -109,7 +109,8 @@ std::vector<float> RolloutCamera::CalcOccupancy(const rendering::MaskImage& mask
   std::vector<float> cells(kCells, 0.0f);
   for (int r = 0; r < kOccupancyRows; ++r) {
     for (int c = 0; c < kOccupancyColumns; ++c) {
-      const int pixels = (row_start_[r + 1] - row_start_[r]) * (column_start_[c + 1] - column_start_[c]);
+      const int pixels =
+          (row_start_[r + 1] - row_start_[r]) * (column_start_[c + 1] - column_start_[c]);
       const int k = r * kOccupancyColumns + c;
       if (pixels) cells[k] = static_cast<float>(covered[k]) / static_cast<float>(pixels);
     }

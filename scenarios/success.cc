@@ -61,7 +61,8 @@ CriterionResult CheckStatus(const RolloutRecord& record) {
 
 double LeftSource(const RolloutRecord& r) {
   if (r.num_particles == 0) return 0;
-  return 1.0 - double(physics::AtFate(r.final_frame().fates, physics::ParticleFate::kInSource)) / r.num_particles;
+  return 1.0 - double(physics::AtFate(r.final_frame().fates, physics::ParticleFate::kInSource)) /
+                   r.num_particles;
 }
 
 // Distance from p_O to a part (0 inside).
@@ -119,7 +120,8 @@ void EvaluatePour(const RolloutRecord& r, const PourCriteria& c, SuccessReport* 
   const double in_target =
       r.num_particles ? physics::AtFate(f.fates, physics::ParticleFate::kInTarget) / n : 0.0;
   const double spilled = r.num_particles ? physics::Spilled(f.fates) / n : 0.0;
-  report->criteria.push_back(Check("in_target", "in target", in_target, c.min_in_target, false, "fraction"));
+  report->criteria.push_back(
+      Check("in_target", "in target", in_target, c.min_in_target, false, "fraction"));
   report->criteria.push_back(Check("spilled", "spilled", spilled, c.max_spilled, true, "fraction"));
 }
 
@@ -146,7 +148,8 @@ void EvaluateShake(const RolloutRecord& r, const ShakeCriteria& c, SuccessReport
   const double amplitude = CalcOscillationAmplitude(t, p, c.axis, c.window_start, c.window_end);
   CriterionResult ratio = Check("amplitude_ratio", "amplitude", amplitude / c.demo_amplitude,
                                 c.min_amplitude_ratio, false, "fraction");
-  ratio.text += Format(" of the demonstrated (%.1f mm of %.1f mm)", 1e3 * amplitude, 1e3 * c.demo_amplitude);
+  ratio.text +=
+      Format(" of the demonstrated (%.1f mm of %.1f mm)", 1e3 * amplitude, 1e3 * c.demo_amplitude);
   report->criteria.push_back(ratio);
 }
 
@@ -162,7 +165,8 @@ void EvaluateHandover(const RolloutRecord& r, const HandoverCriteria& c, const O
   const RolloutFrame* first = nullptr;
   double offset = 0, angle = 0;
   for (const RolloutFrame& g : r.frames) {
-    if (g.t < f.t - c.stable_window - 1e-9 || g.X_WE.matrix() == Pose::Identity().matrix()) continue;
+    if (g.t < f.t - c.stable_window - 1e-9 || g.X_WE.matrix() == Pose::Identity().matrix())
+      continue;
     if (!first) first = &g;
     const Pose X_EO0 = InHand(*first), X_EO = InHand(g);
     offset = std::max(offset, (X_EO.translation() - X_EO0.translation()).norm());
@@ -179,9 +183,9 @@ void EvaluateHandover(const RolloutRecord& r, const HandoverCriteria& c, const O
       f.opening > 0 ? physics::CalcGripperGeometry(r.task.gripper, f.X_WE, f.opening)
                     : CalcClosedGripper(object, f.X_WE, f.X_WO, r.task.gripper, opening);
   const ObjectPart receiver = CalcReceiverPart(object);
-  CriterionResult clearance = Check("clearance", "gripper to the " + receiver.name,
-                                    CalcClearance(gripper, receiver, f.X_WO), c.min_clearance,
-                                    false, "m");
+  CriterionResult clearance =
+      Check("clearance", "gripper to the " + receiver.name,
+            CalcClearance(gripper, receiver, f.X_WO), c.min_clearance, false, "m");
   report->criteria.push_back(clearance);
   report->criteria.push_back(
       Check("left_source", "left the source", LeftSource(r), c.max_left_source, true, "fraction"));
@@ -278,8 +282,12 @@ std::string SuccessToJson(const SuccessReport& report) {
   if (report.judged_at >= 0) j["judged_at"] = report.judged_at;
   json criteria = json::array();
   for (const CriterionResult& c : report.criteria) {
-    criteria.push_back({{"name", c.name},       {"value", c.value},   {"threshold", c.threshold},
-                        {"at_most", c.at_most}, {"passed", c.passed}, {"unit", c.unit},
+    criteria.push_back({{"name", c.name},
+                        {"value", c.value},
+                        {"threshold", c.threshold},
+                        {"at_most", c.at_most},
+                        {"passed", c.passed},
+                        {"unit", c.unit},
                         {"text", c.text}});
   }
   j["criteria"] = criteria;
@@ -357,8 +365,7 @@ ObjectPart CalcReceiverPart(const ObjectModel& object) {
 }
 
 physics::GripperGeometry CalcClosedGripper(const ObjectModel& object, const Pose& X_WE,
-                                           const Pose& X_WO,
-                                           const physics::GripperParams& gripper,
+                                           const Pose& X_WO, const physics::GripperParams& gripper,
                                            double opening) {
   const Eigen::Vector3d pad_half = 0.5 * gripper.pad_size;
   // close each pad along ±y_E until it meets the object's boxes within its footprint

@@ -21,8 +21,8 @@
 /// The receiver's part is the object's handover action region (ObjectSpec::action_region,
 /// "handle" when there is one). When that is the whole body or bowl (no handle), the receiver
 /// takes it from its base up to kReceiverGap below the handover G* (object.h), the band the
-/// robot holds (the lower 60 % if the object has no handover G*). The gripper's boxes are rebuilt from
-/// the gripper parameters and the final in-hand pose: the pads closed onto the object's
+/// robot holds (the lower 60 % if the object has no handover G*). The gripper's boxes are rebuilt
+/// from the gripper parameters and the final in-hand pose: the pads closed onto the object's
 /// collision boxes (sampled at 1 mm), the palm behind them as physics::World builds it.
 /// Distances are measured between 1 mm surface samples of the gripper's boxes and the part
 /// (error below 1 mm).
@@ -45,13 +45,13 @@ namespace sagat::scenarios {
 
 /// One checked criterion. Value type.
 struct CriterionResult {
-  std::string name;       ///< machine name, e.g. "spilled", "in_target", "status"
-  double value = 0;       ///< what was measured (SI units or a fraction)
-  double threshold = 0;   ///< the task's threshold (same units)
-  bool at_most = true;    ///< passes when value ≤ threshold (else value ≥ threshold)
+  std::string name;      ///< machine name, e.g. "spilled", "in_target", "status"
+  double value = 0;      ///< what was measured (SI units or a fraction)
+  double threshold = 0;  ///< the task's threshold (same units)
+  bool at_most = true;   ///< passes when value ≤ threshold (else value ≥ threshold)
   bool passed = false;
-  std::string unit;       ///< of value and threshold: "fraction", "m", "rad" or "" (status)
-  std::string text;       ///< human-readable, e.g. "spilled 23 % > 10 %"
+  std::string unit;  ///< of value and threshold: "fraction", "m", "rad" or "" (status)
+  std::string text;  ///< human-readable, e.g. "spilled 23 % > 10 %"
 };
 
 /// The ground-truth verdict on one rollout. Value type.
@@ -107,8 +107,7 @@ ObjectPart CalcReceiverPart(const ObjectModel& object);
 /// the pads closed onto the object's collision boxes from `opening` (m; the grasp's width, or
 /// the gripper's largest), the palm placed as physics::World places it.
 physics::GripperGeometry CalcClosedGripper(const ObjectModel& object, const Pose& X_WE,
-                                           const Pose& X_WO,
-                                           const physics::GripperParams& gripper,
+                                           const Pose& X_WO, const physics::GripperParams& gripper,
                                            double opening);
 
 /// Smallest distance (m) between the surfaces of the gripper's three boxes and `part` (object

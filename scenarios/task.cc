@@ -3,8 +3,8 @@
 #include <filesystem>
 
 #include "common/error.h"
-#include "scenarios/camera_file.h"
 #include "common/internal/yaml_fields.h"
+#include "scenarios/camera_file.h"
 #include "scenarios/object.h"
 
 namespace sagat::scenarios {
@@ -97,8 +97,8 @@ void ReadSuccess(const YamlFields& s, TaskSpec* task) {
 
 void ReadPolicy(const YamlFields& p, TaskSpec* task) {
   TaskPolicySpec& policy = task->policy;
-  p.RejectUnknown({"demo", "grasp", "object", "kind", "basis", "frame", "goal", "duration",
-                   "scale_pour_time"});
+  p.RejectUnknown(
+      {"demo", "grasp", "object", "kind", "basis", "frame", "goal", "duration", "scale_pour_time"});
   // resolved only: the demonstration may not be made yet (sagat demo reads this file)
   if (p.Has("demo")) policy.demo = Resolve(p.file(), p.String("demo"));
   if (p.Has("grasp")) policy.grasp = Resolve(p.file(), p.String("grasp"));
@@ -197,7 +197,8 @@ Pose DefaultPourGoal() {
 TaskSpec DefaultPourTask() {
   TaskSpec task;
   // the mug's handle points at the robot (−x)
-  task.X_WO = MakePose(Eigen::Vector3d(0, 0, 0), Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ())));
+  task.X_WO = MakePose(Eigen::Vector3d(0, 0, 0),
+                       Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ())));
   task.target_shape.bottom_radius = 0.065;
   task.target_shape.top_radius = 0.08;
   task.target_shape.height = 0.06;
@@ -240,10 +241,11 @@ TaskSpec LoadTaskSpec(const std::string& path) {
   }
   if (f.Has("liquid")) {
     const YamlFields l = f.Child("liquid");
-    l.RejectUnknown({"particles", "radius", "density", "friction", "restitution",
-                     "linear_damping", "angular_damping"});
+    l.RejectUnknown({"particles", "radius", "density", "friction", "restitution", "linear_damping",
+                     "angular_damping"});
     task.particles = l.Int("particles", task.particles);
-    if (task.particles < 0 || task.particles > 20000) l.Fail("particles", "must be in [0, 20000], got " + std::to_string(task.particles));
+    if (task.particles < 0 || task.particles > 20000)
+      l.Fail("particles", "must be in [0, 20000], got " + std::to_string(task.particles));
     task.liquid.radius = l.Positive("radius", task.liquid.radius);
     task.liquid.density = l.Positive("density", task.liquid.density);
     task.liquid.friction = l.Double("friction", task.liquid.friction);
@@ -255,8 +257,8 @@ TaskSpec LoadTaskSpec(const std::string& path) {
   }
   if (f.Has("gripper")) {
     const YamlFields g = f.Child("gripper");
-    g.RejectUnknown({"grip_force", "friction", "max_opening", "close_speed", "pad_mass",
-                     "torsion_radius"});
+    g.RejectUnknown(
+        {"grip_force", "friction", "max_opening", "close_speed", "pad_mass", "torsion_radius"});
     task.gripper.grip_force = g.Positive("grip_force", task.gripper.grip_force);
     task.gripper.friction = g.Double("friction", task.gripper.friction);
     task.gripper.max_opening = g.Positive("max_opening", task.gripper.max_opening);
@@ -289,7 +291,8 @@ TaskSpec LoadTaskSpec(const std::string& path) {
     task.hold_time = t.Double("hold", task.hold_time);
     task.blend_time = t.Double("blend", task.blend_time);
     task.frame_rate = t.Positive("frame_rate", task.frame_rate);
-    if (task.settle_time < 0 || task.hold_time < 0 || task.blend_time < 0) t.Fail("", "times must be ≥ 0");
+    if (task.settle_time < 0 || task.hold_time < 0 || task.blend_time < 0)
+      t.Fail("", "times must be ≥ 0");
   }
   if (f.Has("success")) ReadSuccess(f.Child("success"), &task);
   if (f.Has("camera")) {

@@ -12,19 +12,19 @@
 
 #include "common/pose.h"
 #include "dmp/dmp_policy.h"
-#include "rendering/camera.h"
-#include "physics/shapes.h"
 #include "physics/settings.h"
+#include "physics/shapes.h"
 #include "physics/world.h"
+#include "rendering/camera.h"
 
 namespace sagat::scenarios {
 
 /// The table: a static slab whose top is the plane z = 0 of the world.
 struct TableSpec {
-  Eigen::Vector2d center{0.1, 0.0};       ///< x, y of the centre (m)
-  Eigen::Vector2d half_size{0.6, 0.45};   ///< half extents in x, y (m)
+  Eigen::Vector2d center{0.1, 0.0};      ///< x, y of the centre (m)
+  Eigen::Vector2d half_size{0.6, 0.45};  ///< half extents in x, y (m)
   double thickness = 0.04;
-  double height = 0.75;                   ///< floor at z = −height
+  double height = 0.75;  ///< floor at z = −height
   double friction = 0.8;
 };
 
@@ -47,14 +47,14 @@ struct PourCriteria {
 /// The amplitude is half the peak-to-peak range of the object origin's position along `axis`
 /// over the window [window_start, window_end] (s from the trajectory's start).
 struct ShakeCriteria {
-  double max_left_source = 0.05;              ///< fraction not in the source at the end
-  double max_in_hand_offset = 0.010;          ///< m, the largest over the task and hold
-  double max_in_hand_angle = 10 * M_PI / 180;  ///< rad, the largest over the task and hold
+  double max_left_source = 0.05;                    ///< fraction not in the source at the end
+  double max_in_hand_offset = 0.010;                ///< m, the largest over the task and hold
+  double max_in_hand_angle = 10 * M_PI / 180;       ///< rad, the largest over the task and hold
   Eigen::Vector3d axis = Eigen::Vector3d::UnitY();  ///< shake direction in W (unit)
-  double demo_amplitude = 0.05;     ///< m, the demonstration's amplitude along the axis
+  double demo_amplitude = 0.05;      ///< m, the demonstration's amplitude along the axis
   double min_amplitude_ratio = 0.8;  ///< measured / demonstrated, at least
-  double window_start = 1.25;       ///< s from the trajectory's start
-  double window_end = 3.5;          ///< s from the trajectory's start
+  double window_start = 1.25;        ///< s from the trajectory's start
+  double window_end = 3.5;           ///< s from the trajectory's start
 };
 
 /// Handover ground truth: the object arrives upright near the handover position, is still in
@@ -109,7 +109,7 @@ struct TaskPolicySpec {
   /// F = X_WT · X_TF (identity: the target itself; a target moved while the pour keeps its aim
   /// changes it).
   Pose X_TF = Pose::Identity();
-  double duration = 0;           ///< τ (s); 0 means the demonstration's
+  double duration = 0;  ///< τ (s); 0 means the demonstration's
   /// Pour, object frame: hold the demonstrated full tilt longer when the object's opening
   /// passes its fill more slowly than the training object's (CalcPourHoldExtension).
   bool scale_pour_time = true;
@@ -125,7 +125,7 @@ struct TaskSpec {
   std::string file;
   Pose X_WO = Pose::Identity();  ///< where the object stands (base on the table top)
   TableSpec table;
-  bool has_target = true;        ///< a receptacle to pour into
+  bool has_target = true;  ///< a receptacle to pour into
   physics::CupParams target_shape;
   Pose X_WT = Pose::Identity();
   Eigen::Vector3d target_color{0.85, 0.85, 0.8};

@@ -22,7 +22,8 @@ double Tilt(const Eigen::Matrix3d& R_WA) { return std::acos(std::clamp(R_WA(2, 2
 double SupportAlong(const ObjectPart& part, const Eigen::Vector3d& u_O) {
   const Eigen::Vector3d u_P = part.X_OP.linear().transpose() * u_O;
   if (part.kind == ObjectPart::Kind::kCylinder) {
-    return part.half_size.x() * std::hypot(u_P.x(), u_P.y()) + part.half_size.z() * std::abs(u_P.z());
+    return part.half_size.x() * std::hypot(u_P.x(), u_P.y()) +
+           part.half_size.z() * std::abs(u_P.z());
   }
   return part.half_size.cwiseProduct(u_P.cwiseAbs()).sum();
 }
@@ -102,7 +103,8 @@ TiltPlateau FindTiltPlateau(const PoseTrajectory& X_WA) {
   // the contiguous samples around the peak within the band
   size_t first = peak, last = peak;
   while (first > 0 && Tilt(poses[first - 1].linear()) >= plateau.max_tilt - kPlateauBand) --first;
-  while (last + 1 < poses.size() && Tilt(poses[last + 1].linear()) >= plateau.max_tilt - kPlateauBand) {
+  while (last + 1 < poses.size() &&
+         Tilt(poses[last + 1].linear()) >= plateau.max_tilt - kPlateauBand) {
     ++last;
   }
   const std::vector<double>& t = X_WA.times();
@@ -136,7 +138,8 @@ PoseTrajectory InsertHold(const PoseTrajectory& path, double t_hold, double exte
 
 dmp::DmpPolicy FitObjectCentricPolicy(const TaskSpec& task) {
   const TaskPolicySpec& p = task.policy;
-  if (p.demo.empty()) ThrowInputError(task.file, "policy.demo", "the task names no demonstration to fit");
+  if (p.demo.empty())
+    ThrowInputError(task.file, "policy.demo", "the task names no demonstration to fit");
   if (p.grasp.empty()) {
     ThrowInputError(task.file, "policy.grasp",
                     "an object-frame policy needs the grasp the demonstration was taught with");
@@ -225,9 +228,8 @@ TaskMotion PlanTaskMotion(const ObjectModel& object, const TaskSpec& task,
     // a pour through a narrow opening holds its full tilt longer
     if (task.kind == TaskKind::kPour && task.policy.scale_pour_time) {
       const TiltPlateau plateau = FindTiltPlateau(action);
-      motion.hold_extension =
-          CalcPourHoldExtension(object.spec, task, task.policy.training_opening_radius,
-                                plateau.duration);
+      motion.hold_extension = CalcPourHoldExtension(
+          object.spec, task, task.policy.training_opening_radius, plateau.duration);
       action = InsertHold(action, plateau.t_mid, motion.hold_extension);
     }
     std::vector<Pose> hand;
@@ -236,8 +238,8 @@ TaskMotion PlanTaskMotion(const ObjectModel& object, const TaskSpec& task,
     motion.hand = PoseTrajectory(action.times(), std::move(hand));
   }
   motion.X_WE_start = motion.hand.poses().front();
-  motion.X_WE_goal = motion.frame == PolicyFrame::kHand ? X_F_goal
-                                                        : motion.X_WF * X_F_goal * motion.X_AE;
+  motion.X_WE_goal =
+      motion.frame == PolicyFrame::kHand ? X_F_goal : motion.X_WF * X_F_goal * motion.X_AE;
   return motion;
 }
 

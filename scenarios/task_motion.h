@@ -107,15 +107,15 @@ dmp::DmpPolicy FitObjectCentricPolicy(const TaskSpec& task);
 /// The motion one candidate executes. Value type.
 struct TaskMotion {
   bool ok = true;
-  std::string message;                   ///< why the policy could not be integrated
+  std::string message;  ///< why the policy could not be integrated
   PolicyFrame frame = PolicyFrame::kObject;
-  Pose X_WF = Pose::Identity();          ///< the policy frame
-  Pose X_OA = Pose::Identity();          ///< object frame: the action-region frame
-  Pose X_AE = Pose::Identity();          ///< object frame: the grasp in A
+  Pose X_WF = Pose::Identity();  ///< the policy frame
+  Pose X_OA = Pose::Identity();  ///< object frame: the action-region frame
+  Pose X_AE = Pose::Identity();  ///< object frame: the grasp in A
   Pose X_WE_start = Pose::Identity();
-  Pose X_WE_goal = Pose::Identity();     ///< the hand at the DMP's goal
-  double hold_extension = 0;             ///< s added at the pour's full tilt
-  PoseTrajectory hand;                   ///< X_WE(t) at the physics rate
+  Pose X_WE_goal = Pose::Identity();  ///< the hand at the DMP's goal
+  double hold_extension = 0;          ///< s added at the pour's full tilt
+  PoseTrajectory hand;                ///< X_WE(t) at the physics rate
 };
 
 /// The start pose and goal, in the policy frame F, of an object-frame policy's action region

@@ -16,3 +16,14 @@ add_subdirectory(experiments)
 add_subdirectory(analysis)
 add_subdirectory(tools)
 add_subdirectory(batch)
+
+# The tree is formatted as .clang-format says (Debian 12's clang-format 14, installed by
+# tools/setup.sh): every tracked C++ file, checked without changing it.
+find_program(SAGAT_CLANG_FORMAT clang-format)
+if(NOT SAGAT_CLANG_FORMAT)
+  set(SAGAT_CLANG_FORMAT clang-format)  # the test then fails, naming the missing program
+endif()
+add_test(NAME format/clang_format
+  COMMAND sh -c "git ls-files -z '*.cc' '*.h' | xargs -0 '${SAGAT_CLANG_FORMAT}' --dry-run -Werror"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(format/clang_format PROPERTIES LABELS format TIMEOUT 300)

@@ -71,8 +71,7 @@ inline size_t CountFileLines(const std::string& path) {
 // Starts `command` (through the shell, output discarded) and kills it with SIGKILL as soon as
 // `watched` has at least `lines` lines. Returns false if the command ended first or the lines
 // did not come within `give_up`.
-inline bool RunAndKillAtLines(const std::string& command, const std::string& watched,
-                              size_t lines,
+inline bool RunAndKillAtLines(const std::string& command, const std::string& watched, size_t lines,
                               std::chrono::seconds give_up = std::chrono::seconds(300)) {
   const pid_t pid = fork();
   if (pid < 0) return false;

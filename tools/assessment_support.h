@@ -35,13 +35,15 @@ inline std::vector<scenarios::GraspCandidate> LoadOrSampleCandidates(
     const scenarios::CandidateSet set =
         scenarios::ReadCandidates(file, scenarios::CandidateFormat::kSagat, {});
     if (!set.object.empty() && set.object != object.spec.name) {
-      ThrowInputError(file, "object", "the candidates are for '" + set.object + "', not '" +
-                                          object.spec.name + "'");
+      ThrowInputError(
+          file, "object",
+          "the candidates are for '" + set.object + "', not '" + object.spec.name + "'");
     }
     if (set.candidates.empty()) ThrowInputError(file, "candidates", "no candidate in the file");
     return set.candidates;
   }
-  if (sample <= 0) ThrowInputError("", "--sample", "give --candidates FILE or --sample N with N > 0");
+  if (sample <= 0)
+    ThrowInputError("", "--sample", "give --candidates FILE or --sample N with N > 0");
   scenarios::CandidateOptions options;
   options.num_candidates = sample;
   return scenarios::SampleAntipodalCandidates(object, task, options, seed);

@@ -12,14 +12,13 @@
 #include <nlohmann/json.hpp>
 
 #include "assessment/batch_jobs.h"
-#include "common/error.h"
-#include "tools/catalogue_paths.h"
-#include "tools/command.h"
-
 #include "batch/mpi_pool.h"
 #include "batch/pool.h"
 #include "batch/progress.h"
 #include "batch/results_file.h"
+#include "common/error.h"
+#include "tools/catalogue_paths.h"
+#include "tools/command.h"
 
 namespace sagat::tools {
 namespace {
@@ -118,10 +117,12 @@ void PrintSummary(const batch::ResultsContent& content, const std::string& path,
       job.best_succeeded = ok;
     }
   }
-  std::printf("  %-22s %10s %9s %8s  %s\n", "job", "candidates", "accepted", "success", "most confident");
+  std::printf("  %-22s %10s %9s %8s  %s\n", "job", "candidates", "accepted", "success",
+              "most confident");
   for (const auto& [name, job] : jobs) {
-    std::printf("  %-22s %10zu %9zu %8zu  %s (C = %.4g, %s)\n", name.c_str(), job.candidates, job.accepted,
-                job.succeeded, job.best.c_str(), job.best_confidence, job.best_succeeded ? "success" : "failure");
+    std::printf("  %-22s %10zu %9zu %8zu  %s (C = %.4g, %s)\n", name.c_str(), job.candidates,
+                job.accepted, job.succeeded, job.best.c_str(), job.best_confidence,
+                job.best_succeeded ? "success" : "failure");
   }
   std::printf("  %zu of %zu results in %s; %zu succeed by the ground truth, %zu failed rollouts\n",
               content.by_id.size(), expected, path.c_str(), succeeded, failed);

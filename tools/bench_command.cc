@@ -46,16 +46,20 @@ void Run(const BenchArgs& a) {
   const auto mug = LoadCatalogueObject("blue_mug");
   scenarios::TaskSpec task = LoadCatalogueTask("pour");
   task.particles = a.particles;
-  const scenarios::GraspCandidate handle = scenarios::LoadGraspFile(root + "/grasps/blue_mug_handle.yaml");
+  const scenarios::GraspCandidate handle =
+      scenarios::LoadGraspFile(root + "/grasps/blue_mug_handle.yaml");
   std::vector<scenarios::GraspCandidate> candidates;
   for (int i = 0; i < a.rollouts; ++i) {
     scenarios::GraspCandidate c = handle;
     c.id = "bench" + std::to_string(i);
     candidates.push_back(c);
   }
-  std::printf("sagat bench: the standard pour (blue mug, %d particles, handle grasp, 4 s at 240 Hz, camera 30 Hz at %dx%d)\n"
-              "  %d rollouts per run, as one batch job: one scene, settled once and shared; %d repetitions, 1 and 2 threads alternating\n",
-              a.particles, entry.camera.width, entry.camera.height, a.rollouts, a.repetitions);
+  std::printf(
+      "sagat bench: the standard pour (blue mug, %d particles, handle grasp, 4 s at 240 Hz, camera "
+      "30 Hz at %dx%d)\n"
+      "  %d rollouts per run, as one batch job: one scene, settled once and shared; %d "
+      "repetitions, 1 and 2 threads alternating\n",
+      a.particles, entry.camera.width, entry.camera.height, a.rollouts, a.repetitions);
   std::fflush(stdout);
   std::vector<double> rates[2];
   std::vector<double> physics, render, settle;
@@ -100,7 +104,8 @@ void Run(const BenchArgs& a) {
                                   task.policy.duration, 1.0 / task.physics.time_step);
       dmp_ms.push_back(1e3 * std::chrono::duration<double>(Clock::now() - t0).count());
       t0 = Clock::now();
-      const assessment::Outcome outcome = assessment::CalcOutcome(e.run.record, entry.outcome_params);
+      const assessment::Outcome outcome =
+          assessment::CalcOutcome(e.run.record, entry.outcome_params);
       assessment::ScoreOutcome(entry, outcome);
       scoring_ms.push_back(1e3 * std::chrono::duration<double>(Clock::now() - t0).count());
     }
@@ -109,19 +114,26 @@ void Run(const BenchArgs& a) {
   const double efficiency = rate2 / (2 * rate1);
   std::printf("  median: %.3f rollouts/s on 1 thread, %.3f on 2; parallel efficiency %.2f\n", rate1,
               rate2, efficiency);
-  std::printf("  per rollout (median): physics %.2f s, render %.2f s (%zu frames), DMP %.2f ms, scoring %.2f ms;\n"
-              "  settle %.2f s once per scene (%.3f s a rollout here)\n",
-              Median(physics), Median(render), frames, Median(dmp_ms), Median(scoring_ms),
-              Median(settle), Median(settle) / a.rollouts);
+  std::printf(
+      "  per rollout (median): physics %.2f s, render %.2f s (%zu frames), DMP %.2f ms, scoring "
+      "%.2f ms;\n"
+      "  settle %.2f s once per scene (%.3f s a rollout here)\n",
+      Median(physics), Median(render), frames, Median(dmp_ms), Median(scoring_ms), Median(settle),
+      Median(settle) / a.rollouts);
   if (!a.out.empty()) {
-    nlohmann::json j = {{"rollouts", a.rollouts}, {"repetitions", a.repetitions},
+    nlohmann::json j = {{"rollouts", a.rollouts},
+                        {"repetitions", a.repetitions},
                         {"particles", a.particles},
-                        {"rollouts_per_s_1_thread", rate1}, {"rollouts_per_s_2_threads", rate2},
+                        {"rollouts_per_s_1_thread", rate1},
+                        {"rollouts_per_s_2_threads", rate2},
                         {"runs_rollouts_per_s_1_thread", rates[0]},
                         {"runs_rollouts_per_s_2_threads", rates[1]},
-                        {"parallel_efficiency", efficiency}, {"physics_s", Median(physics)},
-                        {"render_s", Median(render)}, {"settle_s", Median(settle)},
-                        {"dmp_ms", Median(dmp_ms)}, {"scoring_ms", Median(scoring_ms)}};
+                        {"parallel_efficiency", efficiency},
+                        {"physics_s", Median(physics)},
+                        {"render_s", Median(render)},
+                        {"settle_s", Median(settle)},
+                        {"dmp_ms", Median(dmp_ms)},
+                        {"scoring_ms", Median(scoring_ms)}};
     WriteFileAtomically(a.out, j.dump(1) + "\n");
     std::printf("  figures %s\n", a.out.c_str());
   }
@@ -131,9 +143,13 @@ void Run(const BenchArgs& a) {
 
 void AddBenchCommand(CLI::App* app) {
   auto args = std::make_shared<BenchArgs>();
-  CLI::App* cmd = app->add_subcommand("bench", "Time the standard pour end to end on 1 and 2 threads");
-  cmd->add_option("--rollouts", args->rollouts, "rollouts per run (one batch job)")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--repetitions", args->repetitions, "runs on 1 and on 2 threads, alternating; medians are reported")
+  CLI::App* cmd =
+      app->add_subcommand("bench", "Time the standard pour end to end on 1 and 2 threads");
+  cmd->add_option("--rollouts", args->rollouts, "rollouts per run (one batch job)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--repetitions", args->repetitions,
+                  "runs on 1 and on 2 threads, alternating; medians are reported")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--particles", args->particles, "liquid particles")->capture_default_str();

@@ -21,7 +21,8 @@ namespace sagat::tools {
 namespace {
 
 struct CandidatesArgs {
-  std::string object, task = "pour", out, from, format = "sagat", detector_frame, closing_axis = "x";
+  std::string object, task = "pour", out, from, format = "sagat", detector_frame,
+                      closing_axis = "x";
   int sample = 0;
   uint64_t seed = 1;
   int approaches = 6;
@@ -34,15 +35,16 @@ void PrintRejections(const std::array<int, scenarios::kNumCandidateChecks>& reje
   for (int i = 1; i < scenarios::kNumCandidateChecks; ++i) {
     if (rejected[i] == 0) continue;
     line += (line.empty() ? "" : " | ") +
-            std::string(scenarios::CandidateCheckName(static_cast<scenarios::CandidateCheck>(i))) + " " +
-            std::to_string(rejected[i]);
+            std::string(scenarios::CandidateCheckName(static_cast<scenarios::CandidateCheck>(i))) +
+            " " + std::to_string(rejected[i]);
   }
   std::printf("  rejected      %s\n", line.empty() ? "none" : line.c_str());
 }
 
 void Run(const CandidatesArgs& a) {
   const std::string root = ScenariosDir();
-  const auto object = scenarios::LoadObject(scenarios::ResolveObjectFile(a.object, root + "/objects"));
+  const auto object =
+      scenarios::LoadObject(scenarios::ResolveObjectFile(a.object, root + "/objects"));
   const scenarios::TaskSpec task = scenarios::ResolveTask(a.task, root + "/tasks");
   const scenarios::OrientedBox& region = object->spec.GraspRegion(task.name);
   scenarios::CandidateSet set;
@@ -59,8 +61,10 @@ void Run(const CandidatesArgs& a) {
     set.source = "sampler seed " + std::to_string(a.seed);
     std::printf("sagat candidates: %s, task %s, antipodal sampler, seed %llu\n", set.object.c_str(),
                 task.name.c_str(), static_cast<unsigned long long>(a.seed));
-    std::printf("  sampled       %d candidates from %d surface points (%d contact pairs, %d poses tested), mu = %.2f\n",
-                report.accepted, report.surface_points, report.pairs, report.tested, report.friction_used);
+    std::printf(
+        "  sampled       %d candidates from %d surface points (%d contact pairs, %d poses tested), "
+        "mu = %.2f\n",
+        report.accepted, report.surface_points, report.pairs, report.tested, report.friction_used);
     rejected = report.rejected;
   } else {
     scenarios::DetectorImport import;
@@ -74,8 +78,8 @@ void Run(const CandidatesArgs& a) {
     const scenarios::CandidateSet read = scenarios::ReadCandidates(a.from, format, import);
     set.candidates = read.candidates;
     set.source = read.source.empty() ? std::string("sagat ") + a.from : read.source;
-    std::printf("sagat candidates: %s, task %s, read %s (%s", set.object.c_str(), task.name.c_str(), a.from.c_str(),
-                scenarios::CandidateFormatName(format));
+    std::printf("sagat candidates: %s, task %s, read %s (%s", set.object.c_str(), task.name.c_str(),
+                a.from.c_str(), scenarios::CandidateFormatName(format));
     if (format != scenarios::CandidateFormat::kSagat) {
       std::printf(", tool offset %.4f m", scenarios::ToolOffsetFor(format, import));
     }
@@ -84,13 +88,17 @@ void Run(const CandidatesArgs& a) {
     int feasible = 0;
     for (const auto& c : set.candidates) {
       const scenarios::GraspEvaluation e = scenarios::EvaluateGrasp(*object, task, c.X_OG, c.width);
-      if (e.check == scenarios::CandidateCheck::kOk) ++feasible;
-      else ++rejected[static_cast<int>(e.check)];
+      if (e.check == scenarios::CandidateCheck::kOk)
+        ++feasible;
+      else
+        ++rejected[static_cast<int>(e.check)];
     }
-    std::printf("  read          %zu candidates, %d pass the antipodal and collision checks\n", set.candidates.size(), feasible);
+    std::printf("  read          %zu candidates, %d pass the antipodal and collision checks\n",
+                set.candidates.size(), feasible);
   }
   PrintRejections(rejected);
-  const std::vector<scenarios::GraspCandidate> in_region = scenarios::PruneToRegion(set.candidates, region);
+  const std::vector<scenarios::GraspCandidate> in_region =
+      scenarios::PruneToRegion(set.candidates, region);
   std::printf("  in G*         %zu of %zu (G* %s)\n", in_region.size(), set.candidates.size(),
               scenarios::FormatBox(region).c_str());
   if (!set.candidates.empty()) {
@@ -98,12 +106,13 @@ void Run(const CandidatesArgs& a) {
     for (size_t i = 1; i < set.candidates.size(); ++i) {
       if (set.candidates[i].score > set.candidates[best].score) best = i;
     }
-    std::printf("  best score    %.3f (%s)\n", set.candidates[best].score, set.candidates[best].id.c_str());
+    std::printf("  best score    %.3f (%s)\n", set.candidates[best].score,
+                set.candidates[best].id.c_str());
   }
   const auto baseline = scenarios::FindBaseline(set.candidates, region);
   if (baseline) {
-    std::printf("  baseline      %s (score %.3f, the best in G*)\n", set.candidates[*baseline].id.c_str(),
-                set.candidates[*baseline].score);
+    std::printf("  baseline      %s (score %.3f, the best in G*)\n",
+                set.candidates[*baseline].id.c_str(), set.candidates[*baseline].score);
   } else {
     std::printf("  baseline      none (no candidate in G*)\n");
   }
@@ -116,18 +125,35 @@ void Run(const CandidatesArgs& a) {
 
 void AddCandidatesCommand(CLI::App* app) {
   auto args = std::make_shared<CandidatesArgs>();
-  CLI::App* cmd = app->add_subcommand(
-      "candidates", "Sample antipodal grasp candidates (or convert a detector's), prune to G*, name the baseline");
-  cmd->add_option("--object", args->object, "object: a catalogue name (e.g. blue_mug) or an object file")->required();
-  cmd->add_option("--task", args->task, "task: pour, shake, handover, or a task file (places the object, names G*)")->capture_default_str();
-  auto* sample = cmd->add_option("--sample", args->sample, "sample N candidates with the antipodal sampler");
+  CLI::App* cmd = app->add_subcommand("candidates",
+                                      "Sample antipodal grasp candidates (or convert a "
+                                      "detector's), prune to G*, name the baseline");
+  cmd->add_option("--object", args->object,
+                  "object: a catalogue name (e.g. blue_mug) or an object file")
+      ->required();
+  cmd->add_option("--task", args->task,
+                  "task: pour, shake, handover, or a task file (places the object, names G*)")
+      ->capture_default_str();
+  auto* sample =
+      cmd->add_option("--sample", args->sample, "sample N candidates with the antipodal sampler");
   cmd->add_option("--seed", args->seed, "sampler seed")->capture_default_str();
-  cmd->add_option("--approaches", args->approaches, "approach directions per contact pair")->capture_default_str();
-  auto* from = cmd->add_option("--from", args->from, "read candidates from a file instead")->check(CLI::ExistingFile);
-  cmd->add_option("--format", args->format, "format of --from: sagat (JSON), contact_graspnet (4x4 + score + width per line), gpd (position, approach, binormal, axis, width, score per line)")->capture_default_str();
-  cmd->add_option("--tool-offset", args->tool_offset, "m from the detector's hand origin to the grasp centre along its approach (default: contact_graspnet 0.1034, gpd 0)");
-  cmd->add_option("--detector-frame", args->detector_frame, "pose of the detector's frame in the object frame, \"x y z qx qy qz qw\" (default identity)");
-  cmd->add_option("--closing-axis", args->closing_axis, "contact_graspnet: the hand axis that closes, x or y")->capture_default_str();
+  cmd->add_option("--approaches", args->approaches, "approach directions per contact pair")
+      ->capture_default_str();
+  auto* from = cmd->add_option("--from", args->from, "read candidates from a file instead")
+                   ->check(CLI::ExistingFile);
+  cmd->add_option("--format", args->format,
+                  "format of --from: sagat (JSON), contact_graspnet (4x4 + score + width per "
+                  "line), gpd (position, approach, binormal, axis, width, score per line)")
+      ->capture_default_str();
+  cmd->add_option("--tool-offset", args->tool_offset,
+                  "m from the detector's hand origin to the grasp centre along its approach "
+                  "(default: contact_graspnet 0.1034, gpd 0)");
+  cmd->add_option(
+      "--detector-frame", args->detector_frame,
+      "pose of the detector's frame in the object frame, \"x y z qx qy qz qw\" (default identity)");
+  cmd->add_option("--closing-axis", args->closing_axis,
+                  "contact_graspnet: the hand axis that closes, x or y")
+      ->capture_default_str();
   cmd->add_flag("--only-in-region", args->only_in_region, "write only the candidates inside G*");
   cmd->add_option("--out", args->out, "candidate file to write (sagat JSON)")->required();
   sample->excludes(from);

@@ -7,7 +7,8 @@
 namespace sagat::tools {
 
 inline std::string ScenariosDir() {
-  if (const char* env = std::getenv("SAGAT_SCENARIOS_DIR"); env != nullptr && *env != '\0') return env;
+  if (const char* env = std::getenv("SAGAT_SCENARIOS_DIR"); env != nullptr && *env != '\0')
+    return env;
 #ifdef SAGAT_SCENARIOS_DIR
   return SAGAT_SCENARIOS_DIR;
 #else

@@ -29,12 +29,14 @@ void Run(const DemoArgs& a) {
   const Pose X_WE0 = task.X_WO * grasp.X_OG;
   const scenarios::TaskKind kind = scenarios::ParseTaskKind(a.task_name, "--task");
   if (!a.task_file.empty() && task.kind != kind) {
-    ThrowInputError(a.task_file, "task", std::string("is '") + scenarios::TaskKindName(task.kind) +
-                                             "', not the requested '" + a.task_name + "'");
+    ThrowInputError(a.task_file, "task",
+                    std::string("is '") + scenarios::TaskKindName(task.kind) +
+                        "', not the requested '" + a.task_name + "'");
   }
   if (kind != scenarios::TaskKind::kPour && a.task_file.empty()) {
-    ThrowInputError("", "--task-file", "the " + a.task_name + " needs its task file (e.g. scenarios/tasks/" +
-                                           a.task_name + ".yaml)");
+    ThrowInputError("", "--task-file",
+                    "the " + a.task_name + " needs its task file (e.g. scenarios/tasks/" +
+                        a.task_name + ".yaml)");
   }
   std::vector<scenarios::Waypoint> waypoints;
   switch (kind) {
@@ -43,9 +45,9 @@ void Run(const DemoArgs& a) {
       break;
     case scenarios::TaskKind::kShake:
       // the shake the task's success criterion expects (its amplitude and axis)
-      waypoints = scenarios::ShakeWaypoints(X_WE0, scenarios::CalcTaskGoal(task, X_WE0).translation().z() -
-                                                       X_WE0.translation().z(),
-                                            task.shake.demo_amplitude, 0.5, 5, task.shake.axis);
+      waypoints = scenarios::ShakeWaypoints(
+          X_WE0, scenarios::CalcTaskGoal(task, X_WE0).translation().z() - X_WE0.translation().z(),
+          task.shake.demo_amplitude, 0.5, 5, task.shake.axis);
       break;
     case scenarios::TaskKind::kHandover:
       waypoints = scenarios::HandoverWaypoints(X_WE0, scenarios::CalcTaskGoal(task, X_WE0));
@@ -64,7 +66,8 @@ void AddDemoCommand(CLI::App* app) {
   auto args = std::make_shared<DemoArgs>();
   CLI::App* cmd =
       app->add_subcommand("demo", "Write a synthetic kinaesthetic demonstration (trajectory CSV)");
-  cmd->add_option("--task", args->task_name, "task: pour, shake or handover")->capture_default_str();
+  cmd->add_option("--task", args->task_name, "task: pour, shake or handover")
+      ->capture_default_str();
   cmd->add_option("--task-file", args->task_file,
                   "task set-up file (YAML); default: the built-in pour")
       ->check(CLI::ExistingFile);

@@ -8,13 +8,12 @@
 
 #include <CLI/CLI.hpp>
 
-#include "rendering/renderer.h"
-#include "tools/catalogue_paths.h"
-#include "tools/command.h"
-
 #include "experiments/config.h"
 #include "experiments/report.h"
 #include "experiments/runner.h"
+#include "rendering/renderer.h"
+#include "tools/catalogue_paths.h"
+#include "tools/command.h"
 
 namespace sagat::tools {
 namespace {

@@ -39,13 +39,15 @@ struct LearnArgs {
 // The default picture path: the library's path without ".json", then "_<task>.png".
 std::string DefaultPlotPath(const std::string& out, const std::string& task) {
   std::string stem = out;
-  if (stem.size() > 5 && stem.compare(stem.size() - 5, 5, ".json") == 0) stem.resize(stem.size() - 5);
+  if (stem.size() > 5 && stem.compare(stem.size() - 5, 5, ".json") == 0)
+    stem.resize(stem.size() - 5);
   return stem + "_" + task + ".png";
 }
 
 // The demonstrator's grasp and `count` deviations of it: alternately ±6 mm, ±12 mm … along x_E
 // and ±5°, ±10° … about the closing axis y_E (likely successes, and near misses).
-std::vector<scenarios::GraspCandidate> DemoAndDeviations(const scenarios::GraspCandidate& demo, int count) {
+std::vector<scenarios::GraspCandidate> DemoAndDeviations(const scenarios::GraspCandidate& demo,
+                                                         int count) {
   std::vector<scenarios::GraspCandidate> grasps{demo};
   for (int k = 0; k < count; ++k) {
     const double sign = k % 2 == 0 ? 1.0 : -1.0;
@@ -54,7 +56,8 @@ std::vector<scenarios::GraspCandidate> DemoAndDeviations(const scenarios::GraspC
     g.id = demo.id + "_dev" + std::to_string(k + 1);
     Pose X_GD = Pose::Identity();
     X_GD.translation() = Eigen::Vector3d(sign * 0.006 * step, 0, 0);
-    X_GD.linear() = Eigen::AngleAxisd(sign * 5 * step * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    X_GD.linear() = Eigen::AngleAxisd(sign * 5 * step * M_PI / 180, Eigen::Vector3d::UnitY())
+                        .toRotationMatrix();
     g.X_OG = demo.X_OG * X_GD;
     grasps.push_back(g);
   }
@@ -65,7 +68,8 @@ std::vector<scenarios::GraspCandidate> DemoAndDeviations(const scenarios::GraspC
 // with seed, seed + 1, … as each draw runs out.
 class SampledGrasps {
  public:
-  SampledGrasps(const scenarios::ObjectModel& object, const scenarios::TaskSpec& task, uint64_t seed, int per_draw)
+  SampledGrasps(const scenarios::ObjectModel& object, const scenarios::TaskSpec& task,
+                uint64_t seed, int per_draw)
       : object_(object), task_(task), seed_(seed), per_draw_(per_draw) {}
   // The next `n` unused candidates (fewer when the sampler finds none after 8 draws).
   std::vector<scenarios::GraspCandidate> Next(size_t n, std::set<std::string>* used) {
@@ -81,7 +85,8 @@ class SampledGrasps {
         for (size_t k = 0; k < pool_.size(); k += 2) spread.push_back(pool_[k]);
         for (size_t k = 1; k < pool_.size(); k += 2) spread.push_back(pool_[k]);
         pool_ = spread;
-        for (auto& g : pool_) if (draws_ > 0) g.id += "-d" + std::to_string(draws_);
+        for (auto& g : pool_)
+          if (draws_ > 0) g.id += "-d" + std::to_string(draws_);
         next_ = 0;
         ++draws_;
       }
@@ -109,7 +114,8 @@ class SampledGrasps {
 };
 
 // The task at friction level `level` of `levels` (the task's own friction without levels).
-scenarios::TaskSpec AtFriction(const scenarios::TaskSpec& task, const std::vector<double>& levels, size_t level) {
+scenarios::TaskSpec AtFriction(const scenarios::TaskSpec& task, const std::vector<double>& levels,
+                               size_t level) {
   scenarios::TaskSpec at = task;
   if (level < levels.size()) at.gripper.friction = levels[level];
   return at;
@@ -117,9 +123,10 @@ scenarios::TaskSpec AtFriction(const scenarios::TaskSpec& task, const std::vecto
 
 // The replay reached the task (it has task or hold frames to make an outcome of).
 bool HasTaskFrames(const assessment::CandidateEvaluation& e) {
-  return std::any_of(e.run.record.frames.begin(), e.run.record.frames.end(), [](const scenarios::RolloutFrame& f) {
-           return f.phase == scenarios::Phase::kTask || f.phase == scenarios::Phase::kHold;
-         });
+  return std::any_of(
+      e.run.record.frames.begin(), e.run.record.frames.end(), [](const scenarios::RolloutFrame& f) {
+        return f.phase == scenarios::Phase::kTask || f.phase == scenarios::Phase::kHold;
+      });
 }
 
 // "0.3": a friction level as ids and notes spell it.
@@ -133,24 +140,32 @@ void Run(const LearnArgs& a) {
   const auto object = LoadCatalogueObject(a.object);
   scenarios::TaskSpec task = scenarios::WithFill(*object, LoadCatalogueTask(a.task));
   if (!a.demo.empty()) task.policy.demo = a.demo;
-  if (a.replicates < 3) ThrowInputError("", "--replicates", "need at least 3, got " + std::to_string(a.replicates));
-  if (a.min_per_class < 1) ThrowInputError("", "--min-per-class", "need at least 1, got " + std::to_string(a.min_per_class));
+  if (a.replicates < 3)
+    ThrowInputError("", "--replicates", "need at least 3, got " + std::to_string(a.replicates));
+  if (a.min_per_class < 1)
+    ThrowInputError("", "--min-per-class",
+                    "need at least 1, got " + std::to_string(a.min_per_class));
   for (const double mu : a.friction_levels) {
-    if (!(mu > 0) || !(mu <= 10)) ThrowInputError("", "--friction-levels", "a pad friction must be in (0, 10], got " + FormatNumber(mu));
+    if (!(mu > 0) || !(mu <= 10))
+      ThrowInputError("", "--friction-levels",
+                      "a pad friction must be in (0, 10], got " + FormatNumber(mu));
   }
   if (a.max_replays < 2 * a.min_per_class)
-    ThrowInputError("", "--max-replays", "must be at least twice --min-per-class, got " + std::to_string(a.max_replays));
+    ThrowInputError("", "--max-replays",
+                    "must be at least twice --min-per-class, got " + std::to_string(a.max_replays));
   // π from the demonstration
   const dmp::DmpPolicy policy = scenarios::FitTaskPolicy(task);
   // the first replays: the demonstrator's grasp, a third of them deviations of it, the rest
   // sampled candidates spread over the object
   std::vector<scenarios::GraspCandidate> grasps;
   if (!task.policy.grasp.empty())
-    grasps = DemoAndDeviations(scenarios::LoadGraspFile(task.policy.grasp), std::max(2, (a.replicates - 1) / 3));
+    grasps = DemoAndDeviations(scenarios::LoadGraspFile(task.policy.grasp),
+                               std::max(2, (a.replicates - 1) / 3));
   std::set<std::string> used;
   for (const auto& g : grasps) used.insert(g.id);
   SampledGrasps sampler(*object, task, a.seed, 8 * a.replicates);
-  const size_t first_samples = static_cast<size_t>(std::max(0, a.replicates - static_cast<int>(grasps.size())));
+  const size_t first_samples =
+      static_cast<size_t>(std::max(0, a.replicates - static_cast<int>(grasps.size())));
   for (const auto& g : sampler.Next(first_samples, &used)) grasps.push_back(g);
   const auto region = object->spec.grasp_region.find(task.name);
   std::printf("sagat learn: %s on %s, a %s DMP fitted to %s; replaying until each class has %d\n",
@@ -175,17 +190,22 @@ void Run(const LearnArgs& a) {
   };
   const scenarios::TaskSpec first_task = AtFriction(task, a.friction_levels, 0);
   for (;;) {
-    const std::vector<scenarios::GraspCandidate> batch(grasps.begin() + evaluations.size(), grasps.end());
-    const auto more = ScoreAll(*object, first_task, policy, nullptr, batch, a.seed, a.threads, a.quiet);
+    const std::vector<scenarios::GraspCandidate> batch(grasps.begin() + evaluations.size(),
+                                                       grasps.end());
+    const auto more =
+        ScoreAll(*object, first_task, policy, nullptr, batch, a.seed, a.threads, a.quiet);
     evaluations.insert(evaluations.end(), more.begin(), more.end());
     if (count()) break;
     if (static_cast<int>(evaluations.size()) >= a.max_replays) break;
-    const size_t want = std::min<size_t>(12, static_cast<size_t>(a.max_replays) - evaluations.size());
+    const size_t want =
+        std::min<size_t>(12, static_cast<size_t>(a.max_replays) - evaluations.size());
     const auto next = sampler.Next(want, &used);
     if (next.empty()) break;
     if (!a.quiet)
-      std::printf("  %zu replays: %d successes, %d failures with an outcome; replaying %zu more sampled candidates\n",
-                  evaluations.size(), successes, failures, next.size());
+      std::printf(
+          "  %zu replays: %d successes, %d failures with an outcome; replaying %zu more sampled "
+          "candidates\n",
+          evaluations.size(), successes, failures, next.size());
     std::fflush(stdout);
     grasps.insert(grasps.end(), next.begin(), next.end());
   }
@@ -205,19 +225,26 @@ void Run(const LearnArgs& a) {
     }
     int run = 0;
     for (size_t start = 0; start < again.size() && run < a.max_replays && !count(); start += 12) {
-      const size_t n = std::min<size_t>({12, again.size() - start, static_cast<size_t>(a.max_replays - run)});
+      const size_t n =
+          std::min<size_t>({12, again.size() - start, static_cast<size_t>(a.max_replays - run)});
       if (!a.quiet)
-        std::printf("  %zu replays: %d successes, %d failures with an outcome; replaying %zu at pad friction %s\n",
-                    evaluations.size(), successes, failures, n, FormatNumber(a.friction_levels[level]).c_str());
+        std::printf(
+            "  %zu replays: %d successes, %d failures with an outcome; replaying %zu at pad "
+            "friction %s\n",
+            evaluations.size(), successes, failures, n,
+            FormatNumber(a.friction_levels[level]).c_str());
       std::fflush(stdout);
-      const std::vector<scenarios::GraspCandidate> batch(again.begin() + start, again.begin() + start + n);
-      const auto more = ScoreAll(*object, level_task, policy, nullptr, batch, a.seed, a.threads, a.quiet);
+      const std::vector<scenarios::GraspCandidate> batch(again.begin() + start,
+                                                         again.begin() + start + n);
+      const auto more =
+          ScoreAll(*object, level_task, policy, nullptr, batch, a.seed, a.threads, a.quiet);
       evaluations.insert(evaluations.end(), more.begin(), more.end());
       run += static_cast<int>(n);
     }
     friction_note += (friction_note.empty() ? "" : "; ") + std::to_string(run) +
-                     " replays of reachable grasps at pad friction " + FormatNumber(a.friction_levels[level]) +
-                     " (ids @mu" + FormatNumber(a.friction_levels[level]) + ") after the " +
+                     " replays of reachable grasps at pad friction " +
+                     FormatNumber(a.friction_levels[level]) + " (ids @mu" +
+                     FormatNumber(a.friction_levels[level]) + ") after the " +
                      std::to_string(nominal) + " at " + FormatNumber(first_task.gripper.friction);
   }
   count();
@@ -249,7 +276,8 @@ void Run(const LearnArgs& a) {
   }
   assessment::LearningInputs inputs(task.name, policy);
   inputs.outcome_params = params;
-  inputs.confidence_options.divergence = assessment::ParseDivergenceKind(a.divergence, "--divergence");
+  inputs.confidence_options.divergence =
+      assessment::ParseDivergenceKind(a.divergence, "--divergence");
   inputs.normalise_confidence = true;
   inputs.min_per_class = a.min_per_class;
   inputs.max_outcomes = a.max_outcomes;
@@ -257,15 +285,19 @@ void Run(const LearnArgs& a) {
   if (region != object->spec.grasp_region.end()) inputs.training_region = region->second;
   inputs.training_object = {object->spec.name, object->spec.file};
   inputs.provenance.demo_file = task.policy.demo;
-  inputs.provenance.demo_checksum = Fnv1a64Hex(ReadWholeFile(task.policy.demo, "demonstration file"));
+  inputs.provenance.demo_checksum =
+      Fnv1a64Hex(ReadWholeFile(task.policy.demo, "demonstration file"));
   inputs.provenance.generator = std::string("sagat ") + kVersion + " learn";
   inputs.provenance.notes = friction_note;
   // the table first, so that a refusal still shows what the replays were
-  std::printf("  %-22s %-8s %-16s %12s  %s\n", "grasp", "success", "status", "D (nearest)", "why not");
-  const std::vector<assessment::Confidence> loo = assessment::CalcLeaveOneOutConfidences(replays, inputs.confidence_options);
+  std::printf("  %-22s %-8s %-16s %12s  %s\n", "grasp", "success", "status", "D (nearest)",
+              "why not");
+  const std::vector<assessment::Confidence> loo =
+      assessment::CalcLeaveOneOutConfidences(replays, inputs.confidence_options);
   for (size_t i = 0; i < replays.size(); ++i) {
     const auto& reasons = evaluations[i].run.success.reasons;
-    const double d = loo[i].best >= 0 ? loo[i].kl[static_cast<size_t>(loo[i].best)] : std::numeric_limits<double>::infinity();
+    const double d = loo[i].best >= 0 ? loo[i].kl[static_cast<size_t>(loo[i].best)]
+                                      : std::numeric_limits<double>::infinity();
     std::printf("  %-22s %-8s %-16s %12.4g  %s\n", replays[i].grasp.id.c_str(),
                 replays[i].success ? "yes" : "no", scenarios::StatusName(replays[i].status), d,
                 reasons.empty() ? "" : reasons.front().c_str());
@@ -285,14 +317,19 @@ void Run(const LearnArgs& a) {
   const std::string plot = a.plot.empty() ? DefaultPlotPath(a.out, task.name) : a.plot;
   assessment::WriteThresholdPlot(plot, task.name, confidences, labels, entry.threshold);
   const auto& t = entry.threshold;
-  std::printf("  %zu replays (%d successes, %d failures, %d with an outcome); %s outcome, %d time bins (motion period %.3g s)\n",
-              replays.size(), t.num_success, t.num_failure, failures, assessment::OutcomeKindName(params.kind),
-              params.time_bins, period);
-  std::printf("  delta fitted on %d replays (class-balanced logistic regression of success on log C)\n",
-              t.num_fitted);
-  std::printf("  A: %zu successful outcomes; D_ref = %.4g; delta = %.4g (slope %.3g > 0); ROC AUC %.3f [%.3f, %.3f] on the replays\n",
-              entry.successes.size(), entry.confidence_options.reference_divergence, t.delta, t.slope, t.auc,
-              t.auc_low, t.auc_high);
+  std::printf(
+      "  %zu replays (%d successes, %d failures, %d with an outcome); %s outcome, %d time bins "
+      "(motion period %.3g s)\n",
+      replays.size(), t.num_success, t.num_failure, failures,
+      assessment::OutcomeKindName(params.kind), params.time_bins, period);
+  std::printf(
+      "  delta fitted on %d replays (class-balanced logistic regression of success on log C)\n",
+      t.num_fitted);
+  std::printf(
+      "  A: %zu successful outcomes; D_ref = %.4g; delta = %.4g (slope %.3g > 0); ROC AUC %.3f "
+      "[%.3f, %.3f] on the replays\n",
+      entry.successes.size(), entry.confidence_options.reference_divergence, t.delta, t.slope,
+      t.auc, t.auc_low, t.auc_high);
   if (!entry.provenance.notes.empty()) std::printf("  note: %s\n", entry.provenance.notes.c_str());
   std::printf("  plot %s\n", plot.c_str());
   std::printf("  library %s (tasks:", a.out.c_str());
@@ -304,26 +341,55 @@ void Run(const LearnArgs& a) {
 
 void AddLearnCommand(CLI::App* app) {
   auto args = std::make_shared<LearnArgs>();
-  CLI::App* cmd = app->add_subcommand("learn", "Learn a task-affordance library entry from one demonstration");
-  cmd->add_option("--task", args->task, "task name (pour, shake, handover) or task file")->capture_default_str();
-  cmd->add_option("--object", args->object, "training object: catalogue name or file")->capture_default_str();
-  cmd->add_option("--demo", args->demo, "demonstration CSV (default: the task's)")->check(CLI::ExistingFile);
-  cmd->add_option("--replicates", args->replicates, "replays of the first batch (the demonstrated grasp, deviations of it, sampled candidates)")->capture_default_str();
-  cmd->add_option("--min-per-class", args->min_per_class, "replay until there are this many successes and failures")->capture_default_str();
-  cmd->add_option("--max-replays", args->max_replays, "stop replaying here (δ then refuses if a class is short)")->capture_default_str();
-  cmd->add_option("--samples-per-period", args->samples_per_period, "time bins per period of the demonstrated motion (task_features)")->capture_default_str();
-  cmd->add_option("--max-outcomes", args->max_outcomes, "the most successful outcomes A keeps, evenly spaced (0: all)")->capture_default_str();
-  cmd->add_option("--position-unit", args->position_unit, "task features' position unit: image (px / fx) or region (px / sqrt(area))")->capture_default_str();
-  cmd->add_option("--plot", args->plot, "PNG of confidence against success with delta (default: the library's path with _<task>.png)");
-  cmd->add_option("--outcome", args->outcome, "outcome representation: task_features, state_histogram or occupancy")->capture_default_str();
-  cmd->add_option("--divergence", args->divergence, "D: discrete (KL over the bins) or knn (k-NN estimate on per-frame states)")->capture_default_str();
-  cmd->add_option("--friction-levels", args->friction_levels,
-                  "pad friction per level, e.g. 0.8,0.3: the replays run at the first; while a class is short, the reachable grasps are replayed at the next (up to --max-replays each)")
+  CLI::App* cmd =
+      app->add_subcommand("learn", "Learn a task-affordance library entry from one demonstration");
+  cmd->add_option("--task", args->task, "task name (pour, shake, handover) or task file")
+      ->capture_default_str();
+  cmd->add_option("--object", args->object, "training object: catalogue name or file")
+      ->capture_default_str();
+  cmd->add_option("--demo", args->demo, "demonstration CSV (default: the task's)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--replicates", args->replicates,
+                  "replays of the first batch (the demonstrated grasp, deviations of it, sampled "
+                  "candidates)")
+      ->capture_default_str();
+  cmd->add_option("--min-per-class", args->min_per_class,
+                  "replay until there are this many successes and failures")
+      ->capture_default_str();
+  cmd->add_option("--max-replays", args->max_replays,
+                  "stop replaying here (δ then refuses if a class is short)")
+      ->capture_default_str();
+  cmd->add_option("--samples-per-period", args->samples_per_period,
+                  "time bins per period of the demonstrated motion (task_features)")
+      ->capture_default_str();
+  cmd->add_option("--max-outcomes", args->max_outcomes,
+                  "the most successful outcomes A keeps, evenly spaced (0: all)")
+      ->capture_default_str();
+  cmd->add_option("--position-unit", args->position_unit,
+                  "task features' position unit: image (px / fx) or region (px / sqrt(area))")
+      ->capture_default_str();
+  cmd->add_option("--plot", args->plot,
+                  "PNG of confidence against success with delta (default: the library's path with "
+                  "_<task>.png)");
+  cmd->add_option("--outcome", args->outcome,
+                  "outcome representation: task_features, state_histogram or occupancy")
+      ->capture_default_str();
+  cmd->add_option("--divergence", args->divergence,
+                  "D: discrete (KL over the bins) or knn (k-NN estimate on per-frame states)")
+      ->capture_default_str();
+  cmd->add_option(
+         "--friction-levels", args->friction_levels,
+         "pad friction per level, e.g. 0.8,0.3: the replays run at the first; while a class is "
+         "short, the reachable grasps are replayed at the next (up to --max-replays each)")
       ->delimiter(',');
-  cmd->add_option("--seed", args->seed, "seed of the sampler and of the scene every candidate starts from (the settled liquid)")->capture_default_str();
+  cmd->add_option(
+         "--seed", args->seed,
+         "seed of the sampler and of the scene every candidate starts from (the settled liquid)")
+      ->capture_default_str();
   cmd->add_option("--threads", args->threads, "threads (0: all cores)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress");
-  cmd->add_option("--out", args->out, "library file (JSON); other tasks already in it are kept")->required();
+  cmd->add_option("--out", args->out, "library file (JSON); other tasks already in it are kept")
+      ->required();
   cmd->callback([args] { Run(*args); });
 }
 

@@ -29,11 +29,14 @@ void Run(const ObjectsArgs& a) {
   const std::string dir = a.dir.empty() ? ScenariosDir() + "/objects" : a.dir;
   const std::vector<std::string> files = scenarios::ListObjectFiles(dir);
   if (a.markdown) {
-    std::printf("| object | shape | mass (g) | cavity (ml) | parts | action region (pour / shake / handover) |\n");
+    std::printf(
+        "| object | shape | mass (g) | cavity (ml) | parts | action region (pour / shake / "
+        "handover) |\n");
     std::printf("|---|---|---|---|---|---|\n");
   } else {
     std::printf("sagat objects: %zu in %s\n", files.size(), dir.c_str());
-    std::printf("  %-16s %-32s %9s %12s  %s\n", "name", "shape", "mass (g)", "cavity (ml)", "parts");
+    std::printf("  %-16s %-32s %9s %12s  %s\n", "name", "shape", "mass (g)", "cavity (ml)",
+                "parts");
   }
   for (const std::string& file : files) {
     const auto model = scenarios::LoadObject(file);
@@ -44,9 +47,9 @@ void Run(const ObjectsArgs& a) {
       return it == s.action_region.end() ? std::string("-") : it->second;
     };
     if (a.markdown) {
-      std::printf("| `%s` | %s | %.0f | %.0f | %s | %s / %s / %s |\n", e.name.c_str(), e.shape.c_str(),
-                  1e3 * e.mass, 1e6 * e.cavity_volume, Join(e.parts).c_str(), region("pour").c_str(),
-                  region("shake").c_str(), region("handover").c_str());
+      std::printf("| `%s` | %s | %.0f | %.0f | %s | %s / %s / %s |\n", e.name.c_str(),
+                  e.shape.c_str(), 1e3 * e.mass, 1e6 * e.cavity_volume, Join(e.parts).c_str(),
+                  region("pour").c_str(), region("shake").c_str(), region("handover").c_str());
       continue;
     }
     std::printf("  %-16s %-32s %9.0f %12.0f  %s%s\n", e.name.c_str(), e.shape.c_str(), 1e3 * e.mass,
@@ -64,9 +67,11 @@ void Run(const ObjectsArgs& a) {
 
 void AddObjectsCommand(CLI::App* app) {
   auto args = std::make_shared<ObjectsArgs>();
-  CLI::App* cmd = app->add_subcommand(
-      "objects", "List the object catalogue: shape, mass, cavity volume, parts, action region and G* per task");
-  cmd->add_option("--dir", args->dir, "object folder (default: the shipped scenarios/objects)")->check(CLI::ExistingDirectory);
+  CLI::App* cmd = app->add_subcommand("objects",
+                                      "List the object catalogue: shape, mass, cavity volume, "
+                                      "parts, action region and G* per task");
+  cmd->add_option("--dir", args->dir, "object folder (default: the shipped scenarios/objects)")
+      ->check(CLI::ExistingDirectory);
   cmd->add_flag("--markdown", args->markdown, "print one Markdown table (as in the README)");
   cmd->add_flag("!--no-regions", args->regions, "leave out the per-task lines");
   cmd->callback([args] { Run(*args); });

@@ -8,12 +8,12 @@
 #include <string>
 
 #include "common/error.h"
+#include "physics/world.h"
+#include "rendering/camera_view.h"
 #include "rendering/media.h"
 #include "rendering/renderer.h"
 #include "rendering/segmentation.h"
 #include "scenarios/camera_file.h"
-#include "physics/world.h"
-#include "rendering/camera_view.h"
 #include "scenarios/record_file.h"
 #include "scenarios/render_scene_file.h"
 #include "scenarios/rollout.h"
@@ -96,8 +96,9 @@ void RenderRecord(const RenderArgs& args) {
   if (f.has_gripper) state.gripper = physics::CalcGripperGeometry(task.gripper, f.X_WE, f.opening);
   state.particles = &f.particles;
   rollout_camera.Observe(state);
-  std::printf("sagat render: %s at t = %.3f s (frame %d)%s\n", args.record.c_str(), f.t, f.index,
-              f.particles.empty() ? "; no liquid in the record (rollout --record-particles keeps it)" : "");
+  std::printf(
+      "sagat render: %s at t = %.3f s (frame %d)%s\n", args.record.c_str(), f.t, f.index,
+      f.particles.empty() ? "; no liquid in the record (rollout --record-particles keeps it)" : "");
   WritePanels(camera, view.frame(), args.out);
 }
 
@@ -121,9 +122,12 @@ void AddRenderCommand(CLI::App* app) {
   // shared with the callback, which runs after this function has returned
   auto args = std::make_shared<RenderArgs>();
   auto* scene = command->add_option("--scene", args->scene, "render scene file (YAML)");
-  auto* record = command->add_option("--record", args->record, "a rollout record (JSON) instead of a scene")->check(CLI::ExistingFile);
+  auto* record =
+      command->add_option("--record", args->record, "a rollout record (JSON) instead of a scene")
+          ->check(CLI::ExistingFile);
   scene->excludes(record);
-  command->add_option("--time", args->time, "with --record: the time to draw (s; the nearest frame)");
+  command->add_option("--time", args->time,
+                      "with --record: the time to draw (s; the nearest frame)");
   command->add_option("--camera", args->camera,
                       "camera file (YAML); default: the scene's camera, else the default head "
                       "camera");

@@ -10,8 +10,8 @@
 #include "common/trajectory.h"
 #include "physics/liquid.h"
 #include "rendering/camera_view.h"
-#include "scenarios/fill.h"
 #include "scenarios/camera_file.h"
+#include "scenarios/fill.h"
 #include "scenarios/grasp.h"
 #include "scenarios/object.h"
 #include "scenarios/record_file.h"
@@ -128,7 +128,8 @@ void AddRolloutCommand(CLI::App* app) {
       ->capture_default_str();
   cmd->add_option("--task", args->task, "task set-up file (YAML); default: the built-in pour")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--seed", args->seed, "seed of the scene: the liquid's spawn jitter")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed of the scene: the liquid's spawn jitter")
+      ->capture_default_str();
   cmd->add_option("--particles", args->particles,
                   "number of liquid particles (overrides the task)");
   cmd->add_option("--grip-force", args->grip_force, "grip force per pad (N, overrides the task)");
@@ -136,8 +137,7 @@ void AddRolloutCommand(CLI::App* app) {
   cmd->add_option("--width", args->width, "opening before closing (m, overrides the grasp)");
   cmd->add_flag("--record-particles", args->record_particles,
                 "store every particle position at every frame");
-  cmd->add_option("--camera", args->camera,
-                  "camera file (YAML); default: the task's head camera")
+  cmd->add_option("--camera", args->camera, "camera file (YAML); default: the task's head camera")
       ->check(CLI::ExistingFile);
   cmd->add_option("--frames", args->frames, "write every camera frame as PNG into this folder");
   cmd->add_option("--video", args->video, "write an MP4 video of the camera view");

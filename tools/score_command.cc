@@ -8,9 +8,9 @@
 
 #include "assessment/library.h"
 #include "common/atomic_file.h"
+#include "scenarios/fill.h"
 #include "tools/assessment_support.h"
 #include "tools/command.h"
-#include "scenarios/fill.h"
 
 namespace sagat::tools {
 namespace {
@@ -67,8 +67,8 @@ void Run(const ScoreArgs& a) {
                 e.accepted ? "yes" : "no", e.run.success.success ? "yes" : "no",
                 scenarios::StatusName(rec.status), 100 * in_target, 100 * spilled);
   }
-  std::printf("  %d of %zu accepted (C > delta), %d in G*, %d succeed by the ground truth\n", accepted,
-              evaluations.size(), in_region, succeeded);
+  std::printf("  %d of %zu accepted (C > delta), %d in G*, %d succeed by the ground truth\n",
+              accepted, evaluations.size(), in_region, succeeded);
   if (succeeded > 0 && succeeded < static_cast<int>(evaluations.size())) {
     // how well C separates this set's successes from its failures
     std::vector<double> scores;
@@ -105,18 +105,27 @@ void Run(const ScoreArgs& a) {
 
 void AddScoreCommand(CLI::App* app) {
   auto args = std::make_shared<ScoreArgs>();
-  CLI::App* cmd = app->add_subcommand("score", "Rank an object's grasp candidates by their rolled-out confidence");
-  cmd->add_option("--library", args->library, "task-affordance library (sagat learn)")->required()->check(CLI::ExistingFile);
+  CLI::App* cmd = app->add_subcommand(
+      "score", "Rank an object's grasp candidates by their rolled-out confidence");
+  cmd->add_option("--library", args->library, "task-affordance library (sagat learn)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("--task", args->task, "task name or task file")->capture_default_str();
   cmd->add_option("--object", args->object, "object: catalogue name or file")->required();
-  cmd->add_option("--candidates", args->candidates, "candidates file (sagat JSON)")->check(CLI::ExistingFile);
+  cmd->add_option("--candidates", args->candidates, "candidates file (sagat JSON)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--sample", args->sample, "sample N antipodal candidates instead");
-  cmd->add_option("--particles", args->particles, "liquid particles (overrides the task's, as a batch job's \"particles\")")
+  cmd->add_option("--particles", args->particles,
+                  "liquid particles (overrides the task's, as a batch job's \"particles\")")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--seed", args->seed, "seed of the sampler and of the scene every candidate starts from (the settled liquid)")->capture_default_str();
+  cmd->add_option(
+         "--seed", args->seed,
+         "seed of the sampler and of the scene every candidate starts from (the settled liquid)")
+      ->capture_default_str();
   cmd->add_option("--threads", args->threads, "threads (0: all cores)")->capture_default_str();
   cmd->add_option("--top", args->top, "rows of the ranked table")->capture_default_str();
-  cmd->add_option("--media", args->media, "write a contact sheet and a video of the best and the worst candidate here");
+  cmd->add_option("--media", args->media,
+                  "write a contact sheet and a video of the best and the worst candidate here");
   cmd->add_flag("--quiet", args->quiet, "no progress");
   cmd->add_option("--out", args->out, "results, one JSON line per candidate")->required();
   cmd->callback([args] { Run(*args); });

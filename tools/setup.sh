@@ -15,7 +15,7 @@ packages=(
   libeigen3-dev libbullet-dev libsundials-dev libosmesa6-dev libopencv-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin libssl-dev
-  libmujoco-samples fonts-dejavu-core liborocos-kdl-dev
+  libmujoco-samples fonts-dejavu-core liborocos-kdl-dev clang-format
 )
 
 missing=()

@@ -39,8 +39,9 @@ struct ShowArgs {
 constexpr double kPi = 3.14159265358979323846;
 
 // part colours, in the order of the object's parts; the body keeps the object's colour
-const Eigen::Vector3f kPartColors[] = {{0.95f, 0.55f, 0.1f}, {0.2f, 0.75f, 0.3f}, {0.85f, 0.2f, 0.6f},
-                                       {0.2f, 0.7f, 0.85f},  {0.9f, 0.85f, 0.2f}, {0.55f, 0.35f, 0.85f}};
+const Eigen::Vector3f kPartColors[] = {{0.95f, 0.55f, 0.1f}, {0.2f, 0.75f, 0.3f},
+                                       {0.85f, 0.2f, 0.6f},  {0.2f, 0.7f, 0.85f},
+                                       {0.9f, 0.85f, 0.2f},  {0.55f, 0.35f, 0.85f}};
 
 rendering::MeshInstance Instance(rendering::Renderer* r, const TriangleMesh& mesh, const Pose& X_WM,
                                  const Eigen::Vector3f& color) {
@@ -52,13 +53,17 @@ rendering::MeshInstance Instance(rendering::Renderer* r, const TriangleMesh& mes
 }
 
 // A bar from a to b (world), square cross-section `thickness`.
-rendering::MeshInstance Bar(rendering::Renderer* r, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                            double thickness, const Eigen::Vector3f& color) {
+rendering::MeshInstance Bar(rendering::Renderer* r, const Eigen::Vector3d& a,
+                            const Eigen::Vector3d& b, double thickness,
+                            const Eigen::Vector3f& color) {
   const Eigen::Vector3d d = b - a;
   Pose X = Pose::Identity();
-  X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), d.normalized()).toRotationMatrix();
+  X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), d.normalized())
+                   .toRotationMatrix();
   X.translation() = 0.5 * (a + b);
-  return Instance(r, rendering::MakeBoxMesh(Eigen::Vector3d(std::max(d.norm(), 1e-4), thickness, thickness)), X, color);
+  return Instance(
+      r, rendering::MakeBoxMesh(Eigen::Vector3d(std::max(d.norm(), 1e-4), thickness, thickness)), X,
+      color);
 }
 
 // A cylinder of `radius` from a to b (world); nothing if they coincide.
@@ -80,8 +85,8 @@ std::vector<Eigen::Vector3d> DrawArm(rendering::Renderer* r, const kinematics::A
                                      rendering::SceneSnapshot* scene) {
   const kinematics::ReachResult reach = kinematics::CheckPoseReachable(arm, X_WE);
   const Eigen::Vector3d p = X_WE.translation();
-  std::printf("  arm            %s, hand at (%.3f, %.3f, %.3f): %s\n", arm.name().c_str(),
-              p.x(), p.y(), p.z(), reach.message.c_str());
+  std::printf("  arm            %s, hand at (%.3f, %.3f, %.3f): %s\n", arm.name().c_str(), p.x(),
+              p.y(), p.z(), reach.message.c_str());
   if (!reach.reachable) return {};
   const Eigen::VectorXd q = reach.q.col(0);
   std::printf("  joints         ");
@@ -118,13 +123,15 @@ std::vector<Eigen::Vector3d> DrawArm(rendering::Renderer* r, const kinematics::A
 
 void Run(const ShowArgs& a) {
   const std::string root = ScenariosDir();
-  const auto object = scenarios::LoadObject(scenarios::ResolveObjectFile(a.object, root + "/objects"));
+  const auto object =
+      scenarios::LoadObject(scenarios::ResolveObjectFile(a.object, root + "/objects"));
   const scenarios::TaskSpec task = scenarios::ResolveTask(a.task, root + "/tasks");
   const scenarios::ObjectSpec& spec = object->spec;
   const scenarios::OrientedBox& region = spec.GraspRegion(task.name);
   std::vector<scenarios::GraspCandidate> candidates;
   if (!a.candidates.empty()) {
-    candidates = scenarios::ReadCandidates(a.candidates, scenarios::ParseCandidateFormat(a.format)).candidates;
+    candidates = scenarios::ReadCandidates(a.candidates, scenarios::ParseCandidateFormat(a.format))
+                     .candidates;
   }
   const auto baseline = scenarios::FindBaseline(candidates, region);
   // the arm file and the hand pose are read before anything is drawn
@@ -137,8 +144,11 @@ void Run(const ShowArgs& a) {
   {
     Pose X = Pose::Identity();
     X.translation() << task.table.center, -0.5 * task.table.thickness;
-    scene.meshes.push_back(Instance(&renderer, rendering::MakeBoxMesh(Eigen::Vector3d(
-        2 * task.table.half_size.x(), 2 * task.table.half_size.y(), task.table.thickness)), X, {0.55f, 0.42f, 0.3f}));
+    scene.meshes.push_back(Instance(
+        &renderer,
+        rendering::MakeBoxMesh(Eigen::Vector3d(2 * task.table.half_size.x(),
+                                               2 * task.table.half_size.y(), task.table.thickness)),
+        X, {0.55f, 0.42f, 0.3f}));
   }
   // the object, each triangle coloured by the smallest part that holds it
   std::vector<size_t> order(spec.parts.size());
@@ -151,7 +161,8 @@ void Run(const ShowArgs& a) {
     std::vector<TriangleMesh> split(pieces.size());
     for (auto& s : split) s.vertices = mesh.vertices;
     for (const Eigen::Vector3i& t : mesh.triangles) {
-      const Eigen::Vector3d c = (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3;
+      const Eigen::Vector3d c =
+          (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3;
       size_t slot = spec.parts.size();
       for (size_t i : order) {
         if (spec.parts[i].Contains(c, 1.5e-3)) {
@@ -169,13 +180,16 @@ void Run(const ShowArgs& a) {
   std::printf("sagat show: %s on the table, task %s\n", spec.name.c_str(), task.name.c_str());
   int color_index = 0;
   for (size_t i = 0; i < pieces.size(); ++i) {
-    const bool is_body = i == spec.parts.size() || spec.parts[i].name == "body" || spec.parts[i].name == "bowl";
+    const bool is_body =
+        i == spec.parts.size() || spec.parts[i].name == "body" || spec.parts[i].name == "bowl";
     const Eigen::Vector3f color = is_body ? base_color : kPartColors[color_index++ % 6];
     if (i < spec.parts.size()) {
-      std::printf("  part %-9s %5zu triangles, colour (%.2f, %.2f, %.2f)\n", spec.parts[i].name.c_str(),
-                  pieces[i].triangles.size(), color.x(), color.y(), color.z());
+      std::printf("  part %-9s %5zu triangles, colour (%.2f, %.2f, %.2f)\n",
+                  spec.parts[i].name.c_str(), pieces[i].triangles.size(), color.x(), color.y(),
+                  color.z());
     }
-    if (!pieces[i].empty()) scene.meshes.push_back(Instance(&renderer, pieces[i], task.X_WO, color));
+    if (!pieces[i].empty())
+      scene.meshes.push_back(Instance(&renderer, pieces[i], task.X_WO, color));
   }
   // G*: the box's twelve edges
   const Pose X_WB = task.X_WO * region.X_OB;
@@ -194,9 +208,11 @@ void Run(const ShowArgs& a) {
   // candidates, best first: two fingers, a cross bar, a stem
   std::vector<size_t> drawn(candidates.size());
   for (size_t i = 0; i < drawn.size(); ++i) drawn[i] = i;
-  std::stable_sort(drawn.begin(), drawn.end(), [&](size_t x, size_t y) { return candidates[x].score > candidates[y].score; });
+  std::stable_sort(drawn.begin(), drawn.end(),
+                   [&](size_t x, size_t y) { return candidates[x].score > candidates[y].score; });
   if (static_cast<int>(drawn.size()) > a.max_draw) drawn.resize(a.max_draw);
-  if (baseline && std::find(drawn.begin(), drawn.end(), *baseline) == drawn.end()) drawn.push_back(*baseline);
+  if (baseline && std::find(drawn.begin(), drawn.end(), *baseline) == drawn.end())
+    drawn.push_back(*baseline);
   int in_region_drawn = 0;
   for (size_t i : drawn) {
     const scenarios::GraspCandidate& c = candidates[i];
@@ -234,28 +250,33 @@ void Run(const ShowArgs& a) {
     }
   }
   for (int k = 0; k < 8; ++k) {
-    bounds.extend(X_WB * Eigen::Vector3d((k & 1) ? h.x() : -h.x(), (k & 2) ? h.y() : -h.y(), (k & 4) ? h.z() : -h.z()));
+    bounds.extend(X_WB * Eigen::Vector3d((k & 1) ? h.x() : -h.x(), (k & 2) ? h.y() : -h.y(),
+                                         (k & 4) ? h.z() : -h.z()));
   }
   const Eigen::Vector3d center = bounds.center();
   const double radius = 0.5 * bounds.sizes().norm() + 0.03;
-  const double distance = 1.1 * radius / std::sin(0.5 * 2 * std::atan(0.5 * a.height / (525.0 * a.height / 480)));
+  const double distance =
+      1.1 * radius / std::sin(0.5 * 2 * std::atan(0.5 * a.height / (525.0 * a.height / 480)));
   const Eigen::Vector3d oblique = Eigen::Vector3d(-0.6, -0.5, 0.62).normalized();
   rendering::RenderedFrame frame;
   std::vector<RgbImage> panels;
-  const rendering::Camera side = rendering::MakeKinectCamera(a.width, a.height, rendering::LookAt(center + distance * oblique, center));
+  const rendering::Camera side = rendering::MakeKinectCamera(
+      a.width, a.height, rendering::LookAt(center + distance * oblique, center));
   renderer.Render(side, scene, &frame);
   panels.push_back(frame.rgb);
-  const rendering::Camera top = rendering::MakeKinectCamera(
-      a.width, a.height, rendering::LookAt(center + Eigen::Vector3d(0, 0, distance), center, Eigen::Vector3d::UnitX()));
+  const rendering::Camera top =
+      rendering::MakeKinectCamera(a.width, a.height,
+                                  rendering::LookAt(center + Eigen::Vector3d(0, 0, distance),
+                                                    center, Eigen::Vector3d::UnitX()));
   renderer.Render(top, scene, &frame);
   panels.push_back(frame.rgb);
   rendering::WritePng(a.out, rendering::ConcatenateHorizontally(panels));
   std::printf("  G*             %s (green wire box)\n", scenarios::FormatBox(region).c_str());
-  std::printf("  candidates     %zu read, %zu drawn (%d inside G*, green; others grey)\n", candidates.size(), drawn.size(),
-              in_region_drawn);
+  std::printf("  candidates     %zu read, %zu drawn (%d inside G*, green; others grey)\n",
+              candidates.size(), drawn.size(), in_region_drawn);
   if (baseline) std::printf("  baseline       %s (red)\n", candidates[*baseline].id.c_str());
-  std::printf("  picture        %s (%d x %d: oblique view from the robot's side | top view)\n", a.out.c_str(),
-              2 * a.width + 4, a.height);
+  std::printf("  picture        %s (%d x %d: oblique view from the robot's side | top view)\n",
+              a.out.c_str(), 2 * a.width + 4, a.height);
 }
 
 }  // namespace
@@ -263,12 +284,19 @@ void Run(const ShowArgs& a) {
 void AddShowCommand(CLI::App* app) {
   auto args = std::make_shared<ShowArgs>();
   CLI::App* cmd = app->add_subcommand(
-      "show", "Draw an object on the table with its parts, the task's G* and grasp candidates (PNG)");
-  cmd->add_option("--object", args->object, "object: a catalogue name or an object file")->required();
-  cmd->add_option("--task", args->task, "task: pour, shake, handover, or a task file")->capture_default_str();
-  cmd->add_option("--candidates", args->candidates, "candidate file to draw")->check(CLI::ExistingFile);
-  cmd->add_option("--format", args->format, "format of --candidates: sagat, contact_graspnet, gpd")->capture_default_str();
-  cmd->add_option("--max-draw", args->max_draw, "draw at most this many candidates (best scores first)")->capture_default_str();
+      "show",
+      "Draw an object on the table with its parts, the task's G* and grasp candidates (PNG)");
+  cmd->add_option("--object", args->object, "object: a catalogue name or an object file")
+      ->required();
+  cmd->add_option("--task", args->task, "task: pour, shake, handover, or a task file")
+      ->capture_default_str();
+  cmd->add_option("--candidates", args->candidates, "candidate file to draw")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--format", args->format, "format of --candidates: sagat, contact_graspnet, gpd")
+      ->capture_default_str();
+  cmd->add_option("--max-draw", args->max_draw,
+                  "draw at most this many candidates (best scores first)")
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "picture to write (PNG)")->required();
   cmd->add_option("--arm", args->arm,
                   "arm file (e.g. scenarios/robots/panda.yaml): draw the arm at --arm-pose")

@@ -254,7 +254,9 @@ void AddSpillCommand(CLI::App* app) {
                   "grip_force, friction; repeatable");
   cmd->add_option("--particles", args->particles, "liquid particles (overrides the task)");
   cmd->add_option("--fill", args->fill, "fill the cavity to this fraction instead (0-1]");
-  cmd->add_option("--seed", args->seed, "seed of the scene (the settled liquid) every pour starts from")->capture_default_str();
+  cmd->add_option("--seed", args->seed,
+                  "seed of the scene (the settled liquid) every pour starts from")
+      ->capture_default_str();
   cmd->add_option("--threads", args->threads, "threads for candidates and sweeps (0: all cores)")
       ->capture_default_str();
   cmd->add_flag("--no-video", args->no_video, "no video (physics only)");

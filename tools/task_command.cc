@@ -36,12 +36,14 @@ struct TaskRunArgs {
   std::string policy_frame, arm;
 };
 
-void PrintRun(const scenarios::TaskRun& run, const dmp::DmpPolicy& policy, const std::string& policy_source) {
+void PrintRun(const scenarios::TaskRun& run, const dmp::DmpPolicy& policy,
+              const std::string& policy_source) {
   const scenarios::RolloutRecord& r = run.record;
   std::printf("sagat task run: %s, %s, grasp %s, seed %llu\n", scenarios::TaskKindName(r.task.kind),
               r.object_name.c_str(), r.grasp.id.c_str(), static_cast<unsigned long long>(r.seed));
-  std::printf("  policy        %s DMP (%d basis) from %s, %.2f s\n", dmp::DmpKindName(policy.kind()),
-              policy.num_basis(), policy_source.c_str(), run.duration);
+  std::printf("  policy        %s DMP (%d basis) from %s, %.2f s\n",
+              dmp::DmpKindName(policy.kind()), policy.num_basis(), policy_source.c_str(),
+              run.duration);
   if (r.status == scenarios::RolloutStatus::kIntegratorFailed) {
     std::printf("  policy failed %s\n", r.message.c_str());
   } else if (r.frames.empty()) {
@@ -49,12 +51,13 @@ void PrintRun(const scenarios::TaskRun& run, const dmp::DmpPolicy& policy, const
                 r.message.c_str());
   } else {
     const auto& f = r.final_frame();
-    std::printf("  status        %s%s%s\n", scenarios::StatusName(r.status), r.message.empty() ? "" : ": ",
-                r.message.c_str());
-    std::printf("  liquid (%d)   in source %d | in target %d | table %d | floor %d | in flight %d\n",
-                r.num_particles, AtFate(f.fates, Fate::kInSource), AtFate(f.fates, Fate::kInTarget),
-                AtFate(f.fates, Fate::kSpilledTable), AtFate(f.fates, Fate::kSpilledFloor),
-                AtFate(f.fates, Fate::kInFlight));
+    std::printf("  status        %s%s%s\n", scenarios::StatusName(r.status),
+                r.message.empty() ? "" : ": ", r.message.c_str());
+    std::printf(
+        "  liquid (%d)   in source %d | in target %d | table %d | floor %d | in flight %d\n",
+        r.num_particles, AtFate(f.fates, Fate::kInSource), AtFate(f.fates, Fate::kInTarget),
+        AtFate(f.fates, Fate::kSpilledTable), AtFate(f.fates, Fate::kSpilledFloor),
+        AtFate(f.fates, Fate::kInFlight));
     std::printf("  time          %.2f s wall for %.2f s simulated\n", r.timing.total, f.t);
   }
   std::printf("  verdict       %s\n", run.success.success ? "SUCCESS" : "FAILURE");
@@ -68,21 +71,25 @@ void Run(const TaskRunArgs& a) {
   if (a.grip_force > 0) task.gripper.grip_force = a.grip_force;
   if (a.friction >= 0) task.gripper.friction = a.friction;
   const std::string object_file = a.object.empty() ? task.policy.object : a.object;
-  if (object_file.empty()) ThrowInputError("", "--object", "the task names no training object; give one");
+  if (object_file.empty())
+    ThrowInputError("", "--object", "the task names no training object; give one");
   const std::string grasp_file = a.grasp.empty() ? task.policy.grasp : a.grasp;
-  if (grasp_file.empty()) ThrowInputError("", "--grasp", "the task names no demonstrated grasp; give one");
+  if (grasp_file.empty())
+    ThrowInputError("", "--grasp", "the task names no demonstrated grasp; give one");
   const auto object = scenarios::LoadObject(object_file);
   task = scenarios::WithFill(*object, task, {a.particles, 0});
   const scenarios::GraspCandidate grasp = scenarios::LoadGraspFile(grasp_file);
   if (!a.policy_frame.empty()) {
     if (a.policy_frame != "object" && a.policy_frame != "hand") {
-      ThrowInputError("", "--policy-frame", "expected 'object' or 'hand', got '" + a.policy_frame + "'");
+      ThrowInputError("", "--policy-frame",
+                      "expected 'object' or 'hand', got '" + a.policy_frame + "'");
     }
     task.policy.frame = a.policy_frame == "object" ? scenarios::PolicyFrame::kObject
                                                    : scenarios::PolicyFrame::kHand;
   }
   if (!a.arm.empty()) task.arm_file = a.arm == "none" ? "" : a.arm;
-  const dmp::DmpPolicy policy = a.policy.empty() ? scenarios::FitTaskPolicy(task) : dmp::LoadPolicy(a.policy);
+  const dmp::DmpPolicy policy =
+      a.policy.empty() ? scenarios::FitTaskPolicy(task) : dmp::LoadPolicy(a.policy);
   scenarios::RolloutOptions options;
   std::unique_ptr<rendering::CameraView> view;
   if (a.camera) {
@@ -94,7 +101,8 @@ void Run(const TaskRunArgs& a) {
   // a failed integration planned no motion: there is no rollout to record
   const bool has_record = run.record.status != scenarios::RolloutStatus::kIntegratorFailed;
   if (!a.out.empty() && has_record) scenarios::WriteRecord(a.out, run.record);
-  if (!a.success_out.empty()) WriteFileAtomically(a.success_out, scenarios::SuccessToJson(run.success) + "\n");
+  if (!a.success_out.empty())
+    WriteFileAtomically(a.success_out, scenarios::SuccessToJson(run.success) + "\n");
   PrintRun(run, policy, a.policy.empty() ? task.policy.demo : a.policy);
   if (!a.out.empty() && has_record) std::printf("  record        %s\n", a.out.c_str());
   if (!run.success.success) SetExitCode(kExitFailure);
@@ -107,11 +115,13 @@ void AddTaskCommand(CLI::App* app) {
   task->require_subcommand(1);
   auto args = std::make_shared<TaskRunArgs>();
   CLI::App* cmd = task->add_subcommand(
-      "run", "Execute the task's DMP policy from a grasp in the physics and print the ground truth");
+      "run",
+      "Execute the task's DMP policy from a grasp in the physics and print the ground truth");
   cmd->add_option("--task", args->task, "task file (YAML), e.g. scenarios/tasks/shake.yaml")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--object", args->object, "object file (YAML); default: the task's training object")
+  cmd->add_option("--object", args->object,
+                  "object file (YAML); default: the task's training object")
       ->check(CLI::ExistingFile);
   cmd->add_option("--grasp", args->grasp, "grasp file (YAML/JSON); default: the demonstrated grasp")
       ->check(CLI::ExistingFile);
@@ -119,14 +129,17 @@ void AddTaskCommand(CLI::App* app) {
                   "policy file (JSON, sagat dmp fit); default: fit the task's demonstration")
       ->check(CLI::ExistingFile);
   cmd->add_option("--seed", args->seed, "seed of the rollout")->capture_default_str();
-  cmd->add_option("--particles", args->particles, "number of liquid particles (overrides the task)");
+  cmd->add_option("--particles", args->particles,
+                  "number of liquid particles (overrides the task)");
   cmd->add_option("--grip-force", args->grip_force, "grip force per pad (N, overrides the task)");
   cmd->add_option("--friction", args->friction, "pad friction coefficient (overrides the task)");
   cmd->add_option("--policy-frame", args->policy_frame,
                   "object (the demonstrated object motion through the grasp) or hand (the taught "
                   "hand path); default: the task's");
-  cmd->add_option("--arm", args->arm, "arm file (YAML) that must reach the hand path, or none; default: the task's");
-  cmd->add_flag("--camera", args->camera, "render the task's camera at every frame into the record");
+  cmd->add_option("--arm", args->arm,
+                  "arm file (YAML) that must reach the hand path, or none; default: the task's");
+  cmd->add_flag("--camera", args->camera,
+                "render the task's camera at every frame into the record");
   cmd->add_option("--out", args->out, "write the rollout record (JSON)");
   cmd->add_option("--success", args->success_out, "write the verdict (JSON)");
   cmd->callback([args] { Run(*args); });

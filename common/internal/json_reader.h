@@ -86,7 +86,8 @@ class JsonReader {
 
   bool Bool(const json& parent, const std::string& parent_name, const std::string& key) const {
     const json& v = Field(parent, parent_name, key);
-    if (!v.is_boolean()) Fail(JoinField(parent_name, key), "expected true or false, got " + Short(v));
+    if (!v.is_boolean())
+      Fail(JoinField(parent_name, key), "expected true or false, got " + Short(v));
     return v.get<bool>();
   }
 
@@ -97,8 +98,8 @@ class JsonReader {
     return v.get<std::string>();
   }
 
-  Eigen::VectorXd Vector(const json& parent, const std::string& parent_name,
-                         const std::string& key, int size) const {
+  Eigen::VectorXd Vector(const json& parent, const std::string& parent_name, const std::string& key,
+                         int size) const {
     const json& v = Array(parent, parent_name, key);
     const std::string name = JoinField(parent_name, key);
     if (size >= 0 && static_cast<int>(v.size()) != size) {

@@ -10,7 +10,8 @@ namespace {
 
 // The field `key` of `parent` as a T, or `fallback` if it is not set.
 template <typename T>
-T ReadAs(const YamlFields& parent, const std::string& key, T fallback, const std::string& expected) {
+T ReadAs(const YamlFields& parent, const std::string& key, T fallback,
+         const std::string& expected) {
   if (!parent.Has(key)) return fallback;
   const YamlFields n = parent.Child(key);
   try {

@@ -33,8 +33,8 @@ class YamlFields {
                           const std::string& path = "");
 
   // navigation
-  bool Has(const std::string& key) const;                    // a mapping with `key` set
-  YamlFields Child(const std::string& key) const;            // @throws InputError if missing
+  bool Has(const std::string& key) const;                       // a mapping with `key` set
+  YamlFields Child(const std::string& key) const;               // @throws InputError if missing
   std::vector<YamlFields> Items(const std::string& key) const;  // a list, possibly empty
   std::vector<YamlFields> Elements() const;  // this node as a list; @throws if it is none
 

@@ -13,7 +13,6 @@
 #include <kdl/jntarray.hpp>
 
 #include "common/pose.h"
-
 #include "kinematics/arm.h"
 
 namespace sagat::kinematics::internal {

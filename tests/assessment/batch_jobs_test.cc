@@ -16,11 +16,14 @@ TEST(PlanBatch, JobsNamingOneFileShareWhatWasLoadedFromIt) {
     std::ofstream out(path);
     const std::string library = kScenarios + "libraries/blue_mug.json";
     out << R"({"id": "a", "object": "travel_mug", "task": "pour", "library": ")" << library
-        << R"(", "candidates": {"sample": 2, "seed": 1}, "seed": 1})" << "\n";
+        << R"(", "candidates": {"sample": 2, "seed": 1}, "seed": 1})"
+        << "\n";
     out << R"({"id": "b", "object": "travel_mug", "task": "pour", "library": ")" << library
-        << R"(", "candidates": {"sample": 2, "seed": 2}, "seed": 1, "particles": 40})" << "\n";
+        << R"(", "candidates": {"sample": 2, "seed": 2}, "seed": 1, "particles": 40})"
+        << "\n";
     out << R"({"id": "c", "object": "cup", "task": "handover", "library": ")" << library
-        << R"(", "candidates": {"sample": 1, "seed": 1}, "seed": 3})" << "\n";
+        << R"(", "candidates": {"sample": 1, "seed": 1}, "seed": 3})"
+        << "\n";
   }
   const CatalogueDirs catalogue{kScenarios + "objects", kScenarios + "tasks"};
   const BatchPlan plan = PlanBatch(path, ReadJobs(path, catalogue));

@@ -85,8 +85,8 @@ TEST(KnnKlDivergence, EstimatesTheKlOfTwoGaussiansWithin10Percent) {
   const Eigen::MatrixXd x = GaussianSamples(n, d, 0.0, 1.0, &rng);
   const Eigen::MatrixXd y_shift = GaussianSamples(n, d, 1.0, 1.0, &rng);
   const Eigen::MatrixXd y_wide = GaussianSamples(n, d, 0.0, std::sqrt(2.0), &rng);
-  const double shift = GaussianKl(d, 1.0, 1.0);         // 0.5
-  const double wide = GaussianKl(d, 0.0, 2.0);          // log 2 − 1/2 ≈ 0.193
+  const double shift = GaussianKl(d, 1.0, 1.0);  // 0.5
+  const double wide = GaussianKl(d, 0.0, 2.0);   // log 2 − 1/2 ≈ 0.193
   EXPECT_NEAR(CalcKnnKlDivergence(x, y_shift), shift, 0.1 * shift);
   KnnKlOptions k5;
   k5.k = 5;
@@ -119,9 +119,12 @@ TEST(Confidence, RanksCraftedOutcomesByLikeness) {
                                         CalcOutcome(PourTrack(70, 1.1), p)};
   const ConfidenceOptions options;
   // a near copy, a moderate change and an upside-down-like change (a different tilt and path)
-  const double near = CalcConfidence(library, CalcOutcome(PourTrack(62, 1.0), p), options).confidence;
-  const double mid = CalcConfidence(library, CalcOutcome(PourTrack(120, 0.5), p), options).confidence;
-  const double far = CalcConfidence(library, CalcOutcome(PourTrack(-80, -1.4), p), options).confidence;
+  const double near =
+      CalcConfidence(library, CalcOutcome(PourTrack(62, 1.0), p), options).confidence;
+  const double mid =
+      CalcConfidence(library, CalcOutcome(PourTrack(120, 0.5), p), options).confidence;
+  const double far =
+      CalcConfidence(library, CalcOutcome(PourTrack(-80, -1.4), p), options).confidence;
   EXPECT_GT(near, mid);
   EXPECT_GT(mid, far);
   EXPECT_GT(far, 0.0);
@@ -163,8 +166,10 @@ TEST(Confidence, KnnOptionRanksCraftedOutcomesToo) {
   ConfidenceOptions options;
   options.divergence = DivergenceKind::kKnn;
   options.knn.k = 3;
-  const double near = CalcConfidence(library, CalcOutcome(PourTrack(62, 1.0), p), options).confidence;
-  const double far = CalcConfidence(library, CalcOutcome(PourTrack(-80, -1.4), p), options).confidence;
+  const double near =
+      CalcConfidence(library, CalcOutcome(PourTrack(62, 1.0), p), options).confidence;
+  const double far =
+      CalcConfidence(library, CalcOutcome(PourTrack(-80, -1.4), p), options).confidence;
   EXPECT_GT(near, far);
 }
 

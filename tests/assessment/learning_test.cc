@@ -122,7 +122,9 @@ TEST(BuildTaskAffordance, RefusesFewerThanTheRequiredMembersPerClass) {
     BuildTaskAffordance(inputs, Replays(OutcomeParams{}));
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("6 successes and 3 failures with an outcome"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("6 successes and 3 failures with an outcome"),
+              std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("at least 10 of each"), std::string::npos) << e.what();
   }
 }

@@ -182,8 +182,7 @@ TEST(Library, AnEntryWithoutPolicyOrWithMismatchedOutcomesCannotBeSaved) {
     LibraryToJson(library);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("tasks.pour.successes[0].distribution"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("tasks.pour.successes[0].distribution"), std::string::npos)
         << e.what();
   }
 }

@@ -11,7 +11,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-Pose At(double x, double y, double z, const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
+Pose At(double x, double y, double z,
+        const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
   return MakePose(Eigen::Vector3d(x, y, z), q);
 }
 
@@ -63,8 +64,10 @@ TEST(TransformDistance, WeighsTheAngleOverPi) {
 TEST(TransformDistance, ARollByPiAboutTheApproachAxisIsTheSameGrasp) {
   const Eigen::Vector3d h(0.01, 0.01, 0.01);
   // the shipped handle pinch and its flipped twin (rolled by π about z_G)
-  const Pose handle = At(0.07, 0, 0.0475, QuaternionFromXyzw(0, -0.7071067811865476, 0, 0.7071067811865476));
-  const Pose flipped = At(0.07, 0, 0.0475, QuaternionFromXyzw(-0.7071067811865476, 0, 0.7071067811865476, 0));
+  const Pose handle =
+      At(0.07, 0, 0.0475, QuaternionFromXyzw(0, -0.7071067811865476, 0, 0.7071067811865476));
+  const Pose flipped =
+      At(0.07, 0, 0.0475, QuaternionFromXyzw(-0.7071067811865476, 0, 0.7071067811865476, 0));
   EXPECT_NEAR(CalcTransformDistance(handle, flipped, h), 0.0, 1e-9);
   OneShotOptions strict;
   strict.roll_symmetric = false;
@@ -102,8 +105,8 @@ TEST(OrderCandidates, PutsTheCandidateNearestTheBestExperienceFirst) {
                                            {"failed", At(0, 0.008, 0), 0.1, false}};
   const std::vector<scenarios::GraspCandidate> candidates = {
       Candidate("near_second", At(-0.004, 0, 0)), Candidate("near_best", At(0.004, 0, 0)),
-      Candidate("near_failed", At(0, 0.008, 0)), Candidate("rotated_best",
-                                                            At(0.005, 0, 0, About(Eigen::Vector3d::UnitX(), 1.0)))};
+      Candidate("near_failed", At(0, 0.008, 0)),
+      Candidate("rotated_best", At(0.005, 0, 0, About(Eigen::Vector3d::UnitX(), 1.0)))};
   const std::vector<OrderedCandidate> order = OrderCandidates(candidates, region, R);
   ASSERT_EQ(order.size(), 4u);
   EXPECT_EQ(order[0].grasp.id, "near_best");
@@ -118,8 +121,9 @@ TEST(OrderCandidates, PutsTheCandidateNearestTheBestExperienceFirst) {
 TEST(OrderCandidates, BreaksTiesByIdThenInputPosition) {
   scenarios::OrientedBox region;  // the default box: 2 cm half sizes at O
   const std::vector<ExperiencedGrasp> R = {{"best", At(0, 0, 0), 20, true}};
-  const std::vector<scenarios::GraspCandidate> candidates = {
-      Candidate("b", At(0.01, 0, 0)), Candidate("a", At(0, 0.01, 0)), Candidate("a", At(0, 0, 0.01))};
+  const std::vector<scenarios::GraspCandidate> candidates = {Candidate("b", At(0.01, 0, 0)),
+                                                             Candidate("a", At(0, 0.01, 0)),
+                                                             Candidate("a", At(0, 0, 0.01))};
   const std::vector<OrderedCandidate> order = OrderCandidates(candidates, region, R);
   EXPECT_EQ(order[0].grasp.id, "a");
   EXPECT_EQ(order[0].index, 1);

@@ -89,7 +89,8 @@ TEST(RolloutAssessment, KnnDivergenceAlsoPrefersTheHandlePour) {
   knn.divergence = DivergenceKind::kKnn;
   knn.knn.k = 3;
   const TaskAffordance entry = EntryFrom(r.library_handle, OutcomeParams{}, knn);
-  const double handle = ScoreOutcome(entry, CalcOutcome(r.handle_record, OutcomeParams{})).confidence;
+  const double handle =
+      ScoreOutcome(entry, CalcOutcome(r.handle_record, OutcomeParams{})).confidence;
   const double flipped =
       ScoreOutcome(entry, CalcOutcome(r.flipped_record, OutcomeParams{})).confidence;
   EXPECT_GT(handle, flipped);

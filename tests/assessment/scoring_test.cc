@@ -15,7 +15,8 @@ const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios/";
 
 struct Shared {
   Library library = LoadLibrary(kScenarios + "libraries/blue_mug.json");
-  std::shared_ptr<const scenarios::ObjectModel> mug = scenarios::LoadObject(kScenarios + "objects/blue_mug.yaml");
+  std::shared_ptr<const scenarios::ObjectModel> mug =
+      scenarios::LoadObject(kScenarios + "objects/blue_mug.yaml");
 };
 const Shared& Get() {
   static const Shared* shared = new Shared();
@@ -33,7 +34,8 @@ TEST(Scoring, PourConfidenceSeparatesSuccessFromFailureOnHeldOutCandidates) {
   const scenarios::TaskSpec task = scenarios::ResolveTask("pour", kScenarios + "tasks");
   const TaskAffordance& entry = Get().library.task("pour");
   const auto candidates = HeldOut(task, 24);
-  const auto evaluations = ScoreCandidates(*Get().mug, task, *entry.policy, &entry, candidates, 1, 2);
+  const auto evaluations =
+      ScoreCandidates(*Get().mug, task, *entry.policy, &entry, candidates, 1, 2);
   std::vector<double> confidence;
   std::vector<bool> success;
   for (const auto& e : evaluations) {

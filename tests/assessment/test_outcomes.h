@@ -36,10 +36,12 @@ inline ActionRegionTrack MakeTrack(
     track.states.push_back(s);
     std::vector<float> cells(scenarios::kOccupancyRows * scenarios::kOccupancyColumns, 0.0f);
     if (s.visible && std::isfinite(s.centroid_px.x()) && std::isfinite(s.centroid_px.y())) {
-      const int col = std::min(scenarios::kOccupancyColumns - 1,
-                               static_cast<int>(s.centroid_px.x() / 320 * scenarios::kOccupancyColumns));
-      const int row = std::min(scenarios::kOccupancyRows - 1,
-                               static_cast<int>(s.centroid_px.y() / 240 * scenarios::kOccupancyRows));
+      const int col =
+          std::min(scenarios::kOccupancyColumns - 1,
+                   static_cast<int>(s.centroid_px.x() / 320 * scenarios::kOccupancyColumns));
+      const int row =
+          std::min(scenarios::kOccupancyRows - 1,
+                   static_cast<int>(s.centroid_px.y() / 240 * scenarios::kOccupancyRows));
       cells[row * scenarios::kOccupancyColumns + col] = 0.5f;
     }
     track.occupancy.push_back(cells);
@@ -56,9 +58,9 @@ inline ActionRegionTrack PourTrack(double shift, double tilt, int n = 120) {
 
 // The shipped pour demonstration fitted as a DMP (for library entries).
 inline const dmp::DmpPolicy& PourPolicy() {
-  static const dmp::DmpPolicy* policy = new dmp::DmpPolicy(dmp::FitDmpFromCsv(
-      std::string(SAGAT_SOURCE_DIR) + "/scenarios/demos/pour.csv", dmp::DmpKind::kDiscrete,
-      dmp::FitOptions{}));
+  static const dmp::DmpPolicy* policy = new dmp::DmpPolicy(
+      dmp::FitDmpFromCsv(std::string(SAGAT_SOURCE_DIR) + "/scenarios/demos/pour.csv",
+                         dmp::DmpKind::kDiscrete, dmp::FitOptions{}));
   return *policy;
 }
 

@@ -47,12 +47,15 @@ CraftedSimulator Simulator() {
 TEST(OneShotTransfer, StopsAtTheFirstAcceptedCandidate) {
   const TaskAffordance entry = MakeEntry();
   CraftedSimulator sim = Simulator();
-  const double c_good = ScoreOutcome(entry, sim.Callback(entry.outcome_params)(Candidate("good"))).confidence;
-  const double c_spill = ScoreOutcome(entry, sim.Callback(entry.outcome_params)(Candidate("spill"))).confidence;
+  const double c_good =
+      ScoreOutcome(entry, sim.Callback(entry.outcome_params)(Candidate("good"))).confidence;
+  const double c_spill =
+      ScoreOutcome(entry, sim.Callback(entry.outcome_params)(Candidate("spill"))).confidence;
   ASSERT_GT(c_good, c_spill);
   sim.calls.clear();
   const double delta = 0.5 * (c_good + c_spill);
-  const TransferResult r = RunOneShotTransfer(kOrdered, sim.Callback(entry.outcome_params), entry, delta);
+  const TransferResult r =
+      RunOneShotTransfer(kOrdered, sim.Callback(entry.outcome_params), entry, delta);
   ASSERT_TRUE(r.found);
   EXPECT_EQ(r.choice().grasp.id, "good");
   EXPECT_EQ(r.num_rollouts, 2);
@@ -67,13 +70,15 @@ TEST(OneShotTransfer, StopsAtTheFirstAcceptedCandidate) {
 TEST(OneShotTransfer, ReturnsNoneWhenNoCandidatePasses) {
   const TaskAffordance entry = MakeEntry();
   CraftedSimulator sim = Simulator();
-  const TransferResult r = RunOneShotTransfer(kOrdered, sim.Callback(entry.outcome_params), entry, 1e12);
+  const TransferResult r =
+      RunOneShotTransfer(kOrdered, sim.Callback(entry.outcome_params), entry, 1e12);
   EXPECT_FALSE(r.found);
   EXPECT_EQ(r.chosen, -1);
   EXPECT_EQ(r.num_rollouts, 4);
   EXPECT_EQ(r.evaluated.size(), 4u);
   EXPECT_EQ(r.evaluated[3].confidence.confidence, 0.0);  // "lost" had no outcome
-  const TransferResult empty = RunOneShotTransfer({}, sim.Callback(entry.outcome_params), entry, 1.0);
+  const TransferResult empty =
+      RunOneShotTransfer({}, sim.Callback(entry.outcome_params), entry, 1.0);
   EXPECT_FALSE(empty.found);
   EXPECT_EQ(empty.num_rollouts, 0);
 }
@@ -81,7 +86,8 @@ TEST(OneShotTransfer, ReturnsNoneWhenNoCandidatePasses) {
 TEST(ExhaustiveTransfer, SimulatesEveryCandidateAndTakesTheArgMax) {
   const TaskAffordance entry = MakeEntry();
   CraftedSimulator sim = Simulator();
-  const TransferResult r = RunExhaustiveTransfer(kOrdered, sim.Callback(entry.outcome_params), entry, 0.0);
+  const TransferResult r =
+      RunExhaustiveTransfer(kOrdered, sim.Callback(entry.outcome_params), entry, 0.0);
   ASSERT_TRUE(r.found);
   EXPECT_EQ(r.num_rollouts, 4);
   EXPECT_EQ(sim.calls.size(), 4u);
@@ -159,7 +165,8 @@ TEST(ArgMaxTransfer, TakesTheBestTriedWhereAlgorithmOneTakesTheFirstAboveDelta) 
   // over stored assessments the two rules agree with the simulating ones
   std::vector<CandidateAssessment> stored;
   for (size_t i = 0; i < kOrdered.size(); ++i)
-    stored.push_back({static_cast<int>(i), kOrdered[i], ScoreOutcome(entry, simulate(kOrdered[i])), false});
+    stored.push_back(
+        {static_cast<int>(i), kOrdered[i], ScoreOutcome(entry, simulate(kOrdered[i])), false});
   EXPECT_EQ(SelectFirstAboveDelta(stored, delta).choice().grasp.id, "good");
   EXPECT_EQ(SelectFirstAboveDelta(stored, delta).num_rollouts, 2);
   EXPECT_EQ(SelectArgMax(stored, delta).choice().grasp.id, "better");

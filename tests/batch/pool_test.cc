@@ -30,7 +30,8 @@ class DropWorker : public Worker {
     box.collision.push_back({Pose::Identity(), Eigen::Vector3d(0.02, 0.02, 0.02)});
     box.mass.mass = 0.1;
     box.mass.inertia_O = 0.1 * 0.0016 / 6 * Eigen::Matrix3d::Identity();
-    const Eigen::Quaterniond q(Eigen::AngleAxisd(0.3 * item.index, Eigen::Vector3d(1, 1, 0).normalized()));
+    const Eigen::Quaterniond q(
+        Eigen::AngleAxisd(0.3 * item.index, Eigen::Vector3d(1, 1, 0).normalized()));
     world.AddObject(box, MakePose(Eigen::Vector3d(0, 0, height), q));
     for (int i = 0; i < 120; ++i) world.Step();
     nlohmann::json j;
@@ -43,7 +44,8 @@ class DropWorker : public Worker {
 
 std::vector<WorkItem> Items(int n) {
   std::vector<WorkItem> items;
-  for (int i = 0; i < n; ++i) items.push_back({static_cast<size_t>(i), "item" + std::to_string(1000 + i)});
+  for (int i = 0; i < n; ++i)
+    items.push_back({static_cast<size_t>(i), "item" + std::to_string(1000 + i)});
   return items;
 }
 

@@ -93,7 +93,8 @@ TEST(ResultsFile, ReadOnlyFolderIsAClearErrorAndKeepsEarlierResults) {
   if (::access(path.c_str(), W_OK) != 0) {
     EXPECT_THROW(ResultsAppender(path, kHeader), InputError);
   }
-  std::filesystem::permissions(path, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  std::filesystem::permissions(
+      path, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
   EXPECT_EQ(ReadResults(path).by_id.size(), 1u);
   // root ignores permissions; a read-only file system refuses everyone
   try {
@@ -131,7 +132,8 @@ TEST(ResultsFile, MergeJoinsShardsAndRefusesAnotherBatch) {
   const std::string a = Fresh("shard0.jsonl"), b = Fresh("shard1.jsonl"), c = Fresh("other.jsonl");
   ResultsAppender(a, kHeader).Append(R"({"id":"x","v":1})");
   ResultsAppender(b, kHeader).Append(R"({"id":"y","v":2})");
-  ResultsAppender(c, R"({"format":"sagat.results/1","input_hash":"zzz"})").Append(R"({"id":"z","v":3})");
+  ResultsAppender(c, R"({"format":"sagat.results/1","input_hash":"zzz"})")
+      .Append(R"({"id":"z","v":3})");
   const std::string merged = Fresh("merged.jsonl");
   EXPECT_EQ(MergeResultsFiles({a, b}, merged), 2u);
   EXPECT_EQ(ReadResults(merged).by_id.size(), 2u);

@@ -14,12 +14,11 @@
 #include <sys/wait.h>
 
 #include "common/error.h"
-#include "tests/test_util.h"
-
 #include "experiments/config.h"
 #include "experiments/report.h"
 #include "experiments/runner.h"
 #include "rendering/media.h"
+#include "tests/test_util.h"
 
 namespace sagat::experiments {
 namespace {
@@ -140,14 +139,16 @@ TEST(Experiment, TablesAgreeWithTheRawRecords) {
     for (const char* arm : {"stand_alone", "sagat", "sagat_argmax"})
       any = any || cell[arm]["successes"].get<int>() > 0;
     EXPECT_EQ(cell["infeasible"].get<bool>(), !any) << cell.dump();
-    if (!any) infeasible.insert(cell["task"].get<std::string>() + "/" + cell["object"].get<std::string>());
+    if (!any)
+      infeasible.insert(cell["task"].get<std::string>() + "/" + cell["object"].get<std::string>());
   }
   // successes per (task, object, arm) and per (task, arm), from the trials
   std::map<std::string, std::pair<int, int>> counts;
   for (const json& t : trials) {
     const std::string cell = t["task"].get<std::string>() + "/" + t["object"].get<std::string>();
     std::vector<std::string> keys = {cell + "/" + t["arm"].get<std::string>()};
-    if (!infeasible.count(cell)) keys.push_back(t["task"].get<std::string>() + "/all/" + t["arm"].get<std::string>());
+    if (!infeasible.count(cell))
+      keys.push_back(t["task"].get<std::string>() + "/all/" + t["arm"].get<std::string>());
     for (const std::string& key : keys) {
       counts[key].first += t["success"].get<bool>();
       counts[key].second += 1;
@@ -298,8 +299,9 @@ TEST(ExperimentReport, InfeasibleCellsAreListedAndLeftOutOfTheRates) {
   const std::string table = FormatTableOne(result);
   EXPECT_NE(table.find("2/4 = 50.0 %"), std::string::npos) << table;  // not 2/8
   EXPECT_NE(table.find("3/4 = 75.0 %"), std::string::npos) << table;
-  EXPECT_NE(table.find("infeasible (no grasp tried succeeded; left out of the rates): shake on bowl"),
-            std::string::npos)
+  EXPECT_NE(
+      table.find("infeasible (no grasp tried succeeded; left out of the rates): shake on bowl"),
+      std::string::npos)
       << table;
   // with every cell of the task infeasible, the task has no rate and the mean has no term
   result.cells = {infeasible};
@@ -309,7 +311,7 @@ TEST(ExperimentReport, InfeasibleCellsAreListedAndLeftOutOfTheRates) {
 // hand-computed cases of the exact sign test and the paired bootstrap
 TEST(ExperimentStatistics, SignTestAndPairedDifference) {
   EXPECT_DOUBLE_EQ(CalcSignTestP(0, 0), 1.0);
-  EXPECT_NEAR(CalcSignTestP(5, 0), 2.0 / 32, 1e-12);       // 2 · (1/2)^5
+  EXPECT_NEAR(CalcSignTestP(5, 0), 2.0 / 32, 1e-12);         // 2 · (1/2)^5
   EXPECT_NEAR(CalcSignTestP(1, 9), 2 * 11.0 / 1024, 1e-12);  // 2 · (C(10,0) + C(10,1)) / 2^10
   EXPECT_DOUBLE_EQ(CalcSignTestP(3, 3), 1.0);
   // every cell +4 of 16: the difference is 25 points whatever the resample
@@ -321,8 +323,8 @@ TEST(ExperimentStatistics, SignTestAndPairedDifference) {
   EXPECT_EQ(d.better, 6);
   EXPECT_FALSE(d.contains_zero());
   // two groups (tasks): the mean of their pooled differences, +0.5 and −0.25
-  const PairedDifference m = CalcPairedDifference(
-      {{0, 0, 16, 16}, {0, 8, 8, 16}, {1, 16, 12, 16}, {1, 16, 12, 16}});
+  const PairedDifference m =
+      CalcPairedDifference({{0, 0, 16, 16}, {0, 8, 8, 16}, {1, 16, 12, 16}, {1, 16, 12, 16}});
   EXPECT_DOUBLE_EQ(m.difference, 0.5 * (16.0 / 32 - 8.0 / 32));
   EXPECT_LE(m.low, m.difference);
   EXPECT_GE(m.high, m.difference);
@@ -341,7 +343,8 @@ TEST(ExperimentConfig, SeedsAndReplicatesAreRead) {
   fs::create_directories(dir);
   auto load = [&](const std::string& extra) {
     std::ofstream(dir + "c.yaml") << "library: " << kScenarios << "/libraries/blue_mug.json\n"
-                                  << "objects: [travel_mug]\ntasks: [pour]\n" << extra;
+                                  << "objects: [travel_mug]\ntasks: [pour]\n"
+                                  << extra;
     return LoadExperimentConfig(dir + "c.yaml", kScenarios);
   };
   EXPECT_EQ(load("").seeds, (std::vector<uint64_t>{1}));
@@ -349,10 +352,10 @@ TEST(ExperimentConfig, SeedsAndReplicatesAreRead) {
   EXPECT_EQ(load("seeds: [3, 5]\n").seeds, (std::vector<uint64_t>{3, 5}));
   EXPECT_EQ(load("replicates: 3\n").seeds, (std::vector<uint64_t>{1, 2, 3}));
   EXPECT_EQ(DescribeSeeds(load("seeds: [3, 5]\n")), "seeds 3, 5");
-  for (const auto& [extra, field] : std::vector<std::pair<std::string, std::string>>{
-           {"seeds: [3, 3]\n", "seeds[1]"},
-           {"seed: 1\nseeds: [2]\n", "seeds"},
-           {"replicates: 0\n", "replicates"}}) {
+  for (const auto& [extra, field] :
+       std::vector<std::pair<std::string, std::string>>{{"seeds: [3, 3]\n", "seeds[1]"},
+                                                        {"seed: 1\nseeds: [2]\n", "seeds"},
+                                                        {"replicates: 0\n", "replicates"}}) {
     try {
       load(extra);
       ADD_FAILURE() << extra;

@@ -13,7 +13,6 @@
 
 #include "common/error.h"
 #include "common/trajectory.h"
-
 #include "kinematics/arm_file.h"
 #include "kinematics/reach.h"
 

@@ -209,12 +209,13 @@ TEST(World, RestoredStateContinuesTheCapturedWorld) {
     return world;
   };
   std::mt19937_64 rng = MakeGenerator(5);
-  std::vector<Eigen::Vector3d> spawn = SpawnInCavity(mug.cavity, 200, 0.004, kSpawnGap, kSpawnJitter, &rng);
+  std::vector<Eigen::Vector3d> spawn =
+      SpawnInCavity(mug.cavity, 200, 0.004, kSpawnGap, kSpawnJitter, &rng);
   for (auto& q : spawn) q = X_WO * q;
   spawn.emplace_back(0.4, 0.3, 0.004);  // one on the table, away from the mug, to freeze
   auto original = build(X_WO, spawn);
   for (int i = 0; i < 60; ++i) original->Step();  // still settling: the particles move
-  original->FreezeParticle(200);                    // a frozen one is carried over too
+  original->FreezeParticle(200);                  // a frozen one is carried over too
   const WorldState captured = original->CaptureState();
   ASSERT_EQ(captured.particles.size(), 201u);
   EXPECT_EQ(captured.steps, 60);
@@ -273,7 +274,8 @@ TEST(Liquid, FatesSumToTheParticleCount) {
   ObjectGeometry mug;
   Mug(&mug);
   std::mt19937_64 rng = MakeGenerator(2);
-  std::vector<Eigen::Vector3d> p = SpawnInCavity(mug.cavity, 50, 0.004, kSpawnGap, kSpawnJitter, &rng);
+  std::vector<Eigen::Vector3d> p =
+      SpawnInCavity(mug.cavity, 50, 0.004, kSpawnGap, kSpawnJitter, &rng);
   p.emplace_back(0.3, 0.0, 0.002);  // on the table
   p.emplace_back(0.3, 0.0, -0.7);   // on the floor
   p.emplace_back(0.3, 0.0, 0.3);    // in the air

@@ -38,7 +38,8 @@ bool InsideAnyBox(const ObjectModel& object, const Eigen::Vector3d& p_O) {
 }
 
 // The outward normal of the face a march crossed from `outside` to `inside` (a point of some box).
-Eigen::Vector3d CrossedFaceNormal(const ObjectModel& object, const Eigen::Vector3d& outside, const Eigen::Vector3d& inside) {
+Eigen::Vector3d CrossedFaceNormal(const ObjectModel& object, const Eigen::Vector3d& outside,
+                                  const Eigen::Vector3d& inside) {
   for (const physics::BoxPiece& b : object.geometry.collision) {
     if (!b.Contains(inside)) continue;
     const Eigen::Vector3d q = b.X_OB.inverse() * outside;
@@ -62,7 +63,8 @@ std::vector<Eigen::Vector3d> GridPoints(const Pose& X, const Eigen::Vector3d& ha
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
       for (int k = 0; k < n; ++k) {
-        const Eigen::Vector3d u(2.0 * i / (n - 1) - 1, 2.0 * j / (n - 1) - 1, 2.0 * k / (n - 1) - 1);
+        const Eigen::Vector3d u(2.0 * i / (n - 1) - 1, 2.0 * j / (n - 1) - 1,
+                                2.0 * k / (n - 1) - 1);
         points.push_back(X * Eigen::Vector3d(u.cwiseProduct(half)));
       }
     }
@@ -81,7 +83,8 @@ TEST(Candidates, SampledCandidatesAreAntipodalWithinTheConeAndCollisionFree) {
   const physics::GripperParams& g = s.task.gripper;
   const double cone = std::atan(g.friction) + 2.0 * M_PI / 180;  // 2° for the marching step
   const Eigen::Vector3d pad_half = 0.5 * g.pad_size;
-  const Eigen::Vector3d palm_half(pad_half.x() + 0.005, 0.5 * g.max_opening + g.pad_size.y() + 0.004, 0.01);
+  const Eigen::Vector3d palm_half(pad_half.x() + 0.005,
+                                  0.5 * g.max_opening + g.pad_size.y() + 0.004, 0.01);
   for (const GraspCandidate& c : candidates) {
     SCOPED_TRACE(c.id);
     EXPECT_GT(c.width, 0);
@@ -105,7 +108,8 @@ TEST(Candidates, SampledCandidatesAreAntipodalWithinTheConeAndCollisionFree) {
       }
       ASSERT_TRUE(found) << "no surface on the closing line";
       const Eigen::Vector3d n = CrossedFaceNormal(*s.mug, before, hit);
-      EXPECT_LE(std::acos(std::clamp(n.dot(side * y), -1.0, 1.0)), cone) << "normal outside the friction cone";
+      EXPECT_LE(std::acos(std::clamp(n.dot(side * y), -1.0, 1.0)), cone)
+          << "normal outside the friction cone";
     }
     // collision-free: no point of the open pads or the palm inside the object or the table
     for (const double side : {1.0, -1.0}) {
@@ -161,7 +165,8 @@ TEST(Candidates, TheDemonstrationsHandlePinchPassesAndBadPosesAreRefused) {
   // the same pinch lowered into the table
   Pose low = handle.X_OG;
   low.translation().z() = 0.005;
-  EXPECT_EQ(EvaluateGrasp(*s.mug, s.task, low, handle.width).check, CandidateCheck::kTableCollision);
+  EXPECT_EQ(EvaluateGrasp(*s.mug, s.task, low, handle.width).check,
+            CandidateCheck::kTableCollision);
   // far from everything: nothing to close on
   Pose away = handle.X_OG;
   away.translation() = Eigen::Vector3d(0.3, 0.3, 0.2);
@@ -174,14 +179,16 @@ TEST(Candidates, SweepFindsTheExactFirstContact) {
   Pose X_B = Pose::Identity();
   X_B.translation().x() = 3;
   Eigen::Vector3d normal;
-  const auto [lo, hi] = internal::SweepBoxes(Pose::Identity(), Eigen::Vector3d::Constant(0.5), Eigen::Vector3d::UnitX(),
-                                             X_B, Eigen::Vector3d::Constant(0.5), 0.0, &normal);
+  const auto [lo, hi] = internal::SweepBoxes(Pose::Identity(), Eigen::Vector3d::Constant(0.5),
+                                             Eigen::Vector3d::UnitX(), X_B,
+                                             Eigen::Vector3d::Constant(0.5), 0.0, &normal);
   EXPECT_NEAR(lo, 2.0, 1e-12);
   EXPECT_NEAR(hi, 4.0, 1e-12);
   EXPECT_NEAR((normal - Eigen::Vector3d(-1, 0, 0)).norm(), 0, 1e-12);
   // moving away never touches
-  const auto [lo2, hi2] = internal::SweepBoxes(Pose::Identity(), Eigen::Vector3d::Constant(0.5), -Eigen::Vector3d::UnitY(),
-                                               X_B, Eigen::Vector3d::Constant(0.5), 0.0, nullptr);
+  const auto [lo2, hi2] = internal::SweepBoxes(Pose::Identity(), Eigen::Vector3d::Constant(0.5),
+                                               -Eigen::Vector3d::UnitY(), X_B,
+                                               Eigen::Vector3d::Constant(0.5), 0.0, nullptr);
   EXPECT_FALSE(lo2 < hi2);
 }
 
@@ -195,14 +202,16 @@ GraspCandidate At(const std::string& id, const Eigen::Vector3d& p, double score)
 
 TEST(Candidates, PruningKeepsCentresInGStarAndTheBaselineIsTheBestInside) {
   OrientedBox region;
-  region.X_OB = MakePose(Eigen::Vector3d(0.05, 0, 0.05), Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ())));
+  region.X_OB = MakePose(Eigen::Vector3d(0.05, 0, 0.05),
+                         Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ())));
   region.half_size = Eigen::Vector3d(0.02, 0.01, 0.03);
   const std::vector<GraspCandidate> set = {
       At("outside_best", Eigen::Vector3d(0, 0, 0.05), 0.99),
       At("inside_low", Eigen::Vector3d(0.05, 0, 0.05), 0.2),
-      At("inside_high", Eigen::Vector3d(0.06, 0.01, 0.07), 0.7),   // along the box's turned x
+      At("inside_high", Eigen::Vector3d(0.06, 0.01, 0.07), 0.7),  // along the box's turned x
       At("inside_tie", Eigen::Vector3d(0.04, -0.01, 0.03), 0.7),
-      At("outside_corner", Eigen::Vector3d(0.065, -0.0, 0.05), 0.9),  // inside unturned, outside turned
+      At("outside_corner", Eigen::Vector3d(0.065, -0.0, 0.05),
+         0.9),  // inside unturned, outside turned
   };
   const auto kept = PruneToRegion(set, region);
   ASSERT_EQ(kept.size(), 3u);
@@ -239,7 +248,8 @@ TEST(Candidates, OurJsonRoundTripsBitForBit) {
 }
 
 TEST(Candidates, ContactGraspNetPosesMapToOurFrameWithTheToolOffset) {
-  const CandidateSet set = ReadCandidates(kData + "contact_graspnet_two.txt", CandidateFormat::kContactGraspNet);
+  const CandidateSet set =
+      ReadCandidates(kData + "contact_graspnet_two.txt", CandidateFormat::kContactGraspNet);
   ASSERT_EQ(set.candidates.size(), 2u);
   const GraspCandidate& a = set.candidates[0];
   EXPECT_EQ(a.id, "det3");  // named by line
@@ -251,18 +261,21 @@ TEST(Candidates, ContactGraspNetPosesMapToOurFrameWithTheToolOffset) {
   EXPECT_TRUE(a.X_OG.linear().col(0).isApprox(-Eigen::Vector3d::UnitY(), 1e-12));
   EXPECT_TRUE(a.X_OG.translation().isApprox(Eigen::Vector3d(0, 0, 0.1034), 1e-12));
   const GraspCandidate& b = set.candidates[1];
-  EXPECT_TRUE(b.X_OG.linear().col(1).isApprox(Eigen::Vector3d::UnitY(), 1e-12));  // x_H turned to +y
+  EXPECT_TRUE(
+      b.X_OG.linear().col(1).isApprox(Eigen::Vector3d::UnitY(), 1e-12));  // x_H turned to +y
   // a detector frame and an explicit offset
   DetectorImport import;
   import.tool_offset = 0.02;
   import.X_OD.translation() = Eigen::Vector3d(1, 0, 0);
   import.id_prefix = "cgn";
-  const CandidateSet moved = ReadCandidates(kData + "contact_graspnet_two.txt", CandidateFormat::kContactGraspNet, import);
+  const CandidateSet moved =
+      ReadCandidates(kData + "contact_graspnet_two.txt", CandidateFormat::kContactGraspNet, import);
   EXPECT_TRUE(moved.candidates[0].X_OG.translation().isApprox(Eigen::Vector3d(1, 0, 0.02), 1e-12));
   EXPECT_EQ(moved.candidates[1].id, "cgn5");
   // closing along y_H keeps the axes
   import.closing_axis = 'y';
-  const CandidateSet y = ReadCandidates(kData + "contact_graspnet_two.txt", CandidateFormat::kContactGraspNet, import);
+  const CandidateSet y =
+      ReadCandidates(kData + "contact_graspnet_two.txt", CandidateFormat::kContactGraspNet, import);
   EXPECT_TRUE(y.candidates[0].X_OG.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-12));
 }
 
@@ -286,37 +299,72 @@ TEST(Candidates, ReadersRejectMalformedFilesNamingFileFieldAndValue) {
     CandidateFormat format;
     std::vector<std::string> expected;
   };
-  const std::string ok_item = R"({"id": "a", "pose": [0, 0, 0, 0, 0, 0, 1], "width": 0.04, "score": 0.5})";
+  const std::string ok_item =
+      R"({"id": "a", "pose": [0, 0, 0, 0, 0, 0, 1], "width": 0.04, "score": 0.5})";
   const std::vector<Case> cases = {
-      {"syntax.json", "{\"format\": ", CandidateFormat::kSagat, {"syntax.json", "JSON syntax error"}},
-      {"tag.json", R"({"format": "other/2", "candidates": []})", CandidateFormat::kSagat, {"tag.json", "'format'", "other/2"}},
-      {"short_pose.json", R"({"format": "sagat.candidates/1", "candidates": [)" + ok_item + R"(, {"id": "b", "pose": [0, 0, 0, 0, 0, 1]}]})",
-       CandidateFormat::kSagat, {"short_pose.json", "candidates[1].pose", "[0,0,0,0,0,1]"}},
-      {"quat.json", R"({"format": "sagat.candidates/1", "candidates": [{"id": "b", "pose": [0, 0, 0, 0, 0, 0, 3]}]})",
-       CandidateFormat::kSagat, {"quat.json", "candidates[0].pose", "norm 3"}},
-      {"negative.json", R"({"format": "sagat.candidates/1", "candidates": [{"id": "b", "pose": [0, 0, 0, 0, 0, 0, 1], "width": -0.01}]})",
-       CandidateFormat::kSagat, {"negative.json", "candidates[0].width", "-0.01"}},
-      {"unknown.json", R"({"format": "sagat.candidates/1", "candidates": [{"id": "b", "pose": [0, 0, 0, 0, 0, 0, 1], "widht": 0.01}]})",
-       CandidateFormat::kSagat, {"unknown.json", "candidates[0].widht", "unknown field"}},
-      {"missing_id.json", R"({"format": "sagat.candidates/1", "candidates": [{"pose": [0, 0, 0, 0, 0, 0, 1]}]})",
-       CandidateFormat::kSagat, {"missing_id.json", "candidates[0].id"}},
-      {"count.txt", "# ok\n1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 0.9 0.04\n1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 0.9\n",
-       CandidateFormat::kContactGraspNet, {"count.txt", "line 3", "expected 18 numbers, got 17"}},
-      {"word.txt", "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 high 0.04\n", CandidateFormat::kContactGraspNet,
+      {"syntax.json",
+       "{\"format\": ",
+       CandidateFormat::kSagat,
+       {"syntax.json", "JSON syntax error"}},
+      {"tag.json",
+       R"({"format": "other/2", "candidates": []})",
+       CandidateFormat::kSagat,
+       {"tag.json", "'format'", "other/2"}},
+      {"short_pose.json",
+       R"({"format": "sagat.candidates/1", "candidates": [)" + ok_item +
+           R"(, {"id": "b", "pose": [0, 0, 0, 0, 0, 1]}]})",
+       CandidateFormat::kSagat,
+       {"short_pose.json", "candidates[1].pose", "[0,0,0,0,0,1]"}},
+      {"quat.json",
+       R"({"format": "sagat.candidates/1", "candidates": [{"id": "b", "pose": [0, 0, 0, 0, 0, 0, 3]}]})",
+       CandidateFormat::kSagat,
+       {"quat.json", "candidates[0].pose", "norm 3"}},
+      {"negative.json",
+       R"({"format": "sagat.candidates/1", "candidates": [{"id": "b", "pose": [0, 0, 0, 0, 0, 0, 1], "width": -0.01}]})",
+       CandidateFormat::kSagat,
+       {"negative.json", "candidates[0].width", "-0.01"}},
+      {"unknown.json",
+       R"({"format": "sagat.candidates/1", "candidates": [{"id": "b", "pose": [0, 0, 0, 0, 0, 0, 1], "widht": 0.01}]})",
+       CandidateFormat::kSagat,
+       {"unknown.json", "candidates[0].widht", "unknown field"}},
+      {"missing_id.json",
+       R"({"format": "sagat.candidates/1", "candidates": [{"pose": [0, 0, 0, 0, 0, 0, 1]}]})",
+       CandidateFormat::kSagat,
+       {"missing_id.json", "candidates[0].id"}},
+      {"count.txt",
+       "# ok\n1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 0.9 0.04\n1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 0.9\n",
+       CandidateFormat::kContactGraspNet,
+       {"count.txt", "line 3", "expected 18 numbers, got 17"}},
+      {"word.txt",
+       "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 high 0.04\n",
+       CandidateFormat::kContactGraspNet,
        {"word.txt", "line 1", "'high'"}},
-      {"skew.txt", "1 0.2 0 0 0 1 0 0 0 0 1 0 0 0 0 1 0.9 0.04\n", CandidateFormat::kContactGraspNet,
+      {"skew.txt",
+       "1 0.2 0 0 0 1 0 0 0 0 1 0 0 0 0 1 0.9 0.04\n",
+       CandidateFormat::kContactGraspNet,
        {"skew.txt", "line 1", "not orthonormal"}},
-      {"row.txt", "1 0 0 0 0 1 0 0 0 0 1 0 0 0 1 1 0.9 0.04\n", CandidateFormat::kContactGraspNet,
+      {"row.txt",
+       "1 0 0 0 0 1 0 0 0 0 1 0 0 0 1 1 0.9 0.04\n",
+       CandidateFormat::kContactGraspNet,
        {"row.txt", "line 1", "last row"}},
-      {"left.txt", "0 0 0 1 0 0 0 1 0 0 0 -1 0.05 1\n", CandidateFormat::kGpd, {"left.txt", "line 1", "right-handed"}},
-      {"width.txt", "0 0 0 1 0 0 0 1 0 0 0 1 -0.05 1\n", CandidateFormat::kGpd, {"width.txt", "line 1", "width", "-0.05"}},
+      {"left.txt",
+       "0 0 0 1 0 0 0 1 0 0 0 -1 0.05 1\n",
+       CandidateFormat::kGpd,
+       {"left.txt", "line 1", "right-handed"}},
+      {"width.txt",
+       "0 0 0 1 0 0 0 1 0 0 0 1 -0.05 1\n",
+       CandidateFormat::kGpd,
+       {"width.txt", "line 1", "width", "-0.05"}},
   };
   for (const Case& c : cases) {
     const std::string path = Write(c.name, c.text);
     const std::string e = ErrorOf([&] { ReadCandidates(path, c.format); });
-    for (const std::string& part : c.expected) EXPECT_NE(e.find(part), std::string::npos) << c.name << ": " << e;
+    for (const std::string& part : c.expected)
+      EXPECT_NE(e.find(part), std::string::npos) << c.name << ": " << e;
   }
-  EXPECT_NE(ErrorOf([] { ReadCandidates("/nonexistent/c.json", CandidateFormat::kSagat); }).find("cannot open"),
+  EXPECT_NE(ErrorOf([] {
+              ReadCandidates("/nonexistent/c.json", CandidateFormat::kSagat);
+            }).find("cannot open"),
             std::string::npos);
   EXPECT_NE(ErrorOf([] { ParseCandidateFormat("dexnet"); }).find("dexnet"), std::string::npos);
 }
@@ -328,7 +376,8 @@ namespace sagat::scenarios {
 namespace {
 
 TEST(CandidatesLenient, MalformedEntriesAreRejectedOneByOne) {
-  const std::string json = test::Write("lenient.json", R"({"format": "sagat.candidates/1", "object": "mug",
+  const std::string json =
+      test::Write("lenient.json", R"({"format": "sagat.candidates/1", "object": "mug",
     "candidates": [
       {"id": "good", "pose": [0, 0, 0.1, 0, 0, 0, 1]},
       {"id": "nan_pose", "pose": [0, null, 0.1, 0, 0, 0, 1]},
@@ -341,11 +390,13 @@ TEST(CandidatesLenient, MalformedEntriesAreRejectedOneByOne) {
   ASSERT_EQ(rejected.size(), 2u);
   EXPECT_EQ(rejected[0].id, "nan_pose");
   EXPECT_EQ(rejected[0].position, 1u);
-  EXPECT_NE(rejected[0].message.find("candidates[1].pose"), std::string::npos) << rejected[0].message;
+  EXPECT_NE(rejected[0].message.find("candidates[1].pose"), std::string::npos)
+      << rejected[0].message;
   EXPECT_EQ(rejected[1].id, "wide");
   // strict reading still refuses the file at its first fault
-  EXPECT_NE(test::ErrorOf([&] { ReadCandidates(json, CandidateFormat::kSagat); }).find("candidates[1]"),
-            std::string::npos);
+  EXPECT_NE(
+      test::ErrorOf([&] { ReadCandidates(json, CandidateFormat::kSagat); }).find("candidates[1]"),
+      std::string::npos);
 
   const std::string gpd = test::Write("lenient.gpd",
                                       "0 0 0.1  0 0 -1  0 1 0  1 0 0  0.05 0.9\n"

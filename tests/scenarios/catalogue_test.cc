@@ -26,21 +26,24 @@ using test::Write;
 
 std::vector<std::string> CatalogueNames() {
   std::vector<std::string> names;
-  for (const std::string& f : ListObjectFiles(kObjects)) names.push_back(std::filesystem::path(f).stem().string());
+  for (const std::string& f : ListObjectFiles(kObjects))
+    names.push_back(std::filesystem::path(f).stem().string());
   return names;
 }
 
 TEST(Catalogue, ShipsTheTrainingMugThePapersNovelObjectsAndMore) {
   const std::vector<std::string> names = CatalogueNames();
-  for (const char* wanted : {"blue_mug", "travel_mug", "measuring_spoon", "glass", "ashtray", "bowl", "cup",
-                             "pitcher", "bottle", "wine_glass", "mujoco_mug"}) {
+  for (const char* wanted : {"blue_mug", "travel_mug", "measuring_spoon", "glass", "ashtray",
+                             "bowl", "cup", "pitcher", "bottle", "wine_glass", "mujoco_mug"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), wanted), names.end()) << wanted;
   }
 }
 
 class EveryObject : public ::testing::TestWithParam<std::string> {
  protected:
-  std::shared_ptr<const ObjectModel> Load() const { return LoadObject(ResolveObjectFile(GetParam(), kObjects)); }
+  std::shared_ptr<const ObjectModel> Load() const {
+    return LoadObject(ResolveObjectFile(GetParam(), kObjects));
+  }
 };
 
 TEST_P(EveryObject, HasPositiveMassAndPositiveDefiniteInertia) {
@@ -70,8 +73,10 @@ TEST_P(EveryObject, NamesAnActionRegionPartAndAGStarForEveryTask) {
     const OrientedBox& g = s.GraspRegion(task);
     EXPECT_TRUE((g.half_size.array() > 0).all());
     // G* overlaps the object's bounds
-    EXPECT_TRUE(bounds.contains(g.X_OB.translation()) ||
-                Eigen::AlignedBox3d(g.X_OB.translation() - g.half_size, g.X_OB.translation() + g.half_size).intersects(bounds));
+    EXPECT_TRUE(
+        bounds.contains(g.X_OB.translation()) ||
+        Eigen::AlignedBox3d(g.X_OB.translation() - g.half_size, g.X_OB.translation() + g.half_size)
+            .intersects(bounds));
   }
   EXPECT_EQ(s.action_region.at("pour"), "opening");
 }
@@ -88,10 +93,12 @@ TEST_P(EveryObject, CavityPointsLieOutsideEveryWall) {
   std::uniform_real_distribution<double> u(0, 1);
   int inside = 0;
   for (int i = 0; i < 4000; ++i) {
-    const Eigen::Vector3d p = b.min() + Eigen::Vector3d(u(rng), u(rng), u(rng)).cwiseProduct(b.sizes());
+    const Eigen::Vector3d p =
+        b.min() + Eigen::Vector3d(u(rng), u(rng), u(rng)).cwiseProduct(b.sizes());
     bool deep = cavity.Contains(p);
     for (int k = 0; k < 3 && deep; ++k) {
-      deep = cavity.Contains(p + 3e-3 * Eigen::Vector3d::Unit(k)) && cavity.Contains(p - 3e-3 * Eigen::Vector3d::Unit(k));
+      deep = cavity.Contains(p + 3e-3 * Eigen::Vector3d::Unit(k)) &&
+             cavity.Contains(p - 3e-3 * Eigen::Vector3d::Unit(k));
     }
     if (!deep) continue;
     ++inside;
@@ -124,7 +131,8 @@ TEST_P(EveryObject, HoldsItsLiquidAtRestFor10Seconds) {
   TaskSpec task = DefaultPourTask();
   task.has_target = false;
   const double cell = std::pow(2 * task.liquid.radius + physics::kSpawnGap, 3);
-  task.particles = std::clamp(static_cast<int>(0.35 * model->geometry.cavity.CalcVolume() / cell), 6, 200);
+  task.particles =
+      std::clamp(static_cast<int>(0.35 * model->geometry.cavity.CalcVolume() / cell), 6, 200);
   task.settle_time = 10.0;
   task.close_time = 0.01;
   task.hold_time = 0;
@@ -134,7 +142,8 @@ TEST_P(EveryObject, HoldsItsLiquidAtRestFor10Seconds) {
   const RolloutRecord r = RunRollout(*model, task, away, still, TrajectoryFrame::kRelative, 2);
   EXPECT_EQ(r.num_particles, task.particles);
   for (const RolloutFrame& f : r.frames) {
-    ASSERT_EQ(physics::AtFate(f.fates, physics::ParticleFate::kInSource), r.num_particles) << "at t = " << f.t;
+    ASSERT_EQ(physics::AtFate(f.fates, physics::ParticleFate::kInSource), r.num_particles)
+        << "at t = " << f.t;
   }
   // the object itself stays put
   EXPECT_LT((r.final_frame().X_WO.translation() - task.X_WO.translation()).norm(), 2e-3);
@@ -151,34 +160,54 @@ TEST(Catalogue, ObjectFilesWithBadPartsOrRegionsAreRejected) {
     std::vector<std::string> expected;
   };
   const std::vector<Case> cases = {
-      {"ptype.yaml", std::string(kCup) + "parts: [{name: body, type: sphere, center: [0, 0, 0]}]\n",
+      {"ptype.yaml",
+       std::string(kCup) + "parts: [{name: body, type: sphere, center: [0, 0, 0]}]\n",
        {"ptype.yaml", "parts[0].type", "sphere"}},
-      {"phalf.yaml", std::string(kCup) + "parts: [{name: body, type: box, center: [0, 0, 0], half_size: [0.1, -1, 0.1]}]\n",
+      {"phalf.yaml",
+       std::string(kCup) +
+           "parts: [{name: body, type: box, center: [0, 0, 0], half_size: [0.1, -1, 0.1]}]\n",
        {"phalf.yaml", "parts[0].half_size", "-1"}},
-      {"pdup.yaml", std::string(kCup) + "parts: [{name: a, type: cylinder, center: [0, 0, 0], radius: 0.1, half_height: 0.1},"
-                                        " {name: a, type: cylinder, center: [0, 0, 0], radius: 0.1, half_height: 0.1}]\n",
+      {"pdup.yaml",
+       std::string(kCup) +
+           "parts: [{name: a, type: cylinder, center: [0, 0, 0], radius: 0.1, half_height: 0.1},"
+           " {name: a, type: cylinder, center: [0, 0, 0], radius: 0.1, half_height: 0.1}]\n",
        {"pdup.yaml", "parts[1].name", "duplicate"}},
-      {"aregion.yaml", std::string(kCup) + "action_region: {pour: spout}\n", {"aregion.yaml", "action_region.pour", "'spout'", "body, opening"}},
-      {"atask.yaml", std::string(kCup) + "action_region: {stir: body}\n", {"atask.yaml", "action_region.stir", "unknown task"}},
-      {"gbox.yaml", std::string(kCup) + "grasp_region: {pour: {center: [0, 0, 0.05], half_size: [0.01, 0, 0.01]}}\n",
+      {"aregion.yaml",
+       std::string(kCup) + "action_region: {pour: spout}\n",
+       {"aregion.yaml", "action_region.pour", "'spout'", "body, opening"}},
+      {"atask.yaml",
+       std::string(kCup) + "action_region: {stir: body}\n",
+       {"atask.yaml", "action_region.stir", "unknown task"}},
+      {"gbox.yaml",
+       std::string(kCup) +
+           "grasp_region: {pour: {center: [0, 0, 0.05], half_size: [0.01, 0, 0.01]}}\n",
        {"gbox.yaml", "grasp_region.pour.half_size"}},
-      {"gpart.yaml", std::string(kCup) + "grasp_region: {shake: {part: handle}}\n", {"gpart.yaml", "grasp_region.shake.part", "'handle'"}},
-      {"gquat.yaml", std::string(kCup) + "grasp_region: {pour: {center: [0, 0, 0], half_size: [1, 1, 1], orientation: [0, 0, 0, 5]}}\n",
+      {"gpart.yaml",
+       std::string(kCup) + "grasp_region: {shake: {part: handle}}\n",
+       {"gpart.yaml", "grasp_region.shake.part", "'handle'"}},
+      {"gquat.yaml",
+       std::string(kCup) + "grasp_region: {pour: {center: [0, 0, 0], half_size: [1, 1, 1], "
+                           "orientation: [0, 0, 0, 5]}}\n",
        {"gquat.yaml", "grasp_region.pour.orientation"}},
-      {"neck.yaml", "name: b\nshape: {type: cup, radius: 0.03, height: 0.1, neck: {radius: 0.05}}\n", {"neck.yaml", "neck", "top_radius"}},
+      {"neck.yaml",
+       "name: b\nshape: {type: cup, radius: 0.03, height: 0.1, neck: {radius: 0.05}}\n",
+       {"neck.yaml", "neck", "top_radius"}},
   };
   for (const Case& c : cases) {
     const std::string path = Write(c.name, c.text);
     const std::string e = ErrorOf([&] { LoadObjectSpec(path); });
-    for (const std::string& part : c.expected) EXPECT_NE(e.find(part), std::string::npos) << c.name << ": " << e;
+    for (const std::string& part : c.expected)
+      EXPECT_NE(e.find(part), std::string::npos) << c.name << ": " << e;
   }
-  EXPECT_NE(ErrorOf([] { ResolveObjectFile("teapot", kObjects); }).find("blue_mug"), std::string::npos);
+  EXPECT_NE(ErrorOf([] { ResolveObjectFile("teapot", kObjects); }).find("blue_mug"),
+            std::string::npos);
 }
 
 TEST(Catalogue, FileRegionsOverrideTheDerivedOnes) {
-  const std::string path = Write("override.yaml", std::string(kCup) +
-                                                      "action_region: {shake: opening}\n"
-                                                      "grasp_region: {pour: {part: opening, margin: 0.01}}\n");
+  const std::string path =
+      Write("override.yaml", std::string(kCup) +
+                                 "action_region: {shake: opening}\n"
+                                 "grasp_region: {pour: {part: opening, margin: 0.01}}\n");
   const ObjectSpec s = LoadObjectSpec(path);
   EXPECT_TRUE(s.parts_derived);
   EXPECT_EQ(s.action_region.at("shake"), "opening");

@@ -10,9 +10,9 @@
 #include "dmp/fit.h"
 #include "scenarios/grasp.h"
 #include "scenarios/policy_rollout.h"
-#include "scenarios/task_motion.h"
 #include "scenarios/success.h"
 #include "scenarios/task.h"
+#include "scenarios/task_motion.h"
 
 namespace sagat::scenarios {
 namespace {
@@ -64,7 +64,8 @@ TEST(Demonstration, ShakeHasTheAmplitudeAndPeriodItsTaskExpects) {
   }
   // orientation held: the lift and the shake only translate the hand
   for (const Pose& X : demo.poses()) {
-    EXPECT_LT(Eigen::AngleAxisd(X.linear().transpose() * demo.poses().front().linear()).angle(), 0.01);
+    EXPECT_LT(Eigen::AngleAxisd(X.linear().transpose() * demo.poses().front().linear()).angle(),
+              0.01);
   }
 }
 
@@ -85,7 +86,8 @@ TEST(Demonstration, HandoverEndsStillAtTheHandoverPose) {
 TEST(Demonstration, BadShakeParametersAreRejected) {
   EXPECT_THROW(ShakeWaypoints(Pose::Identity(), 0.1, -0.05), InputError);
   EXPECT_THROW(ShakeWaypoints(Pose::Identity(), 0.1, 0.05, 0.5, 0), InputError);
-  EXPECT_THROW(ShakeWaypoints(Pose::Identity(), 0.1, 0.05, 0.5, 5, Eigen::Vector3d::Zero()), InputError);
+  EXPECT_THROW(ShakeWaypoints(Pose::Identity(), 0.1, 0.05, 0.5, 5, Eigen::Vector3d::Zero()),
+               InputError);
 }
 
 // Each task's policy, fitted as the task file says, reproduces its demonstration closely.
@@ -104,7 +106,8 @@ TEST(Demonstration, TaskPoliciesReproduceTheirDemonstrations) {
       const Pose expected = demo.Sample(motion.hand.times()[i]);
       sum += (motion.hand.poses()[i].translation() - expected.translation()).squaredNorm();
       worst_angle = std::max(worst_angle, Eigen::AngleAxisd(expected.linear().transpose() *
-                                                            motion.hand.poses()[i].linear()).angle());
+                                                            motion.hand.poses()[i].linear())
+                                              .angle());
     }
     EXPECT_LT(std::sqrt(sum / motion.hand.size()), 1e-3) << name;
     EXPECT_LT(worst_angle, 1.0 * M_PI / 180) << name;

@@ -14,7 +14,9 @@ std::shared_ptr<const ObjectModel> Object(const std::string& name) {
   return LoadObject(kScenarios + "objects/" + name + ".yaml");
 }
 
-TaskSpec Task(const std::string& name) { return LoadTaskSpec(kScenarios + "tasks/" + name + ".yaml"); }
+TaskSpec Task(const std::string& name) {
+  return LoadTaskSpec(kScenarios + "tasks/" + name + ".yaml");
+}
 
 TEST(Fill, TrainingObjectGetsTheTasksFill) {
   const auto mug = Object("blue_mug");
@@ -65,7 +67,10 @@ TEST(Fill, RequestsAreHonouredOrRefusedNamingTheObjectFile) {
   const std::string error = test::ErrorOf([&] { ChooseFill(*glass, pour, {100000, 0}); });
   EXPECT_NE(error.find("objects/glass.yaml"), std::string::npos) << error;
   EXPECT_NE(error.find("asked for 100000"), std::string::npos) << error;
-  EXPECT_NE(test::ErrorOf([&] { ChooseFill(*glass, pour, {-1, 1.5}); }).find("fill"), std::string::npos);
+  EXPECT_NE(test::ErrorOf([&] {
+              ChooseFill(*glass, pour, {-1, 1.5});
+            }).find("fill"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -1,10 +1,10 @@
 #include "scenarios/rollout.h"
 
 #include <cmath>
-#include <thread>
-#include <stdexcept>
-#include <mutex>
 #include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -61,8 +61,10 @@ TEST(Rollout, FlippedGraspSpillsBeforeThePour) {
     if (f.t <= tilt_start) before = &f;
   }
   ASSERT_NE(before, nullptr);
-  EXPECT_LT(physics::AtFate(before->fates, physics::ParticleFate::kInSource), 0.3 * r.num_particles);
-  EXPECT_LT(physics::AtFate(r.final_frame().fates, physics::ParticleFate::kInTarget), 0.1 * r.num_particles);
+  EXPECT_LT(physics::AtFate(before->fates, physics::ParticleFate::kInSource),
+            0.3 * r.num_particles);
+  EXPECT_LT(physics::AtFate(r.final_frame().fates, physics::ParticleFate::kInTarget),
+            0.1 * r.num_particles);
 }
 
 TEST(Rollout, WeakGripDropsOrTurnsAndTheRecordSaysSo) {
@@ -110,7 +112,8 @@ TEST(Rollout, MeshMugHoldsItsLiquidAtRestFor10Seconds) {
   const PoseTrajectory still({0.0, 0.01}, {Pose::Identity(), Pose::Identity()});
   const RolloutRecord r = RunRollout(*mug, task, away, still, TrajectoryFrame::kRelative, 2);
   for (const RolloutFrame& f : r.frames) {
-    ASSERT_EQ(physics::AtFate(f.fates, physics::ParticleFate::kInSource), r.num_particles) << "at t = " << f.t;
+    ASSERT_EQ(physics::AtFate(f.fates, physics::ParticleFate::kInSource), r.num_particles)
+        << "at t = " << f.t;
   }
   EXPECT_EQ(r.num_particles, 240);
 }
@@ -251,7 +254,8 @@ TEST(RolloutCamera, OccupancyIsEachCellsShareOfTheMask) {
     std::vector<double> covered(kOccupancyRows * kOccupancyColumns, 0), pixels(covered.size(), 0);
     for (int v = 0; v < height; ++v) {
       for (int u = 0; u < width; ++u) {
-        const int cell = v * kOccupancyRows / height * kOccupancyColumns + u * kOccupancyColumns / width;
+        const int cell =
+            v * kOccupancyRows / height * kOccupancyColumns + u * kOccupancyColumns / width;
         pixels[cell] += 1;
         covered[cell] += mask.data[static_cast<size_t>(v) * width + u] != 0;
       }
@@ -280,15 +284,16 @@ TEST(RolloutCamera, SharedSceneGivesTheRecordsOfFreshSettles) {
   ASSERT_EQ(scene->status, RolloutStatus::kOk) << scene->message;
   EXPECT_EQ(scene->num_particles, 100);
   EXPECT_EQ(scene->frames.size(), scene->particle_positions.size());
-  EXPECT_EQ(scene->state.steps, static_cast<int>(std::lround(task.settle_time / task.physics.time_step)));
+  EXPECT_EQ(scene->state.steps,
+            static_cast<int>(std::lround(task.settle_time / task.physics.time_step)));
   auto run = [&](const GraspCandidate& grasp, const SettledScene* shared) {
     rendering::CameraView view;
     RolloutOptions options;
     options.camera_view = &view;
     options.record_particles = true;
     options.scene = shared;
-    return RecordToJson(RunRollout(*s.mug, task, grasp, s.pour, TrajectoryFrame::kWorld, 6, options),
-                        false);
+    return RecordToJson(
+        RunRollout(*s.mug, task, grasp, s.pour, TrajectoryFrame::kWorld, 6, options), false);
   };
   for (const GraspCandidate* grasp : {&s.flipped, &s.handle}) {
     // two threads read the one scene at once; the main thread settles its own
@@ -361,7 +366,8 @@ TEST(SceneCache, UnstableSceneEndsTheRolloutAtItsLastFrame) {
   broken.state.particles[3].p_WB.x() = std::numeric_limits<double>::quiet_NaN();
   RolloutOptions options;
   options.scene = &broken;
-  const RolloutRecord r = RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 6, options);
+  const RolloutRecord r =
+      RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 6, options);
   EXPECT_EQ(r.status, RolloutStatus::kSimUnstable);
   EXPECT_EQ(r.message, broken.message);
   EXPECT_EQ(r.frames.size(), broken.frames.size());

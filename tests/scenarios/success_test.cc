@@ -15,13 +15,18 @@ const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios/";
 constexpr double kDeg = M_PI / 180;
 
 const ObjectModel& Mug() {
-  static const auto* mug = new std::shared_ptr<const ObjectModel>(LoadObject(kScenarios + "objects/blue_mug.yaml"));
+  static const auto* mug =
+      new std::shared_ptr<const ObjectModel>(LoadObject(kScenarios + "objects/blue_mug.yaml"));
   return **mug;
 }
 
-TaskSpec Task(const std::string& name) { return LoadTaskSpec(kScenarios + "tasks/" + name + ".yaml"); }
+TaskSpec Task(const std::string& name) {
+  return LoadTaskSpec(kScenarios + "tasks/" + name + ".yaml");
+}
 
-GraspCandidate Grasp(const std::string& name) { return LoadGraspFile(kScenarios + "grasps/" + name + ".yaml"); }
+GraspCandidate Grasp(const std::string& name) {
+  return LoadGraspFile(kScenarios + "grasps/" + name + ".yaml");
+}
 
 void SetFates(RolloutFrame* f, int source, int target, int table, int floor, int flight = 0) {
   f->fates = {source, target, table, floor, flight};
@@ -30,7 +35,8 @@ void SetFates(RolloutFrame* f, int source, int target, int table, int floor, int
 // A crafted record: frames at 30 Hz from t = 0 to `end`, the task starting at 0.8 s, the hand
 // holding the object at the grasp pose X_OG; `object_at(t)` gives the object's pose.
 template <typename F>
-RolloutRecord Craft(const TaskSpec& task, const GraspCandidate& grasp, int particles, double end, F object_at) {
+RolloutRecord Craft(const TaskSpec& task, const GraspCandidate& grasp, int particles, double end,
+                    F object_at) {
   RolloutRecord r;
   r.task = task;
   r.grasp = grasp;
@@ -39,7 +45,10 @@ RolloutRecord Craft(const TaskSpec& task, const GraspCandidate& grasp, int parti
   for (int i = 0; i * (1.0 / 30) <= end + 1e-9; ++i) {
     RolloutFrame f;
     f.t = i / 30.0;
-    f.phase = f.t < 0.5 ? Phase::kSettle : f.t < 0.8 ? Phase::kClose : f.t < end - 0.5 ? Phase::kTask : Phase::kHold;
+    f.phase = f.t < 0.5         ? Phase::kSettle
+              : f.t < 0.8       ? Phase::kClose
+              : f.t < end - 0.5 ? Phase::kTask
+                                : Phase::kHold;
     f.X_WO = object_at(f.t);
     f.X_WE = f.X_WO * grasp.X_OG;
     SetFates(&f, particles, 0, 0, 0);
@@ -55,7 +64,8 @@ Pose At(const Eigen::Vector3d& p, const Eigen::Quaterniond& q = Eigen::Quaternio
 // --- pour ---
 
 TEST(Success, PourPassesWithMostLiquidInTheTarget) {
-  RolloutRecord r = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3, [](double) { return Pose::Identity(); });
+  RolloutRecord r = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3,
+                          [](double) { return Pose::Identity(); });
   SetFates(&r.frames.back(), 20, 250, 20, 10);
   const SuccessReport s = EvaluateSuccess(r, r.task, Mug());
   EXPECT_TRUE(s.success);
@@ -66,7 +76,8 @@ TEST(Success, PourPassesWithMostLiquidInTheTarget) {
 }
 
 TEST(Success, PourFailsWhenTooMuchIsSpilled) {
-  RolloutRecord r = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3, [](double) { return Pose::Identity(); });
+  RolloutRecord r = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3,
+                          [](double) { return Pose::Identity(); });
   SetFates(&r.frames.back(), 10, 220, 50, 20);
   const SuccessReport s = EvaluateSuccess(r, r.task, Mug());
   EXPECT_FALSE(s.success);
@@ -77,7 +88,8 @@ TEST(Success, PourFailsWhenTooMuchIsSpilled) {
 
 // The object leaves the hand at 3.1 s, in the middle of the pour: the liquid is still in flight.
 TEST(Success, PourFailsWhenTheObjectDropsDuringThePour) {
-  RolloutRecord r = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3, [](double) { return Pose::Identity(); });
+  RolloutRecord r = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3,
+                          [](double) { return Pose::Identity(); });
   for (RolloutFrame& f : r.frames) {
     if (f.t >= 3.0) SetFates(&f, 100, 150, 0, 0, 50);
     if (f.t >= 3.5) SetFates(&f, 0, 300, 0, 0);
@@ -94,7 +106,8 @@ TEST(Success, PourFailsWhenTheObjectDropsDuringThePour) {
 // A complete pour (everything in the target and at rest at 3.5 s), then the object slips out
 // at 4.2 s and lands in the target: the pour is judged when it was over, a success.
 TEST(Success, PourSucceedsWhenTheObjectDropsAfterACompletePour) {
-  RolloutRecord r = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3, [](double) { return Pose::Identity(); });
+  RolloutRecord r = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3,
+                          [](double) { return Pose::Identity(); });
   for (RolloutFrame& f : r.frames) {
     if (f.t >= 3.0) SetFates(&f, 100, 150, 0, 0, 50);
     if (f.t >= 3.5) SetFates(&f, 0, 300, 0, 0);
@@ -113,7 +126,8 @@ TEST(Success, PourSucceedsWhenTheObjectDropsAfterACompletePour) {
 // Liquid that spills after the pour is over (the source had stopped emptying and everything
 // was at rest) is not the pour's: a status-ok rollout is judged then too.
 TEST(Success, PourIsJudgedWhenTheSourceHasStoppedEmptyingAndTheLiquidRests) {
-  RolloutRecord r = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3, [](double) { return Pose::Identity(); });
+  RolloutRecord r = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3,
+                          [](double) { return Pose::Identity(); });
   for (RolloutFrame& f : r.frames) {
     if (f.t >= 3.0) SetFates(&f, 100, 150, 0, 0, 50);
     if (f.t >= 3.4) SetFates(&f, 20, 270, 10, 0, 0);
@@ -122,7 +136,8 @@ TEST(Success, PourIsJudgedWhenTheSourceHasStoppedEmptyingAndTheLiquidRests) {
   EXPECT_TRUE(s.success);
   EXPECT_NEAR(s.judged_at, 3.4, 1.0 / 30 + 1e-9);
   // a drop before any liquid left the source is a failure, whenever it happens
-  RolloutRecord early = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3, [](double) { return Pose::Identity(); });
+  RolloutRecord early = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3,
+                              [](double) { return Pose::Identity(); });
   early.status = RolloutStatus::kObjectDropped;
   early.drop_time = 2.0;
   EXPECT_FALSE(EvaluateSuccess(early, early.task, Mug()).success);
@@ -199,7 +214,8 @@ auto Handing(const Eigen::Vector3d& goal, double tilt) {
 
 TEST(Success, HandoverPassesUprightWithTheHandleFree) {
   const TaskSpec task = Task("handover");
-  const RolloutRecord r = Craft(task, Grasp("blue_mug_body_top"), 100, 4.3, Handing(task.handover.p_WO_goal, 0));
+  const RolloutRecord r =
+      Craft(task, Grasp("blue_mug_body_top"), 100, 4.3, Handing(task.handover.p_WO_goal, 0));
   const SuccessReport s = EvaluateSuccess(r, task, Mug());
   EXPECT_TRUE(s.success) << (s.reasons.empty() ? "" : s.reasons[0]);
   // the pads close on the body (radius 4 cm) 3.5 cm from the handle's box; the palm is higher
@@ -209,7 +225,8 @@ TEST(Success, HandoverPassesUprightWithTheHandleFree) {
 TEST(Success, HandoverFailsTiltedOrFarFromThePose) {
   const TaskSpec task = Task("handover");
   const RolloutRecord r =
-      Craft(task, Grasp("blue_mug_body_top"), 100, 4.3, Handing(task.handover.p_WO_goal + Eigen::Vector3d(0.1, 0, 0), 30 * kDeg));
+      Craft(task, Grasp("blue_mug_body_top"), 100, 4.3,
+            Handing(task.handover.p_WO_goal + Eigen::Vector3d(0.1, 0, 0), 30 * kDeg));
   const SuccessReport s = EvaluateSuccess(r, task, Mug());
   EXPECT_FALSE(s.success);
   ASSERT_EQ(s.reasons.size(), 2u);
@@ -219,7 +236,8 @@ TEST(Success, HandoverFailsTiltedOrFarFromThePose) {
 
 TEST(Success, HandoverFailsWhenTheHandIsOnTheHandle) {
   const TaskSpec task = Task("handover");
-  const RolloutRecord r = Craft(task, Grasp("blue_mug_handle"), 100, 4.3, Handing(task.handover.p_WO_goal, 0));
+  const RolloutRecord r =
+      Craft(task, Grasp("blue_mug_handle"), 100, 4.3, Handing(task.handover.p_WO_goal, 0));
   const SuccessReport s = EvaluateSuccess(r, task, Mug());
   EXPECT_FALSE(s.success);
   ASSERT_EQ(s.reasons.size(), 1u);
@@ -228,7 +246,8 @@ TEST(Success, HandoverFailsWhenTheHandIsOnTheHandle) {
 
 TEST(Success, HandoverFailsWhenTheObjectStillMovesInTheHandOrSpills) {
   const TaskSpec task = Task("handover");
-  RolloutRecord r = Craft(task, Grasp("blue_mug_body_top"), 100, 4.3, Handing(task.handover.p_WO_goal, 0));
+  RolloutRecord r =
+      Craft(task, Grasp("blue_mug_body_top"), 100, 4.3, Handing(task.handover.p_WO_goal, 0));
   // the object slides 5 mm down the pads during the last 0.3 s
   for (RolloutFrame& f : r.frames) {
     if (f.t > 4.0) f.X_WO.translation().z() -= 0.005 * (f.t - 4.0) / 0.3;
@@ -269,7 +288,8 @@ TEST(Success, EveryCatalogueHandoverGStarAdmitsAGraspClearOfTheReceiver) {
     ++with_region;
     CandidateOptions options;
     options.num_candidates = 60;
-    options.max_surface_points = 8000;  // the spoon is small: most of its surface points are refused
+    options.max_surface_points =
+        8000;  // the spoon is small: most of its surface points are refused
     const auto in_region =
         PruneToRegion(SampleAntipodalCandidates(*object, task, options, 1), region->second);
     double best = -1;
@@ -280,13 +300,15 @@ TEST(Success, EveryCatalogueHandoverGStarAdmitsAGraspClearOfTheReceiver) {
           *object, X_WE, task.X_WO, task.gripper, g.width > 0 ? g.width : task.gripper.max_opening);
       best = std::max(best, CalcClearance(gripper, receiver, task.X_WO));
     }
-    EXPECT_GE(best, task.handover.min_clearance) << file << ": " << in_region.size() << " grasps in G*";
+    EXPECT_GE(best, task.handover.min_clearance)
+        << file << ": " << in_region.size() << " grasps in G*";
   }
   EXPECT_GE(with_region, 9);
 }
 
 TEST(Success, JsonHasTheVerdictReasonsAndMeasurements) {
-  RolloutRecord r = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3, [](double) { return Pose::Identity(); });
+  RolloutRecord r = Craft(Task("pour"), Grasp("blue_mug_handle"), 300, 5.3,
+                          [](double) { return Pose::Identity(); });
   SetFates(&r.frames.back(), 10, 220, 50, 20);
   const std::string json = SuccessToJson(EvaluateSuccess(r, r.task, Mug()));
   EXPECT_NE(json.find("\"success\": false"), std::string::npos) << json;
@@ -301,7 +323,8 @@ struct Runs {
   physics::GripperGeometry last_gripper;
 };
 
-Runs RunWith(const std::string& task_name, const GraspCandidate& grasp, TaskSpec* override_task = nullptr) {
+Runs RunWith(const std::string& task_name, const GraspCandidate& grasp,
+             TaskSpec* override_task = nullptr) {
   const TaskSpec task = override_task ? *override_task : Task(task_name);
   Runs out;
   RolloutOptions options;
@@ -362,7 +385,8 @@ TEST(Success, CupThatDropsAfterACompletePourIsASuccessfulPour) {
   grasp.id = "s0191-0-3";
   grasp.X_OG = PoseFromXyzQxyzw((Vector7d() << 0.030000040705107266, 0.0243016090487818,
                                  0.08651526385708343, 0.9045886199423322, -0.33802606778602495,
-                                 0.16316829609612987, 0.20207402929874563).finished());
+                                 0.16316829609612987, 0.20207402929874563)
+                                    .finished());
   grasp.width = 0.014042193854028863;
   const TaskRun run = RunTask(*cup, task, FitTaskPolicy(task), grasp, 1);
   ASSERT_EQ(run.record.status, RolloutStatus::kObjectDropped);
@@ -373,7 +397,8 @@ TEST(Success, CupThatDropsAfterACompletePourIsASuccessfulPour) {
 
 TEST(Success, ShakePolicySucceedsFromTheHandlePinchAndFailsWithAWeakGrip) {
   const Runs good = RunWith("shake", Grasp("blue_mug_handle"));
-  EXPECT_TRUE(good.run.success.success) << (good.run.success.reasons.empty() ? "" : good.run.success.reasons[0]);
+  EXPECT_TRUE(good.run.success.success)
+      << (good.run.success.reasons.empty() ? "" : good.run.success.reasons[0]);
   EXPECT_NEAR(good.run.success.Find("amplitude_ratio")->value, 1.0, 0.05);
   TaskSpec weak = Task("shake");
   weak.gripper.grip_force = 4;
@@ -385,16 +410,21 @@ TEST(Success, ShakePolicySucceedsFromTheHandlePinchAndFailsWithAWeakGrip) {
 
 TEST(Success, HandoverPolicySucceedsFromTheTopGraspAndFailsOnTheHandle) {
   const Runs good = RunWith("handover", Grasp("blue_mug_body_top"));
-  EXPECT_TRUE(good.run.success.success) << (good.run.success.reasons.empty() ? "" : good.run.success.reasons[0]);
+  EXPECT_TRUE(good.run.success.success)
+      << (good.run.success.reasons.empty() ? "" : good.run.success.reasons[0]);
   // the pads rebuilt from the gripper parameters are where the physics put them
   const RolloutFrame& f = good.run.record.final_frame();
   const physics::GripperGeometry rebuilt =
       CalcClosedGripper(Mug(), f.X_WE, f.X_WO, good.run.record.task.gripper, 0.09);
   for (int i = 0; i < 2; ++i) {
-    EXPECT_LT((rebuilt.X_W_pad[i].translation() - good.last_gripper.X_W_pad[i].translation()).norm(), 1.5e-3);
+    EXPECT_LT(
+        (rebuilt.X_W_pad[i].translation() - good.last_gripper.X_W_pad[i].translation()).norm(),
+        1.5e-3);
   }
-  EXPECT_LT((rebuilt.X_W_palm.translation() - good.last_gripper.X_W_palm.translation()).norm(), 1e-6);
-  EXPECT_TRUE(rebuilt.palm_half_extents.isApprox(good.last_gripper.palm_half_extents, 1e-6));  // Bullet is float
+  EXPECT_LT((rebuilt.X_W_palm.translation() - good.last_gripper.X_W_palm.translation()).norm(),
+            1e-6);
+  EXPECT_TRUE(rebuilt.palm_half_extents.isApprox(good.last_gripper.palm_half_extents,
+                                                 1e-6));  // Bullet is float
   // the handle pinch fails: the arm cannot carry the mug that way, and a floating hand carries
   // it upright to the pose (object frame) but holds the part the receiver takes
   const Runs bad = RunWith("handover", Grasp("blue_mug_handle"));

@@ -13,8 +13,12 @@ namespace {
 const std::string kScenarios = std::string(SAGAT_SOURCE_DIR) + "/scenarios/";
 constexpr double kDeg = M_PI / 180;
 
-TaskSpec Task(const std::string& name) { return LoadTaskSpec(kScenarios + "tasks/" + name + ".yaml"); }
-GraspCandidate Grasp(const std::string& name) { return LoadGraspFile(kScenarios + "grasps/" + name + ".yaml"); }
+TaskSpec Task(const std::string& name) {
+  return LoadTaskSpec(kScenarios + "tasks/" + name + ".yaml");
+}
+GraspCandidate Grasp(const std::string& name) {
+  return LoadGraspFile(kScenarios + "grasps/" + name + ".yaml");
+}
 std::shared_ptr<const ObjectModel> Object(const std::string& name) {
   return LoadObject(kScenarios + "objects/" + name + ".yaml");
 }
@@ -63,7 +67,8 @@ TEST(TaskMotion, PourGoalPutsTheLipWhereTheDemonstrationPutIt) {
   const auto mug = Object("blue_mug");
   const auto glass = Object("glass");
   Pose start_mug, goal_mug, start_glass, goal_glass;
-  CalcActionStartAndGoal(task, policy, CalcActionFrame(mug->spec, task, u_O), &start_mug, &goal_mug);
+  CalcActionStartAndGoal(task, policy, CalcActionFrame(mug->spec, task, u_O), &start_mug,
+                         &goal_mug);
   CalcActionStartAndGoal(task, policy, CalcActionFrame(glass->spec, task, u_O), &start_glass,
                          &goal_glass);
   EXPECT_TRUE(goal_mug.isApprox(goal_glass, 1e-12));
@@ -108,8 +113,10 @@ TEST(TaskMotion, NarrowOpeningHoldsTheFullTiltLonger) {
   const PoseTrajectory path = base.hand;
   const PoseTrajectory held = InsertHold(path, 1.0, 0.5);
   EXPECT_EQ(held.size(), path.size() + 120);
-  EXPECT_TRUE(held.Sample(path.start_time() + 1.2).isApprox(path.Sample(path.start_time() + 1.0), 1e-9));
-  EXPECT_TRUE(held.Sample(path.start_time() + 2.5).isApprox(path.Sample(path.start_time() + 2.0), 1e-9));
+  EXPECT_TRUE(
+      held.Sample(path.start_time() + 1.2).isApprox(path.Sample(path.start_time() + 1.0), 1e-9));
+  EXPECT_TRUE(
+      held.Sample(path.start_time() + 2.5).isApprox(path.Sample(path.start_time() + 2.0), 1e-9));
 }
 
 TEST(TaskMotion, TiltPlateauFindsTheHeldTilt) {
@@ -118,8 +125,9 @@ TEST(TaskMotion, TiltPlateauFindsTheHeldTilt) {
   for (int i = 0; i <= 300; ++i) {
     t.push_back(i * 0.01);
     const double s = i < 100 ? i / 100.0 : i < 200 ? 1.0 : (300 - i) / 100.0;
-    poses.push_back(MakePose(Eigen::Vector3d::Zero(),
-                             Eigen::Quaterniond(Eigen::AngleAxisd(s * 110 * kDeg, Eigen::Vector3d::UnitX()))));
+    poses.push_back(
+        MakePose(Eigen::Vector3d::Zero(),
+                 Eigen::Quaterniond(Eigen::AngleAxisd(s * 110 * kDeg, Eigen::Vector3d::UnitX()))));
   }
   const TiltPlateau p = FindTiltPlateau(PoseTrajectory(t, poses));
   EXPECT_NEAR(p.max_tilt, 110 * kDeg, 1e-9);
@@ -150,16 +158,20 @@ TEST(TaskMotion, GraspNeedingTheWristPastItsLimitIsUnreachable) {
   grasp.id = "s0157-0-1";
   grasp.X_OG = PoseFromXyzQxyzw((Vector7d() << -0.004686349268352066, 0.052722175037355906,
                                  0.024077749285908046, 0.9912548400083447, 0.03597861076319704,
-                                 -0.0775699141440718, 0.10051014947388488).finished());
+                                 -0.0775699141440718, 0.10051014947388488)
+                                    .finished());
   grasp.width = 0.019020937018301275;
   const TaskRun run = RunTask(*ashtray, task, FitTaskPolicy(task), grasp, 1);
   EXPECT_FALSE(run.reachable);
   EXPECT_EQ(run.record.status, RolloutStatus::kUnreachable);
   EXPECT_TRUE(run.record.frames.empty());
-  EXPECT_NE(run.record.message.find("panda_joint7 past its limit"), std::string::npos) << run.record.message;
-  EXPECT_NE(run.record.message.find("unreachable at t = 1.2"), std::string::npos) << run.record.message;
+  EXPECT_NE(run.record.message.find("panda_joint7 past its limit"), std::string::npos)
+      << run.record.message;
+  EXPECT_NE(run.record.message.find("unreachable at t = 1.2"), std::string::npos)
+      << run.record.message;
   EXPECT_FALSE(run.success.success);
-  EXPECT_EQ(run.success.reasons.front().rfind("status unreachable", 0), 0u) << run.success.reasons.front();
+  EXPECT_EQ(run.success.reasons.front().rfind("status unreachable", 0), 0u)
+      << run.success.reasons.front();
   task.arm_file.clear();
   task.settle_time = 0.1;
   const TaskRun floating = RunTask(*ashtray, task, FitTaskPolicy(task), grasp, 1);

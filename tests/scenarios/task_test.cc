@@ -20,7 +20,8 @@ using test::ErrorOf;
 using test::Write;
 
 TEST(Task, ShippedFilesHaveTheirKindCameraAndDemonstration) {
-  for (const auto& [name, kind] : {std::pair{"pour", TaskKind::kPour}, {"shake", TaskKind::kShake},
+  for (const auto& [name, kind] : {std::pair{"pour", TaskKind::kPour},
+                                   {"shake", TaskKind::kShake},
                                    {"handover", TaskKind::kHandover}}) {
     const TaskSpec task = LoadTaskSpec(kTasks + name + ".yaml");
     EXPECT_EQ(task.kind, kind) << name;
@@ -53,7 +54,8 @@ TEST(Task, GoalOfTheDemonstratedGraspIsTheDemonstrationsEndPose) {
     const Pose goal = CalcTaskGoal(task, start);
     EXPECT_TRUE(start.isApprox(demo.poses().front(), 1e-9)) << name;
     EXPECT_LT((goal.translation() - demo.poses().back().translation()).norm(), 1e-9) << name;
-    EXPECT_LT(Eigen::AngleAxisd(goal.linear().transpose() * demo.poses().back().linear()).angle(), 1e-8)
+    EXPECT_LT(Eigen::AngleAxisd(goal.linear().transpose() * demo.poses().back().linear()).angle(),
+              1e-8)
         << name;
   }
 }
@@ -68,7 +70,8 @@ TEST(Task, CameraSeesTheMugThroughoutTheDemonstration) {
       const Pose X_WO = demo.poses()[i] * X_GO;
       // the mug's bounding box, handle included
       for (int k = 0; k < 8; ++k) {
-        const Eigen::Vector3d corner(k & 1 ? 0.075 : -0.04, k & 2 ? 0.04 : -0.04, k & 4 ? 0.095 : 0.0);
+        const Eigen::Vector3d corner(k & 1 ? 0.075 : -0.04, k & 2 ? 0.04 : -0.04,
+                                     k & 4 ? 0.095 : 0.0);
         const Eigen::Vector2d uv = task.camera.Project(X_WO * corner);
         ASSERT_TRUE(uv.allFinite()) << name << " at t = " << demo.times()[i];
         EXPECT_GE(uv.x(), 0) << name << " at t = " << demo.times()[i];
@@ -81,9 +84,10 @@ TEST(Task, CameraSeesTheMugThroughoutTheDemonstration) {
 }
 
 TEST(Task, ThresholdsAreReadForTheFilesKind) {
-  const std::string path = Write("shake_t.yaml",
-                                 "task: shake\nsuccess: {max_left_source: 0.02, max_in_hand_angle_deg: 5,"
-                                 " axis: [0, 0, 2], window: {start: 1, end: 2}}\n");
+  const std::string path =
+      Write("shake_t.yaml",
+            "task: shake\nsuccess: {max_left_source: 0.02, max_in_hand_angle_deg: 5,"
+            " axis: [0, 0, 2], window: {start: 1, end: 2}}\n");
   const TaskSpec task = LoadTaskSpec(path);
   EXPECT_EQ(task.kind, TaskKind::kShake);
   EXPECT_DOUBLE_EQ(task.shake.max_left_source, 0.02);
@@ -114,7 +118,8 @@ TEST(Task, LiquidFreezingIsReadAndCheckedFromThePhysicsSection) {
 }
 
 TEST(Task, ThresholdOfAnotherTaskIsAnUnknownField) {
-  const std::string path = Write("pour_shake.yaml", "task: pour\nsuccess: {demo_amplitude: 0.05}\n");
+  const std::string path =
+      Write("pour_shake.yaml", "task: pour\nsuccess: {demo_amplitude: 0.05}\n");
   const std::string e = ErrorOf([&] { LoadTaskSpec(path); });
   EXPECT_NE(e.find("demo_amplitude"), std::string::npos) << e;
 }
@@ -127,7 +132,8 @@ TEST(Task, UnknownTaskKindIsRejected) {
 }
 
 TEST(Task, BadGoalFrameAndMissingCameraAreRejected) {
-  const std::string frame = Write("frame.yaml", "task: pour\npolicy: {goal: {frame: hand, position: [0, 0, 0]}}\n");
+  const std::string frame =
+      Write("frame.yaml", "task: pour\npolicy: {goal: {frame: hand, position: [0, 0, 0]}}\n");
   EXPECT_NE(ErrorOf([&] { LoadTaskSpec(frame); }).find("policy.goal.frame"), std::string::npos);
   const std::string camera = Write("cam.yaml", "task: pour\ncamera: nowhere.yaml\n");
   const std::string e = ErrorOf([&] { LoadTaskSpec(camera); });
@@ -140,9 +146,11 @@ TEST(Task, GoalFramesPlaceTheGoal) {
   const Pose start = MakePose(Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Quaterniond::Identity());
   task.policy.goal = MakePose(Eigen::Vector3d(0, 0, 0.12), Eigen::Quaterniond::Identity());
   task.policy.goal_frame = GoalFrame::kStart;
-  EXPECT_TRUE(CalcTaskGoal(task, start).translation().isApprox(Eigen::Vector3d(0.1, 0.2, 0.42), 1e-15));
+  EXPECT_TRUE(
+      CalcTaskGoal(task, start).translation().isApprox(Eigen::Vector3d(0.1, 0.2, 0.42), 1e-15));
   task.policy.goal_frame = GoalFrame::kTarget;
-  EXPECT_TRUE(CalcTaskGoal(task, start).translation().isApprox(Eigen::Vector3d(0, 0.26, 0.12), 1e-15));
+  EXPECT_TRUE(
+      CalcTaskGoal(task, start).translation().isApprox(Eigen::Vector3d(0, 0.26, 0.12), 1e-15));
   task.policy.goal_frame = GoalFrame::kWorld;
   EXPECT_TRUE(CalcTaskGoal(task, start).translation().isApprox(Eigen::Vector3d(0, 0, 0.12), 1e-15));
 }

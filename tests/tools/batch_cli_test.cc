@@ -2,7 +2,6 @@
 // MPI rank count and sharding; kill -9 and resume; injected faults; bad input; a read-only
 // folder and a full disk. Every run does real rollouts (30 particles to keep them short).
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,6 +18,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sys/wait.h>
 
 #include "tests/test_util.h"
 
@@ -73,9 +73,10 @@ std::string JobsText(const std::string& faults_a = "", const std::string& faults
     {"id": "nan_pose", "pose": [0.0, null, 0.07, 0.7071068, 0, 0, 0.7071068], "width": 0.09},
     {"id": "top", "pose": [0.0, 0.0, 0.16, 1, 0, 0, 0], "width": 0.08}]})");
   std::string text = "# two jobs\n";
-  text += R"({"id": "mug", "object": "blue_mug", "task": "pour", "library": ")" + kScenarios +
-          R"(libraries/blue_mug.json", "candidates": {"sample": 4, "seed": 3}, "seed": 5, "particles": 30)" +
-          (faults_a.empty() ? "" : ", \"faults\": {" + faults_a + "}") + "}\n";
+  text +=
+      R"({"id": "mug", "object": "blue_mug", "task": "pour", "library": ")" + kScenarios +
+      R"(libraries/blue_mug.json", "candidates": {"sample": 4, "seed": 3}, "seed": 5, "particles": 30)" +
+      (faults_a.empty() ? "" : ", \"faults\": {" + faults_a + "}") + "}\n";
   text += R"({"id": "travel", "object": "travel_mug", "task": "pour", "library": ")" + kScenarios +
           R"(libraries/blue_mug.json", "candidates": {"file": "travel.json"}, "particles": 30)" +
           (faults_b.empty() ? "" : ", \"faults\": {" + faults_b + "}") + "}\n";
@@ -98,7 +99,8 @@ constexpr int kRanWithFailures = 1;
 const std::string& Reference() {
   static const std::string path = [] {
     const std::string out = Dir() + "reference.jsonl";
-    const Result r = Sagat("batch --jobs " + JobsFile() + " --out " + out + " --threads 1 --log-interval 1");
+    const Result r =
+        Sagat("batch --jobs " + JobsFile() + " --out " + out + " --threads 1 --log-interval 1");
     EXPECT_EQ(r.code, kRanWithFailures) << r.output;
     return out;
   }();
@@ -108,7 +110,8 @@ const std::string& Reference() {
 TEST(BatchCli, HelpNamesTheOptions) {
   const Result r = Sagat("batch --help");
   EXPECT_EQ(r.code, 0);
-  for (const char* option : {"--jobs", "--out", "--threads", "--resume", "--shard", "--timeout", "--quiet"}) {
+  for (const char* option :
+       {"--jobs", "--out", "--threads", "--resume", "--shard", "--timeout", "--quiet"}) {
     EXPECT_NE(r.output.find(option), std::string::npos) << option;
   }
   EXPECT_EQ(Sagat("merge --help").code, 0);
@@ -125,7 +128,8 @@ TEST(BatchCli, ReferenceRunRecordsEveryCandidateWithChecksums) {
     if (j["candidate"] == "nan_pose") {
       EXPECT_EQ(j["status"], "invalid_candidate");
       EXPECT_NE(j["message"].get<std::string>().find("travel.json"), std::string::npos) << line;
-      EXPECT_NE(j["message"].get<std::string>().find("candidates[1].pose"), std::string::npos) << line;
+      EXPECT_NE(j["message"].get<std::string>().find("candidates[1].pose"), std::string::npos)
+          << line;
     } else {
       EXPECT_NE(j["status"], "error") << line;
       EXPECT_EQ(j["liquid"]["particles"], 30) << line;
@@ -139,12 +143,14 @@ TEST(BatchCli, ReferenceRunRecordsEveryCandidateWithChecksums) {
 // the batch is the same forward simulation, only spread out.
 TEST(BatchCli, ResultsAreThoseOfSagatScore) {
   const std::string candidates = Dir() + "mug_candidates.json";
-  const Result c = Sagat("candidates --object blue_mug --task pour --sample 4 --seed 3 --out " + candidates);
+  const Result c =
+      Sagat("candidates --object blue_mug --task pour --sample 4 --seed 3 --out " + candidates);
   ASSERT_EQ(c.code, 0) << c.output;
   const std::string scores = Dir() + "mug_scores.jsonl";
-  const Result r = Sagat("score --quiet --library " + kScenarios + "libraries/blue_mug.json --task pour "
-                         "--object blue_mug --candidates " + candidates +
-                         " --seed 5 --particles 30 --threads 2 --out " + scores);
+  const Result r = Sagat("score --quiet --library " + kScenarios +
+                         "libraries/blue_mug.json --task pour "
+                         "--object blue_mug --candidates " +
+                         candidates + " --seed 5 --particles 30 --threads 2 --out " + scores);
   ASSERT_EQ(r.code, 0) << r.output;
   std::map<std::string, nlohmann::json> batch;
   for (const std::string& line : ResultLines(Reference())) {
@@ -162,7 +168,8 @@ TEST(BatchCli, ResultsAreThoseOfSagatScore) {
     for (size_t k = 0; k < 7; ++k) {
       EXPECT_NEAR(s["pose"][k].get<double>(), b["pose"][k].get<double>(), 1e-12) << s["id"];
     }
-    for (const char* field : {"confidence", "kl", "accepted", "status", "success", "liquid", "seed"}) {
+    for (const char* field :
+         {"confidence", "kl", "accepted", "status", "success", "liquid", "seed"}) {
       EXPECT_EQ(s[field], b[field]) << field << " of " << s["id"];
     }
     ++compared;
@@ -174,35 +181,41 @@ TEST(BatchCli, ThreadCountsAndMpiRanksGiveIdenticalFiles) {
   const std::string reference = Read(Reference());
   for (const int threads : {2, 4}) {
     const std::string out = Dir() + "threads" + std::to_string(threads) + ".jsonl";
-    const Result r = Sagat("batch --quiet --jobs " + JobsFile() + " --out " + out + " --threads " + std::to_string(threads));
+    const Result r = Sagat("batch --quiet --jobs " + JobsFile() + " --out " + out + " --threads " +
+                           std::to_string(threads));
     ASSERT_EQ(r.code, kRanWithFailures) << r.output;
     EXPECT_EQ(Read(out), reference) << threads << " threads";
   }
   for (const int ranks : {2, 3}) {
     const std::string out = Dir() + "ranks" + std::to_string(ranks) + ".jsonl";
-    const Result r = Sagat("batch --quiet --jobs " + JobsFile() + " --out " + out,
-                           "mpirun --allow-run-as-root --oversubscribe -np " + std::to_string(ranks));
+    const Result r =
+        Sagat("batch --quiet --jobs " + JobsFile() + " --out " + out,
+              "mpirun --allow-run-as-root --oversubscribe -np " + std::to_string(ranks));
     ASSERT_EQ(r.code, kRanWithFailures) << r.output;
     EXPECT_NE(r.output.find(std::to_string(ranks) + " MPI ranks"), std::string::npos) << r.output;
     EXPECT_EQ(Read(out), reference) << ranks << " ranks";
   }
   // resuming a finished batch under mpirun runs nothing and releases every rank
-  const Result again = Sagat("batch --quiet --resume --jobs " + JobsFile() + " --out " + Dir() + "ranks3.jsonl",
-                             "timeout 120 mpirun --allow-run-as-root --oversubscribe -np 3");
+  const Result again =
+      Sagat("batch --quiet --resume --jobs " + JobsFile() + " --out " + Dir() + "ranks3.jsonl",
+            "timeout 120 mpirun --allow-run-as-root --oversubscribe -np 3");
   EXPECT_EQ(again.code, kRanWithFailures) << again.output;
   EXPECT_NE(again.output.find("7 done before, 0 to run"), std::string::npos) << again.output;
 }
 
 TEST(BatchCli, ShardsMergeIntoTheSameFile) {
   const std::string out = Dir() + "sharded.jsonl";
-  const Result first = Sagat("batch --quiet --jobs " + JobsFile() + " --out " + out + " --shard 0/2");
+  const Result first =
+      Sagat("batch --quiet --jobs " + JobsFile() + " --out " + out + " --shard 0/2");
   ASSERT_LE(first.code, kRanWithFailures) << first.output;
   // the second shard from a Slurm job array's variables
-  const Result slurm = Sagat("batch --quiet --jobs " + JobsFile() + " --out " + out,
-                             "SLURM_ARRAY_TASK_ID=4 SLURM_ARRAY_TASK_MIN=3 SLURM_ARRAY_TASK_COUNT=2");
+  const Result slurm =
+      Sagat("batch --quiet --jobs " + JobsFile() + " --out " + out,
+            "SLURM_ARRAY_TASK_ID=4 SLURM_ARRAY_TASK_MIN=3 SLURM_ARRAY_TASK_COUNT=2");
   ASSERT_LE(slurm.code, kRanWithFailures) << slurm.output;
   EXPECT_NE(slurm.output.find("shard 1/2 (SLURM"), std::string::npos) << slurm.output;
-  const std::string a = Dir() + "sharded.shard-0-of-2.jsonl", b = Dir() + "sharded.shard-1-of-2.jsonl";
+  const std::string a = Dir() + "sharded.shard-0-of-2.jsonl",
+                    b = Dir() + "sharded.shard-1-of-2.jsonl";
   EXPECT_EQ(ResultLines(a).size() + ResultLines(b).size(), 7u);
   const std::string merged = Dir() + "merged.jsonl";
   const Result m = Sagat("merge " + a + " " + b + " --out " + merged);
@@ -212,7 +225,8 @@ TEST(BatchCli, ShardsMergeIntoTheSameFile) {
   std::string other = Read(b);
   other.replace(other.find("sha256:") + 7, 4, "0000");
   WriteText(Dir() + "other.jsonl", other);
-  const Result mixed = Sagat("merge " + a + " " + Dir() + "other.jsonl --out " + Dir() + "bad.jsonl");
+  const Result mixed =
+      Sagat("merge " + a + " " + Dir() + "other.jsonl --out " + Dir() + "bad.jsonl");
   EXPECT_EQ(mixed.code, 2) << mixed.output;
   EXPECT_NE(mixed.output.find("input_hash"), std::string::npos) << mixed.output;
   EXPECT_FALSE(fs::exists(Dir() + "bad.jsonl"));
@@ -232,7 +246,8 @@ bool RunAndKill(const std::string& args, const std::string& out, size_t new_line
   const pid_t pid = fork();
   if (pid < 0) return false;
   if (pid == 0) {
-    const std::string command = std::string("exec ") + SAGAT_BINARY + " " + args + " > /dev/null 2>&1";
+    const std::string command =
+        std::string("exec ") + SAGAT_BINARY + " " + args + " > /dev/null 2>&1";
     execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
@@ -254,7 +269,8 @@ TEST(BatchCli, KillNineAtRandomMomentsThenResumeEqualsAnUninterruptedRun) {
   const std::string out = Dir() + "killed.jsonl";
   fs::remove(out);
   // one thread, so that each kill lands within a rollout or two of the previous one
-  const std::string args = "batch --quiet --resume --threads 1 --jobs " + JobsFile() + " --out " + out;
+  const std::string args =
+      "batch --quiet --resume --threads 1 --jobs " + JobsFile() + " --out " + out;
   // seeded moments: after 0 or 1 new lines (0: during the start-up, or after the header), plus
   // up to 0.4 s
   std::mt19937 random(20261213);
@@ -262,7 +278,8 @@ TEST(BatchCli, KillNineAtRandomMomentsThenResumeEqualsAnUninterruptedRun) {
   int interrupted = 0;
   std::string progress;
   for (int kill = 0; kill < 6; ++kill) {
-    interrupted += RunAndKill(args, out, lines(random), std::chrono::milliseconds(extra_ms(random)));
+    interrupted +=
+        RunAndKill(args, out, lines(random), std::chrono::milliseconds(extra_ms(random)));
     progress += std::to_string(fs::exists(out) ? ResultLines(out).size() : 0) + " ";
   }
   std::printf("result lines after each kill: %s\n", progress.c_str());
@@ -303,8 +320,8 @@ TEST(BatchCli, InjectedFaultsAreRecordedAndEveryOtherResultIsUnchanged) {
   }
   ASSERT_GE(sampled.size(), 3u);
   const std::string jobs = Dir() + "faults.jsonl";
-  WriteText(jobs, JobsText("\"" + sampled[0] + "\": \"unstable\", \"" + sampled[1] + "\": \"timeout\", \"" +
-                               sampled[2] + "\": \"integrator\"",
+  WriteText(jobs, JobsText("\"" + sampled[0] + "\": \"unstable\", \"" + sampled[1] +
+                               "\": \"timeout\", \"" + sampled[2] + "\": \"integrator\"",
                            "\"top\": \"exception\""));
   const std::string out = Dir() + "faults_hash.jsonl";
   const Result r = Sagat("batch --quiet --threads 2 --jobs " + jobs + " --out " + out);
@@ -314,7 +331,9 @@ TEST(BatchCli, InjectedFaultsAreRecordedAndEveryOtherResultIsUnchanged) {
     const std::string status = nlohmann::json::parse(line)["status"];
     failed_before += status == "invalid_candidate" || status == "sim_unstable" || status == "error";
   }
-  EXPECT_NE(r.output.find(std::to_string(failed_before + 4) + " failed rollouts"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(std::to_string(failed_before + 4) + " failed rollouts"),
+            std::string::npos)
+      << r.output;
   const std::map<std::string, std::string> expected = {{"mug/" + sampled[0], "sim_unstable"},
                                                        {"mug/" + sampled[1], "timed_out"},
                                                        {"mug/" + sampled[2], "integrator_failed"},
@@ -340,7 +359,9 @@ TEST(BatchCli, BadJobsNameTheFileLineFieldAndValue) {
   };
   const std::string library = kScenarios + "libraries/blue_mug.json";
   const std::vector<Case> cases = {
-      {R"({"id": "a", "task": "pour", "library": ")" + library + R"(", "candidates": {"sample": 2}})", "line 1: object"},
+      {R"({"id": "a", "task": "pour", "library": ")" + library +
+           R"(", "candidates": {"sample": 2}})",
+       "line 1: object"},
       {R"({"id": "a", "object": "blue_mug", "task": "pour", "library": ")" + library +
            R"(", "candidates": {"sample": 2}, "colour": 1})",
        "line 1: colour"},
@@ -370,7 +391,8 @@ TEST(BatchCli, BadJobsNameTheFileLineFieldAndValue) {
 
 // A read-only folder and a full disk, on a small tmpfs in a private mount namespace.
 TEST(BatchCli, ReadOnlyFolderAndFullDiskGiveClearErrorsAndKeepEarlierResults) {
-  if (RunCommand("unshare -rm true").code != 0) GTEST_SKIP() << "no user namespaces for a private tmpfs";
+  if (RunCommand("unshare -rm true").code != 0)
+    GTEST_SKIP() << "no user namespaces for a private tmpfs";
   // earlier results: the reference's header and first two results
   const auto lines = ResultLines(Reference());
   const std::string header = Read(Reference()).substr(0, Read(Reference()).find('\n') + 1);
@@ -378,19 +400,23 @@ TEST(BatchCli, ReadOnlyFolderAndFullDiskGiveClearErrorsAndKeepEarlierResults) {
   WriteText(partial, header + lines[0] + "\n" + lines[1] + "\n");
   const std::string mnt = Dir() + "mnt";
   fs::create_directories(mnt);
-  const std::string batch = std::string(SAGAT_BINARY) + " batch --quiet --resume --threads 1 --jobs " + JobsFile() +
-                            " --out " + mnt + "/results.jsonl";
-  const std::string keep = " ; code=$? ; cp " + mnt + "/results.jsonl " + Dir() + "after.jsonl ; exit $code";
+  const std::string batch = std::string(SAGAT_BINARY) +
+                            " batch --quiet --resume --threads 1 --jobs " + JobsFile() + " --out " +
+                            mnt + "/results.jsonl";
+  const std::string keep =
+      " ; code=$? ; cp " + mnt + "/results.jsonl " + Dir() + "after.jsonl ; exit $code";
   // read-only
-  Result r = RunCommand("unshare -rm sh -c 'mount -t tmpfs -o size=1m tmpfs " + mnt + " && cp " + partial + " " + mnt +
-                   "/results.jsonl && mount -o remount,ro " + mnt + " && " + batch + keep + "'");
+  Result r = RunCommand("unshare -rm sh -c 'mount -t tmpfs -o size=1m tmpfs " + mnt + " && cp " +
+                        partial + " " + mnt + "/results.jsonl && mount -o remount,ro " + mnt +
+                        " && " + batch + keep + "'");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("results.jsonl"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("Read-only file system"), std::string::npos) << r.output;
   EXPECT_EQ(Read(Dir() + "after.jsonl"), Read(partial));
   // full: the filler takes every byte left
-  r = RunCommand("unshare -rm sh -c 'mount -t tmpfs -o size=64k tmpfs " + mnt + " && cp " + partial + " " + mnt +
-            "/results.jsonl && (dd if=/dev/zero of=" + mnt + "/filler bs=1k 2>/dev/null; true) && " + batch + keep + "'");
+  r = RunCommand("unshare -rm sh -c 'mount -t tmpfs -o size=64k tmpfs " + mnt + " && cp " +
+                 partial + " " + mnt + "/results.jsonl && (dd if=/dev/zero of=" + mnt +
+                 "/filler bs=1k 2>/dev/null; true) && " + batch + keep + "'");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("No space left on device"), std::string::npos) << r.output;
   const auto after = ResultLines(Dir() + "after.jsonl");

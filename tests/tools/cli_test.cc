@@ -114,7 +114,8 @@ const std::string kLibrary = kScenarios + "libraries/blue_mug.json";
 TEST(Cli, TransferFindsAPourGraspOnTheTravelMug) {
   const std::string out = ::testing::TempDir() + "decision.json";
   std::filesystem::remove(out);
-  const Result r = RunSagat("transfer --library " + kLibrary + " --task pour --object travel_mug --sample 30 --quiet --out " + out);
+  const Result r = RunSagat("transfer --library " + kLibrary +
+                            " --task pour --object travel_mug --sample 30 --quiet --out " + out);
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("chosen"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("ground truth: success"), std::string::npos) << r.output;
@@ -122,17 +123,22 @@ TEST(Cli, TransferFindsAPourGraspOnTheTravelMug) {
 }
 
 TEST(Cli, CandidatesForAnotherObjectAreRefused) {
-  const std::string candidates = Write("glass_candidates.json",
+  const std::string candidates = Write(
+      "glass_candidates.json",
       R"({"format": "sagat.candidates/1", "object": "glass", "candidates": [{"id": "g1", "pose": [0, 0, 0.05, 0, 0, 0, 1], "width": 0.05, "score": 0.5}]})");
-  const Result r = RunSagat("score --library " + kLibrary + " --task pour --object blue_mug --candidates " + candidates + " --out /tmp/never.jsonl");
+  const Result r =
+      RunSagat("score --library " + kLibrary + " --task pour --object blue_mug --candidates " +
+               candidates + " --out /tmp/never.jsonl");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("'glass'"), std::string::npos) << r.output;
 }
 
 TEST(Cli, NoCandidateInTheRegionIsExitCode2) {
-  const std::string candidates = Write("far_candidates.json",
+  const std::string candidates = Write(
+      "far_candidates.json",
       R"({"format": "sagat.candidates/1", "object": "blue_mug", "candidates": [{"id": "far", "pose": [1.0, 1.0, 1.0, 0, 0, 0, 1], "width": 0.05, "score": 0.5}]})");
-  const Result r = RunSagat("transfer --library " + kLibrary + " --task pour --object blue_mug --candidates " + candidates);
+  const Result r = RunSagat("transfer --library " + kLibrary +
+                            " --task pour --object blue_mug --candidates " + candidates);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("G*"), std::string::npos) << r.output;
 }
@@ -141,7 +147,9 @@ TEST(Cli, LearnScoreAndTransferHaveHelp) {
   for (const char* command : {"learn", "score", "transfer"}) {
     const Result r = RunSagat(std::string(command) + " --help");
     EXPECT_EQ(r.code, 0) << command;
-    EXPECT_NE(r.output.find(std::string(command) == "learn" ? "--demo" : "--library"), std::string::npos) << command;
+    EXPECT_NE(r.output.find(std::string(command) == "learn" ? "--demo" : "--library"),
+              std::string::npos)
+        << command;
   }
 }
 
@@ -155,8 +163,10 @@ namespace {
 TEST(Cli, LearnReplaysAtTheNextFrictionLevelWhileAClassIsShort) {
   const std::string out = ::testing::TempDir() + "learn_friction.json";
   std::remove(out.c_str());
-  const Result r = RunSagat("learn --task pour --replicates 3 --min-per-class 1 --max-replays 3 "
-                            "--friction-levels 0.8,0.3 --threads 2 --quiet --out " + out);
+  const Result r = RunSagat(
+      "learn --task pour --replicates 3 --min-per-class 1 --max-replays 3 "
+      "--friction-levels 0.8,0.3 --threads 2 --quiet --out " +
+      out);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("handle_pinch@mu0.3"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("at pad friction 0.3 (ids @mu0.3) after the 3 at 0.8"), std::string::npos)
@@ -176,8 +186,8 @@ TEST(Cli, LearnReplaysAtTheNextFrictionLevelWhileAClassIsShort) {
 
 TEST(Cli, RenderDrawsARecordAtAChosenTime) {
   const std::string record = ::testing::TempDir() + "render_record.json";
-  const Result r = RunSagat("rollout --object " + kScenarios + "objects/blue_mug.yaml --grasp " + kScenarios +
-                            "grasps/blue_mug_handle.yaml --trajectory " + kScenarios +
+  const Result r = RunSagat("rollout --object " + kScenarios + "objects/blue_mug.yaml --grasp " +
+                            kScenarios + "grasps/blue_mug_handle.yaml --trajectory " + kScenarios +
                             "demos/pour.csv --particles 40 --record-particles --out " + record);
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string png = ::testing::TempDir() + "record_at_1s.png";
@@ -203,8 +213,8 @@ TEST(Cli, BenchReportsRatesEfficiencyAndPhases) {
   const std::string out = ::testing::TempDir() + "bench.json";
   const Result r = RunSagat("bench --rollouts 2 --repetitions 1 --particles 40 --out " + out);
   EXPECT_EQ(r.code, 0) << r.output;
-  for (const char* what : {"1 thread", "2 threads", "parallel efficiency", "physics", "render", "DMP",
-                           "scoring", "settle"}) {
+  for (const char* what : {"1 thread", "2 threads", "parallel efficiency", "physics", "render",
+                           "DMP", "scoring", "settle"}) {
     EXPECT_NE(r.output.find(what), std::string::npos) << what << "\n" << r.output;
   }
   EXPECT_TRUE(std::filesystem::exists(out));
