@@ -679,6 +679,7 @@ std::string CalcExperimentInputHash(const ExperimentConfig& config) {
   };
   add(config.file, "experiment configuration");
   if (config.quick) bytes += "--quick\n";  // the file's configuration, cut down (MakeQuick)
+  bytes += DescribeSeeds(config) + "\n";   // the file's or the command line's
   add(config.library, "library");
   for (const std::string& file : config.object_files) add(file, "object");
   for (const std::string& name : config.tasks) {

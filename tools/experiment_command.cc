@@ -5,9 +5,11 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "common/error.h"
 #include "experiments/config.h"
 #include "experiments/report.h"
 #include "experiments/runner.h"
@@ -22,11 +24,19 @@ struct ExperimentArgs {
   std::string config, out;
   int threads = 0;
   bool quick = false, quiet = false, resume = false;
+  std::vector<uint64_t> seeds;  ///< replaces the configuration's (empty: keep them)
 };
 
 void Run(const ExperimentArgs& a) {
   experiments::ExperimentConfig config =
       experiments::LoadExperimentConfig(a.config, ScenariosDir());
+  if (!a.seeds.empty()) {
+    for (size_t i = 0; i < a.seeds.size(); ++i) {
+      if (std::find(a.seeds.begin(), a.seeds.begin() + i, a.seeds[i]) != a.seeds.begin() + i)
+        ThrowInputError("", "--seeds", "seed " + std::to_string(a.seeds[i]) + " is given twice");
+    }
+    config.seeds = a.seeds;
+  }
   if (a.quick) config = experiments::MakeQuick(config);
   rendering::ApplyRenderProcessSettings();
   std::printf(
@@ -94,6 +104,10 @@ void AddExperimentCommand(CLI::App* app) {
                 "two objects, one task, 6 candidates, 3 trials per pick, half the particles");
   cmd->add_option("--threads", args->threads, "threads (0: all cores)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress display");
+  cmd->add_option("--seeds", args->seeds,
+                  "scene seeds to run instead of the configuration's, e.g. 6,7,8,9,10 (a second "
+                  "seed list)")
+      ->delimiter(',');
   cmd->add_flag("--resume", args->resume,
                 "continue a killed run in the same --out: its finished trials (OUT/trials.journal) "
                 "are read, not run again");

@@ -400,6 +400,12 @@ TEST(ExperimentConfig, ErrorsNameTheFileTheFieldAndTheValue) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("'trials'"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
+  // a seed list given twice the same seed on the command line
+  const CommandRun twice = RunSagat("experiment --config " + kScenarios +
+                                    "/experiments/quick.yaml --seeds 4,4 --out " + out);
+  EXPECT_EQ(twice.code, 2) << twice.output;
+  EXPECT_NE(twice.output.find("--seeds"), std::string::npos) << twice.output;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(ExperimentConfig, NovelIsEveryCatalogueObjectButTheTrainingMug) {
