@@ -1,6 +1,7 @@
 # Floor 2: parallel and distributed execution of independent work items (threads, MPI ranks),
-# with checkpointed results and progress; no domain types. May include: common.
-set(batch_sources pool.cc progress.cc results_file.cc mpi_launch.cc)
+# with checkpointed results, shards and resuming them, and progress; no domain types. May
+# include: common.
+set(batch_sources pool.cc progress.cc results_file.cc shard.cc mpi_launch.cc)
 set(batch_deps)
 if(MPI_CXX_FOUND)
   list(APPEND batch_sources mpi_pool.cc)

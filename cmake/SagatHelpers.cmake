@@ -43,5 +43,10 @@ function(sagat_add_test path)
     set(ARG_TIMEOUT 600)
   endif()
   set(labels ${dir} ${ARG_LABELS})
-  set_tests_properties(${dir}/${unit} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${labels}")
+  # a temporary folder of its own (::testing::TempDir()), so that test programs, and suites of
+  # two checkouts run at once, never share a file
+  set(tmp ${CMAKE_BINARY_DIR}/test_tmp/${target})
+  file(MAKE_DIRECTORY ${tmp})
+  set_tests_properties(${dir}/${unit} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${labels}"
+    ENVIRONMENT "TEST_TMPDIR=${tmp}")
 endfunction()

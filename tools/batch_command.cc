@@ -1,11 +1,8 @@
 // `sagat batch`: every candidate of every job scored on all cores (or MPI ranks), one
 // checksummed result line per candidate, resumable after a crash. `sagat merge` joins shards.
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
 #include <map>
 #include <memory>
-#include <set>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -16,6 +13,7 @@
 #include "batch/pool.h"
 #include "batch/progress.h"
 #include "batch/results_file.h"
+#include "batch/shard.h"
 #include "common/error.h"
 #include "tools/catalogue_paths.h"
 #include "tools/command.h"
@@ -30,54 +28,6 @@ struct BatchArgs {
   double log_interval_s = 10;
   bool resume = false, allow_changed_inputs = false, quiet = false;
 };
-
-struct Shard {
-  int index = 0, count = 1;
-  std::string origin;  ///< "--shard", "SLURM_ARRAY_*" or "" (unsharded)
-};
-
-Shard ParseShard(const std::string& text) {
-  Shard s;
-  s.origin = "--shard";
-  const size_t slash = text.find('/');
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument("no '/'");
-    size_t used = 0;
-    s.index = std::stoi(text.substr(0, slash), &used);
-    if (used != slash) throw std::invalid_argument("index");
-    const std::string count = text.substr(slash + 1);
-    s.count = std::stoi(count, &used);
-    if (used != count.size()) throw std::invalid_argument("count");
-  } catch (const std::exception&) {
-    ThrowInputError("", "--shard", "expected i/n (e.g. 0/8), got '" + text + "'");
-  }
-  if (s.count < 1 || s.index < 0 || s.index >= s.count) {
-    ThrowInputError("", "--shard", "need 0 ≤ i < n, got '" + text + "'");
-  }
-  return s;
-}
-
-// --shard, else a Slurm job array's variables, else the whole batch.
-Shard FindShard(const std::string& option) {
-  if (!option.empty()) return ParseShard(option);
-  const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
-  const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
-  if (id == nullptr || count == nullptr) return {};
-  const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
-  const std::string text = std::to_string(std::atoi(id) - (min ? std::atoi(min) : 0)) + "/" + count;
-  Shard s = ParseShard(text);
-  s.origin = "SLURM_ARRAY_TASK_ID/COUNT";
-  return s;
-}
-
-// results.jsonl → results.shard-2-of-8.jsonl
-std::string ShardPath(const std::string& out, const Shard& shard) {
-  if (shard.count == 1) return out;
-  const std::filesystem::path p(out);
-  const std::string name = p.stem().string() + ".shard-" + std::to_string(shard.index) + "-of-" +
-                           std::to_string(shard.count) + p.extension().string();
-  return (p.parent_path() / name).string();
-}
 
 std::string HeaderJson(const assessment::BatchPlan& plan) {
   nlohmann::json header;
@@ -160,33 +110,14 @@ void RunBatch(const BatchArgs& a, const batch::MpiSession* mpi) {
     batch::RunMpiPool(*mpi, {}, make_worker, nullptr, kWorkerErrors);
     return;
   }
-  const Shard shard = FindShard(a.shard);
-  const std::string out = ShardPath(a.out, shard);
-  // what is already done
-  std::set<std::string> done;
-  const batch::ResultsContent existing = batch::ReadResults(out);
-  if (existing.exists) {
-    if (!a.resume) {
-      ThrowInputError(out, "",
-                      "results exist; pass --resume to continue them, or choose another --out");
-    }
-    if (existing.input_hash != plan.input_hash && !a.allow_changed_inputs) {
-      ThrowInputError(out, "input_hash",
-                      "'" + existing.input_hash + "' differs from the inputs' '" + plan.input_hash +
-                          "': the jobs or a file they name changed; pass --allow-changed-inputs "
-                          "to resume anyway");
-    }
-    for (const auto& [id, line] : existing.by_id) done.insert(id);
-  }
+  const batch::Shard shard = batch::FindShard(a.shard);
+  const std::string out = batch::ShardPath(a.out, shard);
   const auto work = assessment::SelectWork(plan, shard.index, shard.count, {});
-  size_t already = 0;
-  std::vector<batch::WorkItem> todo;
-  for (const auto& item : work) {
-    if (done.count(item.id))
-      ++already;
-    else
-      todo.push_back(item);
-  }
+  const batch::ResumeState resume =
+      batch::PrepareResume(out, plan.input_hash, work, a.resume, a.allow_changed_inputs);
+  const batch::ResultsContent& existing = resume.existing;
+  const std::vector<batch::WorkItem>& todo = resume.todo;
+  const size_t already = resume.already;
   std::printf("sagat batch: %zu jobs, %zu candidates", plan.jobs.size(), plan.items.size());
   if (shard.count > 1)
     std::printf("; shard %d/%d (%s): %zu", shard.index, shard.count, shard.origin.c_str(),
