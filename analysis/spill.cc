@@ -281,10 +281,7 @@ SpillReport RunSpill(const ObjectModel& object, const TaskSpec& task, const Gras
     SpillRecorder recorder;
     RolloutOptions rollout;
     std::shared_ptr<const SettledScene> scene;
-    if (scenes) {
-      scene = scenes->Get(0, object, task, seed);
-      rollout.scene = scene.get();
-    }
+    if (scenes) scene = scenes->Get(0, object, task, seed);
     rollout.observer = recorder.observer();
     if (!media.video_path.empty()) {
       SAGAT_DEMAND(media.view != nullptr);
@@ -299,11 +296,14 @@ SpillReport RunSpill(const ObjectModel& object, const TaskSpec& task, const Gras
     RolloutRecord record;
     SuccessReport verdict;
     if (motion.policy) {
-      TaskRun run = RunTask(object, task, *motion.policy, grasp, seed, rollout);
+      TaskRun run = scene ? RunTask(*scene, object, task, *motion.policy, grasp, rollout)
+                          : RunTask(object, task, *motion.policy, grasp, seed, rollout);
       record = std::move(run.record);
       verdict = std::move(run.success);
     } else {
-      record = RunRollout(object, task, grasp, motion.trajectory, motion.frame, seed, rollout);
+      record =
+          scene ? RunRollout(*scene, object, task, grasp, motion.trajectory, motion.frame, rollout)
+                : RunRollout(object, task, grasp, motion.trajectory, motion.frame, seed, rollout);
       verdict = EvaluateSuccess(record, task, object);
     }
     // the report carries the record's status and message, whatever they are

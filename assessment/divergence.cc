@@ -7,6 +7,7 @@
 
 #include "assessment/internal/confidence.h"
 #include "common/error.h"
+#include "common/fields.h"
 
 namespace sagat::assessment {
 namespace {
@@ -149,9 +150,7 @@ void ConfidenceOptions::Validate(const std::string& what) const {
 }
 
 bool operator==(const ConfidenceOptions& a, const ConfidenceOptions& b) {
-  return a.divergence == b.divergence && a.knn.k == b.knn.k &&
-         a.knn.min_distance == b.knn.min_distance && a.min_divergence == b.min_divergence &&
-         a.reference_divergence == b.reference_divergence;
+  return FieldsEqual(a, b);
 }
 
 double CalcDivergence(const Outcome& alpha, const Outcome& alpha_bar,

@@ -72,6 +72,11 @@ enum class DivergenceKind {
 const char* DivergenceKindName(DivergenceKind kind);
 /// @throws InputError for any other name (naming `what`).
 DivergenceKind ParseDivergenceKind(const std::string& name, const std::string& what = "kind");
+// the names for the field archives (common/internal/json_fields.h)
+inline const char* EnumName(DivergenceKind kind) { return DivergenceKindName(kind); }
+inline void ParseEnum(const std::string& name, DivergenceKind* kind) {
+  *kind = ParseDivergenceKind(name, "");
+}
 
 /// How confidence is computed. Value type, stored in the library.
 struct ConfidenceOptions {
@@ -83,6 +88,16 @@ struct ConfidenceOptions {
   bool IsValid(std::string* error) const;  ///< Nullable: error.
   /// @throws InputError naming `what` and the first bad field.
   void Validate(const std::string& what = "confidence options") const;
+
+  /// The field list (common/fields.h), with the k-NN options under flat names.
+  template <typename Self, typename Visitor>
+  static void VisitFields(Self& self, Visitor&& visit) {
+    visit("divergence", self.divergence);
+    visit("knn_k", self.knn.k);
+    visit("knn_min_distance", self.knn.min_distance);
+    visit("min_divergence", self.min_divergence);
+    visit("reference_divergence", self.reference_divergence);
+  }
 };
 
 bool operator==(const ConfidenceOptions& a, const ConfidenceOptions& b);

@@ -7,6 +7,7 @@
 #include "assessment/internal/sha256.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/internal/json_fields.h"
 #include "common/internal/json_reader.h"
 #include "common/read_file.h"
 #include "dmp/policy_io.h"
@@ -16,7 +17,9 @@ namespace {
 
 using nlohmann::json;
 
+using ::sagat::internal::FieldsToJson;
 using ::sagat::internal::JoinField;
+using ::sagat::internal::ReadFieldsJson;
 
 // ---- writing ----------------------------------------------------------------------------------
 
@@ -38,54 +41,6 @@ json PoseJson(const Pose& X, const std::string& field) {
   }
   j["rotation"] = r;
   return j;
-}
-
-json OutcomeParamsJson(const OutcomeParams& p) {
-  return json{{"kind", OutcomeKindName(p.kind)},
-              {"time_bins", p.time_bins},
-              {"occupancy_rows", p.occupancy_rows},
-              {"occupancy_columns", p.occupancy_columns},
-              {"u_bins", p.u_bins},
-              {"v_bins", p.v_bins},
-              {"orientation_bins", p.orientation_bins},
-              {"area_bins", p.area_bins},
-              {"max_area_fraction", p.max_area_fraction},
-              {"epsilon", p.epsilon},
-              {"position_unit", PositionUnitName(p.position_unit)},
-              {"position_bandwidth", p.position_bandwidth},
-              {"position_range", p.position_range},
-              {"hand_bandwidth", p.hand_bandwidth},
-              {"hand_range", p.hand_range},
-              {"area_bandwidth", p.area_bandwidth},
-              {"area_range", p.area_range},
-              {"orientation_bandwidth", p.orientation_bandwidth},
-              {"liquid_bandwidth", p.liquid_bandwidth}};
-}
-
-json ConfidenceJson(const ConfidenceOptions& c) {
-  return json{{"divergence", DivergenceKindName(c.divergence)},
-              {"knn_k", c.knn.k},
-              {"knn_min_distance", c.knn.min_distance},
-              {"min_divergence", c.min_divergence},
-              {"reference_divergence", c.reference_divergence}};
-}
-
-json ThresholdJson(const ConfidenceThreshold& t, const std::string& field) {
-  return json{{"delta", Finite(t.delta, field + ".delta")},
-              {"intercept", Finite(t.intercept, field + ".intercept")},
-              {"slope", Finite(t.slope, field + ".slope")},
-              {"log_c_mean", Finite(t.log_c_mean, field + ".log_c_mean")},
-              {"log_c_scale", Finite(t.log_c_scale, field + ".log_c_scale")},
-              {"l2", Finite(t.l2, field + ".l2")},
-              {"youden_threshold", Finite(t.youden_threshold, field + ".youden_threshold")},
-              {"youden_j", Finite(t.youden_j, field + ".youden_j")},
-              {"auc", Finite(t.auc, field + ".auc")},
-              {"auc_low", Finite(t.auc_low, field + ".auc_low")},
-              {"auc_high", Finite(t.auc_high, field + ".auc_high")},
-              {"num_success", t.num_success},
-              {"num_failure", t.num_failure},
-              {"iterations", t.iterations},
-              {"num_fitted", t.num_fitted}};
 }
 
 json CameraJson(const rendering::Camera& c, const std::string& field) {
@@ -110,8 +65,8 @@ json TaskJson(const TaskAffordance& e, const std::string& field) {
   json j;
   j["task"] = e.task;
   j["policy"] = json::parse(dmp::PolicyToJson(*e.policy));
-  j["outcome"] = OutcomeParamsJson(e.outcome_params);
-  j["confidence"] = ConfidenceJson(e.confidence_options);
+  j["outcome"] = FieldsToJson(e.outcome_params, field + ".outcome");
+  j["confidence"] = FieldsToJson(e.confidence_options, field + ".confidence");
   // A
   json successes = json::array();
   for (size_t i = 0; i < e.successes.size(); ++i) {
@@ -155,7 +110,7 @@ json TaskJson(const TaskAffordance& e, const std::string& field) {
                          Finite(e.training_region.half_size.y(), field + ".training_region"),
                          Finite(e.training_region.half_size.z(), field + ".training_region")};
   j["training_region"] = region;
-  j["threshold"] = ThresholdJson(e.threshold, field + ".threshold");
+  j["threshold"] = FieldsToJson(e.threshold, field + ".threshold");
   j["camera"] = CameraJson(e.camera, field + ".camera");
   j["training_object"] = json{{"name", e.training_object.name}, {"file", e.training_object.file}};
   json replays = json::array();
@@ -206,36 +161,11 @@ class Reader : public ::sagat::internal::JsonReader {
 
 OutcomeParams ReadOutcomeParams(const Reader& in, const json& j, const std::string& f) {
   OutcomeParams p;
-  try {
-    p.kind = ParseOutcomeKind(in.String(j, f, "kind"), "");
-  } catch (const InputError& e) {
-    in.Fail(JoinField(f, "kind"), e.what());
-  }
-  p.time_bins = in.Integer(j, f, "time_bins");
-  p.occupancy_rows = in.Integer(j, f, "occupancy_rows");
-  p.occupancy_columns = in.Integer(j, f, "occupancy_columns");
-  p.u_bins = in.Integer(j, f, "u_bins");
-  p.v_bins = in.Integer(j, f, "v_bins");
-  p.orientation_bins = in.Integer(j, f, "orientation_bins");
-  p.area_bins = in.Integer(j, f, "area_bins");
-  p.max_area_fraction = in.Number(j, f, "max_area_fraction");
-  p.epsilon = in.Number(j, f, "epsilon");
-  // the task features' fields (absent from libraries written before them: the defaults)
-  if (j.contains("position_unit")) {
-    try {
-      p.position_unit = ParsePositionUnit(in.String(j, f, "position_unit"), "");
-    } catch (const InputError& e) {
-      in.Fail(JoinField(f, "position_unit"), e.what());
-    }
-    p.position_bandwidth = in.Number(j, f, "position_bandwidth");
-    p.position_range = in.Number(j, f, "position_range");
-    p.hand_bandwidth = in.Number(j, f, "hand_bandwidth");
-    p.hand_range = in.Number(j, f, "hand_range");
-    p.area_bandwidth = in.Number(j, f, "area_bandwidth");
-    p.area_range = in.Number(j, f, "area_range");
-    p.orientation_bandwidth = in.Number(j, f, "orientation_bandwidth");
-    p.liquid_bandwidth = in.Number(j, f, "liquid_bandwidth");
-  }
+  // the task features' fields are absent from libraries written before them: the defaults
+  ReadFieldsJson(
+      in, j, f, &p,
+      {"position_unit", "position_bandwidth", "position_range", "hand_bandwidth", "hand_range",
+       "area_bandwidth", "area_range", "orientation_bandwidth", "liquid_bandwidth"});
   std::string error;
   if (!p.IsValid(&error)) in.Fail(f, error);
   return p;
@@ -243,16 +173,7 @@ OutcomeParams ReadOutcomeParams(const Reader& in, const json& j, const std::stri
 
 ConfidenceOptions ReadConfidence(const Reader& in, const json& j, const std::string& f) {
   ConfidenceOptions c;
-  try {
-    c.divergence = ParseDivergenceKind(in.String(j, f, "divergence"), "");
-  } catch (const InputError& e) {
-    in.Fail(JoinField(f, "divergence"), e.what());
-  }
-  c.knn.k = in.Integer(j, f, "knn_k");
-  c.knn.min_distance = in.Number(j, f, "knn_min_distance");
-  c.min_divergence = in.Number(j, f, "min_divergence");
-  if (j.contains("reference_divergence"))
-    c.reference_divergence = in.Number(j, f, "reference_divergence");
+  ReadFieldsJson(in, j, f, &c, {"reference_divergence"});
   std::string error;
   if (!c.IsValid(&error)) in.Fail(f, error);
   return c;
@@ -260,26 +181,10 @@ ConfidenceOptions ReadConfidence(const Reader& in, const json& j, const std::str
 
 ConfidenceThreshold ReadThreshold(const Reader& in, const json& j, const std::string& f) {
   ConfidenceThreshold t;
-  t.delta = in.Number(j, f, "delta");
-  t.intercept = in.Number(j, f, "intercept");
-  t.slope = in.Number(j, f, "slope");
-  t.log_c_mean = in.Number(j, f, "log_c_mean");
-  t.log_c_scale = in.Number(j, f, "log_c_scale");
-  t.l2 = in.Number(j, f, "l2");
-  t.youden_threshold = in.Number(j, f, "youden_threshold");
-  t.youden_j = in.Number(j, f, "youden_j");
-  t.auc = in.Number(j, f, "auc");
-  if (j.contains("auc_low")) {
-    t.auc_low = in.Number(j, f, "auc_low");
-    t.auc_high = in.Number(j, f, "auc_high");
-  } else {
-    t.auc_low = t.auc_high = t.auc;
-  }
-  t.num_success = in.Integer(j, f, "num_success");
-  t.num_failure = in.Integer(j, f, "num_failure");
-  t.iterations = in.Integer(j, f, "iterations");
-  t.num_fitted =
-      j.contains("num_fitted") ? in.Integer(j, f, "num_fitted") : t.num_success + t.num_failure;
+  ReadFieldsJson(in, j, f, &t, {"auc_low", "auc_high", "num_fitted"});
+  // libraries written before the interval and the fitted count: their stand-ins
+  if (!j.contains("auc_low")) t.auc_low = t.auc_high = t.auc;
+  if (!j.contains("num_fitted")) t.num_fitted = t.num_success + t.num_failure;
   if (!(t.log_c_scale > 0)) in.Fail(JoinField(f, "log_c_scale"), "must be positive");
   if (!(t.delta >= 0)) in.Fail(JoinField(f, "delta"), "must be ≥ 0");
   return t;
@@ -425,10 +330,7 @@ bool operator==(const TaskAffordance& a, const TaskAffordance& b) {
       a.training_region.half_size != b.training_region.half_size)
     return false;
   if (!(a.threshold == b.threshold)) return false;
-  const rendering::Camera &c = a.camera, &d = b.camera;
-  if (c.width != d.width || c.height != d.height || c.fx != d.fx || c.fy != d.fy || c.cx != d.cx ||
-      c.cy != d.cy || c.near != d.near || c.far != d.far || !same_pose(c.X_WC, d.X_WC))
-    return false;
+  if (!FieldsEqual(a.camera, b.camera)) return false;
   if (a.training_object.name != b.training_object.name ||
       a.training_object.file != b.training_object.file)
     return false;

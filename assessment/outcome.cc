@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/fields.h"
 #include "physics/liquid.h"
 #include "scenarios/rollout_camera.h"
 
@@ -375,18 +376,7 @@ double OutcomeParams::feature_centre(int f, int k) const {
   return (k - (centres - 1) / 2) * w;
 }
 
-bool operator==(const OutcomeParams& a, const OutcomeParams& b) {
-  return a.kind == b.kind && a.time_bins == b.time_bins && a.occupancy_rows == b.occupancy_rows &&
-         a.occupancy_columns == b.occupancy_columns && a.u_bins == b.u_bins &&
-         a.v_bins == b.v_bins && a.orientation_bins == b.orientation_bins &&
-         a.area_bins == b.area_bins && a.max_area_fraction == b.max_area_fraction &&
-         a.epsilon == b.epsilon && a.position_unit == b.position_unit &&
-         a.position_bandwidth == b.position_bandwidth && a.position_range == b.position_range &&
-         a.hand_bandwidth == b.hand_bandwidth && a.hand_range == b.hand_range &&
-         a.area_bandwidth == b.area_bandwidth && a.area_range == b.area_range &&
-         a.orientation_bandwidth == b.orientation_bandwidth &&
-         a.liquid_bandwidth == b.liquid_bandwidth;
-}
+bool operator==(const OutcomeParams& a, const OutcomeParams& b) { return FieldsEqual(a, b); }
 
 bool operator==(const Outcome& a, const Outcome& b) {
   return a.distribution.size() == b.distribution.size() &&

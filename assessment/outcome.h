@@ -93,6 +93,16 @@ const char* PositionUnitName(PositionUnit unit);
 /// @throws InputError for any other name (naming `what`).
 PositionUnit ParsePositionUnit(const std::string& name, const std::string& what = "position_unit");
 
+// the enums' names for the field archives (common/internal/json_fields.h)
+inline const char* EnumName(OutcomeKind kind) { return OutcomeKindName(kind); }
+inline void ParseEnum(const std::string& name, OutcomeKind* kind) {
+  *kind = ParseOutcomeKind(name, "");
+}
+inline const char* EnumName(PositionUnit unit) { return PositionUnitName(unit); }
+inline void ParseEnum(const std::string& name, PositionUnit* unit) {
+  *unit = ParsePositionUnit(name, "");
+}
+
 /// The number of task features (x₁ … x₇).
 inline constexpr int kNumTaskFeatures = 7;
 
@@ -132,6 +142,30 @@ struct OutcomeParams {
   double feature_centre(int f, int k) const;
   /// Task features: the bandwidth w_f.
   double feature_bandwidth(int f) const;
+
+  /// The field list (common/fields.h): the library's writer, reader and operator== use it.
+  template <typename Self, typename Visitor>
+  static void VisitFields(Self& self, Visitor&& visit) {
+    visit("kind", self.kind);
+    visit("time_bins", self.time_bins);
+    visit("occupancy_rows", self.occupancy_rows);
+    visit("occupancy_columns", self.occupancy_columns);
+    visit("u_bins", self.u_bins);
+    visit("v_bins", self.v_bins);
+    visit("orientation_bins", self.orientation_bins);
+    visit("area_bins", self.area_bins);
+    visit("max_area_fraction", self.max_area_fraction);
+    visit("epsilon", self.epsilon);
+    visit("position_unit", self.position_unit);
+    visit("position_bandwidth", self.position_bandwidth);
+    visit("position_range", self.position_range);
+    visit("hand_bandwidth", self.hand_bandwidth);
+    visit("hand_range", self.hand_range);
+    visit("area_bandwidth", self.area_bandwidth);
+    visit("area_range", self.area_range);
+    visit("orientation_bandwidth", self.orientation_bandwidth);
+    visit("liquid_bandwidth", self.liquid_bandwidth);
+  }
 };
 
 bool operator==(const OutcomeParams& a, const OutcomeParams& b);

@@ -41,17 +41,15 @@ CandidateEvaluation CandidateScorer::Evaluate(const scenarios::GraspCandidate& g
   options.fault = limits.fault;
   try {
     std::shared_ptr<const scenarios::SettledScene> scene;
-    if (scenes_) {
-      scene = scenes_->Get(scene_key_, object_, task_, seed);
-      options.scene = scene.get();
-    }
+    if (scenes_) scene = scenes_->Get(scene_key_, object_, task_, seed);
     // the candidate's own time: from here, whoever settled the shared scene
     if (limits.timeout_s > 0) {
       options.deadline = std::chrono::steady_clock::now() +
                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                              std::chrono::duration<double>(limits.timeout_s));
     }
-    e.run = scenarios::RunTask(object_, task_, policy_, grasp, seed, options);
+    e.run = scene ? scenarios::RunTask(*scene, object_, task_, policy_, grasp, options)
+                  : scenarios::RunTask(object_, task_, policy_, grasp, seed, options);
   } catch (const InputError& error) {
     // nothing could run: the status says why (a broken invariant or a failing renderer is not
     // the candidate's and propagates)

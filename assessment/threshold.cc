@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/fields.h"
 
 namespace sagat::assessment {
 namespace {
@@ -89,12 +90,7 @@ double ConfidenceThreshold::CalcProbability(double confidence) const {
 }
 
 bool operator==(const ConfidenceThreshold& a, const ConfidenceThreshold& b) {
-  return a.delta == b.delta && a.intercept == b.intercept && a.slope == b.slope &&
-         a.log_c_mean == b.log_c_mean && a.log_c_scale == b.log_c_scale && a.l2 == b.l2 &&
-         a.youden_threshold == b.youden_threshold && a.youden_j == b.youden_j && a.auc == b.auc &&
-         a.auc_low == b.auc_low && a.auc_high == b.auc_high && a.num_success == b.num_success &&
-         a.num_failure == b.num_failure && a.iterations == b.iterations &&
-         a.num_fitted == b.num_fitted;
+  return FieldsEqual(a, b);
 }
 
 double CalcRocAuc(const std::vector<double>& scores, const std::vector<bool>& labels) {

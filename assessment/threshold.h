@@ -76,6 +76,26 @@ struct ConfidenceThreshold {
   double CalcProbability(double confidence) const;
   /// C > delta.
   bool Accepts(double confidence) const { return confidence > delta; }
+
+  /// The field list (common/fields.h).
+  template <typename Self, typename Visitor>
+  static void VisitFields(Self& self, Visitor&& visit) {
+    visit("delta", self.delta);
+    visit("intercept", self.intercept);
+    visit("slope", self.slope);
+    visit("log_c_mean", self.log_c_mean);
+    visit("log_c_scale", self.log_c_scale);
+    visit("l2", self.l2);
+    visit("youden_threshold", self.youden_threshold);
+    visit("youden_j", self.youden_j);
+    visit("auc", self.auc);
+    visit("auc_low", self.auc_low);
+    visit("auc_high", self.auc_high);
+    visit("num_success", self.num_success);
+    visit("num_failure", self.num_failure);
+    visit("iterations", self.iterations);
+    visit("num_fitted", self.num_fitted);
+  }
 };
 
 bool operator==(const ConfidenceThreshold& a, const ConfidenceThreshold& b);

@@ -47,4 +47,16 @@ PoolSummary RunMpiPool(const MpiSession& session, const std::vector<WorkItem>& i
                        const WorkerFactory& make_worker,
                        const std::function<void(ItemResult)>& on_result, WorkerErrors errors);
 
+/// The one entry of a command that may run under mpirun: over the ranks of an active session
+/// (RunMpiPool; a worker rank passes no items and returns when rank 0 is done, and rank 0 with
+/// no items releases the workers at once), else on `num_threads` threads (RunThreadPool).
+/// Nullable: session.
+inline PoolSummary RunPool(const MpiSession* session, int num_threads,
+                           const std::vector<WorkItem>& items, const WorkerFactory& make_worker,
+                           const std::function<void(ItemResult)>& on_result, WorkerErrors errors) {
+  if (session != nullptr && session->active())
+    return RunMpiPool(*session, items, make_worker, on_result, errors);
+  return RunThreadPool(items, make_worker, num_threads, on_result, errors);
+}
+
 }  // namespace sagat::batch

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/fields.h"
 #include "dmp/internal/basis.h"
 
 namespace sagat::dmp {
@@ -39,23 +40,9 @@ bool DmpGains::IsValid(std::string* error) const {
   return false;
 }
 
-bool operator==(const DemoProvenance& a, const DemoProvenance& b) {
-  return a.path == b.path && a.checksum == b.checksum && a.num_samples == b.num_samples &&
-         a.duration == b.duration;
-}
+bool operator==(const DemoProvenance& a, const DemoProvenance& b) { return FieldsEqual(a, b); }
 
-bool operator==(const DmpPolicySpec& a, const DmpPolicySpec& b) {
-  return a.kind == b.kind && a.gains.alpha_z == b.gains.alpha_z &&
-         a.gains.beta_z == b.gains.beta_z && a.gains.alpha_g == b.gains.alpha_g &&
-         a.gains.alpha_x == b.gains.alpha_x && a.tau == b.tau && a.start_rest == b.start_rest &&
-         a.basis_width == b.basis_width && a.p_start == b.p_start &&
-         a.q_start.coeffs() == b.q_start.coeffs() && a.p_goal == b.p_goal &&
-         a.q_goal.coeffs() == b.q_goal.coeffs() && a.amplitude == b.amplitude &&
-         a.weights.rows() == b.weights.rows() && a.weights.cols() == b.weights.cols() &&
-         a.weights == b.weights && a.demo == b.demo && a.ridge == b.ridge &&
-         a.smoothing_half_window == b.smoothing_half_window &&
-         a.smoothing_degree == b.smoothing_degree;
-}
+bool operator==(const DmpPolicySpec& a, const DmpPolicySpec& b) { return FieldsEqual(a, b); }
 
 DmpPolicy::DmpPolicy(DmpPolicySpec spec) : spec_(std::move(spec)) {
   CheckGains(spec_.gains);

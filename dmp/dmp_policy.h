@@ -34,6 +34,14 @@ struct DmpGains {
 
   /// True if every gain is finite and positive; otherwise says why in *error (nullable).
   bool IsValid(std::string* error) const;
+
+  template <typename Self, typename Visitor>
+  static void VisitFields(Self& self, Visitor&& visit) {
+    visit("alpha_z", self.alpha_z);
+    visit("beta_z", self.beta_z);
+    visit("alpha_g", self.alpha_g);
+    visit("alpha_x", self.alpha_x);
+  }
 };
 
 /// Where a policy's demonstration came from.
@@ -42,6 +50,14 @@ struct DemoProvenance {
   std::string checksum;  ///< "fnv1a64:<16 hex digits>" of the file's bytes ("" if none)
   int num_samples = 0;   ///< rows used
   double duration = 0;   ///< s, last minus first time stamp
+
+  template <typename Self, typename Visitor>
+  static void VisitFields(Self& self, Visitor&& visit) {
+    visit("path", self.path);
+    visit("checksum", self.checksum);
+    visit("num_samples", self.num_samples);
+    visit("duration", self.duration);
+  }
 };
 
 /// Everything that defines a fitted policy; plain data, validated by DmpPolicy.
@@ -73,6 +89,26 @@ struct DmpPolicySpec {
   double ridge = 0;
   int smoothing_half_window = 0;
   int smoothing_degree = 0;
+
+  /// The field list (common/fields.h): operator== uses it.
+  template <typename Self, typename Visitor>
+  static void VisitFields(Self& self, Visitor&& visit) {
+    visit("kind", self.kind);
+    visit("gains", self.gains);
+    visit("tau", self.tau);
+    visit("start_rest", self.start_rest);
+    visit("basis_width", self.basis_width);
+    visit("p_start", self.p_start);
+    visit("q_start", self.q_start);
+    visit("p_goal", self.p_goal);
+    visit("q_goal", self.q_goal);
+    visit("amplitude", self.amplitude);
+    visit("weights", self.weights);
+    visit("demo", self.demo);
+    visit("ridge", self.ridge);
+    visit("smoothing_half_window", self.smoothing_half_window);
+    visit("smoothing_degree", self.smoothing_degree);
+  }
 };
 
 /// Exact (bitwise) equality of every field.

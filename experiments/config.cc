@@ -65,15 +65,14 @@ std::vector<std::string> ReadNames(const YamlFields& f, const std::string& key) 
   return names;
 }
 
-// Fails for the field that IsValid names.
-void Check(const ExperimentConfig& c) {
+}  // namespace
+
+void CheckExperimentConfig(const ExperimentConfig& c) {
   std::string error;
   if (c.IsValid(&error)) return;
   const size_t colon = error.find(':');
   ThrowInputError(c.file, error.substr(0, colon), error.substr(colon + 2));
 }
-
-}  // namespace
 
 bool ExperimentConfig::IsValid(std::string* error) const {
   auto fail = [&](const std::string& field, const std::string& detail) {
@@ -112,6 +111,12 @@ bool ExperimentConfig::IsValid(std::string* error) const {
                 "must be in [0, 100], got " + Str(p.target_offset * 1e3));
   }
   if (seeds.empty()) return fail("seeds", "no seed");
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    if (std::find(seeds.begin(), seeds.begin() + i, seeds[i]) != seeds.begin() + i) {
+      return fail("seeds[" + std::to_string(i) + "]",
+                  "seed " + std::to_string(seeds[i]) + " is listed twice");
+    }
+  }
   if (objects.empty()) return fail("objects", "no object");
   if (tasks.empty()) return fail("tasks", "no task");
   return true;
@@ -147,10 +152,7 @@ ExperimentConfig LoadExperimentConfig(const std::string& path, const std::string
     c.seeds.clear();
     for (size_t i = 0; i < n.size(); ++i) {
       const std::string field = "seeds[" + std::to_string(i) + "]";
-      const uint64_t seed = read_seed(n[i], field);
-      if (std::find(c.seeds.begin(), c.seeds.end(), seed) != c.seeds.end())
-        f.Fail(field, "seed " + std::to_string(seed) + " is listed twice");
-      c.seeds.push_back(seed);
+      c.seeds.push_back(read_seed(n[i], field));
     }
   }
   if (f.Has("replicates")) {
@@ -218,7 +220,7 @@ ExperimentConfig LoadExperimentConfig(const std::string& path, const std::string
       c.objects.push_back(names[i]);
     }
   }
-  Check(c);
+  CheckExperimentConfig(c);
   return c;
 }
 

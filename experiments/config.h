@@ -75,6 +75,9 @@ struct ExperimentConfig {
   bool IsValid(std::string* error) const;
 };
 
+/// @throws InputError naming the configuration's file and the field IsValid names.
+void CheckExperimentConfig(const ExperimentConfig& config);
+
 /// "seed 1" or "seeds 1, 2, 3": how outputs name the replicates.
 std::string DescribeSeeds(const ExperimentConfig& config);
 

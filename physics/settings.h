@@ -27,6 +27,22 @@ struct PhysicsSettings {
   double freeze_speed = 0.02;  ///< m/s
   double freeze_time = 0.1;    ///< s
 
+  /// The field list (common/fields.h): records, fingerprints and task files use it.
+  template <typename Self, typename Visitor>
+  static void VisitFields(Self& self, Visitor&& visit) {
+    visit("time_step", self.time_step);
+    visit("solver_iterations", self.solver_iterations);
+    visit("gravity", self.gravity);
+    visit("collision_margin", self.collision_margin);
+    visit("contact_breaking_threshold", self.contact_breaking_threshold);
+    visit("broadphase_margin", self.broadphase_margin);
+    visit("particle_ccd", self.particle_ccd);
+    visit("max_speed", self.max_speed);
+    visit("world_half_extent", self.world_half_extent);
+    visit("freeze_speed", self.freeze_speed);
+    visit("freeze_time", self.freeze_time);
+  }
+
   /// @return false and an explanation if a value is out of range.
   bool IsValid(std::string* error) const;
 };

@@ -45,10 +45,14 @@ GripperGeometry CalcGripperGeometry(const GripperParams& gripper, const Pose& X_
   GripperGeometry g;
   g.pad_half_extents = 0.5 * gripper.pad_size;
   const Eigen::Vector3d& pad_half = g.pad_half_extents;
+  const double palm_half_thickness = 0.5 * gripper.palm_thickness;
   g.palm_half_extents = Eigen::Vector3d(
-      pad_half.x() + 0.005, 0.5 * gripper.max_opening + gripper.pad_size.y() + 0.004, 0.01);
+      pad_half.x() + gripper.palm_overhang,
+      0.5 * gripper.max_opening + gripper.pad_size.y() + gripper.palm_side_clearance,
+      palm_half_thickness);
   Pose X_EP = Pose::Identity();
-  X_EP.translation() = Eigen::Vector3d(0, 0, -(pad_half.z() + 0.015 + 0.01));
+  X_EP.translation() =
+      Eigen::Vector3d(0, 0, -(pad_half.z() + gripper.palm_gap + palm_half_thickness));
   g.X_W_palm = X_WE * X_EP;
   for (int i = 0; i < 2; ++i) {
     Pose X_EPad = Pose::Identity();
@@ -79,6 +83,11 @@ bool GripperParams::IsValid(std::string* error) const {
     s << "slip thresholds must be positive";
   else if (!(erp > 0 && erp <= 1))
     s << "erp must be in (0, 1], got " << erp;
+  else if (!(palm_thickness > 0) || !(palm_gap >= 0) || !(palm_overhang >= 0) ||
+           !(palm_side_clearance >= 0))
+    s << "the palm's thickness must be positive and its gap, overhang and clearance ≥ 0";
+  else if (!(palm_friction >= 0 && std::isfinite(palm_friction)))
+    s << "palm_friction must be ≥ 0, got " << palm_friction;
   if (error) *error = s.str();
   return s.str().empty();
 }
@@ -98,6 +107,10 @@ bool LiquidParams::IsValid(std::string* error) const {
   else if (!(linear_damping >= 0 && linear_damping < 1) ||
            !(angular_damping >= 0 && angular_damping < 1))
     s << "damping must be in [0, 1)";
+  else if (!(rolling_friction >= 0 && std::isfinite(rolling_friction)))
+    s << "rolling_friction must be ≥ 0, got " << rolling_friction;
+  else if (!(linear_sleep_threshold >= 0) || !(angular_sleep_threshold >= 0))
+    s << "sleep thresholds must be ≥ 0";
   if (error) *error = s.str();
   return s.str().empty();
 }
@@ -308,8 +321,8 @@ void World::AddParticles(const std::vector<Eigen::Vector3d>& p_W, const LiquidPa
     info.m_linearDamping = btScalar(liquid.linear_damping);
     info.m_angularDamping = btScalar(liquid.angular_damping);
     info.m_rollingFriction = btScalar(liquid.rolling_friction);
-    info.m_linearSleepingThreshold = btScalar(0.02);
-    info.m_angularSleepingThreshold = btScalar(2.0);
+    info.m_linearSleepingThreshold = btScalar(liquid.linear_sleep_threshold);
+    info.m_angularSleepingThreshold = btScalar(liquid.angular_sleep_threshold);
     auto body = std::make_unique<btRigidBody>(info);
     if (m.settings.particle_ccd) {
       // sweep fast particles so that they cannot tunnel through walls
@@ -350,7 +363,7 @@ void World::AddGripper(const GripperParams& gripper, const Pose& X_WE, double in
   auto state = std::make_unique<btDefaultMotionState>(ToBt(X_WE));
   m.palm_state = state.get();
   btRigidBody::btRigidBodyConstructionInfo palm_info(0, state.get(), palm_shape.get());
-  palm_info.m_friction = btScalar(0.5);
+  palm_info.m_friction = btScalar(gripper.palm_friction);
   auto palm = std::make_unique<btRigidBody>(palm_info);
   palm->setCollisionFlags(palm->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
   palm->setActivationState(DISABLE_DEACTIVATION);

@@ -50,8 +50,35 @@ struct GripperParams {
   double slip_distance = 0.3e-3;               ///< error beyond which the anchor is dragged (m)
   double slip_angle = 0.005;                   ///< rad
   double erp = 0.2;                            ///< error reduction per step of the friction rows
+  /// The palm: a kinematic plate `palm_gap` behind the pads, spanning the largest opening with
+  /// `palm_side_clearance` beyond each pad and `palm_overhang` beyond the pads' width.
+  double palm_thickness = 0.02;        ///< m, along the approach axis
+  double palm_gap = 0.015;             ///< m, from the pads' back to the palm's face
+  double palm_overhang = 0.005;        ///< m, beyond the pads along x
+  double palm_side_clearance = 0.004;  ///< m, beyond each fully open pad along y
+  double palm_friction = 0.5;
 
   bool IsValid(std::string* error) const;
+
+  /// The field list (common/fields.h).
+  template <typename Self, typename Visitor>
+  static void VisitFields(Self& self, Visitor&& visit) {
+    visit("grip_force", self.grip_force);
+    visit("friction", self.friction);
+    visit("max_opening", self.max_opening);
+    visit("close_speed", self.close_speed);
+    visit("pad_size", self.pad_size);
+    visit("pad_mass", self.pad_mass);
+    visit("torsion_radius", self.torsion_radius);
+    visit("slip_distance", self.slip_distance);
+    visit("slip_angle", self.slip_angle);
+    visit("erp", self.erp);
+    visit("palm_thickness", self.palm_thickness);
+    visit("palm_gap", self.palm_gap);
+    visit("palm_overhang", self.palm_overhang);
+    visit("palm_side_clearance", self.palm_side_clearance);
+    visit("palm_friction", self.palm_friction);
+  }
 };
 
 /// Liquid proxy particles: spheres with the density of water.
@@ -63,9 +90,26 @@ struct LiquidParams {
   double linear_damping = 0.05;
   double angular_damping = 0.1;
   double rolling_friction = 0.0;
+  /// Bullet deactivates a particle slower than both (m/s, rad/s) for its deactivation time.
+  double linear_sleep_threshold = 0.02;
+  double angular_sleep_threshold = 2.0;
 
   double particle_mass() const;
   bool IsValid(std::string* error) const;
+
+  /// The field list (common/fields.h).
+  template <typename Self, typename Visitor>
+  static void VisitFields(Self& self, Visitor&& visit) {
+    visit("radius", self.radius);
+    visit("density", self.density);
+    visit("friction", self.friction);
+    visit("restitution", self.restitution);
+    visit("linear_damping", self.linear_damping);
+    visit("angular_damping", self.angular_damping);
+    visit("rolling_friction", self.rolling_friction);
+    visit("linear_sleep_threshold", self.linear_sleep_threshold);
+    visit("angular_sleep_threshold", self.angular_sleep_threshold);
+  }
 };
 
 /// What the grasp is doing after the last step.

@@ -68,6 +68,20 @@ struct Camera {
 
   /// The world point at pixel (u, v) and depth z_C (m).
   Eigen::Vector3d Unproject(const Eigen::Vector2d& uv, double depth) const;
+
+  /// The field list (common/fields.h).
+  template <typename Self, typename Visitor>
+  static void VisitFields(Self& self, Visitor&& visit) {
+    visit("width", self.width);
+    visit("height", self.height);
+    visit("fx", self.fx);
+    visit("fy", self.fy);
+    visit("cx", self.cx);
+    visit("cy", self.cy);
+    visit("near", self.near);
+    visit("far", self.far);
+    visit("X_WC", self.X_WC);
+  }
 };
 
 /// A camera with the Kinect intrinsics (fx = fy = 525 px at 640 × 480, principal point at the

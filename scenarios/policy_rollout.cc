@@ -57,8 +57,12 @@ Pose CalcTaskGoal(const TaskSpec& task, const Pose& X_WE_start) {
   return p.goal;
 }
 
-TaskRun RunTask(const ObjectModel& object, const TaskSpec& task, const dmp::DmpPolicy& policy,
-                const GraspCandidate& grasp, uint64_t seed, const RolloutOptions& options) {
+namespace {
+
+// The task run from `scene` (null: settled with `seed` once the motion can run).
+TaskRun RunTaskFrom(const SettledScene* scene, const ObjectModel& object, const TaskSpec& task,
+                    const dmp::DmpPolicy& policy, const GraspCandidate& grasp, uint64_t seed,
+                    const RolloutOptions& options) {
   TaskRun run;
   // the policy's motion at the physics rate (a step limit of 1 makes CVODE fail on purpose)
   const long max_num_steps = options.fault == InjectedFault::kIntegratorFailure ? 1 : 100000;
@@ -102,10 +106,25 @@ TaskRun RunTask(const ObjectModel& object, const TaskSpec& task, const dmp::DmpP
     }
   }
   // the rollout and its ground truth
-  run.record =
-      RunRollout(object, task, grasp, run.trajectory, TrajectoryFrame::kWorld, seed, options);
+  run.record = scene ? RunRollout(*scene, object, task, grasp, run.trajectory,
+                                  TrajectoryFrame::kWorld, options)
+                     : RunRollout(object, task, grasp, run.trajectory, TrajectoryFrame::kWorld,
+                                  seed, options);
   run.success = EvaluateSuccess(run.record, task, object);
   return run;
+}
+
+}  // namespace
+
+TaskRun RunTask(const ObjectModel& object, const TaskSpec& task, const dmp::DmpPolicy& policy,
+                const GraspCandidate& grasp, uint64_t seed, const RolloutOptions& options) {
+  return RunTaskFrom(nullptr, object, task, policy, grasp, seed, options);
+}
+
+TaskRun RunTask(const SettledScene& scene, const ObjectModel& object, const TaskSpec& task,
+                const dmp::DmpPolicy& policy, const GraspCandidate& grasp,
+                const RolloutOptions& options) {
+  return RunTaskFrom(&scene, object, task, policy, grasp, scene.seed, options);
 }
 
 }  // namespace sagat::scenarios

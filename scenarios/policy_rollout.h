@@ -9,7 +9,7 @@
 ///                  taught hand path from X_WO · X_OG to the hand goal
 ///     reach      = the task's arm (TaskSpec::arm_file) follows X_WE(t) within its joint
 ///                  limits (kinematics/reach.h), or the record is kUnreachable, unsimulated
-///     record     = RunRollout(object, task, grasp, X_WE(t), world frame, seed)
+///     record     = RunRollout(scene, object, task, grasp, X_WE(t), world frame)
 ///     success    = EvaluateSuccess(record, task, object)
 ///
 /// Thread-safe: every call owns its integrator and its physics world; the object, the task and
@@ -61,10 +61,16 @@ struct TaskRun {
   SuccessReport success;
 };
 
-/// Runs the policy from the candidate and judges the rollout (see the file comment).
+/// Runs the policy from the candidate and judges the rollout (see the file comment), from a
+/// scene settled with `seed` here (only if the motion can run at all).
 /// Deterministic: the same inputs and seed give a bit-identical record (timing aside).
-/// @throws InputError and std::runtime_error as RunRollout.
+/// @throws InputError, std::runtime_error and std::logic_error as RunRollout.
 TaskRun RunTask(const ObjectModel& object, const TaskSpec& task, const dmp::DmpPolicy& policy,
                 const GraspCandidate& grasp, uint64_t seed, const RolloutOptions& options = {});
+
+/// As above from a shared settled scene, with its seed; the same record as settling afresh.
+TaskRun RunTask(const SettledScene& scene, const ObjectModel& object, const TaskSpec& task,
+                const dmp::DmpPolicy& policy, const GraspCandidate& grasp,
+                const RolloutOptions& options = {});
 
 }  // namespace sagat::scenarios

@@ -8,6 +8,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/internal/json_fields.h"
 #include "physics/world.h"
 
 namespace sagat::scenarios {
@@ -92,35 +93,29 @@ nlohmann::json PoseJson(const Pose& X) {
   return nlohmann::json(std::vector<double>(v.data(), v.data() + 7));
 }
 
-// the task's settings the rollout ran with
+// the task's settings the rollout ran with: every listed field of each settings struct
 nlohmann::json SettingsJson(const RolloutRecord& r) {
   using nlohmann::json;
+  using ::sagat::internal::FieldsToJson;
   const TaskSpec& t = r.task;
-  const json settings = {
+  json physics = FieldsToJson(t.physics, "physics");
+  physics["broadphase"] = "btAxisSweep3";
+  physics["precision"] = physics::BulletPrecision();
+  json liquid = FieldsToJson(t.liquid, "liquid");
+  liquid["particles"] = r.num_particles;
+  json target = nullptr;
+  if (t.has_target) {
+    target = {{"pose", PoseJson(t.X_WT)},
+              {"shape", FieldsToJson(t.target_shape, "target.shape")},
+              {"friction", t.target_friction}};
+  }
+  return {
       {"task", t.name},
       {"task_file", t.file},
-      {"physics",
-       {{"time_step", t.physics.time_step},
-        {"solver_iterations", t.physics.solver_iterations},
-        {"collision_margin", t.physics.collision_margin},
-        {"contact_breaking_threshold", t.physics.contact_breaking_threshold},
-        {"broadphase", "btAxisSweep3"},
-        {"particle_ccd", t.physics.particle_ccd},
-        {"freeze_speed", t.physics.freeze_speed},
-        {"freeze_time", t.physics.freeze_time},
-        {"precision", physics::BulletPrecision()}}},
-      {"gripper",
-       {{"grip_force", t.gripper.grip_force},
-        {"friction", t.gripper.friction},
-        {"max_opening", t.gripper.max_opening},
-        {"torsion_radius", t.gripper.torsion_radius},
-        {"pad_mass", t.gripper.pad_mass}}},
-      {"liquid",
-       {{"particles", r.num_particles},
-        {"radius", t.liquid.radius},
-        {"density", t.liquid.density},
-        {"friction", t.liquid.friction},
-        {"restitution", t.liquid.restitution}}},
+      {"physics", physics},
+      {"gripper", FieldsToJson(t.gripper, "gripper")},
+      {"liquid", liquid},
+      {"table", FieldsToJson(t.table, "table")},
       {"timing",
        {{"settle", t.settle_time},
         {"close", t.close_time},
@@ -129,8 +124,8 @@ nlohmann::json SettingsJson(const RolloutRecord& r) {
         {"frame_rate", t.frame_rate}}},
       {"object_pose", PoseJson(t.X_WO)},
       {"target_pose", t.has_target ? PoseJson(t.X_WT) : json(nullptr)},
+      {"target", target},
   };
-  return settings;
 }
 
 // per-frame series: times, phases, poses, grip, slip and the particles' fates

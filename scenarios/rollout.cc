@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "common/error.h"
+#include "common/fields.h"
 #include "common/rng.h"
 #include "physics/liquid.h"
 #include "scenarios/rollout_camera.h"
@@ -180,8 +181,9 @@ namespace {
 physics::ObjectGeometry AddStaticScene(const TaskSpec& task, physics::World* world) {
   physics::BoxPiece floor;
   floor.X_OB.translation() = Eigen::Vector3d(0, 0, -task.table.height - 0.05);
-  floor.half_extents = Eigen::Vector3d(2.5, 2.5, 0.05);
-  world->AddStaticBox(floor, 0.8);
+  floor.half_extents =
+      Eigen::Vector3d(task.table.floor_half_size, task.table.floor_half_size, 0.05);
+  world->AddStaticBox(floor, task.table.floor_friction);
   physics::BoxPiece table;
   table.X_OB.translation() << task.table.center, -0.5 * task.table.thickness;
   table.half_extents << task.table.half_size, 0.5 * task.table.thickness;
@@ -189,7 +191,7 @@ physics::ObjectGeometry AddStaticScene(const TaskSpec& task, physics::World* wor
   physics::ObjectGeometry target;
   if (task.has_target) {
     target = physics::BuildCup(task.target_shape, task.file.empty() ? "target" : task.file);
-    world->AddStaticBody(target.collision, task.X_WT, 0.5);
+    world->AddStaticBody(target.collision, task.X_WT, task.target_friction);
   }
   return target;
 }
@@ -269,7 +271,7 @@ class RolloutRun {
  public:
   RolloutRun(const ObjectModel& object, const TaskSpec& task, const GraspCandidate& grasp,
              const PoseTrajectory& trajectory, TrajectoryFrame frame, const SettledScene& scene,
-             uint64_t seed, const RolloutOptions& options, RolloutRecord* record)
+             const RolloutOptions& options, RolloutRecord* record)
       : task_(task),
         grasp_(grasp),
         trajectory_(trajectory),
@@ -277,7 +279,7 @@ class RolloutRun {
         options_(options),
         record_(*record),
         build_start_(Clock::now()),
-        world_(task.physics, seed),
+        world_(task.physics, scene.seed),
         target_(AddStaticScene(task, &world_)),
         liquid_(object, task, target_, scene.resting_frames),
         h_(task.physics.time_step),
@@ -489,30 +491,25 @@ class RolloutRun {
 }  // namespace
 
 std::string CalcSceneFingerprint(const ObjectModel& object, const TaskSpec& task) {
+  // every listed field of the settings the settle reads, so none can be missed
   std::ostringstream out;
   out.precision(17);
   const auto pose = [&](const Pose& X) {
     const Vector7d v = PoseToXyzQxyzw(X);
     for (int i = 0; i < 7; ++i) out << v[i] << ' ';
   };
-  const physics::PhysicsSettings& ph = task.physics;
-  const physics::LiquidParams& l = task.liquid;
   out << object.spec.name << '|' << object.spec.file << '|' << object.geometry.collision.size()
-      << '|' << task.name << '|' << task.particles << '|' << l.radius << ' ' << l.density << ' '
-      << l.friction << ' ' << l.restitution << ' ' << l.linear_damping << ' ' << l.angular_damping
-      << ' ' << l.rolling_friction << '|' << ph.time_step << ' ' << ph.solver_iterations << ' '
-      << ph.collision_margin << ' ' << ph.contact_breaking_threshold << ' ' << ph.particle_ccd
-      << ' ' << ph.freeze_speed << ' ' << ph.freeze_time << ' ' << ph.gravity << ' ' << ph.max_speed
-      << '|' << task.settle_time << ' ' << task.frame_rate << '|';
+      << '|' << task.name << '|' << task.particles << '|';
+  AppendFieldsText(task.liquid, out);
+  AppendFieldsText(task.physics, out);
+  AppendFieldsText(task.table, out);
+  out << '|' << task.settle_time << ' ' << task.frame_rate << '|';
   pose(task.X_WO);
-  out << '|' << task.table.center.transpose() << ' ' << task.table.half_size.transpose() << ' '
-      << task.table.thickness << ' ' << task.table.height << ' ' << task.table.friction << '|'
-      << task.has_target << ' ';
+  out << '|' << task.has_target << ' ';
   if (task.has_target) {
     pose(task.X_WT);
-    const physics::CupParams& c = task.target_shape;
-    out << c.bottom_radius << ' ' << c.top_radius << ' ' << c.height << ' ' << c.wall << ' '
-        << c.base;
+    AppendFieldsText(task.target_shape, out);
+    out << task.target_friction;
   }
   return out.str();
 }
@@ -572,9 +569,13 @@ std::shared_ptr<const SettledScene> SettleScene(const ObjectModel& object, const
   return scene;
 }
 
-RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
-                         const GraspCandidate& grasp, const PoseTrajectory& trajectory,
-                         TrajectoryFrame frame, uint64_t seed, const RolloutOptions& options) {
+namespace {
+
+// The rollout from `scene` (null: settled here with `seed`).
+RolloutRecord RunRolloutFrom(const SettledScene* shared_scene, const ObjectModel& object,
+                             const TaskSpec& task, const GraspCandidate& grasp,
+                             const PoseTrajectory& trajectory, TrajectoryFrame frame, uint64_t seed,
+                             const RolloutOptions& options) {
   const auto start = Clock::now();
   RolloutRecord record;
   record.seed = seed;
@@ -598,18 +599,18 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
 
   // the settled scene: shared, or settled here
   std::shared_ptr<const SettledScene> own_scene;
-  if (options.scene == nullptr) {
+  if (shared_scene == nullptr) {
     own_scene = SettleScene(object, task, seed);
     record.timing.settle = own_scene->build_seconds + own_scene->settle_seconds;
   } else {
     record.timing.settle_shared = true;
   }
-  const SettledScene& scene = options.scene ? *options.scene : *own_scene;
-  if (scene.seed != seed || scene.fingerprint != CalcSceneFingerprint(object, task)) {
+  const SettledScene& scene = shared_scene ? *shared_scene : *own_scene;
+  if (scene.fingerprint != CalcSceneFingerprint(object, task)) {
     throw std::logic_error(
-        "RunRollout: the scene given was settled for another object, task or "
-        "seed (scene of '" +
-        scene.object_name + "', seed " + std::to_string(scene.seed) + ")");
+        "RunRollout: the scene given was settled for another object or task "
+        "(scene of '" +
+        scene.object_name + "' and '" + scene.task_name + "')");
   }
   record.num_particles = scene.num_particles;
   if (scene.status != RolloutStatus::kOk) {
@@ -621,7 +622,7 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
     return record;
   }
   // a fresh world continues from the settled state; the stages step while it stays stable
-  RolloutRun run(object, task, grasp, trajectory, frame, scene, seed, options, &record);
+  RolloutRun run(object, task, grasp, trajectory, frame, scene, options, &record);
   run.ReplaySettle(scene);
   run.Close(CalcOpening(grasp.width, task.gripper));
   run.FollowTrajectory();
@@ -629,6 +630,20 @@ RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
   run.Finish();
   record.timing.total = Seconds(start);
   return record;
+}
+
+}  // namespace
+
+RolloutRecord RunRollout(const SettledScene& scene, const ObjectModel& object, const TaskSpec& task,
+                         const GraspCandidate& grasp, const PoseTrajectory& trajectory,
+                         TrajectoryFrame frame, const RolloutOptions& options) {
+  return RunRolloutFrom(&scene, object, task, grasp, trajectory, frame, scene.seed, options);
+}
+
+RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
+                         const GraspCandidate& grasp, const PoseTrajectory& trajectory,
+                         TrajectoryFrame frame, uint64_t seed, const RolloutOptions& options) {
+  return RunRolloutFrom(nullptr, object, task, grasp, trajectory, frame, seed, options);
 }
 
 }  // namespace sagat::scenarios

@@ -147,11 +147,6 @@ std::shared_ptr<const SettledScene> SettleScene(const ObjectModel& object, const
                                                 uint64_t seed);
 
 struct RolloutOptions {
-  /// Start from this settled scene instead of settling one (Nullable). It must come from
-  /// SettleScene() with the rollout's object, task and seed (checked on the fingerprint and
-  /// the seed; a mismatch throws std::logic_error); the record is then bit-identical
-  /// to settling afresh, and the settle's cost is paid once for every candidate that shares it.
-  const SettledScene* scene = nullptr;
   bool record_particles = false;  ///< keep every particle's position at every frame
   FrameObserver observer;         ///< Nullable: called at every recorded frame
   /// The worker thread's camera view; when set, every recorded frame is rendered and its
@@ -200,8 +195,8 @@ struct RolloutRecord {
   const RolloutFrame& final_frame() const { return frames.back(); }
 };
 
-/// Runs one rollout: settles the scene (SettleScene(), or takes options.scene), starts a fresh
-/// world from the settled state, places the gripper at X_WG = X_WO X_OG and closes it, drives
+/// Runs one rollout from a settled scene, with the scene's seed: starts a fresh world from the
+/// settled state, places the gripper at X_WG = X_WO X_OG and closes it, drives
 /// the hand along the trajectory, then holds still. The settle's frames open the record and are
 /// shown to the observer and the camera like the others. Deterministic: the same inputs and
 /// seed give a bit-identical record (timing aside), whatever else runs in other threads, and
@@ -211,6 +206,15 @@ struct RolloutRecord {
 /// @throws InputError for a scene that cannot be simulated at all (no cavity for the liquid);
 ///   expected failures are statuses in the record.
 /// @throws std::runtime_error for options.fault kException, or a failing renderer.
+/// @throws std::logic_error if the scene was settled for another object or task (its
+///   fingerprint).
+RolloutRecord RunRollout(const SettledScene& scene, const ObjectModel& object, const TaskSpec& task,
+                         const GraspCandidate& grasp, const PoseTrajectory& trajectory,
+                         TrajectoryFrame frame, const RolloutOptions& options = {});
+
+/// As above from a scene settled here with `seed` (SettleScene()); the record is bit-identical
+/// to the one from a shared scene of the same seed, which pays the settle's cost once for every
+/// candidate that shares it.
 RolloutRecord RunRollout(const ObjectModel& object, const TaskSpec& task,
                          const GraspCandidate& grasp, const PoseTrajectory& trajectory,
                          TrajectoryFrame frame, uint64_t seed, const RolloutOptions& options = {});

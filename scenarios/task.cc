@@ -150,6 +150,16 @@ void ReadPolicy(const YamlFields& p, TaskSpec* task) {
   if (policy.duration < 0) p.Fail("duration", "must be ≥ 0 (0: the demonstration's)");
 }
 
+// An IsValid message that begins with a field's name ("grip_force must be positive, got -1")
+// fails that field; any other fails the block.
+template <typename T>
+[[noreturn]] void FailInvalid(const YamlFields& f, const std::string& error) {
+  for (const std::string& name : FieldNames<T>()) {
+    if (error.rfind(name + " ", 0) == 0) f.Fail(name, error.substr(name.size() + 1));
+  }
+  f.Fail("", error);
+}
+
 }  // namespace
 
 const char* PolicyFrameName(PolicyFrame frame) {
@@ -221,7 +231,8 @@ TaskSpec LoadTaskSpec(const std::string& path) {
   task.X_WO = f.ReadPose("object_pose", task.X_WO);
   if (f.Has("table")) {
     const YamlFields t = f.Child("table");
-    t.RejectUnknown({"center", "half_size", "thickness", "height", "friction"});
+    t.RejectUnknown({"center", "half_size", "thickness", "height", "friction", "floor_half_size",
+                     "floor_friction"});
     if (t.Has("center")) {
       const Eigen::Vector3d c = t.Vector3("center");
       task.table.center = c.head<2>();
@@ -230,58 +241,44 @@ TaskSpec LoadTaskSpec(const std::string& path) {
     task.table.thickness = t.Positive("thickness", task.table.thickness);
     task.table.height = t.Positive("height", task.table.height);
     task.table.friction = t.Double("friction", task.table.friction);
+    task.table.floor_half_size = t.Positive("floor_half_size", task.table.floor_half_size);
+    task.table.floor_friction = t.Double("floor_friction", task.table.floor_friction);
+    if (task.table.friction < 0 || task.table.floor_friction < 0)
+      t.Fail("", "frictions must be ≥ 0");
   }
   if (f.Has("target")) {
     const YamlFields t = f.Child("target");
-    t.RejectUnknown({"enabled", "pose", "shape", "color"});
+    t.RejectUnknown({"enabled", "pose", "shape", "color", "friction"});
     task.has_target = t.Bool("enabled", true);
     task.X_WT = t.ReadPose("pose", task.X_WT);
     if (t.Has("shape")) task.target_shape = internal::ReadCupParams(t.Child("shape"));
     task.target_color = t.Vector3("color", task.target_color);
+    task.target_friction = t.Double("friction", task.target_friction);
+    if (task.target_friction < 0) t.Fail("friction", "must be ≥ 0");
   }
   if (f.Has("liquid")) {
     const YamlFields l = f.Child("liquid");
-    l.RejectUnknown({"particles", "radius", "density", "friction", "restitution", "linear_damping",
-                     "angular_damping"});
+    ReadFieldsYaml(l, &task.liquid, {"particles"});
     task.particles = l.Int("particles", task.particles);
     if (task.particles < 0 || task.particles > 20000)
       l.Fail("particles", "must be in [0, 20000], got " + std::to_string(task.particles));
-    task.liquid.radius = l.Positive("radius", task.liquid.radius);
-    task.liquid.density = l.Positive("density", task.liquid.density);
-    task.liquid.friction = l.Double("friction", task.liquid.friction);
-    task.liquid.restitution = l.Double("restitution", task.liquid.restitution);
-    task.liquid.linear_damping = l.Double("linear_damping", task.liquid.linear_damping);
-    task.liquid.angular_damping = l.Double("angular_damping", task.liquid.angular_damping);
     std::string error;
-    if (!task.liquid.IsValid(&error)) l.Fail("", error);
+    if (!task.liquid.IsValid(&error)) FailInvalid<physics::LiquidParams>(l, error);
   }
   if (f.Has("gripper")) {
     const YamlFields g = f.Child("gripper");
-    g.RejectUnknown(
-        {"grip_force", "friction", "max_opening", "close_speed", "pad_mass", "torsion_radius"});
-    task.gripper.grip_force = g.Positive("grip_force", task.gripper.grip_force);
-    task.gripper.friction = g.Double("friction", task.gripper.friction);
-    task.gripper.max_opening = g.Positive("max_opening", task.gripper.max_opening);
-    task.gripper.close_speed = g.Positive("close_speed", task.gripper.close_speed);
-    task.gripper.pad_mass = g.Positive("pad_mass", task.gripper.pad_mass);
-    task.gripper.torsion_radius = g.Double("torsion_radius", task.gripper.torsion_radius);
+    ReadFieldsYaml(g, &task.gripper);
     std::string error;
-    if (!task.gripper.IsValid(&error)) g.Fail("", error);
+    if (!task.gripper.IsValid(&error)) FailInvalid<physics::GripperParams>(g, error);
   }
   if (f.Has("physics")) {
     const YamlFields p = f.Child("physics");
-    p.RejectUnknown({"time_step", "solver_iterations", "particle_ccd", "contact_breaking_threshold",
-                     "freeze_speed", "freeze_time"});
-    task.physics.time_step = p.Positive("time_step", task.physics.time_step);
-    task.physics.solver_iterations = p.Int("solver_iterations", task.physics.solver_iterations);
-    task.physics.particle_ccd = p.Bool("particle_ccd", task.physics.particle_ccd);
-    task.physics.contact_breaking_threshold =
-        p.Positive("contact_breaking_threshold", task.physics.contact_breaking_threshold);
-    task.physics.broadphase_margin = task.physics.contact_breaking_threshold;
-    task.physics.freeze_speed = p.Double("freeze_speed", task.physics.freeze_speed);
-    task.physics.freeze_time = p.Double("freeze_time", task.physics.freeze_time);
+    ReadFieldsYaml(p, &task.physics);
+    // the broadphase margin follows the contact threshold unless it is given
+    if (!p.Has("broadphase_margin"))
+      task.physics.broadphase_margin = task.physics.contact_breaking_threshold;
     std::string error;
-    if (!task.physics.IsValid(&error)) p.Fail("", error);
+    if (!task.physics.IsValid(&error)) FailInvalid<physics::PhysicsSettings>(p, error);
   }
   if (f.Has("timing")) {
     const YamlFields t = f.Child("timing");

@@ -26,6 +26,20 @@ struct TableSpec {
   double thickness = 0.04;
   double height = 0.75;  ///< floor at z = −height
   double friction = 0.8;
+  double floor_half_size = 2.5;  ///< the floor's half extent in x and y (m), about the origin
+  double floor_friction = 0.8;
+
+  /// The field list (common/fields.h); the task file writes center and half_size as 3-vectors.
+  template <typename Self, typename Visitor>
+  static void VisitFields(Self& self, Visitor&& visit) {
+    visit("center", self.center);
+    visit("half_size", self.half_size);
+    visit("thickness", self.thickness);
+    visit("height", self.height);
+    visit("friction", self.friction);
+    visit("floor_half_size", self.floor_half_size);
+    visit("floor_friction", self.floor_friction);
+  }
 };
 
 /// The three tasks of the paper.
@@ -129,6 +143,7 @@ struct TaskSpec {
   physics::CupParams target_shape;
   Pose X_WT = Pose::Identity();
   Eigen::Vector3d target_color{0.85, 0.85, 0.8};
+  double target_friction = 0.5;
   int particles = 300;
   physics::LiquidParams liquid;
   physics::GripperParams gripper;

@@ -107,7 +107,7 @@ void RunBatch(const BatchArgs& a, const batch::MpiSession* mpi) {
   options.timeout_s = a.timeout_s;
   const auto make_worker = assessment::MakeBatchWorkerFactory(plan, options);
   if (is_worker_rank) {
-    batch::RunMpiPool(*mpi, {}, make_worker, nullptr, kWorkerErrors);
+    batch::RunPool(mpi, 0, {}, make_worker, nullptr, kWorkerErrors);
     return;
   }
   const batch::Shard shard = batch::FindShard(a.shard);
@@ -128,11 +128,10 @@ void RunBatch(const BatchArgs& a, const batch::MpiSession* mpi) {
   std::printf("\n");
   std::fflush(stdout);
 
-  if (todo.empty() && mpi != nullptr) {
-    // nothing to do: release the workers
-    batch::RunMpiPool(*mpi, {}, make_worker, nullptr, kWorkerErrors);
-  }
-  if (!todo.empty()) {
+  if (todo.empty()) {
+    batch::RunPool(mpi, a.threads, {}, make_worker, nullptr, kWorkerErrors);  // frees MPI workers
+    if (!existing.exists) batch::ResultsAppender header_only(out, HeaderJson(plan));  // empty shard
+  } else {
     batch::ResultsAppender appender(out, HeaderJson(plan));
     batch::Progress progress(work.size(), already, a.quiet ? nullptr : stderr, a.log_interval_s);
     auto on_result = [&](batch::ItemResult result) {
@@ -143,13 +142,9 @@ void RunBatch(const BatchArgs& a, const batch::MpiSession* mpi) {
       std::printf("  %d MPI ranks: rank 0 hands out the work and writes, %d run rollouts\n",
                   mpi->size(), mpi->size() - 1);
       std::fflush(stdout);
-      batch::RunMpiPool(*mpi, todo, make_worker, on_result, kWorkerErrors);
-    } else {
-      batch::RunThreadPool(todo, make_worker, a.threads, on_result, kWorkerErrors);
     }
+    batch::RunPool(mpi, a.threads, todo, make_worker, on_result, kWorkerErrors);
     progress.Finish();
-  } else if (!existing.exists) {
-    batch::ResultsAppender appender(out, HeaderJson(plan));  // an empty shard: header only
   }
   batch::SortResultsFile(out);
   PrintSummary(batch::ReadResults(out), out, work.size());

@@ -31,11 +31,9 @@ void Run(const ExperimentArgs& a) {
   experiments::ExperimentConfig config =
       experiments::LoadExperimentConfig(a.config, ScenariosDir());
   if (!a.seeds.empty()) {
-    for (size_t i = 0; i < a.seeds.size(); ++i) {
-      if (std::find(a.seeds.begin(), a.seeds.begin() + i, a.seeds[i]) != a.seeds.begin() + i)
-        ThrowInputError("", "--seeds", "seed " + std::to_string(a.seeds[i]) + " is given twice");
-    }
     config.seeds = a.seeds;
+    std::string error;
+    if (!config.IsValid(&error)) ThrowInputError("", "--seeds", error);
   }
   if (a.quick) config = experiments::MakeQuick(config);
   rendering::ApplyRenderProcessSettings();

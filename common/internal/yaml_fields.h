@@ -7,12 +7,15 @@
 // yaml-cpp.
 
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
 
+#include "common/error.h"
+#include "common/fields.h"
 #include "common/pose.h"
 
 namespace sagat::internal {
@@ -80,5 +83,37 @@ class YamlFields {
   YAML::Node node_;
   std::string file_, path_;
 };
+
+// Reads the listed fields of `out` (common/fields.h) that this mapping sets; the others keep
+// their values. Keys that are neither listed fields nor in `also_known` are refused. A field
+// is a number, bool, string, enum (with ParseEnum, as in json_fields.h) or 3-vector.
+template <typename T>
+void ReadFieldsYaml(const YamlFields& f, T* out, const std::vector<std::string>& also_known = {}) {
+  std::vector<std::string> known = FieldNames<T>();
+  known.insert(known.end(), also_known.begin(), also_known.end());
+  f.RejectUnknown(known);
+  T::VisitFields(*out, [&](const char* name, auto& v) {
+    using V = std::decay_t<decltype(v)>;
+    if (!f.Has(name)) return;
+    if constexpr (std::is_same_v<V, bool>) {
+      v = f.Bool(name, v);
+    } else if constexpr (std::is_same_v<V, std::string>) {
+      v = f.String(name);
+    } else if constexpr (std::is_enum_v<V>) {
+      try {
+        ParseEnum(f.String(name), &v);
+      } catch (const InputError& e) {
+        f.Fail(name, e.what());
+      }
+    } else if constexpr (std::is_same_v<V, Eigen::Vector3d>) {
+      v = f.Vector3(name);
+    } else if constexpr (std::is_integral_v<V>) {
+      v = f.Int(name, v);
+    } else {
+      static_assert(std::is_floating_point_v<V>, "no YAML spelling for this field type");
+      v = f.Double(name);
+    }
+  });
+}
 
 }  // namespace sagat::internal

@@ -406,6 +406,14 @@ TEST(ExperimentConfig, ErrorsNameTheFileTheFieldAndTheValue) {
   EXPECT_EQ(twice.code, 2) << twice.output;
   EXPECT_NE(twice.output.find("--seeds"), std::string::npos) << twice.output;
   EXPECT_FALSE(fs::exists(out));
+  // and in the file: the one rule (ExperimentConfig::IsValid) names the second entry
+  const CommandRun listed_twice =
+      RunSagat("experiment --config " +
+               test::Write("twice.yaml", head + "objects: [travel_mug]\nseeds: [3, 5, 3]\n") +
+               " --out " + out);
+  EXPECT_EQ(listed_twice.code, 2) << listed_twice.output;
+  EXPECT_NE(listed_twice.output.find("'seeds[2]'"), std::string::npos) << listed_twice.output;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(ExperimentConfig, NovelIsEveryCatalogueObjectButTheTrainingMug) {

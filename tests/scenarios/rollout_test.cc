@@ -291,9 +291,10 @@ TEST(RolloutCamera, SharedSceneGivesTheRecordsOfFreshSettles) {
     RolloutOptions options;
     options.camera_view = &view;
     options.record_particles = true;
-    options.scene = shared;
     return RecordToJson(
-        RunRollout(*s.mug, task, grasp, s.pour, TrajectoryFrame::kWorld, 6, options), false);
+        shared ? RunRollout(*shared, *s.mug, task, grasp, s.pour, TrajectoryFrame::kWorld, options)
+               : RunRollout(*s.mug, task, grasp, s.pour, TrajectoryFrame::kWorld, 6, options),
+        false);
   };
   for (const GraspCandidate* grasp : {&s.flipped, &s.handle}) {
     // two threads read the one scene at once; the main thread settles its own
@@ -306,14 +307,15 @@ TEST(RolloutCamera, SharedSceneGivesTheRecordsOfFreshSettles) {
     EXPECT_TRUE(fresh == shared_a) << grasp->id;  // (EXPECT_EQ would print megabytes)
     EXPECT_TRUE(fresh == shared_b) << grasp->id;
   }
-  // a scene of other settings is refused, not silently used
+  // a scene of other settings is refused, not silently used: a listed setting the settle reads
+  // (here the particles' sleep threshold) is part of the scene's fingerprint
   TaskSpec other = task;
   other.particles = 60;
-  RolloutOptions wrong;
-  wrong.scene = scene.get();
-  EXPECT_THROW(RunRollout(*s.mug, other, s.handle, s.pour, TrajectoryFrame::kWorld, 6, wrong),
+  EXPECT_THROW(RunRollout(*scene, *s.mug, other, s.handle, s.pour, TrajectoryFrame::kWorld),
                std::logic_error);
-  EXPECT_THROW(RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 7, wrong),
+  TaskSpec sleepier = task;
+  sleepier.liquid.linear_sleep_threshold = 0.03;
+  EXPECT_THROW(RunRollout(*scene, *s.mug, sleepier, s.handle, s.pour, TrajectoryFrame::kWorld),
                std::logic_error);
 }
 
@@ -364,10 +366,8 @@ TEST(SceneCache, UnstableSceneEndsTheRolloutAtItsLastFrame) {
   broken.status = RolloutStatus::kSimUnstable;
   broken.message = "body 3 has a non-finite state";
   broken.state.particles[3].p_WB.x() = std::numeric_limits<double>::quiet_NaN();
-  RolloutOptions options;
-  options.scene = &broken;
   const RolloutRecord r =
-      RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 6, options);
+      RunRollout(broken, *s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld);
   EXPECT_EQ(r.status, RolloutStatus::kSimUnstable);
   EXPECT_EQ(r.message, broken.message);
   EXPECT_EQ(r.frames.size(), broken.frames.size());
