@@ -205,8 +205,13 @@ TEST(RolloutCamera, RecordsTheActionRegionAtEveryFrame) {
   options.camera_outputs.video_path = ::testing::TempDir() + "pour.mp4";
   TaskSpec task = s.task;
   task.particles = 100;
+  // the library logs nothing, and neither do Bullet, OSMesa and OpenCV's video writer under it:
+  // whatever reaches the process's stderr (file descriptor 2) during a rollout is caught here
+  ::testing::internal::CaptureStderr();
   const RolloutRecord a =
       RunRollout(*s.mug, task, s.handle, s.pour, TrajectoryFrame::kWorld, 4, options);
+  const std::string emitted = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(emitted, "");
   ASSERT_TRUE(a.has_camera);
   ASSERT_EQ(a.action_region.size(), a.frames.size());
   // the upright mug's opening is in view at the start, and seen edge-on (smaller) mid-pour
