@@ -197,6 +197,142 @@ bool GenerateOptions::IsValid(std::string* error) const {
   return false;
 }
 
+namespace {
+
+// One integration of a policy from its start at rest, in stages: the dynamics and the
+// integrator set up (constructor), then every output time reached in turn (Run), restarting
+// CVODE at each goal change and chart switch.
+class PolicyIntegration {
+ public:
+  PolicyIntegration(const DmpPolicy& policy, const Pose& X_WE_start, const Pose& X_WG,
+                    const GenerateOptions& options, DmpRollout* out)
+      : options_(options), out_(*out) {
+    // initial state: at rest at the start, goal filter starting at the start
+    dynamics_.policy = &policy;
+    dynamics_.tau = out_.tau;
+    dynamics_.rest = out_.start_rest;
+    dynamics_.amplitude_target = options.amplitude_scale;
+    dynamics_.q_ref = Eigen::Quaterniond(X_WE_start.rotation());
+    dynamics_.goal.p_from = X_WE_start.translation();
+    dynamics_.goal.q_from = dynamics_.q_ref;
+    const Eigen::Quaterniond q_goal(X_WG.rotation());
+    dynamics_.StartGoalSegment(0.0, X_WG.translation(), q_goal);
+    out_.X_WE_start = MakePose(X_WE_start.translation(), dynamics_.q_ref);
+    out_.X_WG = MakePose(X_WG.translation(), q_goal);
+    state_.segment<3>(kY) = X_WE_start.translation();
+    if (options.integrator == Integrator::kCvode) {
+      internal::CvodeSettings settings;
+      settings.rtol = options.rtol;
+      settings.atol = options.atol;
+      settings.max_num_steps = options.max_num_steps;
+      settings.max_order = options.max_order;
+      cvode_ = std::make_unique<internal::CvodeIntegrator>(
+          kStateSize,
+          [this](double time, const Eigen::Ref<const Eigen::VectorXd>& y,
+                 Eigen::Ref<Eigen::VectorXd> ydot) { dynamics_.Calc(time, y, ydot); },
+          settings);
+    }
+  }
+
+  // Reaches every output time (ascending), recording a sample at each; on a failure the
+  // rollout's status says why and its series are empty.
+  void Run(const std::vector<double>& times) {
+    t_end_ = times.back();
+    std::vector<Pose> poses;
+    poses.reserve(times.size());
+    out_.q_WE.reserve(times.size());
+    out_.v_WE.reserve(times.size());
+    out_.w_WE.reserve(times.size());
+    for (const double t_out : times) {
+      // goal changes up to this output time: a jump in g*, so CVODE restarts there
+      while (next_change_ < options_.goal_changes.size() &&
+             options_.goal_changes[next_change_].time <= t_out) {
+        const GoalChange& change = options_.goal_changes[next_change_];
+        if (change.time > t_ && !Advance(change.time)) return Fail(cvode_->message());
+        dynamics_.StartGoalSegment(change.time, change.X_WG.translation(),
+                                   Eigen::Quaterniond(change.X_WG.rotation()));
+        ++next_change_;
+        restart_ = true;
+      }
+      if (t_out > t_ && !Advance(t_out)) return Fail(cvode_->message());
+      if (!state_.allFinite()) return Fail("the state became non-finite");
+      // record the output sample
+      const Eigen::Quaterniond q = ExpRotation(state_.segment<3>(kPhi)) * dynamics_.q_ref;
+      out_.q_WE.push_back(q);
+      out_.v_WE.push_back(state_.segment<3>(kZ) / out_.tau);
+      out_.w_WE.push_back(state_.segment<3>(kEta) / out_.tau);
+      poses.push_back(MakePose(state_.segment<3>(kY), q));
+      // re-anchor the orientation chart before it nears its singularity at |φ| = 2π
+      if (state_.segment<3>(kPhi).norm() > kChartLimit) {
+        dynamics_.q_ref = q;
+        state_.segment<3>(kPhi).setZero();
+        ++out_.num_chart_switches;
+        restart_ = true;
+      }
+    }
+    if (cvode_ != nullptr) {
+      out_.num_steps += cvode_->num_steps();
+      out_.num_rhs_evals += cvode_->num_rhs_evals();
+    }
+    out_.trajectory = PoseTrajectory(times, std::move(poses));
+  }
+
+ private:
+  // Integrates the state from t_ to t1 (t1 > t_), restarting CVODE after a discontinuity.
+  bool Advance(double t1) {
+    // at rest at the start until the motion starts: nothing to integrate
+    if (t_ < out_.start_rest) {
+      if (t1 <= out_.start_rest) {
+        t_ = t1;
+        return true;
+      }
+      t_ = out_.start_rest;
+      restart_ = true;
+    }
+    if (cvode_ == nullptr) {
+      IntegrateRk4(dynamics_, t_, t1, options_.rk4_max_step, &state_, &out_.num_steps,
+                   &out_.num_rhs_evals);
+    } else {
+      if (restart_) {
+        const double t_stop = next_change_ < options_.goal_changes.size()
+                                  ? std::min(options_.goal_changes[next_change_].time, t_end_)
+                                  : t_end_;
+        // CVodeReInit zeroes the counters: bank them first
+        out_.num_steps += cvode_->num_steps();
+        out_.num_rhs_evals += cvode_->num_rhs_evals();
+        if (!cvode_->Reset(t_, state_, t_stop)) return false;
+        restart_ = false;
+      }
+      if (!cvode_->Advance(t1, y_out_)) return false;
+      state_ = y_out_;
+    }
+    t_ = t1;
+    return true;
+  }
+
+  void Fail(const std::string& message) {
+    out_.status = GenerateStatus::kIntegratorFailed;
+    out_.message = message;
+    out_.q_WE.clear();
+    out_.v_WE.clear();
+    out_.w_WE.clear();
+    out_.trajectory = PoseTrajectory();
+  }
+
+  const GenerateOptions& options_;
+  DmpRollout& out_;
+  Dynamics dynamics_;
+  Vector12d state_ = Vector12d::Zero();
+  std::unique_ptr<internal::CvodeIntegrator> cvode_;
+  Eigen::VectorXd y_out_ = Eigen::VectorXd(kStateSize);
+  double t_ = 0;
+  double t_end_ = 0;
+  bool restart_ = true;
+  size_t next_change_ = 0;
+};
+
+}  // namespace
+
 DmpRollout GenerateRollout(const DmpPolicy& policy, const Pose& X_WE_start, const Pose& X_WG,
                            const GenerateOptions& options) {
   std::string error;
@@ -226,119 +362,8 @@ DmpRollout GenerateRollout(const DmpPolicy& policy, const Pose& X_WE_start, cons
   const std::vector<double> times =
       options.output_times.empty() ? OutputTimes(duration, options.rate) : options.output_times;
 
-  // initial state: at rest at the start, goal filter starting at the start
-  Dynamics dynamics;
-  dynamics.policy = &policy;
-  dynamics.tau = out.tau;
-  dynamics.rest = out.start_rest;
-  dynamics.amplitude_target = options.amplitude_scale;
-  dynamics.q_ref = Eigen::Quaterniond(X_WE_start.rotation());
-  dynamics.goal.p_from = X_WE_start.translation();
-  dynamics.goal.q_from = dynamics.q_ref;
-  const Eigen::Quaterniond q_goal(X_WG.rotation());
-  dynamics.StartGoalSegment(0.0, X_WG.translation(), q_goal);
-  out.X_WE_start = MakePose(X_WE_start.translation(), dynamics.q_ref);
-  out.X_WG = MakePose(X_WG.translation(), q_goal);
-  Vector12d state = Vector12d::Zero();
-  state.segment<3>(kY) = X_WE_start.translation();
-
-  std::unique_ptr<internal::CvodeIntegrator> cvode;
-  if (options.integrator == Integrator::kCvode) {
-    internal::CvodeSettings settings;
-    settings.rtol = options.rtol;
-    settings.atol = options.atol;
-    settings.max_num_steps = options.max_num_steps;
-    settings.max_order = options.max_order;
-    cvode = std::make_unique<internal::CvodeIntegrator>(
-        kStateSize,
-        [&dynamics](double time, const Eigen::Ref<const Eigen::VectorXd>& y,
-                    Eigen::Ref<Eigen::VectorXd> ydot) { dynamics.Calc(time, y, ydot); },
-        settings);
-  }
-
-  std::vector<Pose> poses;
-  poses.reserve(times.size());
-  out.q_WE.reserve(times.size());
-  out.v_WE.reserve(times.size());
-  out.w_WE.reserve(times.size());
-  double t = 0;
-  bool restart = true;
-  Eigen::VectorXd y_out(kStateSize);
-  size_t next_change = 0;
-  const double t_end = times.back();
-  auto fail = [&](const std::string& message) {
-    out.status = GenerateStatus::kIntegratorFailed;
-    out.message = message;
-    out.q_WE.clear();
-    out.v_WE.clear();
-    out.w_WE.clear();
-    out.trajectory = PoseTrajectory();
-    return out;
-  };
-  // integrate the state from t to t1 (t1 > t), restarting CVODE after a discontinuity
-  auto advance = [&](double t1) -> bool {
-    // at rest at the start until the motion starts: nothing to integrate
-    if (t < out.start_rest) {
-      if (t1 <= out.start_rest) {
-        t = t1;
-        return true;
-      }
-      t = out.start_rest;
-      restart = true;
-    }
-    if (cvode == nullptr) {
-      IntegrateRk4(dynamics, t, t1, options.rk4_max_step, &state, &out.num_steps,
-                   &out.num_rhs_evals);
-    } else {
-      if (restart) {
-        const double t_stop = next_change < options.goal_changes.size()
-                                  ? std::min(options.goal_changes[next_change].time, t_end)
-                                  : t_end;
-        // CVodeReInit zeroes the counters: bank them first
-        out.num_steps += cvode->num_steps();
-        out.num_rhs_evals += cvode->num_rhs_evals();
-        if (!cvode->Reset(t, state, t_stop)) return false;
-        restart = false;
-      }
-      if (!cvode->Advance(t1, y_out)) return false;
-      state = y_out;
-    }
-    t = t1;
-    return true;
-  };
-
-  for (const double t_out : times) {
-    // goal changes up to this output time: a jump in g*, so CVODE restarts there
-    while (next_change < options.goal_changes.size() &&
-           options.goal_changes[next_change].time <= t_out) {
-      const GoalChange& change = options.goal_changes[next_change];
-      if (change.time > t && !advance(change.time)) return fail(cvode->message());
-      dynamics.StartGoalSegment(change.time, change.X_WG.translation(),
-                                Eigen::Quaterniond(change.X_WG.rotation()));
-      ++next_change;
-      restart = true;
-    }
-    if (t_out > t && !advance(t_out)) return fail(cvode->message());
-    if (!state.allFinite()) return fail("the state became non-finite");
-    // record the output sample
-    const Eigen::Quaterniond q = ExpRotation(state.segment<3>(kPhi)) * dynamics.q_ref;
-    out.q_WE.push_back(q);
-    out.v_WE.push_back(state.segment<3>(kZ) / out.tau);
-    out.w_WE.push_back(state.segment<3>(kEta) / out.tau);
-    poses.push_back(MakePose(state.segment<3>(kY), q));
-    // re-anchor the orientation chart before it nears its singularity at |φ| = 2π
-    if (state.segment<3>(kPhi).norm() > kChartLimit) {
-      dynamics.q_ref = q;
-      state.segment<3>(kPhi).setZero();
-      ++out.num_chart_switches;
-      restart = true;
-    }
-  }
-  if (cvode != nullptr) {
-    out.num_steps += cvode->num_steps();
-    out.num_rhs_evals += cvode->num_rhs_evals();
-  }
-  out.trajectory = PoseTrajectory(times, std::move(poses));
+  PolicyIntegration integration(policy, X_WE_start, X_WG, options, &out);
+  integration.Run(times);
   return out;
 }
 

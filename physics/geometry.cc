@@ -341,32 +341,39 @@ std::vector<double> ColumnCrossings(const TriangleMesh& mesh, const std::vector<
 
 }  // namespace
 
-ObjectGeometry DecomposeMesh(std::shared_ptr<const TriangleMesh> mesh, const VoxelOptions& options,
-                             const std::string& what) {
-  if (!mesh || mesh->empty()) ThrowInputError(what, "", "mesh is empty");
-  if (!IsWatertight(*mesh)) {
-    ThrowInputError(what, "",
-                    "mesh is not watertight (every edge must join exactly two triangles); "
-                    "repair it (e.g. close holes) before using it as a container");
+namespace {
+
+// A solid voxel grid over a mesh's bounds, one voxel of margin around them.
+struct VoxelGrid {
+  Eigen::Vector3d origin;
+  double voxel = 0;
+  Eigen::Vector3i dims;
+  std::vector<uint8_t> solid;
+  size_t at(int i, int j, int k) const {
+    return (static_cast<size_t>(k) * dims.y() + j) * dims.x() + i;
   }
-  sagat::CalcMassProperties(*mesh, what);  // throws on degenerate or inside-out meshes
-  const double voxel = options.voxel;
+};
+
+// The voxels holding at least one inside sample of a supersampled column scan.
+VoxelGrid VoxelizeSolid(const TriangleMesh& mesh, const VoxelOptions& options) {
+  VoxelGrid grid;
+  grid.voxel = options.voxel;
+  const double voxel = grid.voxel;
   const int ss = std::max(1, options.supersampling);
   const double fine = voxel / ss;
-  Eigen::AlignedBox3d bounds = mesh->CalcBounds();
-  const Eigen::Vector3d origin = bounds.min() - Eigen::Vector3d::Constant(voxel);
-  const Eigen::Vector3i dims = ((bounds.max() - origin) / voxel).array().ceil().cast<int>() + 1;
-  const auto at = [&](int i, int j, int k) {
-    return (static_cast<size_t>(k) * dims.y() + j) * dims.x() + i;
-  };
-  std::vector<uint8_t> solid(static_cast<size_t>(dims.x()) * dims.y() * dims.z(), 0);
+  Eigen::AlignedBox3d bounds = mesh.CalcBounds();
+  grid.origin = bounds.min() - Eigen::Vector3d::Constant(voxel);
+  const Eigen::Vector3d& origin = grid.origin;
+  grid.dims = ((bounds.max() - origin) / voxel).array().ceil().cast<int>() + 1;
+  const Eigen::Vector3i& dims = grid.dims;
+  grid.solid.assign(static_cast<size_t>(dims.x()) * dims.y() * dims.z(), 0);
 
   // bin triangles by the fine columns their xy bounds touch
   const Eigen::Vector2i fine_dims(dims.x() * ss, dims.y() * ss);
   std::vector<std::vector<int>> bins(static_cast<size_t>(fine_dims.x()) * fine_dims.y());
-  for (int t = 0; t < static_cast<int>(mesh->triangles.size()); ++t) {
+  for (int t = 0; t < static_cast<int>(mesh.triangles.size()); ++t) {
     Eigen::AlignedBox2d box;
-    for (int k = 0; k < 3; ++k) box.extend(mesh->vertices[mesh->triangles[t][k]].head<2>());
+    for (int k = 0; k < 3; ++k) box.extend(mesh.vertices[mesh.triangles[t][k]].head<2>());
     const Eigen::Vector2d lo = (box.min() - origin.head<2>()) / fine;
     const Eigen::Vector2d hi = (box.max() - origin.head<2>()) / fine;
     for (int j = std::max(0, static_cast<int>(std::floor(lo.y() - 0.5)));
@@ -384,22 +391,28 @@ ObjectGeometry DecomposeMesh(std::shared_ptr<const TriangleMesh> mesh, const Vox
       const double x = origin.x() + (fi + 0.5) * fine + nudge;
       const double y = origin.y() + (fj + 0.5) * fine + 0.61 * nudge;
       const std::vector<double> hits =
-          ColumnCrossings(*mesh, bins[static_cast<size_t>(fj) * fine_dims.x() + fi], x, y);
+          ColumnCrossings(mesh, bins[static_cast<size_t>(fj) * fine_dims.x() + fi], x, y);
       if (hits.size() % 2 != 0) continue;  // grazing column: skip rather than guess
       for (size_t h = 0; h + 1 < hits.size(); h += 2) {
         const int k0 = static_cast<int>(std::ceil((hits[h] - origin.z()) / fine - 0.5));
         const int k1 = static_cast<int>(std::floor((hits[h + 1] - origin.z()) / fine - 0.5));
         for (int fk = std::max(0, k0); fk <= std::min(dims.z() * ss - 1, k1); ++fk) {
-          solid[at(fi / ss, fj / ss, fk / ss)] = 1;
+          grid.solid[grid.at(fi / ss, fj / ss, fk / ss)] = 1;
         }
       }
     }
   }
+  return grid;
+}
 
-  ObjectGeometry g;
-  // greedy merge of solid voxels into boxes: grow along x, then y, then z
-  std::vector<uint8_t> used(solid.size(), 0);
-  auto free_solid = [&](int i, int j, int k) { return solid[at(i, j, k)] && !used[at(i, j, k)]; };
+// A greedy merge of the solid voxels into boxes: grow along x, then y, then z.
+std::vector<BoxPiece> MergeIntoBoxes(const VoxelGrid& grid) {
+  const Eigen::Vector3i& dims = grid.dims;
+  std::vector<BoxPiece> boxes;
+  std::vector<uint8_t> used(grid.solid.size(), 0);
+  auto free_solid = [&](int i, int j, int k) {
+    return grid.solid[grid.at(i, j, k)] && !used[grid.at(i, j, k)];
+  };
   for (int k = 0; k < dims.z(); ++k) {
     for (int j = 0; j < dims.y(); ++j) {
       for (int i = 0; i < dims.x(); ++i) {
@@ -424,42 +437,65 @@ ObjectGeometry DecomposeMesh(std::shared_ptr<const TriangleMesh> mesh, const Vox
         while (k1 + 1 < dims.z() && slab_free(k1 + 1)) ++k1;
         for (int kk = k; kk <= k1; ++kk) {
           for (int jj = j; jj <= j1; ++jj) {
-            for (int ii = i; ii <= i1; ++ii) used[at(ii, jj, kk)] = 1;
+            for (int ii = i; ii <= i1; ++ii) used[grid.at(ii, jj, kk)] = 1;
           }
         }
         BoxPiece box;
-        const Eigen::Vector3d lo = origin + voxel * Eigen::Vector3d(i, j, k);
-        const Eigen::Vector3d hi = origin + voxel * Eigen::Vector3d(i1 + 1, j1 + 1, k1 + 1);
+        const Eigen::Vector3d lo = grid.origin + grid.voxel * Eigen::Vector3d(i, j, k);
+        const Eigen::Vector3d hi =
+            grid.origin + grid.voxel * Eigen::Vector3d(i1 + 1, j1 + 1, k1 + 1);
         box.X_OB.translation() = 0.5 * (lo + hi);
         box.half_extents = 0.5 * (hi - lo);
-        g.collision.push_back(box);
+        boxes.push_back(box);
       }
     }
   }
-  if (g.collision.empty()) ThrowInputError(what, "", "mesh is thinner than one voxel everywhere");
+  return boxes;
+}
 
-  if (options.find_cavity) {
-    // a cavity voxel is empty, has solid below it, and solid along ±x and ±y in its layer
-    std::vector<uint8_t> cavity(solid.size(), 0);
-    for (int k = 0; k < dims.z(); ++k) {
-      for (int j = 0; j < dims.y(); ++j) {
-        for (int i = 0; i < dims.x(); ++i) {
-          if (solid[at(i, j, k)]) continue;
-          auto hit = [&](int di, int dj, int dk) {
-            for (int ii = i + di, jj = j + dj, kk = k + dk;
-                 ii >= 0 && jj >= 0 && kk >= 0 && ii < dims.x() && jj < dims.y() && kk < dims.z();
-                 ii += di, jj += dj, kk += dk) {
-              if (solid[at(ii, jj, kk)]) return true;
-            }
-            return false;
-          };
-          if (hit(0, 0, -1) && hit(1, 0, 0) && hit(-1, 0, 0) && hit(0, 1, 0) && hit(0, -1, 0)) {
-            cavity[at(i, j, k)] = 1;
+// The cavity voxels: empty, with solid below and solid along ±x and ±y in their layer.
+std::vector<uint8_t> FindCavityVoxels(const VoxelGrid& grid) {
+  const Eigen::Vector3i& dims = grid.dims;
+  std::vector<uint8_t> cavity(grid.solid.size(), 0);
+  for (int k = 0; k < dims.z(); ++k) {
+    for (int j = 0; j < dims.y(); ++j) {
+      for (int i = 0; i < dims.x(); ++i) {
+        if (grid.solid[grid.at(i, j, k)]) continue;
+        auto hit = [&](int di, int dj, int dk) {
+          for (int ii = i + di, jj = j + dj, kk = k + dk;
+               ii >= 0 && jj >= 0 && kk >= 0 && ii < dims.x() && jj < dims.y() && kk < dims.z();
+               ii += di, jj += dj, kk += dk) {
+            if (grid.solid[grid.at(ii, jj, kk)]) return true;
           }
+          return false;
+        };
+        if (hit(0, 0, -1) && hit(1, 0, 0) && hit(-1, 0, 0) && hit(0, 1, 0) && hit(0, -1, 0)) {
+          cavity[grid.at(i, j, k)] = 1;
         }
       }
     }
-    g.cavity = Cavity::Voxels(origin, voxel, dims, std::move(cavity));
+  }
+  return cavity;
+}
+
+}  // namespace
+
+ObjectGeometry DecomposeMesh(std::shared_ptr<const TriangleMesh> mesh, const VoxelOptions& options,
+                             const std::string& what) {
+  if (!mesh || mesh->empty()) ThrowInputError(what, "", "mesh is empty");
+  if (!IsWatertight(*mesh)) {
+    ThrowInputError(what, "",
+                    "mesh is not watertight (every edge must join exactly two triangles); "
+                    "repair it (e.g. close holes) before using it as a container");
+  }
+  sagat::CalcMassProperties(*mesh, what);  // throws on degenerate or inside-out meshes
+  VoxelGrid grid = VoxelizeSolid(*mesh, options);
+  ObjectGeometry g;
+  g.collision = MergeIntoBoxes(grid);
+  if (g.collision.empty()) ThrowInputError(what, "", "mesh is thinner than one voxel everywhere");
+  if (options.find_cavity) {
+    std::vector<uint8_t> cavity = FindCavityVoxels(grid);
+    g.cavity = Cavity::Voxels(grid.origin, grid.voxel, grid.dims, std::move(cavity));
   }
   g.visual.push_back(*mesh);
   g.solid.mesh = std::move(mesh);

@@ -356,6 +356,66 @@ GraspEvaluation EvaluateGrasp(const ObjectModel& object, const TaskSpec& task, c
   return Evaluate(ObjectBoxes(object), TableBoxInObject(task), object, task, X_OG, width, options);
 }
 
+namespace {
+
+// The faces of every box, with the cumulative areas that sample a point by area.
+struct SurfaceFaces {
+  struct Face {
+    int box;
+    Eigen::Vector3d center, normal, t1, t2;  // t1, t2: half-extent vectors in the face
+  };
+  std::vector<Face> faces;
+  std::vector<double> cumulative;
+  double total = 0;
+};
+
+SurfaceFaces CollectFaces(const std::vector<Box>& boxes) {
+  SurfaceFaces out;
+  for (size_t b = 0; b < boxes.size(); ++b) {
+    const Eigen::Matrix3d R = boxes[b].X.linear();
+    const Eigen::Vector3d& h = boxes[b].half;
+    for (int k = 0; k < 3; ++k) {
+      const int i = (k + 1) % 3, j = (k + 2) % 3;
+      for (const double sign : {1.0, -1.0}) {
+        SurfaceFaces::Face f;
+        f.box = static_cast<int>(b);
+        f.normal = sign * R.col(k);
+        f.center = boxes[b].X.translation() + sign * h[k] * R.col(k);
+        f.t1 = h[i] * R.col(i);
+        f.t2 = h[j] * R.col(j);
+        out.total += 4 * h[i] * h[j];
+        out.faces.push_back(f);
+        out.cumulative.push_back(out.total);
+      }
+    }
+  }
+  return out;
+}
+
+// Where the solid ends along the closing line from p1 inwards (along −y): the exit distance of
+// each run of overlapping boxes, nearest first.
+std::vector<double> SolidExits(const std::vector<Box>& boxes, const Eigen::Vector3d& p1,
+                               const Eigen::Vector3d& y) {
+  std::vector<std::pair<double, double>> spans;
+  for (const Box& box : boxes) {
+    double t0, t1;
+    if (RayBox(p1 + 1e-6 * y, -y, box, &t0, &t1) && t1 > 0)
+      spans.emplace_back(std::max(t0, 0.0), t1);
+  }
+  std::sort(spans.begin(), spans.end());
+  std::vector<double> exits;
+  for (const auto& [s0, s1] : spans) {
+    if (!exits.empty() && s0 <= exits.back() + 1e-7) {
+      exits.back() = std::max(exits.back(), s1);
+    } else {
+      exits.push_back(s1);
+    }
+  }
+  return exits;
+}
+
+}  // namespace
+
 std::vector<GraspCandidate> SampleAntipodalCandidates(const ObjectModel& object,
                                                       const TaskSpec& task,
                                                       const CandidateOptions& options,
@@ -372,32 +432,10 @@ std::vector<GraspCandidate> SampleAntipodalCandidates(const ObjectModel& object,
   r.friction_used = FrictionOf(task, options);
   const double cone = std::atan(r.friction_used);
   const double max_opening = task.gripper.max_opening;
-  // the faces of every box, with their areas
-  struct Face {
-    int box;
-    Eigen::Vector3d center, normal, t1, t2;  // t1, t2: half-extent vectors in the face
-  };
-  std::vector<Face> faces;
-  std::vector<double> cumulative;
-  double total = 0;
-  for (size_t b = 0; b < boxes.size(); ++b) {
-    const Eigen::Matrix3d R = boxes[b].X.linear();
-    const Eigen::Vector3d& h = boxes[b].half;
-    for (int k = 0; k < 3; ++k) {
-      const int i = (k + 1) % 3, j = (k + 2) % 3;
-      for (const double sign : {1.0, -1.0}) {
-        Face f;
-        f.box = static_cast<int>(b);
-        f.normal = sign * R.col(k);
-        f.center = boxes[b].X.translation() + sign * h[k] * R.col(k);
-        f.t1 = h[i] * R.col(i);
-        f.t2 = h[j] * R.col(j);
-        total += 4 * h[i] * h[j];
-        faces.push_back(f);
-        cumulative.push_back(total);
-      }
-    }
-  }
+  const SurfaceFaces surface = CollectFaces(boxes);
+  const auto& faces = surface.faces;
+  const auto& cumulative = surface.cumulative;
+  const double total = surface.total;
   auto inside_any = [&](const Eigen::Vector3d& p) {
     for (const physics::BoxPiece& b : object.geometry.collision) {
       if (b.Contains(p)) return true;
@@ -416,7 +454,7 @@ std::vector<GraspCandidate> SampleAntipodalCandidates(const ObjectModel& object,
     const size_t f_index = std::min<size_t>(
         std::upper_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin(),
         faces.size() - 1);
-    const Face& face = faces[f_index];
+    const SurfaceFaces::Face& face = faces[f_index];
     const double a = 2 * unit(rng) - 1, b = 2 * unit(rng) - 1;
     const Eigen::Vector3d p1 = face.center + a * face.t1 + b * face.t2;
     const Eigen::Vector3d n1 = face.normal;
@@ -431,22 +469,7 @@ std::vector<GraspCandidate> SampleAntipodalCandidates(const ObjectModel& object,
     const Eigen::Vector3d y =
         (std::cos(tilt) * n1 + std::sin(tilt) * (std::cos(azimuth) * t1 + std::sin(azimuth) * t2))
             .normalized();
-    // the solid spans along the closing line from p1 inwards
-    std::vector<std::pair<double, double>> spans;
-    for (const Box& box : boxes) {
-      double t0, t1r;
-      if (RayBox(p1 + 1e-6 * y, -y, box, &t0, &t1r) && t1r > 0)
-        spans.emplace_back(std::max(t0, 0.0), t1r);
-    }
-    std::sort(spans.begin(), spans.end());
-    std::vector<double> exits;
-    for (const auto& [s0, s1] : spans) {
-      if (!exits.empty() && s0 <= exits.back() + 1e-7) {
-        exits.back() = std::max(exits.back(), s1);
-      } else {
-        exits.push_back(s1);
-      }
-    }
+    const std::vector<double> exits = SolidExits(boxes, p1, y);
     if (exits.empty()) {
       ++r.tested;
       ++r.rejected[static_cast<int>(CandidateCheck::kNoOppositeContact)];
