@@ -1,5 +1,6 @@
-# Floor 2: parallel and distributed execution of independent work items (threads, MPI ranks),
-# with checkpointed results, shards and resuming them, and progress; no domain types. May
+# Floor 2: parallel and distributed execution of independent work items (threads, MPI ranks:
+# RunPool picks them and releases idle ranks), with checkpointed results, shards and resuming
+# them, and progress; no domain types. May
 # include: common.
 set(batch_sources pool.cc progress.cc results_file.cc shard.cc mpi_launch.cc)
 set(batch_deps)

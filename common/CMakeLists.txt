@@ -1,7 +1,8 @@
 # Floor 1, used by every module: poses and trajectories, meshes, whole files read in one piece
-# and written atomically, checksums, error tiers, seeded RNG streams and the version
-# (common/version.h, generated from the project's VERSION); in internal/, the JSON and YAML
-# field readers that name the file, the field and the value (their users link nlohmann_json
+# and written atomically, checksums, error tiers, seeded RNG streams, the version
+# (common/version.h, generated from the project's VERSION) and field lists (fields.h:
+# equality and fingerprints over a struct's one list of fields); in internal/, the JSON and YAML
+# field readers that name the file, the field and the value, and the JSON archive of field lists (their users link nlohmann_json
 # or yaml-cpp); images as values (image.h).
 # May include: no other module (Eigen; yaml-cpp privately).
 configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/common/version.h @ONLY)
