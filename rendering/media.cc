@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -210,6 +211,9 @@ void WriteDepthPng(const std::string& path, const DepthImage& depth, double min_
 }
 
 RgbImage ReadImage(const std::string& path) {
+  // checked first: OpenCV would also print a warning to stderr for a missing file
+  std::ifstream probe(path, std::ios::binary);
+  if (!probe) ThrowInputError(path, "", "cannot be opened");
   const cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
   if (bgr.empty()) ThrowInputError(path, "", "cannot be read as an image");
   RgbImage out(bgr.cols, bgr.rows);
@@ -229,6 +233,7 @@ struct VideoWriter::Impl {
   bool closed = false;
   cv::VideoWriter writer;
   cv::Mat bgr;
+  std::string codec;
 };
 
 VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps)
@@ -251,13 +256,20 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
       path.substr(0, path.size() - 4) + ".partial." + std::to_string(getpid()) + ".mp4";
   impl_->width = width;
   impl_->height = height;
-  impl_->writer.open(impl_->temporary_path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps,
-                     cv::Size(width, height), /*isColor=*/true);
-  if (!impl_->writer.isOpened()) {
-    std::remove(impl_->temporary_path.c_str());
-    ThrowInputError(path, "video",
-                    "OpenCV cannot open an 'mp4v' MP4 writer (is OpenCV built with FFmpeg?)");
+  // H.264 plays in browsers and notebooks; MPEG-4 Part 2 where no H.264 encoder is present
+  for (const char* codec : {"avc1", "mp4v"}) {
+    impl_->writer.open(impl_->temporary_path,
+                       cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]), fps,
+                       cv::Size(width, height), /*isColor=*/true);
+    if (impl_->writer.isOpened()) {
+      impl_->codec = codec;
+      return;
+    }
   }
+  std::remove(impl_->temporary_path.c_str());
+  ThrowInputError(path, "video",
+                  "OpenCV cannot open an 'avc1' or 'mp4v' MP4 writer (is OpenCV built with "
+                  "FFmpeg?)");
 }
 
 VideoWriter::~VideoWriter() {
@@ -298,6 +310,7 @@ void VideoWriter::Close() {
 }
 
 int VideoWriter::frame_count() const { return impl_->frame_count; }
+const std::string& VideoWriter::codec() const { return impl_->codec; }
 const std::string& VideoWriter::path() const { return impl_->path; }
 
 VideoInfo ReadVideoInfo(const std::string& path) {
@@ -307,6 +320,8 @@ VideoInfo ReadVideoInfo(const std::string& path) {
   info.width = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH));
   info.height = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_HEIGHT));
   info.fps = capture.get(cv::CAP_PROP_FPS);
+  const auto fourcc = static_cast<uint32_t>(capture.get(cv::CAP_PROP_FOURCC));
+  for (int i = 0; i < 4; ++i) info.codec += static_cast<char>((fourcc >> (8 * i)) & 0xff);
   cv::Mat frame;
   while (capture.read(frame)) ++info.frame_count;
   return info;

@@ -62,7 +62,9 @@ void WriteDepthPng(const std::string& path, const DepthImage& depth, double min_
 /// Reads a PNG (or any format OpenCV reads) as RGB. @throws InputError if it cannot be read.
 RgbImage ReadImage(const std::string& path);
 
-/// An MP4 video (OpenCV VideoWriter, 'mp4v' codec). Frames go to a temporary file next to
+/// An MP4 video (OpenCV VideoWriter): H.264 ('avc1', which browsers and notebooks play), or
+/// MPEG-4 Part 2 ('mp4v') where OpenCV's FFmpeg has no H.264 encoder. Frames go to a temporary
+/// file next to
 /// `path`, renamed into place by Close(): a failed or abandoned video never replaces an
 /// existing file. Not thread-safe; movable, not copyable.
 class VideoWriter {
@@ -72,7 +74,7 @@ class VideoWriter {
   /// @param[in] width, height frame size (pixels), > 0.
   /// @param[in] fps frames per second, > 0 (the camera rate, 30 by default in the rollout).
   /// @throws InputError naming the path if the folder is missing or OpenCV cannot open an
-  ///   'mp4v' writer (an OpenCV build without a video backend).
+  ///   'avc1' nor an 'mp4v' writer (an OpenCV build without a video backend).
   VideoWriter(const std::string& path, int width, int height, double fps = 30);
   ~VideoWriter();  ///< discards the temporary file unless Close() succeeded
   VideoWriter(VideoWriter&&) noexcept;
@@ -88,6 +90,8 @@ class VideoWriter {
 
   int frame_count() const;
   const std::string& path() const;
+  /// The codec in use: "avc1" (H.264) or "mp4v" (the fallback).
+  const std::string& codec() const;
 
  private:
   struct Impl;
@@ -100,6 +104,7 @@ struct VideoInfo {
   int width = 0;
   int height = 0;
   double fps = 0;
+  std::string codec;  ///< the stream's four-character code, e.g. "avc1" (H.264) or "mp4v"
 };
 
 /// Number of frames (counted by decoding every frame), size and rate of a video file.

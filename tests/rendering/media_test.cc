@@ -51,6 +51,10 @@ TEST(Media, VideoHasTheExpectedFramesAndSize) {
   EXPECT_EQ(info.width, 320);
   EXPECT_EQ(info.height, 240);
   EXPECT_NEAR(info.fps, 30, 0.01);
+  // H.264 when Debian's FFmpeg has it (libx264), which browsers and notebooks play; the file says
+  // which codec it holds
+  EXPECT_EQ(info.codec, video.codec());
+  EXPECT_EQ(video.codec(), "avc1");
   // no temporary file is left behind
   int files = 0;
   for (const auto& entry : fs::directory_iterator(fs::path(path).parent_path())) {
