@@ -1,7 +1,9 @@
 #include "common/trajectory.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <limits>
@@ -29,6 +31,31 @@ std::string Trim(const std::string& s) {
   if (begin == std::string::npos) return "";
   const auto end = s.find_last_not_of(" \t\r");
   return s.substr(begin, end - begin + 1);
+}
+
+bool IsNumber(const std::string& field) {
+  char* end = nullptr;
+  std::strtod(field.c_str(), &end);
+  return !field.empty() && end == field.c_str() + field.size();
+}
+
+// The column of each of kColumns in a header that must name all eight, in any order.
+std::array<int, 8> ColumnsFromHeader(const std::vector<std::string>& fields,
+                                     const std::string& where, const std::string& header) {
+  std::array<int, 8> column_of;
+  column_of.fill(-1);
+  bool permutation = fields.size() == 8;
+  for (size_t i = 0; permutation && i < fields.size(); ++i) {
+    const auto name = std::find(std::begin(kColumns), std::end(kColumns), Trim(fields[i]));
+    const size_t k = static_cast<size_t>(name - std::begin(kColumns));
+    permutation = name != std::end(kColumns) && column_of[k] < 0;
+    if (permutation) column_of[k] = static_cast<int>(i);
+  }
+  if (!permutation) {
+    ThrowInputError(where, "header",
+                    "'" + header + "' is not the columns t,x,y,z,qx,qy,qz,qw in some order");
+  }
+  return column_of;
 }
 
 }  // namespace
@@ -77,6 +104,9 @@ PoseTrajectory ReadTrajectoryCsv(const std::string& path) {
   std::vector<double> times;
   std::vector<Pose> poses;
   Eigen::Quaterniond previous_q = Eigen::Quaterniond::Identity();
+  // column_of[k]: the file's column holding kColumns[k] (canonical order unless a header says)
+  std::array<int, 8> column_of = {0, 1, 2, 3, 4, 5, 6, 7};
+  bool header_seen = false;
   std::string line;
   int line_number = 0;
   while (std::getline(in, line)) {
@@ -85,11 +115,13 @@ PoseTrajectory ReadTrajectoryCsv(const std::string& path) {
     if (trimmed.empty() || trimmed[0] == '#') continue;
     const std::vector<std::string> fields = SplitCsvLine(trimmed);
     const std::string where = path + ":" + std::to_string(line_number);
-    // a header line names the columns
-    if (times.empty() && !fields.empty() && Trim(fields[0]) == "t") {
-      if (fields.size() != 8) ThrowInputError(where, "header", "expected t,x,y,z,qx,qy,qz,qw");
+    // a header line (the first line, if its first field is not a number) names the columns
+    if (!header_seen && !IsNumber(Trim(fields[0]))) {
+      column_of = ColumnsFromHeader(fields, where, trimmed);
+      header_seen = true;
       continue;
     }
+    header_seen = true;
     if (fields.size() != 8) {
       ThrowInputError(
           where, "row",
@@ -97,7 +129,7 @@ PoseTrajectory ReadTrajectoryCsv(const std::string& path) {
     }
     double v[8];
     for (int k = 0; k < 8; ++k) {
-      const std::string field = Trim(fields[k]);
+      const std::string field = Trim(fields[column_of[k]]);
       try {
         size_t used = 0;
         v[k] = std::stod(field, &used);

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// End-effector pose trajectories X_WE(t) and their CSV form `t,x,y,z,qx,qy,qz,qw` (seconds,
-/// metres, unit quaternion in ROS order; a header line is optional).
+/// metres, unit quaternion in ROS order). A header line is optional; when present it names the
+/// columns, which may then come in any order (`t,qw,qx,qy,qz,x,y,z` reads the same).
 
 #include <string>
 #include <vector>
@@ -39,8 +40,10 @@ class PoseTrajectory {
   std::vector<Pose> poses_;
 };
 
-/// Reads a trajectory CSV. Quaternion signs are made continuous (q and −q are one rotation).
-/// @throws InputError naming the file, line and field for ragged rows, non-numbers, NaN,
+/// Reads a trajectory CSV, its columns by the header's names when it has one. Quaternion signs
+/// are made continuous (q and −q are one rotation).
+/// @throws InputError naming the file, line and field for a header that is not the eight
+///   names in some order (quoting it), ragged rows, non-numbers, NaN,
 ///   a zero or non-unit quaternion, non-increasing or duplicate times, or fewer than 2 rows.
 PoseTrajectory ReadTrajectoryCsv(const std::string& path);
 

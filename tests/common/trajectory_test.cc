@@ -86,5 +86,32 @@ TEST(Trajectory, BadInputNamesFileLineAndField) {
   EXPECT_NE(ErrorOf(::testing::TempDir() + "missing.csv").find("cannot open"), std::string::npos);
 }
 
+TEST(Trajectory, ReadsColumnsByHeaderNamesInAnyOrder) {
+  const PoseTrajectory canonical = ReadTrajectoryCsv(WriteTemp("canonical.csv",
+                                                               "t,x,y,z,qx,qy,qz,qw\n"
+                                                               "0,0.1,0.2,0.3,0,0,0,1\n"
+                                                               "1,0.4,0.5,0.6,0,0.6,0,0.8\n"));
+  const PoseTrajectory qw_first = ReadTrajectoryCsv(WriteTemp("qw_first.csv",
+                                                              "qw, qx, qy, qz, z, y, x, t\n"
+                                                              "1,0,0,0,0.3,0.2,0.1,0\n"
+                                                              "0.8,0,0.6,0,0.6,0.5,0.4,1\n"));
+  ASSERT_EQ(qw_first.size(), canonical.size());
+  for (size_t i = 0; i < canonical.size(); ++i) {
+    EXPECT_EQ(qw_first.times()[i], canonical.times()[i]);
+    EXPECT_TRUE(qw_first.poses()[i].isApprox(canonical.poses()[i], 1e-15)) << "row " << i;
+  }
+  EXPECT_NEAR(qw_first.poses()[1].translation().x(), 0.4, 1e-15);
+}
+
+TEST(Trajectory, RefusesHeaderThatIsNotThePoseColumns) {
+  const std::string rows = "0,0,0,0,0,0,0,1\n1,0,0,0,0,0,0,1\n";
+  for (const std::string header : {"t,x,y,z,qx,qy,qz,w", "t,x,y,z,qx,qy,qz", "t,x,x,z,qx,qy,qz,qw",
+                                   "time,x,y,z,qx,qy,qz,qw", "t,x,y,z,qx,qy,qz,qw,extra"}) {
+    const std::string error = ErrorOf(WriteTemp("bad_header.csv", header + "\n" + rows));
+    EXPECT_NE(error.find("bad_header.csv:1"), std::string::npos) << error;
+    EXPECT_NE(error.find("'" + header + "'"), std::string::npos) << error;
+  }
+}
+
 }  // namespace
 }  // namespace sagat
