@@ -2,8 +2,8 @@
 # and written atomically, checksums, error tiers, seeded RNG streams and the version
 # (common/version.h, generated from the project's VERSION); in internal/, the JSON and YAML
 # field readers that name the file, the field and the value (their users link nlohmann_json
-# or yaml-cpp); images as values (image.h).
-# May include: no other module (Eigen; yaml-cpp privately).
+# or yaml-cpp); images as values (image.h); NumPy .npy/.npz arrays (npy.h, libzip privately).
+# May include: no other module (Eigen; yaml-cpp and libzip privately).
 configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/common/version.h @ONLY)
 sagat_add_module(common
   SOURCES
@@ -12,9 +12,10 @@ sagat_add_module(common
     error.cc
     internal/yaml_fields.cc
     mesh.cc
+    npy.cc
     pose.cc
     read_file.cc
     trajectory.cc
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS yaml-cpp)
+  PRIVATE_DEPS yaml-cpp PkgConfig::LIBZIP)
 target_include_directories(sagat_common PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)

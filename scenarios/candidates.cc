@@ -12,6 +12,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/npy.h"
 #include "common/rng.h"
 
 namespace sagat::scenarios {
@@ -528,6 +529,10 @@ const char* CandidateFormatName(CandidateFormat format) {
       return "contact_graspnet";
     case CandidateFormat::kGpd:
       return "gpd";
+    case CandidateFormat::kContactGraspNetNpz:
+      return "contact_graspnet_npz";
+    case CandidateFormat::kGraspNetNpy:
+      return "graspnet_npy";
   }
   return "?";
 }
@@ -536,13 +541,19 @@ CandidateFormat ParseCandidateFormat(const std::string& name, const std::string&
   if (name == "sagat") return CandidateFormat::kSagat;
   if (name == "contact_graspnet") return CandidateFormat::kContactGraspNet;
   if (name == "gpd") return CandidateFormat::kGpd;
-  ThrowInputError("", what,
-                  "unknown candidate format '" + name + "' (known: sagat, contact_graspnet, gpd)");
+  if (name == "contact_graspnet_npz") return CandidateFormat::kContactGraspNetNpz;
+  if (name == "graspnet_npy") return CandidateFormat::kGraspNetNpy;
+  ThrowInputError(
+      "", what,
+      "unknown candidate format '" + name +
+          "' (known: sagat, contact_graspnet, contact_graspnet_npz, gpd, graspnet_npy)");
 }
 
 double ToolOffsetFor(CandidateFormat format, const DetectorImport& import) {
   if (!std::isnan(import.tool_offset)) return import.tool_offset;
-  return format == CandidateFormat::kContactGraspNet ? 0.1034 : 0.0;
+  const bool contact_graspnet =
+      format == CandidateFormat::kContactGraspNet || format == CandidateFormat::kContactGraspNetNpz;
+  return contact_graspnet ? 0.1034 : 0.0;
 }
 
 namespace {
@@ -754,16 +765,12 @@ void CheckWidthScore(const std::string& path, int line, double width, double sco
   (void)score;
 }
 
-CandidateSet ReadContactGraspNet(const std::string& path, const DetectorImport& import,
-                                 std::vector<RejectedCandidate>* rejected) {
+// Our axes in Contact-GraspNet's hand frame H (closing x_H, or y_H when configured so).
+Eigen::Matrix3d ContactGraspNetAxes(const std::string& path, const DetectorImport& import) {
   if (import.closing_axis != 'x' && import.closing_axis != 'y') {
     ThrowInputError(path, "closing axis",
                     std::string("must be 'x' or 'y', got '") + import.closing_axis + "'");
   }
-  CandidateSet set;
-  set.source = std::string("contact_graspnet ") + path;
-  const double offset = ToolOffsetFor(CandidateFormat::kContactGraspNet, import);
-  // our axes in the detector's hand frame H
   Eigen::Matrix3d R_HE;
   if (import.closing_axis == 'x') {
     R_HE.col(0) = -Eigen::Vector3d::UnitY();
@@ -773,24 +780,173 @@ CandidateSet ReadContactGraspNet(const std::string& path, const DetectorImport& 
     R_HE.col(1) = Eigen::Vector3d::UnitY();
   }
   R_HE.col(2) = Eigen::Vector3d::UnitZ();
-  ForEachDetectorLine(
-      path, 18, import, rejected,
-      [&](int line, const std::vector<double>& v, const std::string& field) {
-        Eigen::Matrix4d T;
-        for (int k = 0; k < 16; ++k) T(k / 4, k % 4) = v[k];
-        if ((T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6) {
-          ThrowInputError(path, field, "the pose's last row must be 0 0 0 1");
-        }
-        const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
-        CheckRotation(R, path, field);
-        CheckWidthScore(path, line, v[17], v[16]);
-        GraspCandidate g = FromDetector(R, T.topRightCorner<3, 1>(), R_HE, Eigen::Vector3d::UnitZ(),
-                                        offset, import);
-        g.id = import.id_prefix + std::to_string(line);
-        g.score = v[16];
-        g.width = v[17];
-        set.candidates.push_back(g);
-      });
+  return R_HE;
+}
+
+// One Contact-GraspNet grasp: its 4 × 4 pose X_DH, checked, with score and width.
+GraspCandidate FromContactGraspNet(const Eigen::Matrix4d& T, double score, double width,
+                                   const Eigen::Matrix3d& R_HE, double offset,
+                                   const DetectorImport& import, const std::string& path,
+                                   const std::string& field) {
+  if ((T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6) {
+    ThrowInputError(path, field, "the pose's last row must be 0 0 0 1");
+  }
+  const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+  CheckRotation(R, path, field);
+  if (width < 0) ThrowInputError(path, field, "width must be ≥ 0, got " + Num(width));
+  GraspCandidate g =
+      FromDetector(R, T.topRightCorner<3, 1>(), R_HE, Eigen::Vector3d::UnitZ(), offset, import);
+  g.score = score;
+  g.width = width;
+  return g;
+}
+
+CandidateSet ReadContactGraspNet(const std::string& path, const DetectorImport& import,
+                                 std::vector<RejectedCandidate>* rejected) {
+  const Eigen::Matrix3d R_HE = ContactGraspNetAxes(path, import);
+  CandidateSet set;
+  set.source = std::string("contact_graspnet ") + path;
+  const double offset = ToolOffsetFor(CandidateFormat::kContactGraspNet, import);
+  ForEachDetectorLine(path, 18, import, rejected,
+                      [&](int line, const std::vector<double>& v, const std::string& field) {
+                        Eigen::Matrix4d T;
+                        for (int k = 0; k < 16; ++k) T(k / 4, k % 4) = v[k];
+                        GraspCandidate g =
+                            FromContactGraspNet(T, v[16], v[17], R_HE, offset, import, path, field);
+                        g.id = import.id_prefix + std::to_string(line);
+                        set.candidates.push_back(g);
+                      });
+  return set;
+}
+
+// Our axes in a hand frame H whose columns are the approach, the closing axis and their cross
+// product (GPD, GraspNet-1Billion): y_E = y_H, z_E = x_H, x_E = −z_H.
+Eigen::Matrix3d ApproachFirstAxes() {
+  Eigen::Matrix3d R_HE;
+  R_HE.col(0) = -Eigen::Vector3d::UnitZ();
+  R_HE.col(1) = Eigen::Vector3d::UnitY();
+  R_HE.col(2) = Eigen::Vector3d::UnitX();
+  return R_HE;
+}
+
+// The grasp of such a hand at p_DH, named, with its opening and score.
+GraspCandidate ApproachFirstGrasp(const Eigen::Matrix3d& R_DH, const Eigen::Vector3d& p_DH,
+                                  double width, double score, const std::string& id,
+                                  double tool_offset, const DetectorImport& import) {
+  GraspCandidate g =
+      FromDetector(R_DH, p_DH, ApproachFirstAxes(), Eigen::Vector3d::UnitX(), tool_offset, import);
+  g.id = id;
+  g.width = width;
+  g.score = score;
+  return g;
+}
+
+// An array of an archive with shape (rows, inner...); rows < 0 takes the first dimension.
+NumpyArray ArrayOfShape(const NpzFile& npz, const std::string& key, long rows,
+                        const std::vector<size_t>& inner, const std::string& expected) {
+  NumpyArray array = npz.Get(key);
+  bool ok = array.shape.size() == inner.size() + 1 &&
+            (rows < 0 || array.shape[0] == static_cast<size_t>(rows));
+  for (size_t d = 0; ok && d < inner.size(); ++d) ok = array.shape[d + 1] == inner[d];
+  if (!ok) {
+    ThrowInputError(npz.path(), key + ".shape",
+                    "expected " + expected + ", got " + array.ShapeText());
+  }
+  return array;
+}
+
+// The value at `index` of an array, finite, or the row's error.
+double FiniteAt(const NumpyArray& array, size_t index, const std::string& path,
+                const std::string& field) {
+  const double v = array.values[index];
+  if (!std::isfinite(v)) ThrowInputError(path, field, "not a finite number: " + Num(v));
+  return v;
+}
+
+// Reads each of `rows` array rows through read(row, field); a row's InputError rejects that
+// candidate when collecting, else throws.
+template <typename ReadFn>
+void ForEachArrayRow(size_t rows, const DetectorImport& import,
+                     std::vector<RejectedCandidate>* rejected, ReadFn&& read) {
+  for (size_t row = 0; row < rows; ++row) {
+    ReadEntry(rejected, import.id_prefix + std::to_string(row), row,
+              [&] { read(row, "row " + std::to_string(row)); });
+  }
+}
+
+CandidateSet ReadContactGraspNetNpz(const std::string& path, const DetectorImport& import,
+                                    std::vector<RejectedCandidate>* rejected) {
+  const Eigen::Matrix3d R_HE = ContactGraspNetAxes(path, import);
+  const NpzFile npz(path);
+  // Contact-GraspNet's own files hold dicts by segment id, which NumPy pickles
+  if (npz.Has("pred_grasps_cam") && npz.Header("pred_grasps_cam").descr == "|O") {
+    ThrowInputError(path, "pred_grasps_cam",
+                    "a pickled Python object (Contact-GraspNet saves a dict of arrays per "
+                    "segment), which sagat does not unpickle; save plain arrays instead: d = "
+                    "np.load(f, allow_pickle=True); c = lambda k: np.concatenate(list("
+                    "d[k].item().values())); np.savez(out, pred_grasps_cam=c('pred_grasps_cam'), "
+                    "scores=c('scores'), contact_pts=c('contact_pts'))");
+  }
+  const NumpyArray poses = ArrayOfShape(npz, "pred_grasps_cam", -1, {4, 4}, "(N, 4, 4)");
+  const long n = static_cast<long>(poses.shape[0]);
+  const std::string n_text = std::to_string(n);
+  // per-grasp vectors: scores, and the opening under either name Contact-GraspNet uses
+  auto vector_of = [&](const std::string& key) {
+    return npz.Has(key) ? ArrayOfShape(npz, key, n, {}, "(" + n_text + ",) like pred_grasps_cam")
+                        : NumpyArray{};
+  };
+  if (npz.Has("gripper_openings") && npz.Has("widths")) {
+    ThrowInputError(path, "widths", "give either 'gripper_openings' or 'widths', not both");
+  }
+  const NumpyArray scores = vector_of("scores");
+  const NumpyArray widths = vector_of(npz.Has("widths") ? "widths" : "gripper_openings");
+  // contact points are checked for consistency; the pose alone places the grasp
+  if (npz.Has("contact_pts")) {
+    ArrayOfShape(npz, "contact_pts", n, {3}, "(" + n_text + ", 3) like pred_grasps_cam");
+  }
+  CandidateSet set;
+  set.source = std::string("contact_graspnet_npz ") + path;
+  const double offset = ToolOffsetFor(CandidateFormat::kContactGraspNetNpz, import);
+  ForEachArrayRow(poses.shape[0], import, rejected, [&](size_t row, const std::string& field) {
+    Eigen::Matrix4d T;
+    for (int k = 0; k < 16; ++k)
+      T(k / 4, k % 4) = FiniteAt(poses, 16 * row + k, path, "pred_grasps_cam " + field);
+    const double score =
+        scores.values.empty() ? 0.0 : FiniteAt(scores, row, path, "scores " + field);
+    const double width =
+        widths.values.empty() ? 0.0 : FiniteAt(widths, row, path, "widths " + field);
+    GraspCandidate g = FromContactGraspNet(T, score, width, R_HE, offset, import, path,
+                                           "pred_grasps_cam " + field);
+    g.id = import.id_prefix + std::to_string(row);
+    set.candidates.push_back(g);
+  });
+  return set;
+}
+
+CandidateSet ReadGraspNetNpy(const std::string& path, const DetectorImport& import,
+                             std::vector<RejectedCandidate>* rejected) {
+  const NumpyArray grasps = ReadNpy(path);
+  if (grasps.shape.size() != 2 || grasps.shape[1] != 17) {
+    ThrowInputError(path, "shape",
+                    "expected (N, 17) GraspNet-1Billion grasps (score, width, height, depth, "
+                    "rotation 9, translation 3, object id), got " +
+                        grasps.ShapeText());
+  }
+  CandidateSet set;
+  set.source = std::string("graspnet_npy ") + path;
+  const double offset = ToolOffsetFor(CandidateFormat::kGraspNetNpy, import);
+  // H = [approach, closing, height]
+  ForEachArrayRow(grasps.shape[0], import, rejected, [&](size_t row, const std::string& field) {
+    double v[17];
+    for (int k = 0; k < 17; ++k) v[k] = FiniteAt(grasps, 17 * row + k, path, field);
+    Eigen::Matrix3d R;
+    for (int k = 0; k < 9; ++k) R(k / 3, k % 3) = v[4 + k];
+    CheckRotation(R, path, field + " (rotation)");
+    if (v[1] < 0) ThrowInputError(path, field, "width must be ≥ 0, got " + Num(v[1]));
+    set.candidates.push_back(ApproachFirstGrasp(R, Eigen::Vector3d(v[13], v[14], v[15]), v[1], v[0],
+                                                import.id_prefix + std::to_string(row), offset,
+                                                import));
+  });
   return set;
 }
 
@@ -799,11 +955,7 @@ CandidateSet ReadGpd(const std::string& path, const DetectorImport& import,
   CandidateSet set;
   set.source = std::string("gpd ") + path;
   const double offset = ToolOffsetFor(CandidateFormat::kGpd, import);
-  // H = [approach, binormal, axis]; y_E = binormal, z_E = approach, x_E = −axis
-  Eigen::Matrix3d R_HE;
-  R_HE.col(0) = -Eigen::Vector3d::UnitZ();
-  R_HE.col(1) = Eigen::Vector3d::UnitY();
-  R_HE.col(2) = Eigen::Vector3d::UnitX();
+  // H = [approach, binormal, axis]
   ForEachDetectorLine(path, 14, import, rejected,
                       [&](int line, const std::vector<double>& v, const std::string& field) {
                         Eigen::Matrix3d R;
@@ -812,12 +964,9 @@ CandidateSet ReadGpd(const std::string& path, const DetectorImport& import,
                         R.col(2) = Eigen::Vector3d(v[9], v[10], v[11]);
                         CheckRotation(R, path, field + " (approach, binormal, axis)");
                         CheckWidthScore(path, line, v[12], v[13]);
-                        GraspCandidate g = FromDetector(R, Eigen::Vector3d(v[0], v[1], v[2]), R_HE,
-                                                        Eigen::Vector3d::UnitX(), offset, import);
-                        g.id = import.id_prefix + std::to_string(line);
-                        g.width = v[12];
-                        g.score = v[13];
-                        set.candidates.push_back(g);
+                        set.candidates.push_back(ApproachFirstGrasp(
+                            R, Eigen::Vector3d(v[0], v[1], v[2]), v[12], v[13],
+                            import.id_prefix + std::to_string(line), offset, import));
                       });
   return set;
 }
@@ -837,6 +986,10 @@ CandidateSet ReadCandidates(const std::string& path, CandidateFormat format,
       return ReadContactGraspNet(path, import, rejected);
     case CandidateFormat::kGpd:
       return ReadGpd(path, import, rejected);
+    case CandidateFormat::kContactGraspNetNpz:
+      return ReadContactGraspNetNpz(path, import, rejected);
+    case CandidateFormat::kGraspNetNpy:
+      return ReadGraspNetNpy(path, import, rejected);
   }
   SAGAT_DEMAND(false);
   return {};

@@ -176,8 +176,20 @@ enum class CandidateFormat {
   /// (3, the closing direction), axis (3, = approach × binormal), width (m), score. The
   /// position is the hand's base, tool_offset behind the grasp centre.
   kGpd,
+  /// Contact-GraspNet's predictions as a NumPy .npz (np.savez or np.savez_compressed):
+  /// "pred_grasps_cam" (N, 4, 4) poses in the detector's frame, and when present "scores"
+  /// (N,), the opening "gripper_openings" or "widths" (N,; else 0, the gripper's largest) and
+  /// "contact_pts" (N, 3; checked, not used: the pose places the grasp); float64 or float32.
+  /// The hand frame is that of kContactGraspNet. Contact-GraspNet's own files hold dicts by
+  /// segment id, which NumPy pickles: those are refused with how to save plain arrays.
+  kContactGraspNetNpz,
+  /// GraspNet-1Billion grasps (graspnetAPI GraspGroup) as a NumPy .npy of shape (N, 17): score,
+  /// width (m), height, depth, rotation 3 × 3 row by row (columns: approach, closing, height),
+  /// translation (the grasp point, taken as the grasp centre unless tool_offset says how far
+  /// behind it lies), object id. Candidates are named <prefix><row> from row 0.
+  kGraspNetNpy,
 };
-/// "sagat", "contact_graspnet", "gpd".
+/// "sagat", "contact_graspnet", "gpd", "contact_graspnet_npz", "graspnet_npy".
 const char* CandidateFormatName(CandidateFormat format);
 /// @throws InputError naming `what` for an unknown name.
 CandidateFormat ParseCandidateFormat(const std::string& name, const std::string& what = "--format");
@@ -190,15 +202,16 @@ CandidateFormat ParseCandidateFormat(const std::string& name, const std::string&
 /// the detector's hand origin along its approach z_H, and R_HE maps our axes onto the
 /// detector's: y_E = its closing axis, z_E = its approach, x_E = y_E × z_E. For Contact-
 /// GraspNet (closing x_H): x_E = −y_H, y_E = x_H, z_E = z_H. For GPD (approach, binormal,
-/// axis): y_E = binormal, z_E = approach, x_E = −axis.
+/// axis): y_E = binormal, z_E = approach, x_E = −axis. For GraspNet-1Billion (approach,
+/// closing, height): y_E = closing, z_E = approach, x_E = −height.
 struct DetectorImport {
   Pose X_OD = Pose::Identity();  ///< the detector's frame D in the object frame O
   /// Metres from the detector's hand origin to the grasp centre along the approach; NaN: the
   /// format's default (Contact-GraspNet 0.1034, the Franka hand's base-to-fingertip-centre
-  /// distance it uses; GPD 0, its grasp position taken as the centre).
+  /// distance it uses; GPD and GraspNet-1Billion 0, their grasp position taken as the centre).
   double tool_offset = std::numeric_limits<double>::quiet_NaN();
   char closing_axis = 'x';        ///< Contact-GraspNet style: 'x' or 'y' of H closes
-  std::string id_prefix = "det";  ///< candidates are named <prefix><line number>
+  std::string id_prefix = "det";  ///< candidates are named <prefix><line number> (<row>: NumPy)
 };
 
 /// The tool offset a DetectorImport uses for a format.

@@ -61,6 +61,13 @@ inline CommandResult RunCommand(const std::string& command) {
   return {WEXITSTATUS(status), text.str()};
 }
 
+// Runs a Python script with Debian's /usr/bin/python3 (which has NumPy, installed by
+// tools/setup.sh), e.g. to write .npy and .npz files as NumPy writes them. Returns its result.
+inline CommandResult RunPython(const std::string& name, const std::string& script) {
+  const std::string path = Write(name + ".py", script);
+  return RunCommand("/usr/bin/python3 " + path);
+}
+
 // The number of lines of a file (0 if it does not exist).
 inline size_t CountFileLines(const std::string& path) {
   std::ifstream in(path);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "common/read_file.h"
 #include "scenarios/grasp.h"
 #include "scenarios/object.h"
 #include "scenarios/task.h"
@@ -367,6 +368,146 @@ TEST(Candidates, ReadersRejectMalformedFilesNamingFileFieldAndValue) {
             }).find("cannot open"),
             std::string::npos);
   EXPECT_NE(ErrorOf([] { ParseCandidateFormat("dexnet"); }).find("dexnet"), std::string::npos);
+}
+
+// Runs a NumPy script with `tmp` the temporary folder; fails the test if it fails.
+void Numpy(const std::string& name, const std::string& body) {
+  const test::CommandResult r =
+      test::RunPython(name, "import numpy as np\ntmp = '" + ::testing::TempDir() + "'\n" + body);
+  ASSERT_EQ(r.code, 0) << r.output;
+}
+
+// The two Contact-GraspNet grasps of contact_graspnet_two.txt as NumPy arrays.
+constexpr const char* kTwoGrasps =
+    "poses = np.array([np.eye(4), [[0, -1, 0, 0], [1, 0, 0, 0], [0, 0, 1, 0.1], [0, 0, 0, 1]]])\n"
+    "scores = np.array([0.9, 0.5])\n"
+    "openings = np.array([0.04, 0.06])\n"
+    "contacts = np.zeros((2, 3))\n";
+
+void ExpectSameCandidates(const CandidateSet& a, const CandidateSet& b, double tolerance) {
+  ASSERT_EQ(a.candidates.size(), b.candidates.size());
+  for (size_t i = 0; i < a.candidates.size(); ++i) {
+    EXPECT_TRUE(a.candidates[i].X_OG.isApprox(b.candidates[i].X_OG, tolerance)) << i;
+    EXPECT_NEAR(a.candidates[i].score, b.candidates[i].score, tolerance) << i;
+    EXPECT_NEAR(a.candidates[i].width, b.candidates[i].width, tolerance) << i;
+  }
+}
+
+TEST(CandidatesNumpy, ContactGraspNetNpzReadsAsTheTextFormatDoes) {
+  Numpy("cgn_npz", std::string(kTwoGrasps) +
+                       "np.savez(tmp + 'cgn.npz', pred_grasps_cam=poses, scores=scores, "
+                       "gripper_openings=openings, contact_pts=contacts)\n"
+                       "np.savez_compressed(tmp + 'cgn_compressed.npz', pred_grasps_cam="
+                       "poses.astype('<f4'), scores=scores, widths=openings)\n");
+  const CandidateSet text =
+      ReadCandidates(kData + "contact_graspnet_two.txt", CandidateFormat::kContactGraspNet);
+  const std::string tmp = ::testing::TempDir();
+  const CandidateSet plain = ReadCandidates(tmp + "cgn.npz", CandidateFormat::kContactGraspNetNpz);
+  ExpectSameCandidates(plain, text, 1e-15);
+  EXPECT_EQ(plain.candidates[0].id, "det0");  // named by row
+  EXPECT_EQ(plain.candidates[1].id, "det1");
+  const CandidateSet compressed =
+      ReadCandidates(tmp + "cgn_compressed.npz", CandidateFormat::kContactGraspNetNpz);
+  ExpectSameCandidates(compressed, text, 1e-7);  // float32 poses
+  // the conventions apply as to the text format
+  DetectorImport import;
+  import.closing_axis = 'y';
+  import.tool_offset = 0.02;
+  const CandidateSet y =
+      ReadCandidates(tmp + "cgn.npz", CandidateFormat::kContactGraspNetNpz, import);
+  EXPECT_TRUE(y.candidates[0].X_OG.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-12));
+  EXPECT_TRUE(y.candidates[0].X_OG.translation().isApprox(Eigen::Vector3d(0, 0, 0.02), 1e-12));
+}
+
+TEST(CandidatesNumpy, ContactGraspNetDictsAndBadArraysAreRefusedNamingFileAndKey) {
+  Numpy("cgn_bad",
+        std::string(kTwoGrasps) +
+            "np.savez(tmp + 'dict.npz', pred_grasps_cam={1: poses}, scores={1: scores})\n"
+            "np.savez(tmp + 'shape.npz', pred_grasps_cam=poses[:, :3, :])\n"
+            "np.savez(tmp + 'scores.npz', pred_grasps_cam=poses, scores=scores[:1])\n"
+            "np.savez(tmp + 'dtype.npz', pred_grasps_cam=poses.astype('>f8'))\n"
+            "np.savez(tmp + 'none.npz', grasps=poses)\n"
+            "bad = poses.copy(); bad[1, 3, 0] = 1\n"
+            "np.savez(tmp + 'row.npz', pred_grasps_cam=bad)\n");
+  const std::string tmp = ::testing::TempDir();
+  auto error = [&](const std::string& name) {
+    return ErrorOf([&] { ReadCandidates(tmp + name, CandidateFormat::kContactGraspNetNpz); });
+  };
+  const std::string dict = error("dict.npz");
+  EXPECT_NE(dict.find("dict.npz: field 'pred_grasps_cam'"), std::string::npos) << dict;
+  EXPECT_NE(dict.find("np.savez(out, pred_grasps_cam="), std::string::npos) << dict;
+  EXPECT_NE(
+      error("shape.npz").find("field 'pred_grasps_cam.shape': expected (N, 4, 4), got (2, 3, 4)"),
+      std::string::npos)
+      << error("shape.npz");
+  EXPECT_NE(error("scores.npz").find("field 'scores.shape': expected (2,)"), std::string::npos)
+      << error("scores.npz");
+  EXPECT_NE(error("dtype.npz").find("field 'pred_grasps_cam.descr': dtype '>f8'"),
+            std::string::npos)
+      << error("dtype.npz");
+  EXPECT_NE(error("none.npz").find("field 'pred_grasps_cam': no such array"), std::string::npos)
+      << error("none.npz");
+  EXPECT_NE(error("row.npz").find("pred_grasps_cam row 1"), std::string::npos) << error("row.npz");
+  // leniently, the bad row alone is rejected
+  std::vector<RejectedCandidate> rejected;
+  const CandidateSet set =
+      ReadCandidates(tmp + "row.npz", CandidateFormat::kContactGraspNetNpz, {}, &rejected);
+  EXPECT_EQ(set.candidates.size(), 1u);
+  ASSERT_EQ(rejected.size(), 1u);
+  EXPECT_EQ(rejected[0].id, "det1");
+}
+
+TEST(CandidatesNumpy, GraspNetRowsMapToOurFrame) {
+  // row 0: approach x_H = +z of D, closing y_H = +y; row 1: approach −z, closing +x
+  Numpy("graspnet",
+        "R0 = np.array([[0, 0, -1], [0, 1, 0], [1, 0, 0]])\n"
+        "R1 = np.array([[0, 1, 0], [0, 0, -1], [-1, 0, 0]])\n"
+        "rows = [np.concatenate([[0.8, 0.05, 0.02, 0.03], R0.ravel(), [0.1, 0.2, 0.3], [7]]),\n"
+        "        np.concatenate([[0.4, 0.07, 0.02, 0.01], R1.ravel(), [0, 0, 0.5], [7]])]\n"
+        "g = np.array(rows)\n"
+        "np.save(tmp + 'graspnet.npy', g)\n"
+        "np.save(tmp + 'graspnet_f4.npy', g.astype('<f4'))\n"
+        "np.save(tmp + 'graspnet_16.npy', g[:, :16])\n"
+        "np.save(tmp + 'graspnet_i8.npy', g.astype('<i8'))\n"
+        "bad = g.copy(); bad[1, 4] = 2\n"
+        "np.save(tmp + 'graspnet_rot.npy', bad)\n");
+  const std::string tmp = ::testing::TempDir();
+  const CandidateSet set = ReadCandidates(tmp + "graspnet.npy", CandidateFormat::kGraspNetNpy);
+  ASSERT_EQ(set.candidates.size(), 2u);
+  const GraspCandidate& a = set.candidates[0];
+  EXPECT_EQ(a.id, "det0");
+  EXPECT_DOUBLE_EQ(a.score, 0.8);
+  EXPECT_DOUBLE_EQ(a.width, 0.05);
+  EXPECT_TRUE(a.X_OG.linear().col(2).isApprox(Eigen::Vector3d::UnitZ(), 1e-12));  // approach
+  EXPECT_TRUE(a.X_OG.linear().col(1).isApprox(Eigen::Vector3d::UnitY(), 1e-12));  // closing
+  EXPECT_TRUE(a.X_OG.translation().isApprox(Eigen::Vector3d(0.1, 0.2, 0.3), 1e-12));
+  const GraspCandidate& b = set.candidates[1];
+  EXPECT_TRUE(b.X_OG.linear().col(2).isApprox(-Eigen::Vector3d::UnitZ(), 1e-12));
+  EXPECT_TRUE(b.X_OG.linear().col(1).isApprox(Eigen::Vector3d::UnitX(), 1e-12));
+  // a tool offset moves the centre along the approach
+  DetectorImport import;
+  import.tool_offset = 0.01;
+  EXPECT_TRUE(ReadCandidates(tmp + "graspnet.npy", CandidateFormat::kGraspNetNpy, import)
+                  .candidates[1]
+                  .X_OG.translation()
+                  .isApprox(Eigen::Vector3d(0, 0, 0.49), 1e-12));
+  ExpectSameCandidates(ReadCandidates(tmp + "graspnet_f4.npy", CandidateFormat::kGraspNetNpy), set,
+                       1e-7);
+  auto error = [&](const std::string& name) {
+    return ErrorOf([&] { ReadCandidates(tmp + name, CandidateFormat::kGraspNetNpy); });
+  };
+  EXPECT_NE(error("graspnet_16.npy").find("graspnet_16.npy: field 'shape'"), std::string::npos)
+      << error("graspnet_16.npy");
+  EXPECT_NE(error("graspnet_16.npy").find("(2, 16)"), std::string::npos);
+  EXPECT_NE(error("graspnet_i8.npy").find("field 'descr': dtype '<i8'"), std::string::npos)
+      << error("graspnet_i8.npy");
+  EXPECT_NE(error("graspnet_rot.npy").find("field 'row 1 (rotation)'"), std::string::npos)
+      << error("graspnet_rot.npy");
+  // a truncated file
+  const std::string bytes = ReadWholeFile(tmp + "graspnet.npy", "array");
+  const std::string cut = test::Write("graspnet_cut.npy", bytes.substr(0, bytes.size() - 8));
+  EXPECT_NE(error("graspnet_cut.npy").find("field 'data': truncated"), std::string::npos)
+      << error("graspnet_cut.npy");
 }
 
 }  // namespace
