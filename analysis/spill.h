@@ -185,10 +185,10 @@ SpillReport RunSpill(const scenarios::ObjectModel& object, const scenarios::Task
                      uint64_t seed, const SpillOptions& options = {}, const SpillMedia& media = {},
                      scenarios::SceneCache* scenes = nullptr);
 
-/// Pours from each candidate on `num_threads` threads (0: all cores), all from the scene of
-/// `seed` (settled once); reports in the candidates' order, identical whatever the thread
-/// count. `on_done` (nullable) is called after each. What RunSpill throws stops the pours and
-/// is rethrown.
+/// Pours from each candidate on `num_threads` threads (0: the CPUs this process may use), all from
+/// the scene of `seed` (settled once); reports in the candidates' order, identical whatever the
+/// thread count. `on_done` (nullable) is called after each. What RunSpill throws stops the pours
+/// and is rethrown.
 std::vector<SpillReport> RunSpillCandidates(
     const scenarios::ObjectModel& object, const scenarios::TaskSpec& task,
     const std::vector<scenarios::GraspCandidate>& candidates, const SpillMotion& motion,

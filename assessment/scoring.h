@@ -88,9 +88,9 @@ class CandidateScorer {
   OutcomeParams params_;
 };
 
-/// Scores candidates on `num_threads` threads (0: all cores), each thread with its own
-/// CameraView and scorer, all in the scene of `seed` (settled once); the results come back in
-/// the candidates' order whatever the schedule, bit-identical for any thread count. `on_done`
+/// Scores candidates on `num_threads` threads (0: the CPUs this process may use), each thread with
+/// its own CameraView and scorer, all in the scene of `seed` (settled once); the results come back
+/// in the candidates' order whatever the schedule, bit-identical for any thread count. `on_done`
 /// (Nullable) is called after each candidate, from one thread at a time, with the number done so
 /// far.
 /// @throws what Evaluate() throws, after the running candidates finished (the pool stops).

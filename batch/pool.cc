@@ -1,12 +1,20 @@
 #include "batch/pool.h"
 
+#include <sched.h>
+
+#include <algorithm>
 #include <atomic>
+#include <cstdlib>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
 #include <nlohmann/json.hpp>
+
+#include "batch/shard.h"
+#include "common/error.h"
 
 namespace sagat::batch {
 
@@ -18,13 +26,35 @@ ItemResult MakeErrorResult(const WorkItem& item, const std::string& message) {
   return {item.id, j.dump(), true};
 }
 
+int AvailableCpus(const EnvironmentReader& getenv) {
+  const EnvironmentReader read =
+      getenv ? getenv : [](const char* name) { return std::getenv(name); };
+  // the CPUs of this process's affinity mask
+  int cpus = 0;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) cpus = CPU_COUNT(&set);
+  if (cpus <= 0) cpus = static_cast<int>(std::thread::hardware_concurrency());
+  // Slurm's allocation, when it is smaller than the mask (a step without CPU binding)
+  if (const char* slurm = read("SLURM_CPUS_PER_TASK"); slurm != nullptr) {
+    const std::optional<long> n = internal::ParseWholeNumber(slurm);
+    if (!n || *n < 1) {
+      ThrowInputError("", "SLURM_CPUS_PER_TASK",
+                      std::string("expected a whole number ≥ 1, got '") + slurm + "'");
+    }
+    if (cpus <= 0 || *n < cpus) cpus = static_cast<int>(*n);
+  }
+  return std::max(1, cpus);
+}
+
+int ResolveThreads(int requested) { return requested > 0 ? requested : AvailableCpus(); }
+
 PoolSummary RunThreadPool(const std::vector<WorkItem>& items, const WorkerFactory& make_worker,
                           int num_threads, const std::function<void(ItemResult)>& on_result,
                           WorkerErrors errors) {
   PoolSummary summary;
   summary.num_threads_given = num_threads;
-  int threads =
-      num_threads > 0 ? num_threads : static_cast<int>(std::thread::hardware_concurrency());
+  int threads = ResolveThreads(num_threads);
   threads =
       std::max(1, std::min<int>(threads, static_cast<int>(std::max<size_t>(1, items.size()))));
   summary.num_threads_used = threads;

@@ -59,10 +59,23 @@ struct PoolSummary {
   size_t failed = 0;
 };
 
-/// Evaluates every item on `num_threads` threads (0: all cores). An exception thrown by a
-/// Worker is handled as `errors` says. `on_result` is called under a lock, so it may write to
-/// one file. If it or a Worker's factory throws (a full disk), the pool stops taking new items,
-/// delivers none of the others, and rethrows after joining; so does a propagated Worker error.
+/// Reads an environment variable; nullptr when unset (std::getenv by default).
+using EnvironmentReader = std::function<const char*(const char*)>;
+
+/// The CPUs this process may use: the CPUs of its affinity mask (sched_getaffinity, which
+/// taskset, cgroup cpusets and Slurm's binding restrict), or SLURM_CPUS_PER_TASK when that is
+/// set and smaller; at least 1.
+/// @throws InputError naming SLURM_CPUS_PER_TASK and its value if it is not a whole number ≥ 1.
+int AvailableCpus(const EnvironmentReader& getenv = nullptr);
+
+/// `requested` threads if > 0, else (0) AvailableCpus().
+int ResolveThreads(int requested);
+
+/// Evaluates every item on `num_threads` threads (0: the CPUs this process may use). An exception
+/// thrown by a Worker is handled as `errors` says. `on_result` is called under a lock, so it may
+/// write to one file. If it or a Worker's factory throws (a full disk), the pool stops taking new
+/// items, delivers none of the others, and rethrows after joining; so does a propagated Worker
+/// error.
 PoolSummary RunThreadPool(const std::vector<WorkItem>& items, const WorkerFactory& make_worker,
                           int num_threads, const std::function<void(ItemResult)>& on_result,
                           WorkerErrors errors);

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Shards of a batch and resuming its results: which part of the work this process runs (from
-/// `--shard i/n` or a Slurm job array's variables), where its results go, and what an existing
+/// `--shard i/n` or a job array's variables: Slurm, SGE, LSF, PBS, Kubernetes), where its
+/// results go, and what an existing
 /// results file already holds. No domain types: the work items and the inputs' hash come from
 /// the caller.
 ///
@@ -9,6 +10,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -21,20 +23,32 @@ namespace sagat::batch {
 /// Shard `index` of `count` (0 ≤ index < count). Value type.
 struct Shard {
   int index = 0, count = 1;
-  std::string origin;  ///< "--shard", "SLURM_ARRAY_TASK_ID/COUNT" or "" (unsharded)
+  /// "--shard", the variables it came from ("SLURM_ARRAY_TASK_ID/COUNT", "SGE_TASK_ID",
+  /// "JOB_COMPLETION_INDEX of --shards", ...) or "" (unsharded)
+  std::string origin;
 };
 
 /// "i/n", e.g. "2/8". @throws InputError naming `what` unless 0 ≤ i < n with whole numbers.
 Shard ParseShard(const std::string& text, const std::string& what = "--shard");
 
-/// Reads an environment variable; nullptr when unset (std::getenv by default).
-using EnvironmentReader = std::function<const char*(const char*)>;
-
-/// `option` if given ("i/n"); else a Slurm job array's SLURM_ARRAY_TASK_ID (minus
-/// SLURM_ARRAY_TASK_MIN, 0 if unset) of SLURM_ARRAY_TASK_COUNT; else the whole batch (0/1).
-/// @throws InputError naming the option or the variables if they are not whole numbers or out
-///   of range.
-Shard FindShard(const std::string& option, const EnvironmentReader& getenv = nullptr);
+/// The shard this process runs: `option` if given ("i/n"); else the array index of the job
+/// scheduler that started it; else the whole batch (0/1). The schedulers' variables:
+///   Slurm       SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN (0 if unset) of
+///               SLURM_ARRAY_TASK_COUNT (without a count, and no `shards`, the whole batch);
+///   SGE         (SGE_TASK_ID − SGE_TASK_FIRST) / SGE_TASK_STEPSIZE (1-based: FIRST and
+///               STEPSIZE default to 1; "undefined", outside an array, is unset) of
+///               (SGE_TASK_LAST − SGE_TASK_FIRST) / SGE_TASK_STEPSIZE + 1;
+///   LSF         LSB_JOBINDEX − 1 (1-based; 0, outside an array, is unset);
+///   PBS Pro     PBS_ARRAY_INDEX, Torque PBS_ARRAYID (0-based: submit with -J 0-(n-1), -t);
+///   Kubernetes  JOB_COMPLETION_INDEX (0-based, an Indexed Job).
+/// The count is `shards` (--shards) if > 0, else SAGAT_SHARDS when set, else the scheduler's;
+/// given by both, they must agree. LSF, PBS and Kubernetes give none, so one must be given.
+/// Every value must be whole decimal digits (no sign, no spaces).
+/// @throws InputError naming the option or the variable and its value if a value is not a
+///   whole number, the index is not below the count, no count is known, two schedulers' indices
+///   are set, `option` and `shards` are both given, or `shards` is given without an index.
+Shard FindShard(const std::string& option, const EnvironmentReader& getenv = nullptr,
+                int shards = 0);
 
 /// The results file of a shard: `results.jsonl` → `results.shard-2-of-8.jsonl` (unchanged when
 /// unsharded).
@@ -53,5 +67,10 @@ struct ResumeState {
 ResumeState PrepareResume(const std::string& out, const std::string& input_hash,
                           const std::vector<WorkItem>& work, bool resume,
                           bool allow_changed_inputs);
+
+namespace internal {
+/// A whole number written in 1 to 9 decimal digits and nothing else; nullopt otherwise.
+std::optional<long> ParseWholeNumber(const std::string& text);
+}  // namespace internal
 
 }  // namespace sagat::batch

@@ -696,9 +696,7 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions&
   if (!config.IsValid(&error)) ThrowInputError(config.file, "", error);
   ExperimentResult result;
   result.config = config;
-  result.timing.threads = options.threads > 0
-                              ? options.threads
-                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  result.timing.threads = batch::ResolveThreads(options.threads);
   ExperimentInputs in;
   in.library = assessment::LoadLibrary(config.library);
   for (const std::string& file : config.object_files)

@@ -175,7 +175,7 @@ struct ExperimentResult {
 
 /// Options of RunExperiment. Defaults inline.
 struct RunOptions {
-  int threads = 0;                ///< 0: all cores
+  int threads = 0;                ///< 0: the CPUs this process may use (batch::AvailableCpus)
   std::FILE* progress = nullptr;  ///< Nullable: where the progress display goes
   std::string pictures_dir;       ///< contact sheets go here when the config asks ("" none)
   /// Every finished trial is appended here (batch results format, a checksum per line, the

@@ -1,6 +1,9 @@
 // Shards of a batch (from --shard or a Slurm job array) and what resuming a results file skips.
 #include "batch/shard.h"
 
+#include <sched.h>
+#include <stdlib.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -17,6 +20,8 @@ namespace sagat::batch {
 namespace {
 
 namespace fs = std::filesystem;
+
+using Variables = std::map<std::string, std::string>;
 
 // An environment of the given variables only.
 EnvironmentReader Environment(std::map<std::string, std::string> variables) {
@@ -53,6 +58,154 @@ TEST(Shard, ParsedFromTheOptionOrASlurmArray) {
       test::ErrorOf([&] {
         FindShard("", Environment({{"SLURM_ARRAY_TASK_ID", "4"}, {"SLURM_ARRAY_TASK_COUNT", "4"}}));
       }).empty());
+}
+
+// Sets environment variables for its lifetime (and unsets every scheduler's others), restoring
+// nothing: the test process has none of them set.
+class ScopedEnvironment {
+ public:
+  explicit ScopedEnvironment(std::map<std::string, std::string> variables)
+      : variables_(std::move(variables)) {
+    for (const char* name : kSchedulerVariables) unsetenv(name);
+    for (const auto& [name, value] : variables_) setenv(name.c_str(), value.c_str(), 1);
+  }
+  ~ScopedEnvironment() {
+    for (const auto& [name, value] : variables_) unsetenv(name.c_str());
+  }
+
+  static constexpr const char* kSchedulerVariables[] = {
+      "SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_MIN", "SLURM_ARRAY_TASK_COUNT", "SGE_TASK_ID",
+      "SGE_TASK_FIRST",      "SGE_TASK_LAST",        "SGE_TASK_STEPSIZE",      "LSB_JOBINDEX",
+      "PBS_ARRAY_INDEX",     "PBS_ARRAYID",          "JOB_COMPLETION_INDEX",   "SAGAT_SHARDS",
+      "SLURM_CPUS_PER_TASK"};
+
+ private:
+  std::map<std::string, std::string> variables_;
+};
+
+// The shard the process environment gives (the default reader, std::getenv).
+Shard FromEnvironment(std::map<std::string, std::string> variables, int shards = 0) {
+  const ScopedEnvironment environment(std::move(variables));
+  return FindShard("", nullptr, shards);
+}
+
+// The InputError FindShard throws for these variables.
+std::string ErrorFromEnvironment(std::map<std::string, std::string> variables, int shards = 0) {
+  const ScopedEnvironment environment(std::move(variables));
+  return test::ErrorOf([&] { FindShard("", nullptr, shards); });
+}
+
+void ExpectShard(const Shard& shard, int index, int count, const std::string& origin) {
+  EXPECT_EQ(shard.index, index) << origin;
+  EXPECT_EQ(shard.count, count) << origin;
+  EXPECT_EQ(shard.origin, origin);
+}
+
+void ExpectNames(const std::string& message, const std::string& variable,
+                 const std::string& value) {
+  EXPECT_NE(message.find(variable), std::string::npos) << message;
+  EXPECT_NE(message.find(value), std::string::npos) << message;
+}
+
+TEST(ShardEnvironment, SlurmFromTheProcessEnvironment) {
+  ExpectShard(FromEnvironment({{"SLURM_ARRAY_TASK_ID", "5"}, {"SLURM_ARRAY_TASK_COUNT", "8"}}), 5,
+              8, "SLURM_ARRAY_TASK_ID/COUNT");
+  ExpectShard(FromEnvironment({}), 0, 1, "");
+  ExpectNames(
+      ErrorFromEnvironment({{"SLURM_ARRAY_TASK_ID", " 5"}, {"SLURM_ARRAY_TASK_COUNT", "8"}}),
+      "SLURM_ARRAY_TASK_ID", "' 5'");
+  ExpectNames(
+      ErrorFromEnvironment({{"SLURM_ARRAY_TASK_ID", "5"}, {"SLURM_ARRAY_TASK_COUNT", "8"}}, 4),
+      "--shards", "8 shards SLURM_ARRAY_TASK_COUNT says");
+}
+
+TEST(ShardEnvironment, SgeIsOneBasedWithFirstLastAndStep) {
+  ExpectShard(FromEnvironment({{"SGE_TASK_ID", "1"}, {"SGE_TASK_LAST", "4"}}), 0, 4,
+              "SGE_TASK_ID of SGE_TASK_LAST");
+  ExpectShard(FromEnvironment({{"SGE_TASK_ID", "4"}, {"SGE_TASK_LAST", "4"}}), 3, 4,
+              "SGE_TASK_ID of SGE_TASK_LAST");
+  // qsub -t 10-40:10 gives tasks 10, 20, 30, 40
+  ExpectShard(FromEnvironment({{"SGE_TASK_ID", "30"},
+                               {"SGE_TASK_FIRST", "10"},
+                               {"SGE_TASK_LAST", "40"},
+                               {"SGE_TASK_STEPSIZE", "10"}}),
+              2, 4, "SGE_TASK_ID of SGE_TASK_LAST");
+  // outside an array job SGE sets "undefined"
+  ExpectShard(FromEnvironment({{"SGE_TASK_ID", "undefined"}}), 0, 1, "");
+  ExpectShard(FromEnvironment({{"SGE_TASK_ID", "2"}}, 3), 1, 3, "SGE_TASK_ID of --shards");
+  ExpectNames(ErrorFromEnvironment({{"SGE_TASK_ID", "0"}, {"SGE_TASK_LAST", "4"}}), "SGE_TASK_ID",
+              "'0'");
+  ExpectNames(ErrorFromEnvironment({{"SGE_TASK_ID", "25"},
+                                    {"SGE_TASK_FIRST", "10"},
+                                    {"SGE_TASK_LAST", "40"},
+                                    {"SGE_TASK_STEPSIZE", "10"}}),
+              "SGE_TASK_ID", "'25'");
+  ExpectNames(ErrorFromEnvironment({{"SGE_TASK_ID", "1"}, {"SGE_TASK_LAST", "four"}}),
+              "SGE_TASK_LAST", "'four'");
+  ExpectNames(ErrorFromEnvironment({{"SGE_TASK_ID", "1"}}), "SGE_TASK_ID", "--shards");
+}
+
+TEST(ShardEnvironment, LsfIsOneBasedWithTheCountGiven) {
+  ExpectShard(FromEnvironment({{"LSB_JOBINDEX", "1"}}, 4), 0, 4, "LSB_JOBINDEX of --shards");
+  ExpectShard(FromEnvironment({{"LSB_JOBINDEX", "4"}, {"SAGAT_SHARDS", "4"}}), 3, 4,
+              "LSB_JOBINDEX of SAGAT_SHARDS");
+  ExpectShard(FromEnvironment({{"LSB_JOBINDEX", "0"}}), 0, 1, "");  // not an array job
+  ExpectNames(ErrorFromEnvironment({{"LSB_JOBINDEX", "5"}}, 4), "LSB_JOBINDEX", "'5'");
+  ExpectNames(ErrorFromEnvironment({{"LSB_JOBINDEX", "2"}}), "LSB_JOBINDEX", "SAGAT_SHARDS");
+  ExpectNames(ErrorFromEnvironment({{"LSB_JOBINDEX", "2"}, {"SAGAT_SHARDS", "-4"}}), "SAGAT_SHARDS",
+              "'-4'");
+}
+
+TEST(ShardEnvironment, PbsProAndTorqueAreZeroBased) {
+  ExpectShard(FromEnvironment({{"PBS_ARRAY_INDEX", "0"}}, 2), 0, 2, "PBS_ARRAY_INDEX of --shards");
+  ExpectShard(FromEnvironment({{"PBS_ARRAYID", "1"}, {"SAGAT_SHARDS", "2"}}), 1, 2,
+              "PBS_ARRAYID of SAGAT_SHARDS");
+  ExpectNames(ErrorFromEnvironment({{"PBS_ARRAY_INDEX", "2"}}, 2), "PBS_ARRAY_INDEX", "'2'");
+  ExpectNames(ErrorFromEnvironment({{"PBS_ARRAYID", "1x"}}, 2), "PBS_ARRAYID", "'1x'");
+}
+
+TEST(ShardEnvironment, KubernetesIndexedJobs) {
+  ExpectShard(FromEnvironment({{"JOB_COMPLETION_INDEX", "3"}, {"SAGAT_SHARDS", "5"}}), 3, 5,
+              "JOB_COMPLETION_INDEX of SAGAT_SHARDS");
+  ExpectShard(FromEnvironment({{"JOB_COMPLETION_INDEX", "3"}, {"SAGAT_SHARDS", "9"}}, 5), 3, 5,
+              "JOB_COMPLETION_INDEX of --shards");  // the option wins
+  ExpectNames(ErrorFromEnvironment({{"JOB_COMPLETION_INDEX", "+3"}}, 5), "JOB_COMPLETION_INDEX",
+              "'+3'");
+  ExpectNames(ErrorFromEnvironment({{"JOB_COMPLETION_INDEX", "0"}}), "JOB_COMPLETION_INDEX",
+              "--shards");
+}
+
+TEST(ShardEnvironment, AmbiguousOrMisplacedCountsAreRefused) {
+  ExpectNames(ErrorFromEnvironment({{"SLURM_ARRAY_TASK_ID", "0"},
+                                    {"SLURM_ARRAY_TASK_COUNT", "2"},
+                                    {"JOB_COMPLETION_INDEX", "0"}}),
+              "JOB_COMPLETION_INDEX", "SLURM_ARRAY_TASK_ID");
+  ExpectNames(ErrorFromEnvironment({}, 4), "--shards", "none is set");
+  EXPECT_NE(test::ErrorOf([] { FindShard("0/2", nullptr, 2); }).find("not both"),
+            std::string::npos);
+  // SAGAT_SHARDS alone (no array) leaves the batch whole
+  ExpectShard(FromEnvironment({{"SAGAT_SHARDS", "4"}}), 0, 1, "");
+}
+
+TEST(AvailableCpus, AffinityMaskOrASmallerSlurmAllocation) {
+  cpu_set_t set;
+  ASSERT_EQ(sched_getaffinity(0, sizeof set, &set), 0);
+  const int mask = CPU_COUNT(&set);
+  EXPECT_EQ(AvailableCpus(Environment({})), mask);
+  EXPECT_EQ(AvailableCpus(Environment({{"SLURM_CPUS_PER_TASK", "1"}})), 1);
+  EXPECT_EQ(AvailableCpus(Environment({{"SLURM_CPUS_PER_TASK", "4096"}})), mask);  // larger
+  for (const char* bad : {"0", "two", "", "2 "}) {
+    ExpectNames(test::ErrorOf([&] {
+                  AvailableCpus(Environment({{"SLURM_CPUS_PER_TASK", bad}}));
+                }),
+                "SLURM_CPUS_PER_TASK", "'" + std::string(bad) + "'");
+  }
+  EXPECT_EQ(ResolveThreads(3), 3);
+  {
+    const ScopedEnvironment environment(Variables{{"SLURM_CPUS_PER_TASK", "1"}});
+    EXPECT_EQ(ResolveThreads(0), 1);
+  }
+  EXPECT_EQ(ResolveThreads(0), mask);
 }
 
 TEST(Shard, PathNamesTheShard) {
