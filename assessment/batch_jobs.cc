@@ -1,6 +1,7 @@
 #include "assessment/batch_jobs.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -11,6 +12,7 @@
 #include "assessment/internal/sha256.h"
 #include "assessment/scoring.h"
 #include "common/error.h"
+#include "common/pose.h"
 #include "common/read_file.h"
 #include "rendering/camera_view.h"
 #include "scenarios/catalogue.h"
@@ -83,10 +85,12 @@ class JobReader {
     Fail(key, "no such file '" + p.string() + "'");
   }
 
-  BatchJob Read() const {
+  // The job, or one job per seed of "seeds" (named "<id>-s<seed>").
+  std::vector<BatchJob> Read() const {
     if (!j_.is_object()) Fail("", "expected a JSON object, got " + j_.dump());
-    CheckKnown(j_, "",
-               {"id", "object", "task", "library", "candidates", "seed", "particles", "faults"});
+    CheckKnown(
+        j_, "",
+        {"id", "object", "task", "library", "candidates", "seed", "seeds", "particles", "faults"});
     BatchJob job;
     job.line = line_;
     job.id = Text(j_, "id", "id");
@@ -97,42 +101,103 @@ class JobReader {
     job.library = ResolveFile("library", Text(j_, "library", "library"), "");
     job.seed = static_cast<uint64_t>(Integer(j_, "seed", "seed", 1, 0));
     job.particles = static_cast<int>(Integer(j_, "particles", "particles", -1, 0));
+    job.candidates = ReadCandidateSource();
+    ReadFaults(&job);
+    if (!j_.contains("seeds")) return {job};
+    if (j_.contains("seed")) Fail("seeds", "give either 'seed' or 'seeds', not both");
+    const json& seeds = j_["seeds"];
+    if (!seeds.is_array() || seeds.empty())
+      Fail("seeds", "expected a non-empty list of integers ≥ 0, got " + seeds.dump());
+    std::vector<BatchJob> jobs;
+    std::set<int64_t> seen;
+    for (size_t i = 0; i < seeds.size(); ++i) {
+      const std::string field = "seeds[" + std::to_string(i) + "]";
+      if (!seeds[i].is_number_integer() || seeds[i].get<int64_t>() < 0)
+        Fail(field, "expected an integer ≥ 0, got " + seeds[i].dump());
+      const int64_t seed = seeds[i].get<int64_t>();
+      if (!seen.insert(seed).second) Fail(field, "duplicate seed " + std::to_string(seed));
+      BatchJob one = job;
+      one.seed = static_cast<uint64_t>(seed);
+      one.id = job.id + "-s" + std::to_string(seed);
+      jobs.push_back(std::move(one));
+    }
+    return jobs;
+  }
+
+ private:
+  CandidateSource ReadCandidateSource() const {
+    CandidateSource source;
     if (!j_.contains("candidates") || !j_["candidates"].is_object()) {
       Fail("candidates",
            "missing or not an object ({\"file\": F} or {\"sample\": N, \"seed\": S})");
     }
     const json& c = j_["candidates"];
-    CheckKnown(c, "candidates.", {"file", "format", "sample", "seed"});
-    if (c.contains("file")) {
-      if (c.contains("sample")) Fail("candidates", "give either 'file' or 'sample', not both");
-      job.candidates.file = ResolveFile("candidates.file", Text(c, "file", "candidates.file"), "");
-      if (c.contains("format")) {
-        try {
-          job.candidates.format = scenarios::ParseCandidateFormat(
-              Text(c, "format", "candidates.format"), Field("candidates.format"));
-        } catch (const InputError& e) {
-          ThrowInputError(path_, Field("candidates.format"), e.what());
-        }
+    CheckKnown(
+        c, "candidates.",
+        {"file", "format", "tool_offset", "detector_frame", "closing_axis", "sample", "seed"});
+    if (!c.contains("file")) {
+      for (const char* key : {"format", "tool_offset", "detector_frame", "closing_axis"}) {
+        if (c.contains(key)) Fail(std::string("candidates.") + key, "only with 'file'");
       }
-    } else {
-      job.candidates.sample = static_cast<int>(Integer(c, "sample", "candidates.sample", 0, 1));
-      if (job.candidates.sample == 0) Fail("candidates", "give 'file' or 'sample' (≥ 1)");
-      job.candidates.sample_seed =
-          static_cast<uint64_t>(Integer(c, "seed", "candidates.seed", 1, 0));
+      source.sample = static_cast<int>(Integer(c, "sample", "candidates.sample", 0, 1));
+      if (source.sample == 0) Fail("candidates", "give 'file' or 'sample' (≥ 1)");
+      source.sample_seed = static_cast<uint64_t>(Integer(c, "seed", "candidates.seed", 1, 0));
+      return source;
     }
+    if (c.contains("sample")) Fail("candidates", "give either 'file' or 'sample', not both");
+    source.file = ResolveFile("candidates.file", Text(c, "file", "candidates.file"), "");
+    if (c.contains("format")) {
+      try {
+        source.format = scenarios::ParseCandidateFormat(Text(c, "format", "candidates.format"),
+                                                        Field("candidates.format"));
+      } catch (const InputError& e) {
+        ThrowInputError(path_, Field("candidates.format"), e.what());
+      }
+    }
+    // the detector conventions, as sagat candidates --tool-offset, --detector-frame, ...
+    if (c.contains("tool_offset")) {
+      const json& v = c["tool_offset"];
+      if (!v.is_number() || !std::isfinite(v.get<double>()))
+        Fail("candidates.tool_offset", "expected a number (m), got " + v.dump());
+      source.import.tool_offset = v.get<double>();
+    }
+    if (c.contains("detector_frame")) {
+      const json& v = c["detector_frame"];
+      Vector7d pose;
+      bool ok = v.is_array() && v.size() == 7;
+      for (size_t k = 0; ok && k < 7; ++k) {
+        ok = v[k].is_number();
+        if (ok) pose[static_cast<int>(k)] = v[k].get<double>();
+      }
+      if (!ok)
+        Fail("candidates.detector_frame", "expected [x, y, z, qx, qy, qz, qw], got " + v.dump());
+      try {
+        source.import.X_OD = PoseFromXyzQxyzw(pose, "");
+      } catch (const InputError& e) {
+        Fail("candidates.detector_frame", e.what());
+      }
+    }
+    if (c.contains("closing_axis")) {
+      const json& v = c["closing_axis"];
+      if (!v.is_string() || (v.get<std::string>() != "x" && v.get<std::string>() != "y"))
+        Fail("candidates.closing_axis", "expected \"x\" or \"y\", got " + v.dump());
+      source.import.closing_axis = v.get<std::string>()[0];
+    }
+    return source;
+  }
+
+  void ReadFaults(BatchJob* job) const {
     if (j_.contains("faults")) {
       if (!j_["faults"].is_object())
         Fail("faults", "expected {candidate id: fault}, got " + j_["faults"].dump());
       for (const auto& [id, value] : j_["faults"].items()) {
         if (!value.is_string()) Fail("faults." + id, "expected a string, got " + value.dump());
-        job.faults[id] =
+        job->faults[id] =
             scenarios::ParseInjectedFault(value.get<std::string>(), path_, Field("faults." + id));
       }
     }
-    return job;
   }
 
- private:
   const std::string& path_;
   int line_;
   const json& j_;
@@ -159,12 +224,13 @@ std::vector<BatchJob> ReadJobs(const std::string& path, const CatalogueDirs& cat
     } catch (const json::parse_error& e) {
       ThrowInputError(path, "line " + std::to_string(line), std::string("not JSON: ") + e.what());
     }
-    BatchJob job = JobReader(path, line, j, catalogue).Read();
-    if (!ids.insert(job.id).second) {
-      ThrowInputError(path, "line " + std::to_string(line) + ": id",
-                      "duplicate job id '" + job.id + "'");
+    for (BatchJob& job : JobReader(path, line, j, catalogue).Read()) {
+      if (!ids.insert(job.id).second) {
+        ThrowInputError(path, "line " + std::to_string(line) + ": id",
+                        "duplicate job id '" + job.id + "'");
+      }
+      jobs.push_back(std::move(job));
     }
-    jobs.push_back(std::move(job));
   }
   if (jobs.empty()) ThrowInputError(path, "", "no job in the file");
   return jobs;
@@ -201,7 +267,7 @@ BatchPlan PlanBatch(const std::string& jobs_path, const std::vector<BatchJob>& j
       job.entry = &job.library->task(job.task.name);
       if (!spec.candidates.file.empty()) {
         const scenarios::CandidateSet set = scenarios::ReadCandidates(
-            spec.candidates.file, spec.candidates.format, {}, &job.rejected);
+            spec.candidates.file, spec.candidates.format, spec.candidates.import, &job.rejected);
         if (!set.object.empty() && set.object != job.object->spec.name) {
           ThrowInputError(
               spec.candidates.file, "object",

@@ -11,6 +11,11 @@
 ///      "candidates": {"sample": 200, "seed": 7},            (or {"file": F, "format": "gpd"})
 ///      "seed": 1, "particles": 300, "faults": {"s0003-0-0": "unstable"}}
 ///
+/// A detector's file takes its conventions as `sagat candidates` does: {"file": F, "format":
+/// "contact_graspnet_npz", "tool_offset": 0.1034, "detector_frame": [x, y, z, qx, qy, qz, qw],
+/// "closing_axis": "y"}. "seeds": [1, 2, 3] instead of "seed" makes one job per seed, named
+/// "<id>-s<seed>" (a seed listed twice is refused).
+///
 /// Relative paths are relative to the jobs file's folder; "object" and "task" may also be names
 /// from the catalogue. "seed" names the job's scene (the liquid settled once, shared by
 /// every candidate of the job),
@@ -40,8 +45,9 @@ namespace sagat::assessment {
 struct CandidateSource {
   std::string file;  ///< a candidates file; "" to sample
   scenarios::CandidateFormat format = scenarios::CandidateFormat::kSagat;
-  int sample = 0;            ///< how many to sample (when file is "")
-  uint64_t sample_seed = 1;  ///< the sampler's seed
+  scenarios::DetectorImport import;  ///< a detector file's conventions
+  int sample = 0;                    ///< how many to sample (when file is "")
+  uint64_t sample_seed = 1;          ///< the sampler's seed
 };
 
 /// One line of a jobs file, with its paths resolved. Value type.

@@ -15,6 +15,7 @@
 #include "scenarios/candidates.h"
 #include "scenarios/catalogue.h"
 #include "tools/catalogue_paths.h"
+#include "tools/detector_options.h"
 
 namespace sagat::tools {
 
@@ -26,14 +27,14 @@ inline scenarios::TaskSpec LoadCatalogueTask(const std::string& name) {
   return scenarios::ResolveTask(name, ScenariosDir() + "/tasks");
 }
 
-// Candidates from a file (sagat JSON) or `sample` sampled ones; refuses a file made for
-// another object.
+// Candidates from a file (of the format and conventions `detector` says) or `sample` sampled
+// ones; refuses a file made for another object.
 inline std::vector<scenarios::GraspCandidate> LoadOrSampleCandidates(
     const scenarios::ObjectModel& object, const scenarios::TaskSpec& task, const std::string& file,
-    int sample, uint64_t seed) {
+    const DetectorArgs& detector, int sample, uint64_t seed) {
   if (!file.empty()) {
     const scenarios::CandidateSet set =
-        scenarios::ReadCandidates(file, scenarios::CandidateFormat::kSagat, {});
+        scenarios::ReadCandidates(file, detector.Format(), detector.Import());
     if (!set.object.empty() && set.object != object.spec.name) {
       ThrowInputError(
           file, "object",

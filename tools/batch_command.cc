@@ -17,13 +17,14 @@
 #include "common/error.h"
 #include "tools/catalogue_paths.h"
 #include "tools/command.h"
+#include "tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {
 
 struct BatchArgs {
   std::string jobs, out, shard;
-  int threads = 0;
+  int threads = 0, shards = 0;
   double timeout_s = 0;
   double log_interval_s = 10;
   bool resume = false, allow_changed_inputs = false, quiet = false;
@@ -110,11 +111,12 @@ void RunBatch(const BatchArgs& a, const batch::MpiSession* mpi) {
     batch::RunMpiPool(*mpi, {}, make_worker, nullptr, kWorkerErrors);
     return;
   }
-  const batch::Shard shard = batch::FindShard(a.shard);
+  const batch::Shard shard = batch::FindShard(a.shard, nullptr, a.shards);
   const std::string out = batch::ShardPath(a.out, shard);
   const auto work = assessment::SelectWork(plan, shard.index, shard.count, {});
   const batch::ResumeState resume =
       batch::PrepareResume(out, plan.input_hash, work, a.resume, a.allow_changed_inputs);
+  CreateOutputFolders({out});
   const batch::ResultsContent& existing = resume.existing;
   const std::vector<batch::WorkItem>& todo = resume.todo;
   const size_t already = resume.already;
@@ -161,6 +163,7 @@ struct MergeArgs {
 };
 
 void RunMerge(const MergeArgs& a) {
+  CreateOutputFolders({a.out});
   const size_t n = batch::MergeResultsFiles(a.inputs, a.out);
   std::printf("sagat merge: %zu results from %zu files into %s\n", n, a.inputs.size(),
               a.out.c_str());
@@ -178,14 +181,21 @@ void AddBatchCommand(CLI::App* app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "results file, JSON Lines with a checksum per line")
       ->required();
-  cmd->add_option("--threads", args->threads, "worker threads (0: all cores)")
+  cmd->add_option("--threads", args->threads, "worker threads (0: the CPUs this process may use)")
       ->capture_default_str();
   cmd->add_flag("--resume", args->resume,
                 "continue an existing results file, skipping finished candidates");
   cmd->add_flag("--allow-changed-inputs", args->allow_changed_inputs,
                 "resume even though the inputs' hash changed");
-  cmd->add_option("--shard", args->shard,
-                  "run shard i of n (i/n); default: SLURM_ARRAY_TASK_ID/COUNT when set");
+  auto* shard = cmd->add_option("--shard", args->shard,
+                                "run shard i of n (i/n); default: the job array's index (Slurm, "
+                                "SGE, LSF, PBS, Kubernetes; see README)");
+  auto* shards = cmd->add_option("--shards", args->shards,
+                                 "how many shards the job array has, where its scheduler does "
+                                 "not say (LSF, PBS, Kubernetes; or SAGAT_SHARDS)")
+                     ->check(CLI::PositiveNumber);
+  shard->excludes(shards);
+  shards->excludes(shard);
   cmd->add_option("--timeout", args->timeout_s,
                   "seconds per rollout before it is stopped (0: none)")
       ->capture_default_str();

@@ -20,6 +20,7 @@
 #include "scenarios/policy_rollout.h"
 #include "tools/assessment_support.h"
 #include "tools/command.h"
+#include "tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {
@@ -44,6 +45,7 @@ void Run(const BenchArgs& a) {
   const assessment::Library library = assessment::LoadLibrary(root + "/libraries/blue_mug.json");
   const assessment::TaskAffordance& entry = library.task("pour");
   const auto mug = LoadCatalogueObject("blue_mug");
+  CreateOutputFolders({a.out});
   scenarios::TaskSpec task = LoadCatalogueTask("pour");
   task.particles = a.particles;
   const scenarios::GraspCandidate handle =

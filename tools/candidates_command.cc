@@ -2,7 +2,6 @@
 // detector's output, prune them to the task's G* and name the stand-alone baseline.
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <memory>
 #include <string>
 
@@ -16,17 +15,18 @@
 #include "scenarios/task.h"
 #include "tools/catalogue_paths.h"
 #include "tools/command.h"
+#include "tools/detector_options.h"
+#include "tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {
 
 struct CandidatesArgs {
-  std::string object, task = "pour", out, from, format = "sagat", detector_frame,
-                      closing_axis = "x";
+  std::string object, task = "pour", out, from;
+  DetectorArgs detector;
   int sample = 0;
   uint64_t seed = 1;
   int approaches = 6;
-  double tool_offset = std::numeric_limits<double>::quiet_NaN();
   bool only_in_region = false;
 };
 
@@ -46,6 +46,7 @@ void Run(const CandidatesArgs& a) {
   const auto object =
       scenarios::LoadObject(scenarios::ResolveObjectFile(a.object, root + "/objects"));
   const scenarios::TaskSpec task = scenarios::ResolveTask(a.task, root + "/tasks");
+  CreateOutputFolders({a.out});
   const scenarios::OrientedBox& region = object->spec.GraspRegion(task.name);
   scenarios::CandidateSet set;
   set.object = object->spec.name;
@@ -67,14 +68,8 @@ void Run(const CandidatesArgs& a) {
         report.accepted, report.surface_points, report.pairs, report.tested, report.friction_used);
     rejected = report.rejected;
   } else {
-    scenarios::DetectorImport import;
-    import.tool_offset = a.tool_offset;
-    if (a.closing_axis != "x" && a.closing_axis != "y") {
-      ThrowInputError("", "--closing-axis", "must be x or y, got '" + a.closing_axis + "'");
-    }
-    import.closing_axis = a.closing_axis[0];
-    if (!a.detector_frame.empty()) import.X_OD = ParsePose(a.detector_frame, "--detector-frame");
-    const scenarios::CandidateFormat format = scenarios::ParseCandidateFormat(a.format);
+    const scenarios::DetectorImport import = a.detector.Import();
+    const scenarios::CandidateFormat format = a.detector.Format();
     const scenarios::CandidateSet read = scenarios::ReadCandidates(a.from, format, import);
     set.candidates = read.candidates;
     set.source = read.source.empty() ? std::string("sagat ") + a.from : read.source;
@@ -141,19 +136,7 @@ void AddCandidatesCommand(CLI::App* app) {
       ->capture_default_str();
   auto* from = cmd->add_option("--from", args->from, "read candidates from a file instead")
                    ->check(CLI::ExistingFile);
-  cmd->add_option("--format", args->format,
-                  "format of --from: sagat (JSON), contact_graspnet (4x4 + score + width per "
-                  "line), gpd (position, approach, binormal, axis, width, score per line)")
-      ->capture_default_str();
-  cmd->add_option("--tool-offset", args->tool_offset,
-                  "m from the detector's hand origin to the grasp centre along its approach "
-                  "(default: contact_graspnet 0.1034, gpd 0)");
-  cmd->add_option(
-      "--detector-frame", args->detector_frame,
-      "pose of the detector's frame in the object frame, \"x y z qx qy qz qw\" (default identity)");
-  cmd->add_option("--closing-axis", args->closing_axis,
-                  "contact_graspnet: the hand axis that closes, x or y")
-      ->capture_default_str();
+  AddDetectorOptions(cmd, &args->detector, "--from");
   cmd->add_flag("--only-in-region", args->only_in_region, "write only the candidates inside G*");
   cmd->add_option("--out", args->out, "candidate file to write (sagat JSON)")->required();
   sample->excludes(from);

@@ -12,6 +12,7 @@
 #include "scenarios/policy_rollout.h"
 #include "scenarios/task.h"
 #include "tools/command.h"
+#include "tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {
@@ -26,6 +27,7 @@ void Run(const DemoArgs& a) {
   const scenarios::TaskSpec task =
       a.task_file.empty() ? scenarios::DefaultPourTask() : scenarios::LoadTaskSpec(a.task_file);
   const scenarios::GraspCandidate grasp = scenarios::LoadGraspFile(a.grasp_file);
+  CreateOutputFolders({a.out});
   const Pose X_WE0 = task.X_WO * grasp.X_OG;
   const scenarios::TaskKind kind = scenarios::ParseTaskKind(a.task_name, "--task");
   if (!a.task_file.empty() && task.kind != kind) {

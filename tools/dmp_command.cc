@@ -14,6 +14,7 @@
 #include "dmp/generate.h"
 #include "dmp/policy_io.h"
 #include "tools/command.h"
+#include "tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {
@@ -46,6 +47,7 @@ void RunFit(const FitArgs& args) {
   options.num_basis = args.basis;
   options.period = args.period;
   const dmp::DmpKind kind = args.rhythmic ? dmp::DmpKind::kRhythmic : dmp::DmpKind::kDiscrete;
+  CreateOutputFolders({args.out});
   const dmp::DmpPolicy policy = dmp::FitDmpFromCsv(args.demo, kind, options);
   const PoseTrajectory demo = ReadTrajectoryCsv(args.demo);
   const dmp::ReproductionError e = dmp::CalcReproductionError(policy, demo);
@@ -68,6 +70,7 @@ void RunFit(const FitArgs& args) {
 
 void RunRun(const RunArgs& args) {
   const dmp::DmpPolicy policy = dmp::LoadPolicy(args.policy);
+  CreateOutputFolders({args.out});
   const Pose X_start = args.start.empty() ? policy.start_pose() : ParsePose(args.start, "--start");
   Pose X_goal =
       args.goal.empty() ? dmp::DefaultGoal(policy, X_start) : ParsePose(args.goal, "--goal");

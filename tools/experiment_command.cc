@@ -102,7 +102,8 @@ void AddExperimentCommand(CLI::App* app) {
   cmd->add_option("--out", args->out, "folder for report.md, CSV, PNG and JSONL")->required();
   cmd->add_flag("--quick", args->quick,
                 "two objects, one task, 6 candidates, 3 trials per pick, half the particles");
-  cmd->add_option("--threads", args->threads, "threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "threads (0: the CPUs this process may use)")
+      ->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress display");
   cmd->add_option("--seeds", args->seeds,
                   "scene seeds to run instead of the configuration's, e.g. 6,7,8,9,10 (a second "

@@ -20,6 +20,7 @@
 #include "scenarios/policy_rollout.h"
 #include "tools/assessment_support.h"
 #include "tools/command.h"
+#include "tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {
@@ -153,6 +154,7 @@ void Run(const LearnArgs& a) {
   if (a.max_replays < 2 * a.min_per_class)
     ThrowInputError("", "--max-replays",
                     "must be at least twice --min-per-class, got " + std::to_string(a.max_replays));
+  CreateOutputFolders({a.out, a.plot});
   // π from the demonstration
   const dmp::DmpPolicy policy = scenarios::FitTaskPolicy(task);
   // the first replays: the demonstrator's grasp, a third of them deviations of it, the rest
@@ -386,7 +388,8 @@ void AddLearnCommand(CLI::App* app) {
          "--seed", args->seed,
          "seed of the sampler and of the scene every candidate starts from (the settled liquid)")
       ->capture_default_str();
-  cmd->add_option("--threads", args->threads, "threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "threads (0: the CPUs this process may use)")
+      ->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress");
   cmd->add_option("--out", args->out, "library file (JSON); other tasks already in it are kept")
       ->required();

@@ -20,6 +20,7 @@
 #include "scenarios/rollout_camera.h"
 #include "scenarios/task.h"
 #include "tools/command.h"
+#include "tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {
@@ -103,6 +104,7 @@ void RenderRecord(const RenderArgs& args) {
 }
 
 void RunRender(const RenderArgs& args) {
+  CreateOutputFolders({args.out});
   if (!args.record.empty()) return RenderRecord(args);
   if (args.scene.empty()) ThrowInputError("", "--scene", "give a render scene file or --record");
   const scenarios::RenderScene scene = scenarios::ReadRenderSceneFile(args.scene);

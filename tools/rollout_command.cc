@@ -11,13 +11,16 @@
 #include "physics/liquid.h"
 #include "rendering/camera_view.h"
 #include "scenarios/camera_file.h"
+#include "scenarios/catalogue.h"
 #include "scenarios/fill.h"
 #include "scenarios/grasp.h"
 #include "scenarios/object.h"
 #include "scenarios/record_file.h"
 #include "scenarios/rollout.h"
 #include "scenarios/task.h"
+#include "tools/catalogue_paths.h"
 #include "tools/command.h"
+#include "tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {
@@ -65,9 +68,11 @@ void PrintSummary(const scenarios::RolloutRecord& r, const std::string& out) {
 }
 
 void Run(const RolloutArgs& a) {
-  const auto object = scenarios::LoadObject(a.object);
-  scenarios::TaskSpec task =
-      a.task.empty() ? scenarios::DefaultPourTask() : scenarios::LoadTaskSpec(a.task);
+  const std::string catalogue = ScenariosDir();
+  const auto object =
+      scenarios::LoadObject(scenarios::ResolveObjectFile(a.object, catalogue + "/objects"));
+  scenarios::TaskSpec task = a.task.empty() ? scenarios::DefaultPourTask()
+                                            : scenarios::ResolveTask(a.task, catalogue + "/tasks");
   task = scenarios::WithFill(*object, task, {a.particles, 0});
   if (a.grip_force > 0) task.gripper.grip_force = a.grip_force;
   if (a.friction >= 0) task.gripper.friction = a.friction;
@@ -95,6 +100,8 @@ void Run(const RolloutArgs& a) {
     ThrowInputError("", "--no-camera",
                     "cannot write frames, a video or a contact sheet without the camera");
   }
+  CreateOutputFolders({a.out, a.video, a.contact_sheet});
+  CreateOutputFolderTrees({a.frames});
   const scenarios::RolloutRecord record =
       scenarios::RunRollout(*object, task, grasp, trajectory, frame, a.seed, options);
   scenarios::WriteRecord(a.out, record);
@@ -108,9 +115,9 @@ void AddRolloutCommand(CLI::App* app) {
   auto args = std::make_shared<RolloutArgs>();
   CLI::App* cmd = app->add_subcommand(
       "rollout", "Execute a trajectory from one grasp in the physics and write a JSON record");
-  cmd->add_option("--object", args->object, "object file (YAML)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  cmd->add_option("--object", args->object,
+                  "object: a catalogue name (e.g. blue_mug) or an object file (YAML)")
+      ->required();
   auto* grasp = cmd->add_option("--grasp", args->grasp_file,
                                 "grasp file (YAML/JSON: position, orientation, width)")
                     ->check(CLI::ExistingFile);
@@ -126,8 +133,9 @@ void AddRolloutCommand(CLI::App* app) {
                   "world: poses as written, blended in from the grasp; relative: displacements "
                   "applied to the grasp pose")
       ->capture_default_str();
-  cmd->add_option("--task", args->task, "task set-up file (YAML); default: the built-in pour")
-      ->check(CLI::ExistingFile);
+  cmd->add_option("--task", args->task,
+                  "task: pour, shake, handover (scenarios/tasks/) or a task file (YAML); default: "
+                  "the built-in pour");
   cmd->add_option("--seed", args->seed, "seed of the scene: the liquid's spawn jitter")
       ->capture_default_str();
   cmd->add_option("--particles", args->particles,

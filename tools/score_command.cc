@@ -11,12 +11,15 @@
 #include "scenarios/fill.h"
 #include "tools/assessment_support.h"
 #include "tools/command.h"
+#include "tools/detector_options.h"
+#include "tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {
 
 struct ScoreArgs {
   std::string library, task = "pour", object, candidates, out, media;
+  DetectorArgs detector;  // how --candidates is read
   int sample = 0, threads = 0, top = 10, particles = -1;
   uint64_t seed = 1;
   bool quiet = false;
@@ -28,7 +31,10 @@ void Run(const ScoreArgs& a) {
   const scenarios::TaskSpec task =
       scenarios::WithFill(*object, LoadCatalogueTask(a.task), {a.particles, 0});
   const assessment::TaskAffordance& entry = library.task(task.name);
-  const auto candidates = LoadOrSampleCandidates(*object, task, a.candidates, a.sample, a.seed);
+  const auto candidates =
+      LoadOrSampleCandidates(*object, task, a.candidates, a.detector, a.sample, a.seed);
+  CreateOutputFolders({a.out});
+  CreateOutputFolderTrees({a.media});
   std::printf("sagat score: %zu candidates of %s for %s against %s (delta %.4g)\n",
               candidates.size(), object->spec.name.c_str(), task.name.c_str(), a.library.c_str(),
               entry.threshold.delta);
@@ -112,8 +118,9 @@ void AddScoreCommand(CLI::App* app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--task", args->task, "task name or task file")->capture_default_str();
   cmd->add_option("--object", args->object, "object: catalogue name or file")->required();
-  cmd->add_option("--candidates", args->candidates, "candidates file (sagat JSON)")
+  cmd->add_option("--candidates", args->candidates, "candidates file (see --format)")
       ->check(CLI::ExistingFile);
+  AddDetectorOptions(cmd, &args->detector, "--candidates");
   cmd->add_option("--sample", args->sample, "sample N antipodal candidates instead");
   cmd->add_option("--particles", args->particles,
                   "liquid particles (overrides the task's, as a batch job's \"particles\")")
@@ -122,7 +129,8 @@ void AddScoreCommand(CLI::App* app) {
          "--seed", args->seed,
          "seed of the sampler and of the scene every candidate starts from (the settled liquid)")
       ->capture_default_str();
-  cmd->add_option("--threads", args->threads, "threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "threads (0: the CPUs this process may use)")
+      ->capture_default_str();
   cmd->add_option("--top", args->top, "rows of the ranked table")->capture_default_str();
   cmd->add_option("--media", args->media,
                   "write a contact sheet and a video of the best and the worst candidate here");

@@ -25,12 +25,15 @@
 #include "scenarios/task.h"
 #include "tools/catalogue_paths.h"
 #include "tools/command.h"
+#include "tools/detector_options.h"
+#include "tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {
 
 struct ShowArgs {
-  std::string object, task = "pour", candidates, format = "sagat", out;
+  std::string object, task = "pour", candidates, out;
+  DetectorArgs detector;      // how --candidates is read
   std::string arm, arm_pose;  // an arm file, and the hand pose X_WE to draw it at
   int max_draw = 60;
   int width = 480, height = 360;
@@ -126,11 +129,12 @@ void Run(const ShowArgs& a) {
   const auto object =
       scenarios::LoadObject(scenarios::ResolveObjectFile(a.object, root + "/objects"));
   const scenarios::TaskSpec task = scenarios::ResolveTask(a.task, root + "/tasks");
+  CreateOutputFolders({a.out});
   const scenarios::ObjectSpec& spec = object->spec;
   const scenarios::OrientedBox& region = spec.GraspRegion(task.name);
   std::vector<scenarios::GraspCandidate> candidates;
   if (!a.candidates.empty()) {
-    candidates = scenarios::ReadCandidates(a.candidates, scenarios::ParseCandidateFormat(a.format))
+    candidates = scenarios::ReadCandidates(a.candidates, a.detector.Format(), a.detector.Import())
                      .candidates;
   }
   const auto baseline = scenarios::FindBaseline(candidates, region);
@@ -292,8 +296,7 @@ void AddShowCommand(CLI::App* app) {
       ->capture_default_str();
   cmd->add_option("--candidates", args->candidates, "candidate file to draw")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--format", args->format, "format of --candidates: sagat, contact_graspnet, gpd")
-      ->capture_default_str();
+  AddDetectorOptions(cmd, &args->detector, "--candidates");
   cmd->add_option("--max-draw", args->max_draw,
                   "draw at most this many candidates (best scores first)")
       ->capture_default_str();

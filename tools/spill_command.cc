@@ -25,6 +25,7 @@
 #include "scenarios/policy_rollout.h"
 #include "tools/assessment_support.h"
 #include "tools/command.h"
+#include "tools/detector_options.h"
 
 namespace sagat::tools {
 namespace {
@@ -32,6 +33,7 @@ namespace {
 struct SpillArgs {
   std::string object, grasp_file, grasp_pose, candidates, task = "pour", policy, trajectory,
                                                           frame = "world", out;
+  DetectorArgs detector;  // how --candidates is read
   std::vector<std::string> sweeps;
   uint64_t seed = 1;
   int threads = 0, particles = -1;
@@ -129,7 +131,7 @@ void Run(const SpillArgs& a) {
   std::vector<scenarios::GraspCandidate> candidates;
   scenarios::GraspCandidate grasp;
   if (!a.candidates.empty()) {
-    candidates = LoadOrSampleCandidates(*object, task, a.candidates, 0, a.seed);
+    candidates = LoadOrSampleCandidates(*object, task, a.candidates, a.detector, 0, a.seed);
   } else if (!a.grasp_file.empty()) {
     grasp = scenarios::LoadGraspFile(a.grasp_file);
   } else {
@@ -231,8 +233,9 @@ void AddSpillCommand(CLI::App* app) {
   auto* pose = cmd->add_option("--grasp-pose", args->grasp_pose,
                                "grasp pose X_OG as \"x y z qx qy qz qw\" (object frame)");
   auto* cands = cmd->add_option("--candidates", args->candidates,
-                                "candidates file (sagat JSON): one pour per candidate")
+                                "candidates file (see --format): one pour per candidate")
                     ->check(CLI::ExistingFile);
+  AddDetectorOptions(cmd, &args->detector, "--candidates");
   grasp->excludes(pose)->excludes(cands);
   pose->excludes(grasp)->excludes(cands);
   cands->excludes(grasp)->excludes(pose);
@@ -257,7 +260,8 @@ void AddSpillCommand(CLI::App* app) {
   cmd->add_option("--seed", args->seed,
                   "seed of the scene (the settled liquid) every pour starts from")
       ->capture_default_str();
-  cmd->add_option("--threads", args->threads, "threads for candidates and sweeps (0: all cores)")
+  cmd->add_option("--threads", args->threads,
+                  "threads for candidates and sweeps (0: the CPUs this process may use)")
       ->capture_default_str();
   cmd->add_flag("--no-video", args->no_video, "no video (physics only)");
   cmd->add_flag("--quiet", args->quiet, "no progress");

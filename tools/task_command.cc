@@ -12,6 +12,7 @@
 #include "dmp/policy_io.h"
 #include "physics/liquid.h"
 #include "rendering/camera_view.h"
+#include "scenarios/catalogue.h"
 #include "scenarios/fill.h"
 #include "scenarios/grasp.h"
 #include "scenarios/object.h"
@@ -19,7 +20,9 @@
 #include "scenarios/record_file.h"
 #include "scenarios/success.h"
 #include "scenarios/task.h"
+#include "tools/catalogue_paths.h"
 #include "tools/command.h"
+#include "tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {
@@ -67,10 +70,13 @@ void PrintRun(const scenarios::TaskRun& run, const dmp::DmpPolicy& policy,
 }
 
 void Run(const TaskRunArgs& a) {
-  scenarios::TaskSpec task = scenarios::LoadTaskSpec(a.task);
+  const std::string catalogue = ScenariosDir();
+  scenarios::TaskSpec task = scenarios::ResolveTask(a.task, catalogue + "/tasks");
   if (a.grip_force > 0) task.gripper.grip_force = a.grip_force;
   if (a.friction >= 0) task.gripper.friction = a.friction;
-  const std::string object_file = a.object.empty() ? task.policy.object : a.object;
+  const std::string object_file =
+      a.object.empty() ? task.policy.object
+                       : scenarios::ResolveObjectFile(a.object, catalogue + "/objects");
   if (object_file.empty())
     ThrowInputError("", "--object", "the task names no training object; give one");
   const std::string grasp_file = a.grasp.empty() ? task.policy.grasp : a.grasp;
@@ -97,6 +103,7 @@ void Run(const TaskRunArgs& a) {
     view = std::make_unique<rendering::CameraView>();
     options.camera_view = view.get();
   }
+  CreateOutputFolders({a.out, a.success_out});
   const scenarios::TaskRun run = scenarios::RunTask(*object, task, policy, grasp, a.seed, options);
   // a failed integration planned no motion: there is no rollout to record
   const bool has_record = run.record.status != scenarios::RolloutStatus::kIntegratorFailed;
@@ -117,12 +124,12 @@ void AddTaskCommand(CLI::App* app) {
   CLI::App* cmd = task->add_subcommand(
       "run",
       "Execute the task's DMP policy from a grasp in the physics and print the ground truth");
-  cmd->add_option("--task", args->task, "task file (YAML), e.g. scenarios/tasks/shake.yaml")
-      ->required()
-      ->check(CLI::ExistingFile);
+  cmd->add_option("--task", args->task,
+                  "task: pour, shake, handover (scenarios/tasks/) or a task file (YAML)")
+      ->required();
   cmd->add_option("--object", args->object,
-                  "object file (YAML); default: the task's training object")
-      ->check(CLI::ExistingFile);
+                  "object: a catalogue name (e.g. travel_mug) or an object file (YAML); default: "
+                  "the task's training object");
   cmd->add_option("--grasp", args->grasp, "grasp file (YAML/JSON); default: the demonstrated grasp")
       ->check(CLI::ExistingFile);
   cmd->add_option("--policy", args->policy,

@@ -16,12 +16,15 @@
 #include "scenarios/fill.h"
 #include "tools/assessment_support.h"
 #include "tools/command.h"
+#include "tools/detector_options.h"
+#include "tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {
 
 struct TransferArgs {
   std::string library, task = "pour", object, candidates, out;
+  DetectorArgs detector;  // how --candidates is read
   int sample = 0, threads = 0;
   uint64_t seed = 1;
   bool exhaustive = false, one_shot_only = false, quiet = false;
@@ -32,7 +35,9 @@ void Run(const TransferArgs& a) {
   const auto object = LoadCatalogueObject(a.object);
   const scenarios::TaskSpec task = scenarios::WithFill(*object, LoadCatalogueTask(a.task));
   const assessment::TaskAffordance& entry = library.task(task.name);
-  const auto candidates = LoadOrSampleCandidates(*object, task, a.candidates, a.sample, a.seed);
+  const auto candidates =
+      LoadOrSampleCandidates(*object, task, a.candidates, a.detector, a.sample, a.seed);
+  CreateOutputFolders({a.out});
   const scenarios::OrientedBox& region = object->spec.GraspRegion(task.name);
   const auto pruned = scenarios::PruneToRegion(candidates, region);
   if (pruned.empty()) {
@@ -158,8 +163,9 @@ void AddTransferCommand(CLI::App* app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--task", args->task, "task name or task file")->capture_default_str();
   cmd->add_option("--object", args->object, "object: catalogue name or file")->required();
-  cmd->add_option("--candidates", args->candidates, "candidates file (sagat JSON)")
+  cmd->add_option("--candidates", args->candidates, "candidates file (see --format)")
       ->check(CLI::ExistingFile);
+  AddDetectorOptions(cmd, &args->detector, "--candidates");
   cmd->add_option("--sample", args->sample, "sample N antipodal candidates instead");
   cmd->add_flag("--exhaustive", args->exhaustive,
                 "choose by eq. 4 (the arg max of C with C > delta) instead of Algorithm 1");
@@ -169,7 +175,8 @@ void AddTransferCommand(CLI::App* app) {
          "--seed", args->seed,
          "seed of the sampler and of the scene every candidate starts from (the settled liquid)")
       ->capture_default_str();
-  cmd->add_option("--threads", args->threads, "threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "threads (0: the CPUs this process may use)")
+      ->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress");
   cmd->add_option("--out", args->out, "write the decision as JSON");
   cmd->callback([args] { Run(*args); });

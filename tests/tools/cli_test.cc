@@ -221,3 +221,88 @@ TEST(Cli, BenchReportsRatesEfficiencyAndPhases) {
 }
 
 }  // namespace
+
+namespace {
+
+// A fresh folder path (removed if it exists) in the test's temporary folder.
+std::string FreshFolder(const std::string& name) {
+  const std::string folder = ::testing::TempDir() + name;
+  std::filesystem::remove_all(folder);
+  return folder;
+}
+
+TEST(Cli, RolloutTakesCatalogueNamesAndCreatesItsOutputFolders) {
+  const std::string folder = FreshFolder("rollout_named");
+  const Result r =
+      RunSagat("rollout --object blue_mug --task pour --grasp " + kScenarios +
+               "grasps/blue_mug_handle.yaml --trajectory " + kScenarios +
+               "demos/pour.csv --particles 30 --no-camera --out " + folder + "/records/pour.json");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("sagat rollout: blue_mug"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(folder + "/records/pour.json"));
+  const Result unknown = RunSagat(
+      "rollout --object no_such_mug --grasp-pose \"0 0 0 0 0 0 1\" "
+      "--trajectory " +
+      kScenarios + "demos/pour.csv --out " + folder + "/never.json");
+  EXPECT_EQ(unknown.code, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("no_such_mug"), std::string::npos) << unknown.output;
+  EXPECT_NE(unknown.output.find("blue_mug"), std::string::npos) << unknown.output;  // the names
+}
+
+TEST(Cli, TaskRunTakesCatalogueNamesAndCreatesItsOutputFolders) {
+  const std::string folder = FreshFolder("task_named");
+  const Result r = RunSagat("task run --task pour --object blue_mug --particles 30 --out " +
+                            folder + "/a/record.json --success " + folder + "/b/success.json");
+  EXPECT_NE(r.output.find("sagat task run: pour, blue_mug"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("verdict"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(folder + "/a/record.json"));
+  EXPECT_TRUE(std::filesystem::exists(folder + "/b/success.json"));
+}
+
+TEST(Cli, CandidateCommandsReadNumpyDetectorFiles) {
+  const std::string tmp = ::testing::TempDir();
+  // two Contact-GraspNet grasps pinching the blue mug's handle from above, saved by NumPy
+  const std::string script =
+      Write("cgn_cli.py",
+            "import numpy as np\n"
+            "T = np.eye(4); T[:3, 3] = [0.062, 0, 0.15]\n"
+            "T[:3, :3] = [[1, 0, 0], [0, -1, 0], [0, 0, -1]]\n"
+            "np.savez('" +
+                tmp +
+                "cgn_cli.npz', pred_grasps_cam=np.array([T, T]), "
+                "scores=np.array([0.9, 0.8]), gripper_openings=np.array([0.03, 0.03]))\n"
+                "np.savez('" +
+                tmp + "cgn_dict.npz', pred_grasps_cam={1: np.array([T])})\n");
+  ASSERT_EQ(std::system(("/usr/bin/python3 " + script).c_str()), 0);
+  const std::string folder = FreshFolder("candidates_npz");
+  auto convert = [&](const std::string& npz, const std::string& out) {
+    return RunSagat("candidates --object blue_mug --task pour --from " + tmp + npz +
+                    " --format contact_graspnet_npz --out " + folder + "/" + out);
+  };
+  const Result r = convert("cgn_cli.npz", "cands.json");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("(contact_graspnet_npz, tool offset 0.1034 m)"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("read          2 candidates"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(folder + "/cands.json"));
+  const Result dict = convert("cgn_dict.npz", "never.json");
+  EXPECT_EQ(dict.code, 2) << dict.output;
+  EXPECT_NE(dict.output.find("cgn_dict.npz: field 'pred_grasps_cam'"), std::string::npos)
+      << dict.output;
+  EXPECT_FALSE(std::filesystem::exists(folder + "/never.json"));
+  // the commands that read candidates take the same options
+  for (const char* command : {"score", "transfer", "spill", "show", "candidates"}) {
+    const Result help = RunSagat(std::string(command) + " --help");
+    EXPECT_EQ(help.code, 0) << command;
+    for (const char* option : {"--format", "--tool-offset", "--detector-frame", "--closing-axis"})
+      EXPECT_NE(help.output.find(option), std::string::npos) << command << " " << option;
+    EXPECT_NE(help.output.find("graspnet_npy"), std::string::npos) << command;
+  }
+  const Result score =
+      RunSagat("score --library " + kLibrary + " --object blue_mug --candidates " + tmp +
+               "cgn_dict.npz --format contact_graspnet_npz --out " + folder + "/never.jsonl");
+  EXPECT_EQ(score.code, 2) << score.output;
+  EXPECT_NE(score.output.find("pred_grasps_cam"), std::string::npos) << score.output;
+}
+
+}  // namespace
