@@ -6,6 +6,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
 #include "common/version.h"
@@ -303,6 +304,61 @@ TEST(Cli, CandidateCommandsReadNumpyDetectorFiles) {
                "cgn_dict.npz --format contact_graspnet_npz --out " + folder + "/never.jsonl");
   EXPECT_EQ(score.code, 2) << score.output;
   EXPECT_NE(score.output.find("pred_grasps_cam"), std::string::npos) << score.output;
+}
+
+// Our candidates turned into Contact-GraspNet's convention by NumPy (X_DH = X_OG · X_HE⁻¹, the
+// hand base 0.1034 m behind the centre, closing x_H) score exactly as the originals do.
+TEST(Cli, ScoreOfAContactGraspNetNpzEqualsScoreOfTheSameGraspsInOurFormat) {
+  const std::string tmp = ::testing::TempDir();
+  const Result sampled = RunSagat(
+      "candidates --object blue_mug --task pour --sample 40 "
+      "--only-in-region --out " +
+      tmp + "score_npz_all.json");
+  ASSERT_EQ(sampled.code, 0) << sampled.output;
+  const std::string script = Write(
+      "score_npz.py",
+      "import json, numpy as np\n"
+      "c = json.load(open('" +
+          tmp +
+          "score_npz_all.json'))['candidates'][:3]\n"
+          "def T(p):\n"
+          "    x, y, z, qx, qy, qz, qw = p\n"
+          "    M = np.eye(4); M[:3, 3] = [x, y, z]\n"
+          "    M[:3, :3] = [[1 - 2*(qy*qy + qz*qz), 2*(qx*qy - qz*qw), 2*(qx*qz + qy*qw)],\n"
+          "                 [2*(qx*qy + qz*qw), 1 - 2*(qx*qx + qz*qz), 2*(qy*qz - qx*qw)],\n"
+          "                 [2*(qx*qz - qy*qw), 2*(qy*qz + qx*qw), 1 - 2*(qx*qx + qy*qy)]]\n"
+          "    return M\n"
+          "X_HE = np.eye(4); X_HE[:3, :3] = [[0, 1, 0], [-1, 0, 0], [0, 0, 1]]; X_HE[2, 3] = "
+          "0.1034\n"
+          "np.savez('" +
+          tmp +
+          "score.npz', pred_grasps_cam=np.array([T(g['pose']) @ "
+          "np.linalg.inv(X_HE) for g in c]), scores=np.array([g['score'] for g in c]), "
+          "gripper_openings=np.array([g['width'] for g in c]))\n"
+          "json.dump({'format': 'sagat.candidates/1', 'object': 'blue_mug', 'candidates': c}, "
+          "open('" +
+          tmp + "score_three.json', 'w'))\n");
+  ASSERT_EQ(std::system(("/usr/bin/python3 " + script).c_str()), 0);
+  const std::string score = "score --library " + kLibrary + " --object blue_mug --quiet ";
+  const Result ours =
+      RunSagat(score + "--candidates " + tmp + "score_three.json --out " + tmp + "ours.jsonl");
+  ASSERT_EQ(ours.code, 0) << ours.output;
+  const Result npz = RunSagat(score + "--candidates " + tmp +
+                              "score.npz --format contact_graspnet_npz --out " + tmp + "npz.jsonl");
+  ASSERT_EQ(npz.code, 0) << npz.output;
+  std::ifstream a(tmp + "ours.jsonl"), b(tmp + "npz.jsonl");
+  std::string line_a, line_b;
+  int compared = 0;
+  while (std::getline(a, line_a) && std::getline(b, line_b)) {
+    const nlohmann::json x = nlohmann::json::parse(line_a), y = nlohmann::json::parse(line_b);
+    EXPECT_EQ(x["status"], y["status"]) << compared;
+    EXPECT_NEAR(x["confidence"].get<double>(), y["confidence"].get<double>(), 1e-9) << compared;
+    EXPECT_EQ(x["success"]["ok"], y["success"]["ok"]) << compared;
+    for (int k = 0; k < 7; ++k)
+      EXPECT_NEAR(x["pose"][k].get<double>(), y["pose"][k].get<double>(), 1e-12);
+    ++compared;
+  }
+  EXPECT_EQ(compared, 3);
 }
 
 }  // namespace
