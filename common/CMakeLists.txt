@@ -2,7 +2,8 @@
 # and written atomically, checksums, error tiers, seeded RNG streams and the version
 # (common/version.h, generated from the project's VERSION); in internal/, the JSON and YAML
 # field readers that name the file, the field and the value (their users link nlohmann_json
-# or yaml-cpp); images as values (image.h); NumPy .npy/.npz arrays (npy.h, libzip privately).
+# or yaml-cpp); images as values (image.h); NumPy .npy/.npz arrays (npy.h, libzip privately) and pickled dicts of them (internal/pickle.h, a
+# data-only pickle reader).
 # May include: no other module (Eigen; yaml-cpp and libzip privately).
 configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/common/version.h @ONLY)
 sagat_add_module(common
@@ -10,6 +11,7 @@ sagat_add_module(common
     atomic_file.cc
     checksum.cc
     error.cc
+    internal/pickle.cc
     internal/yaml_fields.cc
     mesh.cc
     npy.cc

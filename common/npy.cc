@@ -4,10 +4,12 @@
 
 #include <cctype>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 
 #include "common/error.h"
+#include "common/internal/pickle.h"
 #include "common/read_file.h"
 
 namespace sagat {
@@ -186,25 +188,32 @@ NpyHeader ParseNpyHeader(const std::string& bytes, const std::string& file,
   return header;
 }
 
-NumpyArray ParseNpy(const std::string& bytes, const std::string& file, const std::string& key) {
-  const NpyHeader header = ParseNpyHeader(bytes, file, key);
+namespace {
+
+// Refuses a dtype other than little-endian float64 or float32.
+void CheckFloatDescr(const std::string& descr, const std::string& file, const std::string& key) {
+  if (descr == "<f8" || descr == "<f4") return;
+  std::string why = "dtype '" + descr + "' is not read";
+  if (descr == "|O") why += " (a pickled Python object, e.g. a dict or a list)";
+  if (descr.size() > 1 && descr[0] == '>') why += " (big-endian)";
+  ThrowInputError(file, Field(key, "descr"),
+                  why +
+                      "; sagat reads little-endian float64 '<f8' and float32 '<f4' (convert "
+                      "with a.astype('<f8'))");
+}
+
+// The values of the array `header` describes, stored from byte `offset` of `bytes`.
+NumpyArray DecodeArray(const std::string& bytes, size_t offset, const NpyHeader& header,
+                       const std::string& file, const std::string& key) {
+  CheckFloatDescr(header.descr, file, key);
   const bool is_double = header.descr == "<f8";
-  if (!is_double && header.descr != "<f4") {
-    std::string why = "dtype '" + header.descr + "' is not read";
-    if (header.descr == "|O") why += " (a pickled Python object, e.g. a dict or a list)";
-    if (header.descr.size() > 1 && header.descr[0] == '>') why += " (big-endian)";
-    ThrowInputError(file, Field(key, "descr"),
-                    why +
-                        "; sagat reads little-endian float64 '<f8' and float32 '<f4' (convert "
-                        "with a.astype('<f8'))");
-  }
   NumpyArray array;
   array.descr = header.descr;
   array.shape = header.shape;
   size_t count = 1;
   for (size_t d : header.shape) count *= d;
   const size_t item = is_double ? 8 : 4;
-  const size_t available = bytes.size() - header.data_offset;
+  const size_t available = bytes.size() - offset;
   if (available < count * item) {
     ThrowInputError(file, Field(key, "data"),
                     "truncated: shape " + ShapeText(header.shape) + " of '" + header.descr +
@@ -214,7 +223,7 @@ NumpyArray ParseNpy(const std::string& bytes, const std::string& file, const std
   array.values.resize(count);
   if (!header.fortran_order || header.shape.size() < 2) {
     for (size_t i = 0; i < count; ++i) {
-      array.values[i] = ValueAt(bytes, header.data_offset + i * item, is_double);
+      array.values[i] = ValueAt(bytes, offset + i * item, is_double);
     }
     return array;
   }
@@ -226,10 +235,156 @@ NumpyArray ParseNpy(const std::string& bytes, const std::string& file, const std
   for (size_t i = 0; i < count; ++i) {
     size_t c_at = 0;
     for (size_t d = 0; d < rank; ++d) c_at += index[d] * c_stride[d];
-    array.values[c_at] = ValueAt(bytes, header.data_offset + i * item, is_double);
+    array.values[c_at] = ValueAt(bytes, offset + i * item, is_double);
     for (size_t d = 0; d < rank && ++index[d] == header.shape[d]; ++d) index[d] = 0;
   }
   return array;
+}
+
+// ---- the NumPy objects of a pickle (see internal/pickle.h: calls are records, never run)
+
+using internal::PickleRef;
+using Kind = internal::PickleValue::Kind;
+
+// Reads what np.save pickles: ndarrays (numpy.core.multiarray._reconstruct with the state
+// (version, shape, dtype, fortran_order, data)), dtypes (numpy.dtype(code, ...) with the state
+// (version, byte order, ...)) and scalars (numpy.core.multiarray.scalar(dtype, bytes)).
+class NumpyPickle {
+ public:
+  NumpyPickle(const std::string& file, const std::string& key) : file_(file), key_(key) {}
+
+  [[noreturn]] void Fail(const std::string& part, const std::string& what) const {
+    ThrowInputError(file_, Field(key_, part), what);
+  }
+
+  static bool IsCall(const PickleRef& v, const char* function) {
+    if (v->kind != Kind::kCall) return false;
+    const std::string& name = v->items[0]->text;
+    // NumPy 1 pickles numpy.core, NumPy 2 numpy._core
+    for (const char* module : {"numpy", "numpy.core.multiarray", "numpy._core.multiarray",
+                               "numpy.core.numeric", "numpy._core.numeric"}) {
+      if (name == std::string(module) + " " + function) return true;
+    }
+    return false;
+  }
+
+  // "<f8", "|O", ... of a pickled dtype.
+  std::string Descr(const PickleRef& dtype, const std::string& part) const {
+    const bool ok = IsCall(dtype, "dtype") && !dtype->items[1]->items.empty() &&
+                    dtype->items[1]->items[0]->kind == Kind::kText && dtype->state &&
+                    dtype->state->kind == Kind::kTuple && dtype->state->items.size() > 1 &&
+                    dtype->state->items[1]->kind == Kind::kText;
+    if (!ok) Fail(part, "expected a pickled numpy.dtype");
+    const std::string code = dtype->items[1]->items[0]->text;
+    if (!code.empty() && code[0] == 'O') return "|O";
+    return dtype->state->items[1]->text + code;
+  }
+
+  // A pickled float ndarray.
+  NumpyArray Array(const PickleRef& v, const std::string& part) const {
+    // protocol 5: _frombuffer(data, dtype, shape, order)
+    if (IsCall(v, "_frombuffer")) {
+      const auto& args = v->items[1]->items;
+      if (args.size() != 4 || args[0]->kind != Kind::kBytes || args[2]->kind != Kind::kTuple ||
+          args[3]->kind != Kind::kText) {
+        Fail(part, "expected numpy _frombuffer(data, dtype, shape, order)");
+      }
+      return Decode(args[0]->text, Descr(args[1], part), args[2], args[3]->text == "F", part);
+    }
+    const PickleRef& state = v->state;
+    if (!IsCall(v, "_reconstruct") || !state || state->kind != Kind::kTuple ||
+        state->items.size() != 5) {
+      Fail(part, "expected a pickled numpy.ndarray");
+    }
+    const std::string descr = Descr(state->items[2], part);
+    if (state->items[4]->kind != Kind::kBytes) {
+      Fail(part, "dtype '" + descr + "' holds objects, not numbers");
+    }
+    return Decode(state->items[4]->text, descr, state->items[1], state->items[3]->integer != 0,
+                  part);
+  }
+
+  // The numbers of `data`, of dtype `descr` and the pickled `shape` tuple.
+  NumpyArray Decode(const std::string& data, const std::string& descr, const PickleRef& shape,
+                    bool fortran_order, const std::string& part) const {
+    NpyHeader header;
+    header.descr = descr;
+    header.fortran_order = fortran_order;
+    if (shape->kind != Kind::kTuple) Fail(part, "a shape that is not a tuple");
+    for (const PickleRef& d : shape->items) {
+      if (d->kind != Kind::kInt || d->integer < 0) Fail(part, "a shape that is not whole numbers");
+      header.shape.push_back(static_cast<size_t>(d->integer));
+    }
+    return DecodeArray(data, 0, header, file_, Field(key_, part));
+  }
+
+  // A dict key as text: an int, a string, or a NumPy scalar (np.float64(3.0) → "3").
+  std::string KeyText(const PickleRef& k) const {
+    if (k->kind == Kind::kInt) return std::to_string(k->integer);
+    if (k->kind == Kind::kText) return k->text;
+    double value = k->real;
+    if (IsCall(k, "scalar") && k->items[1]->items.size() == 2 &&
+        k->items[1]->items[1]->kind == Kind::kBytes) {
+      const std::string descr = Descr(k->items[1]->items[0], "key");
+      const std::string& raw = k->items[1]->items[1]->text;
+      int64_t integer = 0;
+      if (descr == "<f8" || descr == "<f4") {
+        value = ValueAt(raw + std::string(8, '\0'), 0, descr == "<f8");
+      } else if ((descr == "<i8" || descr == "<i4") && raw.size() >= (descr == "<i8" ? 8u : 4u)) {
+        std::memcpy(&integer, raw.data(), descr == "<i8" ? 8 : 4);
+        if (descr == "<i4") integer = static_cast<int32_t>(integer);
+        return std::to_string(integer);
+      } else {
+        Fail("key", "a NumPy scalar of dtype '" + descr + "'");
+      }
+    } else if (k->kind != Kind::kFloat) {
+      Fail("key", "a dict key that is not a number or a string");
+    }
+    char text[32];
+    std::snprintf(text, sizeof text, "%.15g", value);
+    return text;
+  }
+
+ private:
+  const std::string& file_;
+  const std::string& key_;
+};
+
+}  // namespace
+
+NumpyArray ParseNpy(const std::string& bytes, const std::string& file, const std::string& key) {
+  const NpyHeader header = ParseNpyHeader(bytes, file, key);
+  return DecodeArray(bytes, header.data_offset, header, file, key);
+}
+
+std::vector<NamedArray> ParseNpyDict(const std::string& bytes, const std::string& file,
+                                     const std::string& key) {
+  const NpyHeader header = ParseNpyHeader(bytes, file, key);
+  if (header.descr != "|O" || !header.shape.empty()) {
+    ThrowInputError(file, Field(key, "descr"),
+                    "expected a pickled dict (a 0-d object array), got dtype '" + header.descr +
+                        "' of shape " + ShapeText(header.shape));
+  }
+  const PickleRef top =
+      internal::ReadPickle(bytes.substr(header.data_offset), file, Field(key, "pickle"));
+  const NumpyPickle numpy(file, key);
+  // a 0-d object array whose one item is the dict
+  const PickleRef& state = top->state;
+  const bool ok = NumpyPickle::IsCall(top, "_reconstruct") && state &&
+                  state->kind == Kind::kTuple && state->items.size() == 5 &&
+                  numpy.Descr(state->items[2], "pickle") == "|O" &&
+                  state->items[4]->kind == Kind::kList && state->items[4]->items.size() == 1 &&
+                  state->items[4]->items[0]->kind == Kind::kDict;
+  if (!ok) numpy.Fail("pickle", "expected a NumPy object array holding one dict");
+  const PickleRef& dict = state->items[4]->items[0];
+  std::vector<NamedArray> arrays;
+  for (size_t i = 0; i + 1 < dict->items.size(); i += 2) {
+    NamedArray named;
+    named.name = numpy.KeyText(dict->items[i]);
+    named.array = numpy.Array(dict->items[i + 1], "[" + named.name + "]");
+    arrays.push_back(std::move(named));
+  }
+  return arrays;
 }
 
 NumpyArray ReadNpy(const std::string& path) {
@@ -304,5 +459,9 @@ NpyHeader NpzFile::Header(const std::string& key) const {
 }
 
 NumpyArray NpzFile::Get(const std::string& key) const { return ParseNpy(Bytes(key), path_, key); }
+
+std::vector<NamedArray> NpzFile::GetDict(const std::string& key) const {
+  return ParseNpyDict(Bytes(key), path_, key);
+}
 
 }  // namespace sagat

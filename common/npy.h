@@ -5,7 +5,8 @@
 ///
 /// Only little-endian float64 ('<f8') and float32 ('<f4') data are read; any other dtype —
 /// big-endian, integers, a pickled Python object ('|O', what np.savez makes of a dict) — is
-/// refused with an InputError naming the file, the array's key and the dtype.
+/// refused with an InputError naming the file, the array's key and the dtype. A pickled dict of
+/// such arrays is read by ParseNpyDict.
 
 #include <cstddef>
 #include <map>
@@ -46,6 +47,21 @@ NpyHeader ParseNpyHeader(const std::string& bytes, const std::string& file, cons
 ///   header fault, a dtype other than '<f8' or '<f4', or data shorter than the shape needs.
 NumpyArray ParseNpy(const std::string& bytes, const std::string& file, const std::string& key);
 
+/// An array with its name, e.g. a value of a pickled dict with its key.
+struct NamedArray {
+  std::string name;
+  NumpyArray array;
+};
+
+/// Parses .npy bytes holding a pickled dict of float arrays — what np.save makes of
+/// {key: array}, e.g. Contact-GraspNet's predictions per segment id — in the dict's order, the
+/// keys as text (an int or a NumPy scalar 3.0 → "3"). A data-only pickle reader builds the
+/// values (common/internal/pickle.h); no Python code runs.
+/// @throws InputError naming file, key and the dict key for anything else: another dtype, a
+///   pickle outside plain data and NumPy arrays, a value that is not a '<f8' or '<f4' array.
+std::vector<NamedArray> ParseNpyDict(const std::string& bytes, const std::string& file,
+                                     const std::string& key);
+
 /// Reads a .npy file. @throws InputError as ParseNpy, or if the file cannot be read.
 NumpyArray ReadNpy(const std::string& path);
 
@@ -65,6 +81,8 @@ class NpzFile {
   /// Array `key`. @throws InputError as ParseNpy, or naming file and key (and the keys there
   ///   are) if absent.
   NumpyArray Get(const std::string& key) const;
+  /// Array `key` holding a pickled dict of arrays. @throws InputError as ParseNpyDict.
+  std::vector<NamedArray> GetDict(const std::string& key) const;
 
  private:
   const std::string& Bytes(const std::string& key) const;

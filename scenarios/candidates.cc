@@ -841,19 +841,91 @@ GraspCandidate ApproachFirstGrasp(const Eigen::Matrix3d& R_DH, const Eigen::Vect
   return g;
 }
 
-// An array of an archive with shape (rows, inner...); rows < 0 takes the first dimension.
-NumpyArray ArrayOfShape(const NpzFile& npz, const std::string& key, long rows,
-                        const std::vector<size_t>& inner, const std::string& expected) {
-  NumpyArray array = npz.Get(key);
+// Refuses an array whose shape is not (rows, inner...); rows < 0 takes any first dimension.
+void CheckShape(const NumpyArray& array, const std::string& path, const std::string& key, long rows,
+                const std::vector<size_t>& inner, const std::string& expected) {
   bool ok = array.shape.size() == inner.size() + 1 &&
             (rows < 0 || array.shape[0] == static_cast<size_t>(rows));
   for (size_t d = 0; ok && d < inner.size(); ++d) ok = array.shape[d + 1] == inner[d];
   if (!ok) {
-    ThrowInputError(npz.path(), key + ".shape",
-                    "expected " + expected + ", got " + array.ShapeText());
+    ThrowInputError(path, key + ".shape", "expected " + expected + ", got " + array.ShapeText());
   }
-  return array;
 }
+
+// The arrays of a Contact-GraspNet .npz: plain (N, ...) arrays, or — as Contact-GraspNet saves
+// them — dicts by segment id that NumPy pickled, each key's dict concatenated in the order of
+// pred_grasps_cam's segments.
+class ContactGraspNetArrays {
+ public:
+  explicit ContactGraspNetArrays(const NpzFile& npz) : npz_(npz) {
+    per_segment_ = npz.Has("pred_grasps_cam") && npz.Header("pred_grasps_cam").descr == "|O";
+    if (!per_segment_) return;
+    for (const NamedArray& segment : npz.GetDict("pred_grasps_cam")) {
+      const size_t rows = segment.array.shape.empty() ? 0 : segment.array.shape[0];
+      segments_.push_back({segment.name, rows});
+    }
+  }
+
+  bool per_segment() const { return per_segment_; }
+  size_t num_segments() const { return segments_.size(); }
+
+  // Array `key`, the segments' arrays one after the other when per segment.
+  NumpyArray Get(const std::string& key) const {
+    if (!per_segment_) return npz_.Get(key);
+    if (npz_.Header(key).descr != "|O") {
+      ThrowInputError(npz_.path(), key,
+                      "an array while pred_grasps_cam is a dict by segment; give every array as "
+                      "a dict by segment, or every one as a plain array");
+    }
+    const std::vector<NamedArray> dict = npz_.GetDict(key);
+    if (dict.size() != segments_.size()) {
+      ThrowInputError(npz_.path(), key,
+                      std::to_string(dict.size()) + " segments, but pred_grasps_cam has " +
+                          std::to_string(segments_.size()));
+    }
+    NumpyArray all;
+    for (const auto& [name, rows] : segments_) {
+      const auto found = std::find_if(dict.begin(), dict.end(),
+                                      [&](const NamedArray& a) { return a.name == name; });
+      if (found == dict.end()) {
+        ThrowInputError(npz_.path(), key, "no segment '" + name + "' (pred_grasps_cam has it)");
+      }
+      const NumpyArray& a = found->array;
+      // the first segment sets the columns; the others must have them too
+      if (all.shape.empty() && !a.shape.empty()) {
+        all.shape = a.shape;
+        all.shape[0] = 0;
+      }
+      const bool same_columns =
+          !a.shape.empty() && a.shape.size() == all.shape.size() &&
+          std::equal(a.shape.begin() + 1, a.shape.end(), all.shape.begin() + 1);
+      if (!same_columns || a.shape[0] != rows) {
+        ThrowInputError(npz_.path(), key + "[" + name + "].shape",
+                        "expected " + std::to_string(rows) + " rows like pred_grasps_cam[" + name +
+                            "] (and the other segments' columns), got " + a.ShapeText());
+      }
+      all.shape[0] += rows;
+      all.values.insert(all.values.end(), a.values.begin(), a.values.end());
+    }
+    return all;
+  }
+
+  // The candidate id of a row: <prefix><row>, or <prefix><segment>-<i> per segment.
+  std::string Id(size_t row, const std::string& prefix) const {
+    if (!per_segment_) return prefix + std::to_string(row);
+    for (const auto& [name, rows] : segments_) {
+      if (row < rows) return prefix + name + "-" + std::to_string(row);
+      row -= rows;
+    }
+    SAGAT_DEMAND(false);
+    return "";
+  }
+
+ private:
+  const NpzFile& npz_;
+  bool per_segment_ = false;
+  std::vector<std::pair<std::string, size_t>> segments_;  // name, rows
+};
 
 // The value at `index` of an array, finite, or the row's error.
 double FiniteAt(const NumpyArray& array, size_t index, const std::string& path,
@@ -864,13 +936,12 @@ double FiniteAt(const NumpyArray& array, size_t index, const std::string& path,
 }
 
 // Reads each of `rows` array rows through read(row, field); a row's InputError rejects that
-// candidate when collecting, else throws.
-template <typename ReadFn>
-void ForEachArrayRow(size_t rows, const DetectorImport& import,
-                     std::vector<RejectedCandidate>* rejected, ReadFn&& read) {
+// candidate (named id(row)) when collecting, else throws.
+template <typename IdFn, typename ReadFn>
+void ForEachArrayRow(size_t rows, IdFn&& id, std::vector<RejectedCandidate>* rejected,
+                     ReadFn&& read) {
   for (size_t row = 0; row < rows; ++row) {
-    ReadEntry(rejected, import.id_prefix + std::to_string(row), row,
-              [&] { read(row, "row " + std::to_string(row)); });
+    ReadEntry(rejected, id(row), row, [&] { read(row, "row " + std::to_string(row)); });
   }
 }
 
@@ -878,36 +949,36 @@ CandidateSet ReadContactGraspNetNpz(const std::string& path, const DetectorImpor
                                     std::vector<RejectedCandidate>* rejected) {
   const Eigen::Matrix3d R_HE = ContactGraspNetAxes(path, import);
   const NpzFile npz(path);
-  // Contact-GraspNet's own files hold dicts by segment id, which NumPy pickles
-  if (npz.Has("pred_grasps_cam") && npz.Header("pred_grasps_cam").descr == "|O") {
-    ThrowInputError(path, "pred_grasps_cam",
-                    "a pickled Python object (Contact-GraspNet saves a dict of arrays per "
-                    "segment), which sagat does not unpickle; save plain arrays instead: d = "
-                    "np.load(f, allow_pickle=True); c = lambda k: np.concatenate(list("
-                    "d[k].item().values())); np.savez(out, pred_grasps_cam=c('pred_grasps_cam'), "
-                    "scores=c('scores'), contact_pts=c('contact_pts'))");
+  const ContactGraspNetArrays arrays(npz);
+  CandidateSet set;
+  set.source = std::string("contact_graspnet_npz ") + path;
+  if (arrays.per_segment()) {
+    set.source += " (" + std::to_string(arrays.num_segments()) + " segments)";
+    if (arrays.num_segments() == 0) return set;
   }
-  const NumpyArray poses = ArrayOfShape(npz, "pred_grasps_cam", -1, {4, 4}, "(N, 4, 4)");
+  const NumpyArray poses = arrays.Get("pred_grasps_cam");
+  CheckShape(poses, path, "pred_grasps_cam", -1, {4, 4}, "(N, 4, 4)");
   const long n = static_cast<long>(poses.shape[0]);
   const std::string n_text = std::to_string(n);
-  // per-grasp vectors: scores, and the opening under either name Contact-GraspNet uses
-  auto vector_of = [&](const std::string& key) {
-    return npz.Has(key) ? ArrayOfShape(npz, key, n, {}, "(" + n_text + ",) like pred_grasps_cam")
-                        : NumpyArray{};
+  // per-grasp arrays: scores, the opening under either name Contact-GraspNet uses, contacts
+  auto array_of = [&](const std::string& key, const std::vector<size_t>& inner,
+                      const std::string& expected) {
+    if (!npz.Has(key)) return NumpyArray{};
+    NumpyArray array = arrays.Get(key);
+    CheckShape(array, path, key, n, inner, expected + " like pred_grasps_cam");
+    return array;
   };
+  auto vector_of = [&](const std::string& key) { return array_of(key, {}, "(" + n_text + ",)"); };
   if (npz.Has("gripper_openings") && npz.Has("widths")) {
     ThrowInputError(path, "widths", "give either 'gripper_openings' or 'widths', not both");
   }
   const NumpyArray scores = vector_of("scores");
   const NumpyArray widths = vector_of(npz.Has("widths") ? "widths" : "gripper_openings");
   // contact points are checked for consistency; the pose alone places the grasp
-  if (npz.Has("contact_pts")) {
-    ArrayOfShape(npz, "contact_pts", n, {3}, "(" + n_text + ", 3) like pred_grasps_cam");
-  }
-  CandidateSet set;
-  set.source = std::string("contact_graspnet_npz ") + path;
+  array_of("contact_pts", {3}, "(" + n_text + ", 3)");
   const double offset = ToolOffsetFor(CandidateFormat::kContactGraspNetNpz, import);
-  ForEachArrayRow(poses.shape[0], import, rejected, [&](size_t row, const std::string& field) {
+  auto id = [&](size_t row) { return arrays.Id(row, import.id_prefix); };
+  ForEachArrayRow(poses.shape[0], id, rejected, [&](size_t row, const std::string& field) {
     Eigen::Matrix4d T;
     for (int k = 0; k < 16; ++k)
       T(k / 4, k % 4) = FiniteAt(poses, 16 * row + k, path, "pred_grasps_cam " + field);
@@ -917,7 +988,7 @@ CandidateSet ReadContactGraspNetNpz(const std::string& path, const DetectorImpor
         widths.values.empty() ? 0.0 : FiniteAt(widths, row, path, "widths " + field);
     GraspCandidate g = FromContactGraspNet(T, score, width, R_HE, offset, import, path,
                                            "pred_grasps_cam " + field);
-    g.id = import.id_prefix + std::to_string(row);
+    g.id = id(row);
     set.candidates.push_back(g);
   });
   return set;
@@ -936,7 +1007,8 @@ CandidateSet ReadGraspNetNpy(const std::string& path, const DetectorImport& impo
   set.source = std::string("graspnet_npy ") + path;
   const double offset = ToolOffsetFor(CandidateFormat::kGraspNetNpy, import);
   // H = [approach, closing, height]
-  ForEachArrayRow(grasps.shape[0], import, rejected, [&](size_t row, const std::string& field) {
+  auto id = [&](size_t row) { return import.id_prefix + std::to_string(row); };
+  ForEachArrayRow(grasps.shape[0], id, rejected, [&](size_t row, const std::string& field) {
     double v[17];
     for (int k = 0; k < 17; ++k) v[k] = FiniteAt(grasps, 17 * row + k, path, field);
     Eigen::Matrix3d R;
@@ -944,8 +1016,7 @@ CandidateSet ReadGraspNetNpy(const std::string& path, const DetectorImport& impo
     CheckRotation(R, path, field + " (rotation)");
     if (v[1] < 0) ThrowInputError(path, field, "width must be ≥ 0, got " + Num(v[1]));
     set.candidates.push_back(ApproachFirstGrasp(R, Eigen::Vector3d(v[13], v[14], v[15]), v[1], v[0],
-                                                import.id_prefix + std::to_string(row), offset,
-                                                import));
+                                                id(row), offset, import));
   });
   return set;
 }

@@ -181,7 +181,9 @@ enum class CandidateFormat {
   /// (N,), the opening "gripper_openings" or "widths" (N,; else 0, the gripper's largest) and
   /// "contact_pts" (N, 3; checked, not used: the pose places the grasp); float64 or float32.
   /// The hand frame is that of kContactGraspNet. Contact-GraspNet's own files hold dicts by
-  /// segment id, which NumPy pickles: those are refused with how to save plain arrays.
+  /// segment id, which NumPy pickles: each array is then read as a dict (ParseNpyDict, no
+  /// Python code runs), concatenated in pred_grasps_cam's segment order, and the candidates are
+  /// named <prefix><segment>-<i>; every array must then be a dict of the same segments.
   kContactGraspNetNpz,
   /// GraspNet-1Billion grasps (graspnetAPI GraspGroup) as a NumPy .npy of shape (N, 17): score,
   /// width (m), height, depth, rotation 3 × 3 row by row (columns: approach, closing, height),

@@ -120,5 +120,68 @@ TEST(Npz, RefusesTruncatedArchivesNamingTheFile) {
   EXPECT_NE(ErrorOf([&] { NpzFile npz(not_zip); }).find("not a readable .npz"), std::string::npos);
 }
 
+TEST(NpyDict, ReadsAPickledDictOfArraysInItsOrder) {
+  Numpy("dict_ok",
+        "d = {np.float64(2.0): np.arange(6, dtype='<f4').reshape(2, 3), 5: np.ones(2),\n"
+        "     'name': np.asfortranarray(np.arange(6.0).reshape(2, 3)), np.int64(-1): np.zeros(0)}\n"
+        "np.save(tmp + 'dict_ok.npy', d)\n"
+        "np.savez(tmp + 'dict_ok.npz', grasps=d)\n"
+        "import pickle\n"
+        "a = np.empty((), dtype=object); a[()] = d\n"
+        "import numpy.lib.format as f\n"
+        "with open(tmp + 'dict_p5.npy', 'wb') as out:\n"
+        "    f.write_array_header_1_0(out, {'descr': '|O', 'fortran_order': False, 'shape': ()})\n"
+        "    pickle.dump(a, out, protocol=5)\n");
+  for (const char* name : {"dict_ok.npy", "dict_p5.npy"}) {
+    const std::vector<NamedArray> arrays =
+        ParseNpyDict(ReadWholeFile(kTmp + name, "array"), name, "");
+    ASSERT_EQ(arrays.size(), 4u) << name;
+    EXPECT_EQ(arrays[0].name, "2");
+    EXPECT_EQ(arrays[0].array.shape, (std::vector<size_t>{2, 3}));
+    EXPECT_EQ(arrays[0].array.values, (std::vector<double>{0, 1, 2, 3, 4, 5}));
+    EXPECT_EQ(arrays[1].name, "5");
+    EXPECT_EQ(arrays[1].array.values, (std::vector<double>{1, 1}));
+    EXPECT_EQ(arrays[2].name, "name");
+    EXPECT_EQ(arrays[2].array.values, (std::vector<double>{0, 1, 2, 3, 4, 5}));  // C order
+    EXPECT_EQ(arrays[3].name, "-1");
+    EXPECT_TRUE(arrays[3].array.values.empty());
+  }
+  const std::vector<NamedArray> from_npz = NpzFile(kTmp + "dict_ok.npz").GetDict("grasps");
+  EXPECT_EQ(from_npz.size(), 4u);
+}
+
+TEST(NpyDict, RefusesAnythingButPlainDataAndFloatArrays) {
+  Numpy("dict_bad",
+        "import fractions\n"
+        "np.save(tmp + 'dict_list.npy', [np.zeros(2)], allow_pickle=True)\n"
+        "np.save(tmp + 'dict_object.npy', {'a': np.zeros(2), 'b': fractions.Fraction(1, 3)})\n"
+        "import pickle, numpy.lib.format as f\n"
+        "a = np.empty((), dtype=object); a[()] = {'a': np.zeros(2), 'b': {1, 2}}\n"
+        "with open(tmp + 'dict_set.npy', 'wb') as out:\n"
+        "    f.write_array_header_1_0(out, {'descr': '|O', 'fortran_order': False, 'shape': ()})\n"
+        "    pickle.dump(a, out, protocol=4)\n"
+        "np.save(tmp + 'dict_int.npy', {'a': np.zeros(2, dtype='<i8')})\n"
+        "np.save(tmp + 'plain.npy', np.zeros(2))\n");
+  auto error = [](const std::string& name) {
+    return ErrorOf([&] { ParseNpyDict(ReadWholeFile(kTmp + name, "array"), name, "grasps"); });
+  };
+  // a list saved as an object array of arrays
+  EXPECT_NE(error("dict_list.npy").find("dict_list.npy"), std::string::npos);
+  EXPECT_NE(error("dict_object.npy").find("field 'grasps.[b]'"), std::string::npos)
+      << error("dict_object.npy");
+  EXPECT_NE(error("dict_set.npy").find("field 'grasps.pickle'"), std::string::npos)
+      << error("dict_set.npy");
+  EXPECT_NE(error("dict_set.npy").find("is not read"), std::string::npos) << error("dict_set.npy");
+  EXPECT_NE(error("dict_int.npy").find("dtype '<i8'"), std::string::npos) << error("dict_int.npy");
+  EXPECT_NE(error("plain.npy").find("expected a pickled dict"), std::string::npos)
+      << error("plain.npy");
+  // a cut pickle
+  const std::string bytes = ReadWholeFile(kTmp + "dict_object.npy", "array");
+  EXPECT_NE(ErrorOf([&] {
+              ParseNpyDict(bytes.substr(0, bytes.size() - 30), "cut.npy", "g");
+            }).find("cut.npy: field 'g.pickle'"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace sagat

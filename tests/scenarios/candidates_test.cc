@@ -419,23 +419,59 @@ TEST(CandidatesNumpy, ContactGraspNetNpzReadsAsTheTextFormatDoes) {
   EXPECT_TRUE(y.candidates[0].X_OG.translation().isApprox(Eigen::Vector3d(0, 0, 0.02), 1e-12));
 }
 
-TEST(CandidatesNumpy, ContactGraspNetDictsAndBadArraysAreRefusedNamingFileAndKey) {
-  Numpy("cgn_bad",
+TEST(CandidatesNumpy, ContactGraspNetDictsBySegmentReadAsTheirConcatenation) {
+  // as Contact-GraspNet saves them: dicts keyed by NumPy float segment ids, float32 poses
+  Numpy("cgn_segments",
         std::string(kTwoGrasps) +
-            "np.savez(tmp + 'dict.npz', pred_grasps_cam={1: poses}, scores={1: scores})\n"
-            "np.savez(tmp + 'shape.npz', pred_grasps_cam=poses[:, :3, :])\n"
-            "np.savez(tmp + 'scores.npz', pred_grasps_cam=poses, scores=scores[:1])\n"
-            "np.savez(tmp + 'dtype.npz', pred_grasps_cam=poses.astype('>f8'))\n"
-            "np.savez(tmp + 'none.npz', grasps=poses)\n"
-            "bad = poses.copy(); bad[1, 3, 0] = 1\n"
-            "np.savez(tmp + 'row.npz', pred_grasps_cam=bad)\n");
+            "third = poses[1:].copy(); third[0, 2, 3] = 0.2\n"
+            "k1, k3 = np.float64(1.0), np.float64(3.0)\n"
+            "np.savez(tmp + 'segments.npz', pred_grasps_cam={k1: poses.astype('<f4'), k3: "
+            "third.astype('<f4')}, scores={k1: scores, k3: np.array([0.3])}, contact_pts={k1: "
+            "contacts, k3: np.zeros((1, 3))}, gripper_openings={k1: openings, k3: "
+            "np.array([0.05])})\n"
+            "np.savez(tmp + 'concatenated.npz', pred_grasps_cam=np.concatenate([poses, third]), "
+            "scores=np.array([0.9, 0.5, 0.3]), gripper_openings=np.array([0.04, 0.06, 0.05]))\n"
+            "np.savez(tmp + 'missing.npz', pred_grasps_cam={k1: poses, k3: third}, scores={k1: "
+            "scores, 2: np.array([0.3])})\n"
+            "np.savez(tmp + 'mixed.npz', pred_grasps_cam={k1: poses}, scores=scores)\n"
+            "np.savez(tmp + 'rows.npz', pred_grasps_cam={k1: poses, k3: third}, scores={k1: "
+            "scores, k3: np.array([0.3, 0.1])})\n");
+  const std::string tmp = ::testing::TempDir();
+  const CandidateSet segments =
+      ReadCandidates(tmp + "segments.npz", CandidateFormat::kContactGraspNetNpz);
+  ExpectSameCandidates(
+      segments, ReadCandidates(tmp + "concatenated.npz", CandidateFormat::kContactGraspNetNpz),
+      1e-7);
+  ASSERT_EQ(segments.candidates.size(), 3u);
+  EXPECT_EQ(segments.candidates[0].id, "det1-0");  // named by segment and row in it
+  EXPECT_EQ(segments.candidates[1].id, "det1-1");
+  EXPECT_EQ(segments.candidates[2].id, "det3-0");
+  EXPECT_NE(segments.source.find("2 segments"), std::string::npos) << segments.source;
+  auto error = [&](const std::string& name) {
+    return ErrorOf([&] { ReadCandidates(tmp + name, CandidateFormat::kContactGraspNetNpz); });
+  };
+  EXPECT_NE(error("missing.npz").find("missing.npz: field 'scores': no segment '3'"),
+            std::string::npos)
+      << error("missing.npz");
+  EXPECT_NE(error("mixed.npz").find("field 'scores': an array while pred_grasps_cam is a dict"),
+            std::string::npos)
+      << error("mixed.npz");
+  EXPECT_NE(error("rows.npz").find("field 'scores[3].shape': expected 1 rows"), std::string::npos)
+      << error("rows.npz");
+}
+
+TEST(CandidatesNumpy, ContactGraspNetBadArraysAreRefusedNamingFileAndKey) {
+  Numpy("cgn_bad", std::string(kTwoGrasps) +
+                       "np.savez(tmp + 'shape.npz', pred_grasps_cam=poses[:, :3, :])\n"
+                       "np.savez(tmp + 'scores.npz', pred_grasps_cam=poses, scores=scores[:1])\n"
+                       "np.savez(tmp + 'dtype.npz', pred_grasps_cam=poses.astype('>f8'))\n"
+                       "np.savez(tmp + 'none.npz', grasps=poses)\n"
+                       "bad = poses.copy(); bad[1, 3, 0] = 1\n"
+                       "np.savez(tmp + 'row.npz', pred_grasps_cam=bad)\n");
   const std::string tmp = ::testing::TempDir();
   auto error = [&](const std::string& name) {
     return ErrorOf([&] { ReadCandidates(tmp + name, CandidateFormat::kContactGraspNetNpz); });
   };
-  const std::string dict = error("dict.npz");
-  EXPECT_NE(dict.find("dict.npz: field 'pred_grasps_cam'"), std::string::npos) << dict;
-  EXPECT_NE(dict.find("np.savez(out, pred_grasps_cam="), std::string::npos) << dict;
   EXPECT_NE(
       error("shape.npz").find("field 'pred_grasps_cam.shape': expected (N, 4, 4), got (2, 3, 4)"),
       std::string::npos)

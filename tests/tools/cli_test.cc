@@ -263,17 +263,20 @@ TEST(Cli, TaskRunTakesCatalogueNamesAndCreatesItsOutputFolders) {
 TEST(Cli, CandidateCommandsReadNumpyDetectorFiles) {
   const std::string tmp = ::testing::TempDir();
   // two Contact-GraspNet grasps pinching the blue mug's handle from above, saved by NumPy
-  const std::string script =
-      Write("cgn_cli.py",
-            "import numpy as np\n"
-            "T = np.eye(4); T[:3, 3] = [0.062, 0, 0.15]\n"
-            "T[:3, :3] = [[1, 0, 0], [0, -1, 0], [0, 0, -1]]\n"
-            "np.savez('" +
-                tmp +
-                "cgn_cli.npz', pred_grasps_cam=np.array([T, T]), "
-                "scores=np.array([0.9, 0.8]), gripper_openings=np.array([0.03, 0.03]))\n"
-                "np.savez('" +
-                tmp + "cgn_dict.npz', pred_grasps_cam={1: np.array([T])})\n");
+  const std::string script = Write(
+      "cgn_cli.py",
+      "import numpy as np\n"
+      "T = np.eye(4); T[:3, 3] = [0.062, 0, 0.15]\n"
+      "T[:3, :3] = [[1, 0, 0], [0, -1, 0], [0, 0, -1]]\n"
+      "np.savez('" +
+          tmp +
+          "cgn_cli.npz', pred_grasps_cam=np.array([T, T]), "
+          "scores=np.array([0.9, 0.8]), gripper_openings=np.array([0.03, 0.03]))\n"
+          "np.savez('" +
+          tmp +
+          "cgn_dict.npz', pred_grasps_cam={1: np.array([T]), 4: np.array([T])})\n"
+          "np.savez('" +
+          tmp + "cgn_bad.npz', pred_grasps_cam={1: np.array([T])}, scores={2: np.array([0.5])})\n");
   ASSERT_EQ(std::system(("/usr/bin/python3 " + script).c_str()), 0);
   const std::string folder = FreshFolder("candidates_npz");
   auto convert = [&](const std::string& npz, const std::string& out) {
@@ -286,10 +289,17 @@ TEST(Cli, CandidateCommandsReadNumpyDetectorFiles) {
       << r.output;
   EXPECT_NE(r.output.find("read          2 candidates"), std::string::npos) << r.output;
   EXPECT_TRUE(std::filesystem::exists(folder + "/cands.json"));
-  const Result dict = convert("cgn_dict.npz", "never.json");
-  EXPECT_EQ(dict.code, 2) << dict.output;
-  EXPECT_NE(dict.output.find("cgn_dict.npz: field 'pred_grasps_cam'"), std::string::npos)
-      << dict.output;
+  // Contact-GraspNet's own dicts by segment
+  const Result dict = convert("cgn_dict.npz", "by_segment.json");
+  EXPECT_EQ(dict.code, 0) << dict.output;
+  EXPECT_NE(dict.output.find("read          2 candidates"), std::string::npos) << dict.output;
+  std::ifstream by_segment(folder + "/by_segment.json");
+  const std::string text((std::istreambuf_iterator<char>(by_segment)), {});
+  EXPECT_NE(text.find("\"det4-0\""), std::string::npos) << text;
+  const Result bad = convert("cgn_bad.npz", "never.json");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("cgn_bad.npz: field 'scores': no segment '1'"), std::string::npos)
+      << bad.output;
   EXPECT_FALSE(std::filesystem::exists(folder + "/never.json"));
   // the commands that read candidates take the same options
   for (const char* command : {"score", "transfer", "spill", "show", "candidates"}) {
@@ -301,9 +311,9 @@ TEST(Cli, CandidateCommandsReadNumpyDetectorFiles) {
   }
   const Result score =
       RunSagat("score --library " + kLibrary + " --object blue_mug --candidates " + tmp +
-               "cgn_dict.npz --format contact_graspnet_npz --out " + folder + "/never.jsonl");
+               "cgn_bad.npz --format contact_graspnet_npz --out " + folder + "/never.jsonl");
   EXPECT_EQ(score.code, 2) << score.output;
-  EXPECT_NE(score.output.find("pred_grasps_cam"), std::string::npos) << score.output;
+  EXPECT_NE(score.output.find("no segment '1'"), std::string::npos) << score.output;
 }
 
 // Our candidates turned into Contact-GraspNet's convention by NumPy (X_DH = X_OG · X_HE⁻¹, the
