@@ -9,7 +9,6 @@
 #include <memory>
 #include <numeric>
 #include <random>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
