@@ -1,21 +1,24 @@
 # Floor 1, used by every module: poses and trajectories, meshes, whole files read in one piece
 # and written atomically, checksums, error tiers, seeded RNG streams, the version
-# (common/version.h, generated from the project's VERSION) and field lists (fields.h:
-# equality and fingerprints over a struct's one list of fields); in internal/, the JSON and YAML
-# field readers that name the file, the field and the value, and the JSON archive of field lists (their users link nlohmann_json
-# or yaml-cpp); images as values (image.h).
-# May include: no other module (Eigen; yaml-cpp privately).
+# (common/version.h, generated from the project's VERSION), field lists (fields.h: equality and
+# fingerprints over a struct's one list of fields), images as values (image.h), NumPy .npy/.npz
+# arrays (npy.h, libzip privately) and pickled dicts of them (internal/pickle.h, a data-only
+# pickle reader); in internal/, the JSON and YAML field readers that name the file, the field and
+# the value (their users link nlohmann_json or yaml-cpp) and the JSON archive of field lists.
+# May include: no other module (Eigen; yaml-cpp and libzip privately).
 configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/common/version.h @ONLY)
 sagat_add_module(common
   SOURCES
     atomic_file.cc
     checksum.cc
     error.cc
+    internal/pickle.cc
     internal/yaml_fields.cc
     mesh.cc
+    npy.cc
     pose.cc
     read_file.cc
     trajectory.cc
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS yaml-cpp)
+  PRIVATE_DEPS yaml-cpp PkgConfig::LIBZIP)
 target_include_directories(sagat_common PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)

@@ -9,7 +9,6 @@
 #include <memory>
 #include <numeric>
 #include <random>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -696,9 +695,7 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions&
   if (!config.IsValid(&error)) ThrowInputError(config.file, "", error);
   ExperimentResult result;
   result.config = config;
-  result.timing.threads = options.threads > 0
-                              ? options.threads
-                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  result.timing.threads = batch::ResolveThreads(options.threads);
   ExperimentInputs in;
   in.library = assessment::LoadLibrary(config.library);
   for (const std::string& file : config.object_files)

@@ -6,6 +6,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
 #include "common/version.h"
@@ -218,6 +219,156 @@ TEST(Cli, BenchReportsRatesEfficiencyAndPhases) {
     EXPECT_NE(r.output.find(what), std::string::npos) << what << "\n" << r.output;
   }
   EXPECT_TRUE(std::filesystem::exists(out));
+}
+
+}  // namespace
+
+namespace {
+
+// A fresh folder path (removed if it exists) in the test's temporary folder.
+std::string FreshFolder(const std::string& name) {
+  const std::string folder = ::testing::TempDir() + name;
+  std::filesystem::remove_all(folder);
+  return folder;
+}
+
+TEST(Cli, RolloutTakesCatalogueNamesAndCreatesItsOutputFolders) {
+  const std::string folder = FreshFolder("rollout_named");
+  const Result r =
+      RunSagat("rollout --object blue_mug --task pour --grasp " + kScenarios +
+               "grasps/blue_mug_handle.yaml --trajectory " + kScenarios +
+               "demos/pour.csv --particles 30 --no-camera --out " + folder + "/records/pour.json");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("sagat rollout: blue_mug"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(folder + "/records/pour.json"));
+  const Result unknown = RunSagat(
+      "rollout --object no_such_mug --grasp-pose \"0 0 0 0 0 0 1\" "
+      "--trajectory " +
+      kScenarios + "demos/pour.csv --out " + folder + "/never.json");
+  EXPECT_EQ(unknown.code, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("no_such_mug"), std::string::npos) << unknown.output;
+  EXPECT_NE(unknown.output.find("blue_mug"), std::string::npos) << unknown.output;  // the names
+}
+
+TEST(Cli, TaskRunTakesCatalogueNamesAndCreatesItsOutputFolders) {
+  const std::string folder = FreshFolder("task_named");
+  const Result r = RunSagat("task run --task pour --object blue_mug --particles 30 --out " +
+                            folder + "/a/record.json --success " + folder + "/b/success.json");
+  EXPECT_NE(r.output.find("sagat task run: pour, blue_mug"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("verdict"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(folder + "/a/record.json"));
+  EXPECT_TRUE(std::filesystem::exists(folder + "/b/success.json"));
+}
+
+TEST(Cli, CandidateCommandsReadNumpyDetectorFiles) {
+  const std::string tmp = ::testing::TempDir();
+  // two Contact-GraspNet grasps pinching the blue mug's handle from above, saved by NumPy
+  const std::string script = Write(
+      "cgn_cli.py",
+      "import numpy as np\n"
+      "T = np.eye(4); T[:3, 3] = [0.062, 0, 0.15]\n"
+      "T[:3, :3] = [[1, 0, 0], [0, -1, 0], [0, 0, -1]]\n"
+      "np.savez('" +
+          tmp +
+          "cgn_cli.npz', pred_grasps_cam=np.array([T, T]), "
+          "scores=np.array([0.9, 0.8]), gripper_openings=np.array([0.03, 0.03]))\n"
+          "np.savez('" +
+          tmp +
+          "cgn_dict.npz', pred_grasps_cam={1: np.array([T]), 4: np.array([T])})\n"
+          "np.savez('" +
+          tmp + "cgn_bad.npz', pred_grasps_cam={1: np.array([T])}, scores={2: np.array([0.5])})\n");
+  ASSERT_EQ(std::system(("/usr/bin/python3 " + script).c_str()), 0);
+  const std::string folder = FreshFolder("candidates_npz");
+  auto convert = [&](const std::string& npz, const std::string& out) {
+    return RunSagat("candidates --object blue_mug --task pour --from " + tmp + npz +
+                    " --format contact_graspnet_npz --out " + folder + "/" + out);
+  };
+  const Result r = convert("cgn_cli.npz", "cands.json");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("(contact_graspnet_npz, tool offset 0.1034 m)"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("read          2 candidates"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(folder + "/cands.json"));
+  // Contact-GraspNet's own dicts by segment
+  const Result dict = convert("cgn_dict.npz", "by_segment.json");
+  EXPECT_EQ(dict.code, 0) << dict.output;
+  EXPECT_NE(dict.output.find("read          2 candidates"), std::string::npos) << dict.output;
+  std::ifstream by_segment(folder + "/by_segment.json");
+  const std::string text((std::istreambuf_iterator<char>(by_segment)), {});
+  EXPECT_NE(text.find("\"det4-0\""), std::string::npos) << text;
+  const Result bad = convert("cgn_bad.npz", "never.json");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("cgn_bad.npz: field 'scores': no segment '1'"), std::string::npos)
+      << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(folder + "/never.json"));
+  // the commands that read candidates take the same options
+  for (const char* command : {"score", "transfer", "spill", "show", "candidates"}) {
+    const Result help = RunSagat(std::string(command) + " --help");
+    EXPECT_EQ(help.code, 0) << command;
+    for (const char* option : {"--format", "--tool-offset", "--detector-frame", "--closing-axis"})
+      EXPECT_NE(help.output.find(option), std::string::npos) << command << " " << option;
+    EXPECT_NE(help.output.find("graspnet_npy"), std::string::npos) << command;
+  }
+  const Result score =
+      RunSagat("score --library " + kLibrary + " --object blue_mug --candidates " + tmp +
+               "cgn_bad.npz --format contact_graspnet_npz --out " + folder + "/never.jsonl");
+  EXPECT_EQ(score.code, 2) << score.output;
+  EXPECT_NE(score.output.find("no segment '1'"), std::string::npos) << score.output;
+}
+
+// Our candidates turned into Contact-GraspNet's convention by NumPy (X_DH = X_OG · X_HE⁻¹, the
+// hand base 0.1034 m behind the centre, closing x_H) score exactly as the originals do.
+TEST(Cli, ScoreOfAContactGraspNetNpzEqualsScoreOfTheSameGraspsInOurFormat) {
+  const std::string tmp = ::testing::TempDir();
+  const Result sampled = RunSagat(
+      "candidates --object blue_mug --task pour --sample 40 "
+      "--only-in-region --out " +
+      tmp + "score_npz_all.json");
+  ASSERT_EQ(sampled.code, 0) << sampled.output;
+  const std::string script = Write(
+      "score_npz.py",
+      "import json, numpy as np\n"
+      "c = json.load(open('" +
+          tmp +
+          "score_npz_all.json'))['candidates'][:3]\n"
+          "def T(p):\n"
+          "    x, y, z, qx, qy, qz, qw = p\n"
+          "    M = np.eye(4); M[:3, 3] = [x, y, z]\n"
+          "    M[:3, :3] = [[1 - 2*(qy*qy + qz*qz), 2*(qx*qy - qz*qw), 2*(qx*qz + qy*qw)],\n"
+          "                 [2*(qx*qy + qz*qw), 1 - 2*(qx*qx + qz*qz), 2*(qy*qz - qx*qw)],\n"
+          "                 [2*(qx*qz - qy*qw), 2*(qy*qz + qx*qw), 1 - 2*(qx*qx + qy*qy)]]\n"
+          "    return M\n"
+          "X_HE = np.eye(4); X_HE[:3, :3] = [[0, 1, 0], [-1, 0, 0], [0, 0, 1]]; X_HE[2, 3] = "
+          "0.1034\n"
+          "np.savez('" +
+          tmp +
+          "score.npz', pred_grasps_cam=np.array([T(g['pose']) @ "
+          "np.linalg.inv(X_HE) for g in c]), scores=np.array([g['score'] for g in c]), "
+          "gripper_openings=np.array([g['width'] for g in c]))\n"
+          "json.dump({'format': 'sagat.candidates/1', 'object': 'blue_mug', 'candidates': c}, "
+          "open('" +
+          tmp + "score_three.json', 'w'))\n");
+  ASSERT_EQ(std::system(("/usr/bin/python3 " + script).c_str()), 0);
+  const std::string score = "score --library " + kLibrary + " --object blue_mug --quiet ";
+  const Result ours =
+      RunSagat(score + "--candidates " + tmp + "score_three.json --out " + tmp + "ours.jsonl");
+  ASSERT_EQ(ours.code, 0) << ours.output;
+  const Result npz = RunSagat(score + "--candidates " + tmp +
+                              "score.npz --format contact_graspnet_npz --out " + tmp + "npz.jsonl");
+  ASSERT_EQ(npz.code, 0) << npz.output;
+  std::ifstream a(tmp + "ours.jsonl"), b(tmp + "npz.jsonl");
+  std::string line_a, line_b;
+  int compared = 0;
+  while (std::getline(a, line_a) && std::getline(b, line_b)) {
+    const nlohmann::json x = nlohmann::json::parse(line_a), y = nlohmann::json::parse(line_b);
+    EXPECT_EQ(x["status"], y["status"]) << compared;
+    EXPECT_NEAR(x["confidence"].get<double>(), y["confidence"].get<double>(), 1e-9) << compared;
+    EXPECT_EQ(x["success"]["ok"], y["success"]["ok"]) << compared;
+    for (int k = 0; k < 7; ++k)
+      EXPECT_NEAR(x["pose"][k].get<double>(), y["pose"][k].get<double>(), 1e-12);
+    ++compared;
+  }
+  EXPECT_EQ(compared, 3);
 }
 
 }  // namespace
