@@ -289,8 +289,9 @@ SpillReport RunSpill(const ObjectModel& object, const TaskSpec& task, const Gras
       rollout.camera = ScaledCamera(task.camera, std::max(1, media.video_scale));
       rollout.camera_outputs.video_path = media.video_path;
       for (int k = 0; k < kFates; ++k) {
-        rollout.camera_outputs.liquid_fate_colors.push_back(
-            FateColor(static_cast<ParticleFate>(k)).cast<float>() / 255.0f);
+        const auto fate = static_cast<ParticleFate>(k);
+        rollout.camera_outputs.liquid_fate_colors.push_back(FateColor(fate).cast<float>() / 255.0f);
+        rollout.camera_outputs.legend.push_back({physics::FateName(fate), FateColor(fate)});
       }
     }
     RolloutRecord record;

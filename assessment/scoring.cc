@@ -1,11 +1,13 @@
 #include "assessment/scoring.h"
 
 #include <chrono>
+#include <fstream>
 
 #include <nlohmann/json.hpp>
 
 #include "batch/pool.h"
 #include "common/error.h"
+#include "common/internal/json_reader.h"
 #include "scenarios/candidates.h"
 
 namespace sagat::assessment {
@@ -109,6 +111,57 @@ std::vector<CandidateEvaluation> ScoreCandidates(
       },
       batch::WorkerErrors::kPropagate);
   return evaluations;
+}
+
+std::vector<ScoredCandidate> ReadScoreResults(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) ThrowInputError(path, "", "cannot open the results file");
+  std::vector<ScoredCandidate> out;
+  std::string text;
+  for (int number = 1; std::getline(in, text); ++number) {
+    if (text.empty()) continue;
+    const std::string line = "line " + std::to_string(number);
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception& e) {
+      ThrowInputError(path, line, std::string("not JSON: ") + e.what());
+    }
+    if (j.is_object() && j.contains("format")) continue;  // a batch file's header
+    const ::sagat::internal::JsonReader reader(path);
+    ScoredCandidate c;
+    c.grasp.id = j.contains("candidate") ? reader.String(j, line, "candidate")
+                                         : reader.String(j, line, "id");
+    const Eigen::VectorXd pose = reader.Vector(j, line, "pose", 7);
+    c.grasp.X_OG = PoseFromXyzQxyzw(Vector7d(pose), line + ".pose");
+    c.grasp.width = reader.Number(j, line, "width");
+    c.grasp.score = reader.Number(j, line, "score");
+    c.confidence = reader.Number(j, line, "confidence");
+    c.accepted = reader.Bool(j, line, "accepted");
+    c.success = reader.Bool(reader.Object(j, line, "success"), line + ".success", "ok");
+    const std::string status = reader.String(j, line, "status");
+    if (!scenarios::ParseStatus(status, &c.status))
+      reader.Fail(line + ".status", "unknown status '" + status + "'");
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::vector<std::string> DescribeEvaluation(const CandidateEvaluation& e, double delta) {
+  char line[160];
+  std::snprintf(line, sizeof(line), "C = %.4g %s delta = %.4g (%s)", e.confidence.confidence,
+                e.accepted ? ">" : "<=", delta, e.accepted ? "accepted" : "rejected");
+  std::vector<std::string> lines = {line};
+  const scenarios::SuccessReport& success = e.run.success;
+  std::string verdict = success.success ? "ground truth: success" : "ground truth: failure";
+  if (e.status() != scenarios::RolloutStatus::kOk) {
+    verdict += std::string(" (") + scenarios::StatusName(e.status()) +
+               (e.run.record.message.empty() ? "" : ": " + e.run.record.message) + ")";
+  } else if (!success.success && !success.reasons.empty()) {
+    verdict += " (" + success.reasons.front() + ")";
+  }
+  lines.push_back(verdict);
+  return lines;
 }
 
 std::string EvaluationToJson(const CandidateEvaluation& e, bool include_timing) {

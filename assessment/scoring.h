@@ -105,4 +105,23 @@ std::vector<CandidateEvaluation> ScoreCandidates(
 /// `include_timing` the wall-clock seconds (which make the line irreproducible).
 std::string EvaluationToJson(const CandidateEvaluation& evaluation, bool include_timing);
 
+/// One line of a results file written by `sagat score` or `sagat batch` (EvaluationToJson), as
+/// far as a picture of the candidates needs it.
+struct ScoredCandidate {
+  scenarios::GraspCandidate grasp;  ///< id (a batch line's "candidate"), pose, width, score
+  double confidence = 0;
+  bool accepted = false;
+  bool success = false;
+  scenarios::RolloutStatus status = scenarios::RolloutStatus::kOk;
+};
+
+/// Reads every candidate line of a results file (a batch file's header line is skipped).
+/// @throws InputError naming the file, the line and the field for a line that is not a result.
+std::vector<ScoredCandidate> ReadScoreResults(const std::string& path);
+
+/// Caption lines for a picture of the candidate's rollout: "C = 0.1196 > delta = 0.0877
+/// (accepted)", then "ground truth: success" or "ground truth: failure (its first reason)", or
+/// the status and its message when the task did not run to the end.
+std::vector<std::string> DescribeEvaluation(const CandidateEvaluation& evaluation, double delta);
+
 }  // namespace sagat::assessment

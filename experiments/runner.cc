@@ -555,18 +555,12 @@ std::vector<std::string> SheetCaption(const CellResult& cell, const ArmResult& a
       arm.arm + ": " + cell.object + ", " + cell.task +
       (several_seeds ? ", seed " + std::to_string(cell.seed) : std::string()) + ", grasp " +
       arm.grasp_id};
-  char line[128];
-  std::snprintf(line, sizeof(line), "C = %.4g %s delta = %.4g (%s)", arm.confidence,
-                arm.accepted ? ">" : "<=", cell.delta, arm.accepted ? "accepted" : "rejected");
-  lines.push_back(line);
-  const auto& success = pick.run.success;
-  std::string verdict = success.success ? "ground truth: success" : "ground truth: failure";
-  if (!success.success && !success.reasons.empty()) verdict += " (" + success.reasons.front() + ")";
+  for (const std::string& line : assessment::DescribeEvaluation(pick, cell.delta))
+    lines.push_back(line);
   if (!arm.trials.empty()) {
-    verdict += "; perturbed trials: " + std::to_string(arm.successes()) + "/" +
-               std::to_string(arm.trials.size()) + " succeed";
+    lines.back() += "; perturbed trials: " + std::to_string(arm.successes()) + "/" +
+                    std::to_string(arm.trials.size()) + " succeed";
   }
-  lines.push_back(verdict);
   return lines;
 }
 

@@ -902,6 +902,15 @@ PlotColor PaletteColor(int index) {
   return {kOkabeIto[i][0], kOkabeIto[i][1], kOkabeIto[i][2]};
 }
 
+PlotColor ViridisColor(double x) {
+  const double clamped = std::isnan(x) ? 0.0 : std::clamp(x, 0.0, 1.0);
+  const cv::Mat value(1, 1, CV_8UC1, cv::Scalar(std::round(255 * clamped)));
+  cv::Mat bgr;
+  cv::applyColorMap(value, bgr, cv::COLORMAP_VIRIDIS);
+  const cv::Vec3b c = bgr.at<cv::Vec3b>(0, 0);
+  return {c[2], c[1], c[0]};
+}
+
 Eigen::Vector2d PlotLayout::ToPixel(double x, double y) const {
   const double u = left + (x - x_min) / (x_max - x_min) * (right - left);
   const double v = bottom - (y - y_min) / (y_max - y_min) * (bottom - top);

@@ -41,6 +41,10 @@ using PlotColor = Eigen::Matrix<std::uint8_t, 3, 1>;
 /// blue, orange, bluish green, vermillion, reddish purple, sky blue, yellow, black).
 PlotColor PaletteColor(int index);
 
+/// The colour of x ∈ [0, 1] (clamped) on the perceptually uniform viridis scale: dark blue at 0,
+/// green at 0.5, yellow at 1 (OpenCV's COLORMAP_VIRIDIS).
+PlotColor ViridisColor(double x);
+
 enum class MarkerShape { kNone, kCircle, kSquare, kTriangle, kDiamond, kCross };
 enum class LineStyle { kSolid, kDashed, kDotted, kNone };
 

@@ -192,6 +192,38 @@ RgbImage AddCaption(const RgbImage& image, const std::vector<std::string>& lines
   return out;
 }
 
+RgbImage DrawLegend(const RgbImage& image, const std::vector<LegendEntry>& entries) {
+  if (image.empty()) ThrowInputError("", "image", "is empty");
+  RgbImage out = image;
+  if (entries.empty()) return out;
+  const int row = std::max(10, image.height / 20);
+  const double scale = row / 26.0;
+  int text_width = 0;
+  for (const LegendEntry& e : entries) {
+    int baseline = 0;
+    text_width = std::max(
+        text_width, cv::getTextSize(e.label, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline).width);
+  }
+  const int pad = std::max(2, row / 4);
+  const int box_width = std::min(image.width, pad + row + pad + text_width + pad);
+  const int box_height = std::min(image.height, pad + row * static_cast<int>(entries.size()) + pad);
+  cv::Mat canvas = Wrap(out);
+  const cv::Rect box(image.width - box_width, 0, box_width, box_height);
+  canvas(box).setTo(cv::Scalar(255, 255, 255));
+  cv::rectangle(canvas, box, cv::Scalar(120, 120, 120), 1);
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const int top = pad + static_cast<int>(i) * row;
+    if (top + row > box_height) break;
+    const Eigen::Matrix<std::uint8_t, 3, 1>& c = entries[i].rgb;
+    // the canvas wraps RGB memory: channels in R, G, B order
+    const cv::Rect swatch(box.x + pad, top + 1, row - 2, row - 2);
+    canvas(swatch).setTo(cv::Scalar(c[0], c[1], c[2]));
+    cv::putText(canvas, entries[i].label, cv::Point(box.x + pad + row + pad, top + row - row / 4),
+                cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  return out;
+}
+
 void WritePng(const std::string& path, const RgbImage& image) {
   if (image.empty()) ThrowInputError(path, "image", "is empty");
   cv::Mat bgr;

@@ -50,6 +50,17 @@ RgbImage MakeContactSheet(const std::vector<RgbImage>& frames, int columns, int 
 RgbImage AddCaption(const RgbImage& image, const std::vector<std::string>& lines,
                     int line_height_px = 18);
 
+/// One row of a legend: a colour swatch (8-bit R, G, B) and its label (ASCII).
+struct LegendEntry {
+  std::string label;
+  Eigen::Matrix<std::uint8_t, 3, 1> rgb = Eigen::Matrix<std::uint8_t, 3, 1>::Zero();
+};
+
+/// The image with a legend on a white box in its top-right corner: one row per entry, a swatch
+/// and its label, rows about a twentieth of the image's height (at least 10 px). No entries:
+/// the image unchanged. @throws InputError if the image is empty.
+RgbImage DrawLegend(const RgbImage& image, const std::vector<LegendEntry>& entries);
+
 /// Writes a PNG (through a temporary file renamed into place).
 /// @throws InputError naming the path if it cannot be encoded or written.
 void WritePng(const std::string& path, const RgbImage& image);

@@ -174,8 +174,8 @@ void RolloutCamera::Observe(const SceneState& state) {
   times_.push_back(state.frame->t);
   occupancy_.push_back(CalcOccupancy(view_->mask()));
   if (!wants_pictures) return;
-  const RgbImage overlay =
-      rendering::DrawOverlay(view_->frame().rgb, &view_->mask(), state.frame->t);
+  const RgbImage overlay = rendering::DrawLegend(
+      rendering::DrawOverlay(view_->frame().rgb, &view_->mask(), state.frame->t), outputs_.legend);
   if (!outputs_.frames_dir.empty()) {
     char name[32];
     std::snprintf(name, sizeof(name), "/frame_%04zu.png", states_.size() - 1);

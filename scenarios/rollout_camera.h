@@ -37,6 +37,9 @@ struct CameraOutputs {
   /// Colours of the liquid by fate (linear RGB, indexed by physics::ParticleFate); empty: one
   /// liquid colour. The label image is the same either way.
   std::vector<Eigen::Vector3f> liquid_fate_colors;
+  /// Drawn in the top-right corner of every picture (frames, video, contact sheet): e.g. what
+  /// the fate colours mean. Empty: none.
+  std::vector<rendering::LegendEntry> legend;
   /// Render colour and depth at every frame even without pictures (for a caller that reads the
   /// view's frame); otherwise only the images the segmenter reads are rendered.
   bool all_images = false;

@@ -1,6 +1,7 @@
 // `sagat score`: every candidate forward simulated, seen by the camera and ranked by confidence.
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -8,6 +9,7 @@
 
 #include "assessment/library.h"
 #include "common/atomic_file.h"
+#include "rendering/media.h"
 #include "scenarios/fill.h"
 #include "tools/assessment_support.h"
 #include "tools/command.h"
@@ -16,6 +18,8 @@
 
 namespace sagat::tools {
 namespace {
+
+namespace fs = std::filesystem;
 
 struct ScoreArgs {
   std::string library, task = "pour", object, candidates, out, media;
@@ -100,9 +104,24 @@ void Run(const ScoreArgs& a) {
       outputs.video_path = a.media + "/" + name + ".mp4";
       outputs.contact_sheet_path = a.media + "/" + name + ".png";
       const auto& grasp = candidates[index];
-      scorer.Evaluate(grasp, a.seed, outputs);
+      const assessment::CandidateEvaluation e = scorer.Evaluate(grasp, a.seed, outputs);
+      // the sheet says which candidate it shows, its C against δ and what happened
+      if (!fs::exists(outputs.contact_sheet_path)) {
+        std::printf("  media %-5s %s: no pictures (%s: nothing was simulated)\n", name,
+                    grasp.id.c_str(), scenarios::StatusName(e.status()));
+      } else {
+        std::vector<std::string> caption = {std::string(name) + ": " + grasp.id + ", " + task.name +
+                                            " on " + object->spec.name + ", seed " +
+                                            std::to_string(a.seed)};
+        for (const std::string& line : assessment::DescribeEvaluation(e, entry.threshold.delta))
+          caption.push_back(line);
+        rendering::WritePng(
+            outputs.contact_sheet_path,
+            rendering::AddCaption(rendering::ReadImage(outputs.contact_sheet_path), caption));
+        std::printf("  media %-5s %s: %s, %s\n", name, grasp.id.c_str(),
+                    outputs.contact_sheet_path.c_str(), outputs.video_path.c_str());
+      }
     }
-    std::printf("  media: %s/{best,worst}.{png,mp4}\n", a.media.c_str());
   }
   std::printf("  results %s\n", a.out.c_str());
 }

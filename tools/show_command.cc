@@ -11,10 +11,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include "assessment/scoring.h"
 #include "common/error.h"
 #include "common/pose.h"
 #include "kinematics/arm_file.h"
 #include "kinematics/reach.h"
+#include "plot/plot.h"
 #include "rendering/camera.h"
 #include "rendering/media.h"
 #include "rendering/renderer.h"
@@ -33,13 +35,52 @@ namespace {
 
 struct ShowArgs {
   std::string object, task = "pour", candidates, out;
-  DetectorArgs detector;      // how --candidates is read
-  std::string arm, arm_pose;  // an arm file, and the hand pose X_WE to draw it at
+  std::string results;               // a results file of sagat score or batch
+  std::string color_by = "success";  // with --results: success or confidence
+  DetectorArgs detector;             // how --candidates is read
+  std::string arm, arm_pose;         // an arm file, and the hand pose X_WE to draw it at
   int max_draw = 60;
   int width = 480, height = 360;
 };
 
 constexpr double kPi = 3.14159265358979323846;
+
+// Colours of scored candidates: by the ground truth (success, failure, not simulated) or by C
+// on a viridis scale from 0 to the largest C, with the legend that says so.
+struct ResultColors {
+  ResultColors(const std::vector<assessment::ScoredCandidate>& results, bool confidence)
+      : by_confidence(confidence) {
+    for (const auto& r : results) max_confidence = std::max(max_confidence, r.confidence);
+  }
+  static Eigen::Vector3f Viridis(double x) { return plot::ViridisColor(x).cast<float>() / 255.0f; }
+  static Eigen::Matrix<std::uint8_t, 3, 1> Bytes(const Eigen::Vector3f& c) {
+    return (255.0f * c).array().round().cast<std::uint8_t>();
+  }
+  Eigen::Vector3f Of(const assessment::ScoredCandidate& r) const {
+    if (by_confidence) return Viridis(max_confidence > 0 ? r.confidence / max_confidence : 0);
+    if (scenarios::IsFailure(r.status) || r.status == scenarios::RolloutStatus::kUnreachable)
+      return kNotSimulated;
+    return r.success ? kSuccess : kFailure;
+  }
+  std::vector<rendering::LegendEntry> Legend() const {
+    if (!by_confidence)
+      return {{"success", Bytes(kSuccess)},
+              {"failure", Bytes(kFailure)},
+              {"not simulated", Bytes(kNotSimulated)}};
+    std::vector<rendering::LegendEntry> legend;
+    for (const double x : {1.0, 0.5, 0.0}) {
+      char label[32];
+      std::snprintf(label, sizeof(label), "C = %.3g", x * max_confidence);
+      legend.push_back({label, Bytes(Viridis(x))});
+    }
+    return legend;
+  }
+  inline static const Eigen::Vector3f kSuccess{0.1f, 0.75f, 0.25f};
+  inline static const Eigen::Vector3f kFailure{0.9f, 0.15f, 0.15f};
+  inline static const Eigen::Vector3f kNotSimulated{0.55f, 0.55f, 0.6f};
+  bool by_confidence = false;
+  double max_confidence = 0;
+};
 
 // part colours, in the order of the object's parts; the body keeps the object's colour
 const Eigen::Vector3f kPartColors[] = {{0.95f, 0.55f, 0.1f}, {0.2f, 0.75f, 0.3f},
@@ -133,10 +174,16 @@ void Run(const ShowArgs& a) {
   const scenarios::ObjectSpec& spec = object->spec;
   const scenarios::OrientedBox& region = spec.GraspRegion(task.name);
   std::vector<scenarios::GraspCandidate> candidates;
+  std::vector<assessment::ScoredCandidate> results;
   if (!a.candidates.empty()) {
     candidates = scenarios::ReadCandidates(a.candidates, a.detector.Format(), a.detector.Import())
                      .candidates;
   }
+  if (!a.results.empty()) {
+    results = assessment::ReadScoreResults(a.results);
+    for (const auto& r : results) candidates.push_back(r.grasp);
+  }
+  const ResultColors colors(results, a.color_by == "confidence");
   const auto baseline = scenarios::FindBaseline(candidates, region);
   // the arm file and the hand pose are read before anything is drawn
   std::optional<kinematics::ArmModel> arm;
@@ -212,8 +259,12 @@ void Run(const ShowArgs& a) {
   // candidates, best first: two fingers, a cross bar, a stem
   std::vector<size_t> drawn(candidates.size());
   for (size_t i = 0; i < drawn.size(); ++i) drawn[i] = i;
+  // best first: by detector score, or by C when coloured by it
+  auto rank = [&](size_t i) {
+    return colors.by_confidence ? results[i].confidence : candidates[i].score;
+  };
   std::stable_sort(drawn.begin(), drawn.end(),
-                   [&](size_t x, size_t y) { return candidates[x].score > candidates[y].score; });
+                   [&](size_t x, size_t y) { return rank(x) > rank(y); });
   if (static_cast<int>(drawn.size()) > a.max_draw) drawn.resize(a.max_draw);
   if (baseline && std::find(drawn.begin(), drawn.end(), *baseline) == drawn.end())
     drawn.push_back(*baseline);
@@ -222,9 +273,10 @@ void Run(const ShowArgs& a) {
     const scenarios::GraspCandidate& c = candidates[i];
     const bool inside = scenarios::InGraspRegion(region, c);
     in_region_drawn += inside ? 1 : 0;
-    const Eigen::Vector3f color = baseline && i == *baseline ? Eigen::Vector3f(1.0f, 0.1f, 0.1f)
-                                  : inside                   ? Eigen::Vector3f(0.2f, 1.0f, 0.3f)
-                                                             : Eigen::Vector3f(0.55f, 0.55f, 0.6f);
+    const Eigen::Vector3f color = !results.empty()             ? colors.Of(results[i])
+                                  : baseline && i == *baseline ? Eigen::Vector3f(1.0f, 0.1f, 0.1f)
+                                  : inside                     ? Eigen::Vector3f(0.2f, 1.0f, 0.3f)
+                                           : Eigen::Vector3f(0.55f, 0.55f, 0.6f);
     const Pose X_WG = task.X_WO * c.X_OG;
     const double w = 0.5 * (c.width > 0 ? c.width : task.gripper.max_opening);
     const double t = baseline && i == *baseline ? 0.004 : 0.0025;
@@ -274,11 +326,19 @@ void Run(const ShowArgs& a) {
                                                     center, Eigen::Vector3d::UnitX()));
   renderer.Render(top, scene, &frame);
   panels.push_back(frame.rgb);
-  rendering::WritePng(a.out, rendering::ConcatenateHorizontally(panels));
+  rendering::WritePng(
+      a.out, rendering::DrawLegend(rendering::ConcatenateHorizontally(panels), colors.Legend()));
   std::printf("  G*             %s (green wire box)\n", scenarios::FormatBox(region).c_str());
-  std::printf("  candidates     %zu read, %zu drawn (%d inside G*, green; others grey)\n",
-              candidates.size(), drawn.size(), in_region_drawn);
-  if (baseline) std::printf("  baseline       %s (red)\n", candidates[*baseline].id.c_str());
+  if (results.empty()) {
+    std::printf("  candidates     %zu read, %zu drawn (%d inside G*, green; others grey)\n",
+                candidates.size(), drawn.size(), in_region_drawn);
+    if (baseline) std::printf("  baseline       %s (red)\n", candidates[*baseline].id.c_str());
+  } else {
+    std::printf("  candidates     %zu results, %zu drawn (%d inside G*), coloured by %s:",
+                results.size(), drawn.size(), in_region_drawn, a.color_by.c_str());
+    for (const rendering::LegendEntry& e : colors.Legend()) std::printf(" %s;", e.label.c_str());
+    std::printf(" (legend top right)\n");
+  }
   std::printf("  picture        %s (%d x %d: oblique view from the robot's side | top view)\n",
               a.out.c_str(), 2 * a.width + 4, a.height);
 }
@@ -294,8 +354,18 @@ void AddShowCommand(CLI::App* app) {
       ->required();
   cmd->add_option("--task", args->task, "task: pour, shake, handover, or a task file")
       ->capture_default_str();
-  cmd->add_option("--candidates", args->candidates, "candidate file to draw")
-      ->check(CLI::ExistingFile);
+  CLI::Option* candidates =
+      cmd->add_option("--candidates", args->candidates, "candidate file to draw")
+          ->check(CLI::ExistingFile);
+  cmd->add_option("--results", args->results,
+                  "results of sagat score or batch (JSON Lines): draw their candidates, coloured "
+                  "by --color-by, with a legend")
+      ->check(CLI::ExistingFile)
+      ->excludes(candidates);
+  cmd->add_option("--color-by", args->color_by,
+                  "with --results: success (the ground truth) or confidence (C, viridis)")
+      ->check(CLI::IsMember({"success", "confidence"}))
+      ->capture_default_str();
   AddDetectorOptions(cmd, &args->detector, "--candidates");
   cmd->add_option("--max-draw", args->max_draw,
                   "draw at most this many candidates (best scores first)")

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -152,6 +153,32 @@ TEST(Media, ContactSheetAndPanels) {
   const RgbImage panels = ConcatenateHorizontally({RgbImage(10, 6), RgbImage(7, 6)}, 4);
   EXPECT_EQ(panels.width, 21);
   EXPECT_THROW(ConcatenateHorizontally({RgbImage(10, 6), RgbImage(7, 5)}), InputError);
+}
+
+// A legend in the top-right corner: a white box with each entry's swatch colour and dark text;
+// the rest of the image unchanged.
+TEST(Media, LegendDrawsEachSwatchInTheTopRightCorner) {
+  const RgbImage image(200, 120, 40);
+  EXPECT_EQ(DrawLegend(image, {}), image);
+  const RgbImage drawn =
+      DrawLegend(image, {{"in target", {0, 158, 115}}, {"spilled", {213, 94, 0}}});
+  auto count = [&](int u0, int u1, const std::array<int, 3>& rgb) {
+    int n = 0;
+    for (int v = 0; v < drawn.height; ++v) {
+      for (int u = u0; u < u1; ++u) {
+        n += drawn.at(u, v, 0) == rgb[0] && drawn.at(u, v, 1) == rgb[1] &&
+             drawn.at(u, v, 2) == rgb[2];
+      }
+    }
+    return n;
+  };
+  EXPECT_GT(count(100, 200, {0, 158, 115}), 0);
+  EXPECT_GT(count(100, 200, {213, 94, 0}), 0);
+  EXPECT_GT(count(100, 200, {255, 255, 255}), 0);
+  EXPECT_EQ(count(0, 100, {0, 158, 115}), 0);
+  EXPECT_EQ(drawn.at(0, 119), 40);    // bottom left untouched
+  EXPECT_EQ(drawn.at(199, 119), 40);  // below the box
+  EXPECT_THROW(DrawLegend(RgbImage(), {{"x", {0, 0, 0}}}), InputError);
 }
 
 TEST(Media, OverlayDrawsTheOutlineOnTheRegionBoundary) {

@@ -1,4 +1,4 @@
-sagat_add_test(tools/cli LIBS sagat::common nlohmann_json::nlohmann_json)
+sagat_add_test(tools/cli LIBS sagat::common sagat::rendering nlohmann_json::nlohmann_json)
 target_compile_definitions(tools_cli_test PRIVATE SAGAT_BINARY="$<TARGET_FILE:sagat>")
 add_dependencies(tools_cli_test sagat)
 sagat_add_test(tools/spill_cli LIBS sagat::common sagat::rendering nlohmann_json::nlohmann_json)

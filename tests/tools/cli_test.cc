@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 
 #include "common/version.h"
+#include "rendering/media.h"
 
 namespace {
 
@@ -369,6 +370,38 @@ TEST(Cli, ScoreOfAContactGraspNetNpzEqualsScoreOfTheSameGraspsInOurFormat) {
     ++compared;
   }
   EXPECT_EQ(compared, 3);
+}
+
+// score --media captions its contact sheet with the candidate, C against δ and the ground truth;
+// show --results draws the scored candidates coloured by the ground truth or by C, with a legend.
+TEST(Cli, ScoreMediaIsCaptionedAndShowColoursResults) {
+  const std::string folder = ::testing::TempDir() + "score_media";
+  std::filesystem::remove_all(folder);
+  const Result score =
+      RunSagat("score --library " + kLibrary + " --object travel_mug --sample 3 --particles 40 " +
+               "--quiet --out " + folder + "/scores.jsonl --media " + folder + "/media");
+  ASSERT_EQ(score.code, 0) << score.output;
+  EXPECT_NE(score.output.find("media best"), std::string::npos) << score.output;
+  const sagat::RgbImage sheet = sagat::rendering::ReadImage(folder + "/media/best.png");
+  // three caption lines of 18 px above a 3-row sheet of 240 px frames (4 columns)
+  EXPECT_EQ(sheet.height, 3 * 18 + 3 * 240 + 2 * 2) << sheet.width << "x" << sheet.height;
+  EXPECT_EQ(sagat::rendering::ReadVideoInfo(folder + "/media/best.mp4").codec, "avc1");
+  for (const char* by : {"success", "confidence"}) {
+    const std::string out = folder + "/show_" + by + ".png";
+    const Result show = RunSagat("show --object travel_mug --results " + folder +
+                                 "/scores.jsonl --color-by " + by + " --out " + out);
+    ASSERT_EQ(show.code, 0) << show.output;
+    EXPECT_NE(show.output.find("3 results, 3 drawn"), std::string::npos) << show.output;
+    EXPECT_NE(show.output.find(std::string("coloured by ") + by), std::string::npos);
+    EXPECT_TRUE(std::filesystem::exists(out));
+  }
+  // a results file with a broken line is refused, naming the line
+  const std::string bad = Write("bad_results.jsonl", "{\"id\": \"x\", \"pose\": [0, 0]}\n");
+  const Result refused =
+      RunSagat("show --object travel_mug --results " + bad + " --out " + folder + "/never.png");
+  EXPECT_EQ(refused.code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("line 1.pose"), std::string::npos) << refused.output;
+  EXPECT_FALSE(std::filesystem::exists(folder + "/never.png"));
 }
 
 }  // namespace
