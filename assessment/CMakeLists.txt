@@ -18,6 +18,7 @@ sagat_add_module(assessment
     scoring.cc
     outcome.cc
     threshold.cc
+    transfer_decision.cc
     threshold_plot.cc
     transfer.cc
     internal/sha256.cc

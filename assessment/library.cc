@@ -1,6 +1,7 @@
 #include "assessment/library.h"
 
 #include <cmath>
+#include <filesystem>
 
 #include <nlohmann/json.hpp>
 
@@ -11,6 +12,7 @@
 #include "common/internal/json_reader.h"
 #include "common/read_file.h"
 #include "dmp/policy_io.h"
+#include "scenarios/catalogue.h"
 
 namespace sagat::assessment {
 namespace {
@@ -419,6 +421,17 @@ void SaveLibrary(const std::string& path, const Library& library) {
 
 Library LoadLibrary(const std::string& path) {
   return LibraryFromJson(ReadWholeFile(path, "the library file"), path);
+}
+
+Library LoadCatalogueLibrary(const std::string& name_or_path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_regular_file(name_or_path, ec)) return LoadLibrary(name_or_path);
+  const std::string dir = scenarios::ScenariosDir() + "/libraries";
+  const fs::path shipped = fs::path(dir) / (name_or_path + ".json");
+  if (fs::is_regular_file(shipped, ec)) return LoadLibrary(shipped.string());
+  ThrowInputError("", "library",
+                  "'" + name_or_path + "' is neither a library file nor a library of " + dir);
 }
 
 }  // namespace sagat::assessment

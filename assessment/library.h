@@ -150,4 +150,9 @@ void SaveLibrary(const std::string& path, const Library& library);
 /// @throws InputError as LibraryFromJson, or if the file cannot be read.
 Library LoadLibrary(const std::string& path);
 
+/// A library by file, or by the name of a shipped one (scenarios::ScenariosDir()/libraries/
+/// <name>.json, e.g. "blue_mug").
+/// @throws InputError as LoadLibrary, or naming the name and the folder if neither exists.
+Library LoadCatalogueLibrary(const std::string& name_or_path);
+
 }  // namespace sagat::assessment

@@ -1,5 +1,6 @@
 #include "assessment/scoring.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include <nlohmann/json.hpp>
@@ -109,6 +110,15 @@ std::vector<CandidateEvaluation> ScoreCandidates(
       },
       batch::WorkerErrors::kPropagate);
   return evaluations;
+}
+
+std::vector<size_t> RankByConfidence(const std::vector<CandidateEvaluation>& evaluations) {
+  std::vector<size_t> order(evaluations.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) {
+    return evaluations[x].confidence.confidence > evaluations[y].confidence.confidence;
+  });
+  return order;
 }
 
 std::string EvaluationToJson(const CandidateEvaluation& e, bool include_timing) {

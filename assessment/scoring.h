@@ -100,6 +100,10 @@ std::vector<CandidateEvaluation> ScoreCandidates(
     const std::vector<scenarios::GraspCandidate>& candidates, uint64_t seed, int num_threads,
     const std::function<void(size_t)>& on_done = nullptr);
 
+/// The ranking of `sagat score`: indices into `evaluations` by confidence C, highest first,
+/// ties in the given order.
+std::vector<size_t> RankByConfidence(const std::vector<CandidateEvaluation>& evaluations);
+
 /// One JSON object on one line: id, pose, width, score, in_region, confidence, kl, accepted,
 /// status, success {ok, reasons}, liquid (final fate fractions), seed, and with
 /// `include_timing` the wall-clock seconds (which make the line irreproducible).

@@ -777,16 +777,12 @@ void CheckWidthScore(const std::string& path, int line, double width, double sco
   (void)score;
 }
 
-CandidateSet ReadContactGraspNet(const std::string& path, const DetectorImport& import,
-                                 std::vector<RejectedCandidate>* rejected) {
+// Our axes in Contact-GraspNet's hand frame H (closing x_H, or y_H when configured so).
+Eigen::Matrix3d ContactGraspNetAxes(const std::string& path, const DetectorImport& import) {
   if (import.closing_axis != 'x' && import.closing_axis != 'y') {
     ThrowInputError(path, "closing axis",
                     std::string("must be 'x' or 'y', got '") + import.closing_axis + "'");
   }
-  CandidateSet set;
-  set.source = std::string("contact_graspnet ") + path;
-  const double offset = ToolOffsetFor(CandidateFormat::kContactGraspNet, import);
-  // our axes in the detector's hand frame H
   Eigen::Matrix3d R_HE;
   if (import.closing_axis == 'x') {
     R_HE.col(0) = -Eigen::Vector3d::UnitY();
@@ -796,25 +792,57 @@ CandidateSet ReadContactGraspNet(const std::string& path, const DetectorImport& 
     R_HE.col(1) = Eigen::Vector3d::UnitY();
   }
   R_HE.col(2) = Eigen::Vector3d::UnitZ();
-  ForEachDetectorLine(
-      path, 18, import, rejected,
-      [&](int line, const std::vector<double>& v, const std::string& field) {
-        Eigen::Matrix4d T;
-        for (int k = 0; k < 16; ++k) T(k / 4, k % 4) = v[k];
-        if ((T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6) {
-          ThrowInputError(path, field, "the pose's last row must be 0 0 0 1");
-        }
-        const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
-        CheckRotation(R, path, field);
-        CheckWidthScore(path, line, v[17], v[16]);
-        GraspCandidate g = FromDetector(R, T.topRightCorner<3, 1>(), R_HE, Eigen::Vector3d::UnitZ(),
-                                        offset, import);
-        g.id = import.id_prefix + std::to_string(line);
-        g.score = v[16];
-        g.width = v[17];
-        set.candidates.push_back(g);
-      });
+  return R_HE;
+}
+
+// A 4 × 4 pose's last row is 0 0 0 1 and its rotation orthonormal and right-handed.
+void CheckHomogeneous(const Eigen::Matrix4d& T, const std::string& path, const std::string& field) {
+  if ((T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6) {
+    ThrowInputError(path, field, "the pose's last row must be 0 0 0 1");
+  }
+  CheckRotation(T.topLeftCorner<3, 3>(), path, field);
+}
+
+// One Contact-GraspNet grasp: its 4 × 4 pose X_DH, checked, with score and width.
+GraspCandidate FromContactGraspNet(const Eigen::Matrix4d& T, double score, double width,
+                                   const Eigen::Matrix3d& R_HE, double offset,
+                                   const DetectorImport& import, const std::string& path,
+                                   const std::string& field) {
+  CheckHomogeneous(T, path, field);
+  if (width < 0) ThrowInputError(path, field, "width must be ≥ 0, got " + Num(width));
+  GraspCandidate g = FromDetector(T.topLeftCorner<3, 3>(), T.topRightCorner<3, 1>(), R_HE,
+                                  Eigen::Vector3d::UnitZ(), offset, import);
+  g.score = score;
+  g.width = width;
+  return g;
+}
+
+CandidateSet ReadContactGraspNet(const std::string& path, const DetectorImport& import,
+                                 std::vector<RejectedCandidate>* rejected) {
+  const Eigen::Matrix3d R_HE = ContactGraspNetAxes(path, import);
+  CandidateSet set;
+  set.source = std::string("contact_graspnet ") + path;
+  const double offset = ToolOffsetFor(CandidateFormat::kContactGraspNet, import);
+  ForEachDetectorLine(path, 18, import, rejected,
+                      [&](int line, const std::vector<double>& v, const std::string& field) {
+                        Eigen::Matrix4d T;
+                        for (int k = 0; k < 16; ++k) T(k / 4, k % 4) = v[k];
+                        GraspCandidate g =
+                            FromContactGraspNet(T, v[16], v[17], R_HE, offset, import, path, field);
+                        g.id = import.id_prefix + std::to_string(line);
+                        set.candidates.push_back(g);
+                      });
   return set;
+}
+
+// Our axes in a hand frame H whose columns are the approach, the closing axis and their cross
+// product (GPD): y_E = y_H, z_E = x_H, x_E = −z_H.
+Eigen::Matrix3d ApproachFirstAxes() {
+  Eigen::Matrix3d R_HE;
+  R_HE.col(0) = -Eigen::Vector3d::UnitZ();
+  R_HE.col(1) = Eigen::Vector3d::UnitY();
+  R_HE.col(2) = Eigen::Vector3d::UnitX();
+  return R_HE;
 }
 
 CandidateSet ReadGpd(const std::string& path, const DetectorImport& import,
@@ -822,11 +850,8 @@ CandidateSet ReadGpd(const std::string& path, const DetectorImport& import,
   CandidateSet set;
   set.source = std::string("gpd ") + path;
   const double offset = ToolOffsetFor(CandidateFormat::kGpd, import);
-  // H = [approach, binormal, axis]; y_E = binormal, z_E = approach, x_E = −axis
-  Eigen::Matrix3d R_HE;
-  R_HE.col(0) = -Eigen::Vector3d::UnitZ();
-  R_HE.col(1) = Eigen::Vector3d::UnitY();
-  R_HE.col(2) = Eigen::Vector3d::UnitX();
+  // H = [approach, binormal, axis]
+  const Eigen::Matrix3d R_HE = ApproachFirstAxes();
   ForEachDetectorLine(path, 14, import, rejected,
                       [&](int line, const std::vector<double>& v, const std::string& field) {
                         Eigen::Matrix3d R;
@@ -863,6 +888,61 @@ CandidateSet ReadCandidates(const std::string& path, CandidateFormat format,
   }
   SAGAT_DEMAND(false);
   return {};
+}
+
+CandidateSet CandidatesFromPoses(CandidateFormat format, const std::vector<Eigen::Matrix4d>& poses,
+                                 const std::vector<double>& widths,
+                                 const std::vector<double>& scores, const DetectorImport& import,
+                                 const std::string& what) {
+  const auto check_size = [&](size_t size, const char* field) {
+    if (size != poses.size()) {
+      ThrowInputError(
+          what, field,
+          std::to_string(size) + " values for " + std::to_string(poses.size()) + " poses");
+    }
+  };
+  check_size(widths.size(), "widths");
+  check_size(scores.size(), "scores");
+  if (!std::isnan(import.tool_offset) && !std::isfinite(import.tool_offset)) {
+    ThrowInputError(what, "tool offset", "must be finite");
+  }
+  CandidateSet set;
+  set.source = std::string(CandidateFormatName(format)) + " " + what;
+  const double offset = ToolOffsetFor(format, import);
+  const Eigen::Matrix3d R_HE = format == CandidateFormat::kContactGraspNet
+                                   ? ContactGraspNetAxes(what, import)
+                                   : ApproachFirstAxes();
+  for (size_t i = 0; i < poses.size(); ++i) {
+    const std::string field = "poses[" + std::to_string(i) + "]";
+    const Eigen::Matrix4d& T = poses[i];
+    if (!T.allFinite()) ThrowInputError(what, field, "not every number is finite");
+    if (!std::isfinite(widths[i]) || !std::isfinite(scores[i]))
+      ThrowInputError(what, field, "its width or score is not finite");
+    if (widths[i] < 0) ThrowInputError(what, field, "width must be ≥ 0, got " + Num(widths[i]));
+    GraspCandidate g;
+    switch (format) {
+      case CandidateFormat::kSagat:  // X_OG itself
+        CheckHomogeneous(T, what, field);
+        g.X_OG.linear() = Orthonormalised(T.topLeftCorner<3, 3>());
+        g.X_OG.translation() = T.topRightCorner<3, 1>();
+        g.width = widths[i];
+        g.score = scores[i];
+        break;
+      case CandidateFormat::kContactGraspNet:
+        g = FromContactGraspNet(T, scores[i], widths[i], R_HE, offset, import, what, field);
+        break;
+      case CandidateFormat::kGpd:  // the rotation's columns: approach, binormal, axis
+        CheckHomogeneous(T, what, field + " (approach, binormal, axis)");
+        g = FromDetector(T.topLeftCorner<3, 3>(), T.topRightCorner<3, 1>(), R_HE,
+                         Eigen::Vector3d::UnitX(), offset, import);
+        g.width = widths[i];
+        g.score = scores[i];
+        break;
+    }
+    g.id = import.id_prefix + std::to_string(i);
+    set.candidates.push_back(g);
+  }
+  return set;
 }
 
 std::string CandidatesToJson(const CandidateSet& set, const OrientedBox* region) {

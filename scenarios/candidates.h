@@ -222,6 +222,21 @@ CandidateSet ReadCandidates(const std::string& path, CandidateFormat format,
                             const DetectorImport& import = {},
                             std::vector<RejectedCandidate>* rejected = nullptr);
 
+/// Candidates from poses in memory (e.g. NumPy arrays) rather than a file: pose i is read as
+/// the same 16 numbers would be from a file of `format`, checked and converted the same way
+/// (see DetectorImport): kSagat X_OG itself (the detector frame is ignored), kContactGraspNet
+/// X_DH of its hand, kGpd the hand's position with the rotation's columns approach, binormal,
+/// axis. Candidates are named <import.id_prefix><i> from i = 0.
+/// @param[in] what names the source in errors (e.g. "poses"); fields are "poses[i]".
+/// @throws InputError naming `what`, the pose and the value: a last row other than 0 0 0 1, a
+///   rotation that is not orthonormal and right-handed, a non-finite number, a negative width,
+///   widths or scores of another count than the poses.
+CandidateSet CandidatesFromPoses(CandidateFormat format, const std::vector<Eigen::Matrix4d>& poses,
+                                 const std::vector<double>& widths,
+                                 const std::vector<double>& scores,
+                                 const DetectorImport& import = {},
+                                 const std::string& what = "poses");
+
 /// Our JSON text of a set (pretty-printed); with a region, each candidate gets "in_region".
 /// Nullable: region.
 std::string CandidatesToJson(const CandidateSet& set, const OrientedBox* region = nullptr);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "common/error.h"
@@ -50,6 +51,20 @@ TaskSpec ResolveTask(const std::string& name_or_path, const std::string& tasks_d
   ThrowInputError("", "--task",
                   "'" + name_or_path + "' is neither a task file nor a task of " + tasks_dir +
                       " (" + list + ")");
+}
+
+std::string ScenariosDir() {
+  if (const char* env = std::getenv("SAGAT_SCENARIOS_DIR"); env != nullptr && *env != '\0')
+    return env;
+  return SAGAT_SCENARIOS_DIR;
+}
+
+std::shared_ptr<const ObjectModel> LoadCatalogueObject(const std::string& name_or_path) {
+  return LoadObject(ResolveObjectFile(name_or_path, ScenariosDir() + "/objects"));
+}
+
+TaskSpec LoadCatalogueTask(const std::string& name_or_path) {
+  return ResolveTask(name_or_path, ScenariosDir() + "/tasks");
 }
 
 CatalogueEntry DescribeObject(const ObjectModel& model) {

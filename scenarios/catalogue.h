@@ -3,6 +3,7 @@
 /// The object catalogue: the object files of a folder (scenarios/objects), looked up by name,
 /// and task names resolved to task set-ups.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,18 @@ std::string ResolveObjectFile(const std::string& name_or_path, const std::string
 /// `tasks_dir/<name>.yaml` when it exists; otherwise "pour" gives DefaultPourTask().
 /// @throws InputError for anything else.
 TaskSpec ResolveTask(const std::string& name_or_path, const std::string& tasks_dir);
+
+/// Where the shipped scenarios live: $SAGAT_SCENARIOS_DIR when set and not empty, else the
+/// source tree's scenarios/ folder (compiled in), e.g. "/src/sagat/scenarios".
+std::string ScenariosDir();
+
+/// An object by catalogue name (ScenariosDir()/objects/<name>.yaml) or file, built.
+/// @throws InputError as ResolveObjectFile and LoadObject.
+std::shared_ptr<const ObjectModel> LoadCatalogueObject(const std::string& name_or_path);
+
+/// A task by name (ScenariosDir()/tasks/<name>.yaml) or file.
+/// @throws InputError as ResolveTask.
+TaskSpec LoadCatalogueTask(const std::string& name_or_path);
 
 /// One line of the catalogue. Value type.
 struct CatalogueEntry {

@@ -10,6 +10,7 @@
 #include "common/error.h"
 #include "common/internal/json_fields.h"
 #include "physics/world.h"
+#include "scenarios/rollout_camera.h"
 
 namespace sagat::scenarios {
 namespace {
@@ -270,6 +271,30 @@ std::string RecordToJson(const RolloutRecord& r, bool include_timing) {
 
 void WriteRecord(const std::string& path, const RolloutRecord& record) {
   WriteFileAtomically(path, RecordToJson(record) + "\n");
+}
+
+rendering::Camera DrawRecordedFrame(const RecordedFrame& f,
+                                    const std::optional<rendering::Camera>& camera,
+                                    rendering::CameraView* view) {
+  SAGAT_DEMAND(view != nullptr);
+  const auto object = LoadObject(f.object_file);
+  const TaskSpec task = f.task_file.empty() ? DefaultPourTask() : LoadTaskSpec(f.task_file);
+  const rendering::Camera used = camera ? *camera : f.camera ? *f.camera : task.camera;
+  CameraOutputs outputs;
+  outputs.all_images = true;  // colour, labels and depth
+  RolloutCamera rollout_camera(view, used, *object, task, outputs);
+  // the recorded frame as the rollout's camera observes it
+  RolloutFrame frame;
+  frame.t = f.t;
+  frame.X_WO = f.X_WO;
+  frame.X_WE = f.X_WE;
+  SceneState state;
+  state.frame = &frame;
+  state.has_gripper = f.has_gripper;
+  if (f.has_gripper) state.gripper = physics::CalcGripperGeometry(task.gripper, f.X_WE, f.opening);
+  state.particles = &f.particles;
+  rollout_camera.Observe(state);
+  return used;
 }
 
 }  // namespace sagat::scenarios

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// The rollout record's file: the writer (RecordToJson, WriteRecord) and the reader of one
-/// frame (ReadRecordFrame, to draw it again), with the format name they share.
+/// frame (ReadRecordFrame, to draw it again with DrawRecordedFrame), with the format name they
+/// share.
 
 #include <optional>
 #include <string>
@@ -11,6 +12,7 @@
 
 #include "common/pose.h"
 #include "rendering/camera.h"
+#include "rendering/camera_view.h"
 #include "scenarios/rollout.h"
 
 namespace sagat::scenarios {
@@ -44,5 +46,16 @@ struct RecordedFrame {
 /// Reads the frame of a record nearest to time `t` (s since the world was built).
 /// @throws InputError naming the file and the field for a file that is not a rollout record.
 RecordedFrame ReadRecordFrame(const std::string& path, double t);
+
+/// Draws a recorded frame as the rollout's camera saw it: the object and the task the record
+/// names (LoadObject, LoadTaskSpec; the built-in pour for ""), the gripper at its recorded
+/// opening and the recorded particles, seen by `camera` when given, else by the record's
+/// camera, else by the task's. Colour, labels and depth are in view->frame() afterwards.
+/// @param[in] view the calling thread's camera view. Not null.
+/// @return the camera drawn with.
+/// @throws InputError as LoadObject, LoadTaskSpec and the renderer.
+rendering::Camera DrawRecordedFrame(const RecordedFrame& frame,
+                                    const std::optional<rendering::Camera>& camera,
+                                    rendering::CameraView* view);
 
 }  // namespace sagat::scenarios

@@ -19,5 +19,3 @@ add_executable(sagat
   experiment_command.cc)
 target_link_libraries(sagat PRIVATE sagat::analysis sagat::rendering sagat::plot sagat::kinematics sagat::common sagat::dmp sagat::scenarios sagat::assessment sagat::experiments sagat::batch CLI11::CLI11)
 sagat_set_warnings(sagat)
-# where `sagat objects`, `candidates` and `show` find the shipped catalogue and tasks
-target_compile_definitions(sagat PRIVATE SAGAT_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")

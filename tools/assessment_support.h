@@ -18,13 +18,9 @@
 
 namespace sagat::tools {
 
-inline std::shared_ptr<const scenarios::ObjectModel> LoadCatalogueObject(const std::string& name) {
-  return scenarios::LoadObject(scenarios::ResolveObjectFile(name, ScenariosDir() + "/objects"));
-}
-
-inline scenarios::TaskSpec LoadCatalogueTask(const std::string& name) {
-  return scenarios::ResolveTask(name, ScenariosDir() + "/tasks");
-}
+// objects and tasks by catalogue name or file (scenarios/catalogue.h)
+using scenarios::LoadCatalogueObject;
+using scenarios::LoadCatalogueTask;
 
 // Candidates from a file (sagat JSON) or `sample` sampled ones; refuses a file made for
 // another object.

@@ -8,7 +8,6 @@
 #include <string>
 
 #include "common/error.h"
-#include "physics/world.h"
 #include "rendering/camera_view.h"
 #include "rendering/media.h"
 #include "rendering/renderer.h"
@@ -16,9 +15,6 @@
 #include "scenarios/camera_file.h"
 #include "scenarios/record_file.h"
 #include "scenarios/render_scene_file.h"
-#include "scenarios/rollout.h"
-#include "scenarios/rollout_camera.h"
-#include "scenarios/task.h"
 #include "tools/command.h"
 
 namespace sagat::tools {
@@ -76,30 +72,14 @@ void RenderToPng(const rendering::Camera& camera, const rendering::SceneSnapshot
 // A rollout record's frame, drawn as the rollout's camera saw it.
 void RenderRecord(const RenderArgs& args) {
   const scenarios::RecordedFrame f = scenarios::ReadRecordFrame(args.record, args.time);
-  const auto object = scenarios::LoadObject(f.object_file);
-  const scenarios::TaskSpec task =
-      f.task_file.empty() ? scenarios::DefaultPourTask() : scenarios::LoadTaskSpec(f.task_file);
-  const rendering::Camera camera = !args.camera.empty() ? scenarios::ReadCameraFile(args.camera)
-                                   : f.camera           ? *f.camera
-                                                        : task.camera;
+  std::optional<rendering::Camera> camera;
+  if (!args.camera.empty()) camera = scenarios::ReadCameraFile(args.camera);
   rendering::CameraView view;
-  scenarios::CameraOutputs outputs;
-  outputs.all_images = true;  // the panels show colour, labels and depth
-  scenarios::RolloutCamera rollout_camera(&view, camera, *object, task, outputs);
-  scenarios::RolloutFrame frame;
-  frame.t = f.t;
-  frame.X_WO = f.X_WO;
-  frame.X_WE = f.X_WE;
-  scenarios::SceneState state;
-  state.frame = &frame;
-  state.has_gripper = f.has_gripper;
-  if (f.has_gripper) state.gripper = physics::CalcGripperGeometry(task.gripper, f.X_WE, f.opening);
-  state.particles = &f.particles;
-  rollout_camera.Observe(state);
+  const rendering::Camera used = scenarios::DrawRecordedFrame(f, camera, &view);
   std::printf(
       "sagat render: %s at t = %.3f s (frame %d)%s\n", args.record.c_str(), f.t, f.index,
       f.particles.empty() ? "; no liquid in the record (rollout --record-particles keeps it)" : "");
-  WritePanels(camera, view.frame(), args.out);
+  WritePanels(used, view.frame(), args.out);
 }
 
 void RunRender(const RenderArgs& args) {

@@ -1,5 +1,4 @@
 // `sagat score`: every candidate forward simulated, seen by the camera and ranked by confidence.
-#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -40,11 +39,7 @@ void Run(const ScoreArgs& a) {
   for (const auto& e : evaluations) text += assessment::EvaluationToJson(e, true) + "\n";
   WriteFileAtomically(a.out, text);
   // ranked table: confidence first, then the order given
-  std::vector<size_t> order(evaluations.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) {
-    return evaluations[x].confidence.confidence > evaluations[y].confidence.confidence;
-  });
+  const std::vector<size_t> order = assessment::RankByConfidence(evaluations);
   int accepted = 0, in_region = 0, succeeded = 0;
   for (const auto& e : evaluations) {
     accepted += e.accepted;
