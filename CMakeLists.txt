@@ -11,6 +11,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The static libraries are linked into the Python module (a shared object) too.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(SagatHelpers)
@@ -27,6 +29,18 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(Threads REQUIRED)
 find_package(MPI COMPONENTS CXX)  # optional: `mpirun sagat batch` past one machine
+
+# the Python module (python/): Debian's /usr/bin/python3 unless told otherwise
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the module is built for")
+endif()
+find_package(Python 3 COMPONENTS Interpreter Development)
+if(Python_FOUND)
+  find_package(pybind11 CONFIG)
+endif()
+include(CMakeDependentOption)
+cmake_dependent_option(SAGAT_BUILD_PYTHON "Build the Python module sagat (pybind11)" ON
+  "pybind11_FOUND" OFF)
 
 if(SAGAT_BUILD_TESTS)
   find_package(GTest REQUIRED)
@@ -50,6 +64,9 @@ add_subdirectory(experiments)
 add_subdirectory(analysis)
 if(SAGAT_BUILD_TOOLS)
   add_subdirectory(tools)
+endif()
+if(SAGAT_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(SAGAT_BUILD_TESTS)
   add_subdirectory(tests)

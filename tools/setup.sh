@@ -16,6 +16,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin libssl-dev
   libmujoco-samples fonts-dejavu-core liborocos-kdl-dev clang-format
+  python3-dev pybind11-dev python3-numpy python3-pytest
 )
 
 missing=()
