@@ -135,6 +135,21 @@ std::vector<double> PerPose(const py::object& values, size_t count, double fallb
   return values.cast<std::vector<double>>();
 }
 
+// The detector's conventions as the keyword arguments give them (None: the format's default).
+scenarios::DetectorImport ToDetectorImport(const py::object& detector_frame,
+                                           const py::object& tool_offset,
+                                           const std::string& closing_axis,
+                                           const std::string& id_prefix) {
+  scenarios::DetectorImport import;
+  if (!detector_frame.is_none()) import.X_OD = ToPose(detector_frame, "detector_frame");
+  if (!tool_offset.is_none()) import.tool_offset = tool_offset.cast<double>();
+  if (closing_axis.size() != 1)
+    ThrowInputError("", "closing_axis", "must be 'x' or 'y', got '" + closing_axis + "'");
+  import.closing_axis = closing_axis[0];
+  import.id_prefix = id_prefix;
+  return import;
+}
+
 scenarios::CandidateSet CandidatesFromArrays(
     const py::array_t<double, py::array::c_style | py::array::forcecast>& poses,
     const py::object& widths, const py::object& scores, const std::string& convention,
@@ -150,13 +165,8 @@ scenarios::CandidateSet CandidatesFromArrays(
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c) matrices[i](r, c) = view(i, r, c);
   }
-  scenarios::DetectorImport import;
-  if (!detector_frame.is_none()) import.X_OD = ToPose(detector_frame, "detector_frame");
-  if (!tool_offset.is_none()) import.tool_offset = tool_offset.cast<double>();
-  if (closing_axis.size() != 1)
-    ThrowInputError("", "closing_axis", "must be 'x' or 'y', got '" + closing_axis + "'");
-  import.closing_axis = closing_axis[0];
-  import.id_prefix = id_prefix;
+  const scenarios::DetectorImport import =
+      ToDetectorImport(detector_frame, tool_offset, closing_axis, id_prefix);
   return scenarios::CandidatesFromPoses(scenarios::ParseCandidateFormat(convention, "convention"),
                                         matrices, PerPose(widths, count, 0.0),
                                         PerPose(scores, count, 0.0), import);
@@ -491,12 +501,9 @@ PYBIND11_MODULE(sagat, m) {
       "read_candidates",
       [](const std::string& path, const std::string& format, const py::object& detector_frame,
          const py::object& tool_offset, const std::string& closing_axis) {
-        scenarios::DetectorImport import;
-        if (!detector_frame.is_none()) import.X_OD = ToPose(detector_frame, "detector_frame");
-        if (!tool_offset.is_none()) import.tool_offset = tool_offset.cast<double>();
-        import.closing_axis = closing_axis.empty() ? ' ' : closing_axis[0];
-        return scenarios::ReadCandidates(path, scenarios::ParseCandidateFormat(format, "format"),
-                                         import);
+        return scenarios::ReadCandidates(
+            path, scenarios::ParseCandidateFormat(format, "format"),
+            ToDetectorImport(detector_frame, tool_offset, closing_axis, "det"));
       },
       py::arg("path"), py::kw_only(), py::arg("format") = "sagat",
       py::arg("detector_frame") = py::none(), py::arg("tool_offset") = py::none(),

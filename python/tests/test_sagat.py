@@ -102,6 +102,11 @@ def test_contact_graspnet_arrays_convert_as_the_file_reader(sampled, pour, tmp_p
     other = sagat.Candidates.from_arrays(X_CH, convention="contact_graspnet",
                                          detector_frame=X_OC, closing_axis="y")
     assert np.abs(other.poses - sampled.poses).max() > 0.1
+    # without the tool offset the grasp centres sit at the hand's base, 0.1034 m back
+    at_base = sagat.Candidates.from_arrays(X_CH, convention="contact_graspnet",
+                                           detector_frame=X_OC, tool_offset=0.0)
+    shift = np.linalg.norm(at_base.poses[:, :3, 3] - sampled.poses[:, :3, 3], axis=1)
+    np.testing.assert_allclose(shift, 0.1034, atol=1e-9)
 
 
 def test_a_bad_pose_array_names_the_pose():
@@ -111,6 +116,12 @@ def test_a_bad_pose_array_names_the_pose():
         sagat.Candidates.from_arrays(poses)
     with pytest.raises(sagat.InputError, match="widths"):
         sagat.Candidates.from_arrays(np.tile(np.eye(4), (2, 1, 1)), widths=[0.0])
+    for axis in ("z", "xy"):
+        with pytest.raises(sagat.InputError, match="must be 'x' or 'y'"):
+            sagat.Candidates.from_arrays(np.tile(np.eye(4), (1, 1, 1)),
+                                         convention="contact_graspnet", closing_axis=axis)
+    with pytest.raises(sagat.InputError, match="unknown candidate format"):
+        sagat.Candidates.from_arrays(np.tile(np.eye(4), (1, 1, 1)), convention="graspnet")
 
 
 def test_score_runs_in_a_thread_with_the_gil_released(mug, pour, sampled):
