@@ -906,6 +906,12 @@ CandidateSet CandidatesFromPoses(CandidateFormat format, const std::vector<Eigen
   if (!std::isnan(import.tool_offset) && !std::isfinite(import.tool_offset)) {
     ThrowInputError(what, "tool offset", "must be finite");
   }
+  if (format != CandidateFormat::kSagat && format != CandidateFormat::kContactGraspNet &&
+      format != CandidateFormat::kGpd) {
+    ThrowInputError(what, "convention",
+                    std::string("poses take the sagat, contact_graspnet or gpd convention, not ") +
+                        CandidateFormatName(format));
+  }
   CandidateSet set;
   set.source = std::string(CandidateFormatName(format)) + " " + what;
   const double offset = ToolOffsetFor(format, import);
@@ -920,25 +926,20 @@ CandidateSet CandidatesFromPoses(CandidateFormat format, const std::vector<Eigen
       ThrowInputError(what, field, "its width or score is not finite");
     if (widths[i] < 0) ThrowInputError(what, field, "width must be ≥ 0, got " + Num(widths[i]));
     GraspCandidate g;
-    switch (format) {
-      case CandidateFormat::kSagat:  // X_OG itself
-        CheckHomogeneous(T, what, field);
-        g.X_OG.linear() = Orthonormalised(T.topLeftCorner<3, 3>());
-        g.X_OG.translation() = T.topRightCorner<3, 1>();
-        g.width = widths[i];
-        g.score = scores[i];
-        break;
-      case CandidateFormat::kContactGraspNet:
-        g = FromContactGraspNet(T, scores[i], widths[i], R_HE, offset, import, what, field);
-        break;
-      case CandidateFormat::kGpd:  // the rotation's columns: approach, binormal, axis
-        CheckHomogeneous(T, what, field + " (approach, binormal, axis)");
-        g = FromDetector(T.topLeftCorner<3, 3>(), T.topRightCorner<3, 1>(), R_HE,
-                         Eigen::Vector3d::UnitX(), offset, import);
-        g.width = widths[i];
-        g.score = scores[i];
-        break;
+    if (format == CandidateFormat::kSagat) {  // X_OG itself
+      CheckHomogeneous(T, what, field);
+      g.X_OG.linear() = Orthonormalised(T.topLeftCorner<3, 3>());
+      g.X_OG.translation() = T.topRightCorner<3, 1>();
+    } else if (format == CandidateFormat::kContactGraspNet) {
+      g = FromContactGraspNet(T, scores[i], widths[i], R_HE, offset, import, what, field);
+    } else {
+      // GPD: the rotation's columns are the approach, the binormal and the axis
+      CheckHomogeneous(T, what, field + " (approach, binormal, axis)");
+      g = FromDetector(T.topLeftCorner<3, 3>(), T.topRightCorner<3, 1>(), R_HE,
+                       Eigen::Vector3d::UnitX(), offset, import);
     }
+    g.width = widths[i];
+    g.score = scores[i];
     g.id = import.id_prefix + std::to_string(i);
     set.candidates.push_back(g);
   }

@@ -109,6 +109,23 @@ def test_contact_graspnet_arrays_convert_as_the_file_reader(sampled, pour, tmp_p
     np.testing.assert_allclose(shift, 0.1034, atol=1e-9)
 
 
+def test_gpd_arrays_convert_as_the_file_reader(sampled, tmp_path):
+    # GPD's hand: the rotation's columns approach, binormal (closing), axis; x_E = -axis
+    R_EH = np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])  # columns of H in E
+    hands = sampled.poses.copy()
+    hands[:, :3, :3] = sampled.poses[:, :3, :3] @ R_EH
+    from_arrays = sagat.Candidates.from_arrays(hands, sampled.widths, sampled.scores,
+                                               convention="gpd")
+    np.testing.assert_allclose(from_arrays.poses, sampled.poses, atol=1e-9)
+    R = hands[:, :3, :3]
+    rows = np.hstack([hands[:, :3, 3], R[:, :, 0], R[:, :, 1], R[:, :, 2],
+                      sampled.widths[:, None], sampled.scores[:, None]])
+    text = tmp_path / "gpd.txt"
+    np.savetxt(text, rows, fmt="%.17g")
+    np.testing.assert_allclose(sagat.read_candidates(str(text), format="gpd").poses,
+                               from_arrays.poses, atol=1e-12)
+
+
 def test_a_bad_pose_array_names_the_pose():
     poses = np.tile(np.eye(4), (3, 1, 1))
     poses[1, :3, :3] *= 2.0
