@@ -63,6 +63,19 @@ def test_loading_by_name_and_by_file_agree(mug, pour):
     assert pour.X_WO.shape == (4, 4) and pour.camera["width"] == 320
 
 
+def test_names_resolve_in_sagat_scenarios_dir(tmp_path, monkeypatch):
+    (tmp_path / "objects").mkdir()
+    with open(os.path.join(SCENARIOS, "objects", "glass.yaml"), encoding="utf-8") as f:
+        glass = f.read()
+    (tmp_path / "objects" / "my_glass.yaml").write_text(glass)
+    monkeypatch.setenv("SAGAT_SCENARIOS_DIR", str(tmp_path))
+    assert sagat.scenarios_dir() == str(tmp_path)
+    assert sagat.load_object("my_glass").file == str(tmp_path / "objects" / "my_glass.yaml")
+    with pytest.raises(sagat.InputError, match="blue_mug"):  # not in this catalogue
+        sagat.load_object("blue_mug")
+    assert sagat.load_task("pour").name == "pour"  # the built-in pour needs no file
+
+
 def test_a_bad_file_is_an_input_error_naming_file_and_field(tmp_path):
     bad = tmp_path / "neg_mass.yaml"
     bad.write_text("name: m\nshape: {type: cup}\nmass: -0.2\n")
@@ -72,6 +85,12 @@ def test_a_bad_file_is_an_input_error_naming_file_and_field(tmp_path):
     assert "mass" in str(error.value)
     with pytest.raises(ValueError, match="no_such_task"):
         sagat.load_task("no_such_task")
+    with pytest.raises(sagat.InputError, match="no_such_library.*libraries"):
+        sagat.load_library("no_such_library")
+    truncated = tmp_path / "truncated.json"
+    truncated.write_text('{"format": "sagat.library/1", "tasks": {')
+    with pytest.raises(sagat.InputError, match="truncated.json"):
+        sagat.load_library(str(truncated))
 
 
 def test_candidates_round_trip_through_arrays(sampled):
