@@ -66,9 +66,11 @@ Pose ToPose(const py::handle& value, const std::string& what) {
     return PoseFromXyzQxyzw(v, what);
   }
   if (array.ndim() == 2 && array.shape(0) == 4 && array.shape(1) == 4) {
-    const scenarios::CandidateSet one =
-        scenarios::CandidatesFromPoses(scenarios::CandidateFormat::kSagat,
-                                       {value.cast<Eigen::Matrix4d>()}, {0.0}, {0.0}, {}, what);
+    Eigen::Matrix4d T;
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) T(r, c) = array.at(r, c);
+    const scenarios::CandidateSet one = scenarios::CandidatesFromPoses(
+        scenarios::CandidateFormat::kSagat, {T}, {0.0}, {0.0}, {}, what);
     return one.candidates.front().X_OG;
   }
   ThrowInputError("", what, "expected a 4 x 4 matrix or 7 numbers");
@@ -88,23 +90,35 @@ py::dict CameraToDict(const rendering::Camera& c) {
   return d;
 }
 
+// An argument of a bound type, or an InputError naming the argument and what it takes.
+template <typename T>
+T CastArgument(const py::handle& value, const std::string& what, const std::string& expected) {
+  try {
+    return value.cast<T>();
+  } catch (const py::cast_error&) {
+    ThrowInputError(
+        "", what,
+        "expected " + expected + ", got " + py::str(py::type::of(value)).cast<std::string>());
+  }
+}
+
 // Arguments that take a loaded value or its catalogue name / file.
 ObjectPtr ToObject(const py::handle& value) {
   if (py::isinstance<py::str>(value))
     return scenarios::LoadCatalogueObject(value.cast<std::string>());
-  return value.cast<ObjectHolder>();
+  return CastArgument<ObjectHolder>(value, "object", "a sagat.Object or a name or file");
 }
 
 scenarios::TaskSpec ToTask(const py::handle& value) {
   if (py::isinstance<py::str>(value))
     return scenarios::LoadCatalogueTask(value.cast<std::string>());
-  return value.cast<scenarios::TaskSpec>();
+  return CastArgument<scenarios::TaskSpec>(value, "task", "a sagat.Task or a name or file");
 }
 
 assessment::Library ToLibrary(const py::handle& value) {
   if (py::isinstance<py::str>(value))
     return assessment::LoadCatalogueLibrary(value.cast<std::string>());
-  return value.cast<assessment::Library>();
+  return CastArgument<assessment::Library>(value, "library", "a sagat.Library or a name or file");
 }
 
 // Candidates: a Candidates set, a candidates file (sagat JSON) or one Grasp.
@@ -115,7 +129,9 @@ std::vector<scenarios::GraspCandidate> ToCandidates(const py::handle& value) {
   }
   if (py::isinstance<scenarios::GraspCandidate>(value))
     return {value.cast<scenarios::GraspCandidate>()};
-  return value.cast<scenarios::CandidateSet>().candidates;
+  return CastArgument<scenarios::CandidateSet>(value, "candidates",
+                                               "sagat.Candidates, a sagat.Grasp or a file")
+      .candidates;
 }
 
 // A grasp: a Grasp, a grasp file (YAML/JSON) or a pose X_OG.

@@ -150,6 +150,8 @@ def test_a_bad_pose_array_names_the_pose():
     poses[1, :3, :3] *= 2.0
     with pytest.raises(sagat.InputError, match=r"poses\[1\].*orthonormal"):
         sagat.Candidates.from_arrays(poses)
+    with pytest.raises(sagat.InputError, match="candidates.*sagat.Candidates"):
+        sagat.score("blue_mug", "pour", "blue_mug", poses)  # arrays go through from_arrays
     with pytest.raises(sagat.InputError, match="widths"):
         sagat.Candidates.from_arrays(np.tile(np.eye(4), (2, 1, 1)), widths=[0.0])
     for axis in ("z", "xy"):
