@@ -358,19 +358,30 @@ py::dict FrameToDict(const rendering::RenderedFrame& frame, const rendering::Cam
 }
 
 py::dict Render(const std::string& record, double time, const std::string& scene,
+                const py::object& object_arg, const py::object& task_arg,
                 const std::string& camera_file) {
-  if (record.empty() == scene.empty())
-    ThrowInputError("", "record", "give a rollout record or a render scene file");
+  if (!record.empty() + !scene.empty() + !object_arg.is_none() != 1)
+    ThrowInputError("", "record", "give one of a rollout record, a render scene file or an object");
   std::optional<rendering::Camera> camera;
   if (!camera_file.empty()) camera = scenarios::ReadCameraFile(camera_file);
-  py::gil_scoped_release release;  // the renderer lives and dies in this call, on this thread
+  std::optional<scenarios::RecordedFrame> instant;
   if (!record.empty()) {
-    const scenarios::RecordedFrame f = scenarios::ReadRecordFrame(record, time);
+    instant = scenarios::ReadRecordFrame(record, time);
+  } else if (!object_arg.is_none()) {
+    // the object at rest where the task puts it, before the gripper and the liquid come
+    const scenarios::TaskSpec task = ToTask(task_arg);
+    instant.emplace();
+    instant->object_file = ToObject(object_arg)->spec.file;
+    instant->task_file = task.file;
+    instant->X_WO = task.X_WO;
+  }
+  py::gil_scoped_release release;  // the renderer lives and dies in this call, on this thread
+  if (instant) {
     rendering::CameraView view;
-    const rendering::Camera used = scenarios::DrawRecordedFrame(f, camera, &view);
+    const rendering::Camera used = scenarios::DrawRecordedFrame(*instant, camera, &view);
     py::gil_scoped_acquire acquire;
     py::dict d = FrameToDict(view.frame(), used, &view.state());
-    d["t"] = f.t;
+    d["t"] = instant->t;
     return d;
   }
   const scenarios::RenderScene file = scenarios::ReadRenderSceneFile(scene);
@@ -568,8 +579,11 @@ PYBIND11_MODULE(sagat, m) {
         "else the task's policy as sagat task run (then with 'success', the ground truth). "
         "`out` also writes the record file (for render).");
   m.def("render", &Render, py::arg("record") = "", py::kw_only(), py::arg("time") = 0.0,
-        py::arg("scene") = "", py::arg("camera") = "",
-        "sagat render: a record's frame (nearest to `time`, s) or a render scene file, as "
+        py::arg("scene") = "", py::arg("object") = py::none(), py::arg("task") = "pour",
+        py::arg("camera") = "",
+        "sagat render: a record's frame (nearest to `time`, s), a render scene file, or the "
+        "object at rest in the task's scene (no gripper, no liquid), through the task's camera "
+        "unless `camera` names a camera file; as "
         "'rgb' (H x W x 3 uint8), 'depth' (H x W float32, m along the optical axis, inf where "
         "nothing was drawn), 'labels' (H x W uint32, names in 'label_names') and 'camera' "
         "(fx, fy, cx, cy, width, height, X_WC).");

@@ -252,6 +252,23 @@ def test_rollout_record_and_render_arrays(mug, tmp_path):
         sagat.render(os.path.join(SCENARIOS, "tasks", "pour.yaml"))
 
 
+def test_render_of_the_object_at_rest_sees_it_on_the_table(mug, pour):
+    image = sagat.render(object=mug, task=pour)
+    names = set(image["label_names"].values())
+    assert {"object", "table", "target"} <= names
+    assert not {"gripper", "liquid"} & names
+    assert image["camera"]["fx"] == pour.camera["fx"]
+    np.testing.assert_array_equal(image["camera"]["X_WC"], pour.camera["X_WC"])
+    # the object's pixels lie at the depth of the object's origin seen from the camera
+    X_CO = np.linalg.inv(pour.camera["X_WC"]) @ pour.X_WO
+    object_label = [k for k, v in image["label_names"].items() if v in ("object", "action_region")]
+    on_object = np.isin(image["labels"], object_label)
+    assert on_object.sum() > 100
+    assert abs(np.median(image["depth"][on_object]) - X_CO[2, 3]) < 0.08
+    with pytest.raises(sagat.InputError, match="one of"):
+        sagat.render(object=mug, scene="scene.yaml")
+
+
 def readme_python_section():
     """The README's Python snippet and the output it shows."""
     with open(os.path.join(SOURCE_DIR, "README.md"), encoding="utf-8") as f:
