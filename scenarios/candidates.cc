@@ -768,6 +768,14 @@ Eigen::Matrix3d Orthonormalised(const Eigen::Matrix3d& R) {
   return q.normalized().toRotationMatrix();
 }
 
+// A 4 × 4 pose's last row is 0 0 0 1 and its rotation orthonormal and right-handed.
+void CheckHomogeneous(const Eigen::Matrix4d& T, const std::string& path, const std::string& field) {
+  if ((T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6) {
+    ThrowInputError(path, field, "the pose's last row must be 0 0 0 1");
+  }
+  CheckRotation(T.topLeftCorner<3, 3>(), path, field);
+}
+
 GraspCandidate FromDetector(const Eigen::Matrix3d& R_DH, const Eigen::Vector3d& p_DH,
                             const Eigen::Matrix3d& R_HE, const Eigen::Vector3d& approach_H,
                             double tool_offset, const DetectorImport& import) {
@@ -1087,6 +1095,62 @@ CandidateSet ReadCandidates(const std::string& path, CandidateFormat format,
   }
   SAGAT_DEMAND(false);
   return {};
+}
+
+CandidateSet CandidatesFromPoses(CandidateFormat format, const std::vector<Eigen::Matrix4d>& poses,
+                                 const std::vector<double>& widths,
+                                 const std::vector<double>& scores, const DetectorImport& import,
+                                 const std::string& what) {
+  const auto check_size = [&](size_t size, const char* field) {
+    if (size != poses.size()) {
+      ThrowInputError(
+          what, field,
+          std::to_string(size) + " values for " + std::to_string(poses.size()) + " poses");
+    }
+  };
+  check_size(widths.size(), "widths");
+  check_size(scores.size(), "scores");
+  if (!std::isnan(import.tool_offset) && !std::isfinite(import.tool_offset)) {
+    ThrowInputError(what, "tool offset", "must be finite");
+  }
+  if (format != CandidateFormat::kSagat && format != CandidateFormat::kContactGraspNet &&
+      format != CandidateFormat::kGpd) {
+    ThrowInputError(what, "convention",
+                    std::string("poses take the sagat, contact_graspnet or gpd convention, not ") +
+                        CandidateFormatName(format));
+  }
+  CandidateSet set;
+  set.source = std::string(CandidateFormatName(format)) + " " + what;
+  const double offset = ToolOffsetFor(format, import);
+  const Eigen::Matrix3d R_HE = format == CandidateFormat::kContactGraspNet
+                                   ? ContactGraspNetAxes(what, import)
+                                   : ApproachFirstAxes();
+  for (size_t i = 0; i < poses.size(); ++i) {
+    const std::string field = "poses[" + std::to_string(i) + "]";
+    const Eigen::Matrix4d& T = poses[i];
+    if (!T.allFinite()) ThrowInputError(what, field, "not every number is finite");
+    if (!std::isfinite(widths[i]) || !std::isfinite(scores[i]))
+      ThrowInputError(what, field, "its width or score is not finite");
+    if (widths[i] < 0) ThrowInputError(what, field, "width must be ≥ 0, got " + Num(widths[i]));
+    GraspCandidate g;
+    if (format == CandidateFormat::kSagat) {  // X_OG itself
+      CheckHomogeneous(T, what, field);
+      g.X_OG.linear() = Orthonormalised(T.topLeftCorner<3, 3>());
+      g.X_OG.translation() = T.topRightCorner<3, 1>();
+    } else if (format == CandidateFormat::kContactGraspNet) {
+      g = FromContactGraspNet(T, scores[i], widths[i], R_HE, offset, import, what, field);
+    } else {
+      // GPD: the rotation's columns are the approach, the binormal and the axis
+      CheckHomogeneous(T, what, field + " (approach, binormal, axis)");
+      g = FromDetector(T.topLeftCorner<3, 3>(), T.topRightCorner<3, 1>(), R_HE,
+                       Eigen::Vector3d::UnitX(), offset, import);
+    }
+    g.width = widths[i];
+    g.score = scores[i];
+    g.id = import.id_prefix + std::to_string(i);
+    set.candidates.push_back(g);
+  }
+  return set;
 }
 
 std::string CandidatesToJson(const CandidateSet& set, const OrientedBox* region) {
