@@ -1,9 +1,11 @@
 cmake_minimum_required(VERSION 3.22)
 project(sagat VERSION 0.1.0 LANGUAGES C CXX)
 
-option(SAGAT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SAGAT_BUILD_TESTS "Build the GoogleTest suite (needs GTest)" ON)
 option(SAGAT_BUILD_TOOLS "Build the sagat command" ON)
-option(SAGAT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+include(CMakeDependentOption)
+cmake_dependent_option(SAGAT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON
+  "SAGAT_BUILD_TESTS" OFF)
 option(SAGAT_EIGEN_NAN_INIT "Initialise Eigen matrices with NaN (debugging)" OFF)
 option(SAGAT_WERROR "Treat compiler warnings as errors" ON)
 
@@ -15,6 +17,13 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
+# "sagat/<module>/x.h" in the build tree: build/include/sagat links to the source tree
+set(SAGAT_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${SAGAT_INCLUDE_DIR})
+if(NOT EXISTS ${SAGAT_INCLUDE_DIR}/sagat)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${SAGAT_INCLUDE_DIR}/sagat SYMBOLIC)
+endif()
 include(SagatHelpers)
 
 # --- dependencies, as imported targets ------------------------------------------------------
@@ -39,7 +48,6 @@ find_package(Python 3 COMPONENTS Interpreter Development)
 if(Python_FOUND)
   find_package(pybind11 CONFIG)
 endif()
-include(CMakeDependentOption)
 cmake_dependent_option(SAGAT_BUILD_PYTHON "Build the Python module sagat (pybind11)" ON
   "pybind11_FOUND" OFF)
 
@@ -75,3 +83,17 @@ endif()
 if(SAGAT_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+
+# --- install: libraries, headers, the shipped scenarios and the package configuration -----
+install(EXPORT sagatTargets NAMESPACE sagat:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sagat)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/sagatConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/sagatConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sagat
+  PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/sagatConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/sagatConfig.cmake ${PROJECT_BINARY_DIR}/sagatConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sagat)
+install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sagat/scenarios
+  PATTERN "*.cc" EXCLUDE PATTERN "*.h" EXCLUDE PATTERN "CMakeLists.txt" EXCLUDE)
+install(FILES LICENSE CITATION.cff DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/sagat)

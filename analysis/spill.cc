@@ -1,4 +1,4 @@
-#include "analysis/spill.h"
+#include "sagat/analysis/spill.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,13 +12,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "batch/pool.h"
-#include "common/atomic_file.h"
-#include "common/error.h"
-#include "common/rng.h"
-#include "scenarios/fill.h"
-#include "scenarios/policy_rollout.h"
-#include "scenarios/success.h"
+#include "sagat/batch/pool.h"
+#include "sagat/common/atomic_file.h"
+#include "sagat/common/error.h"
+#include "sagat/common/rng.h"
+#include "sagat/scenarios/fill.h"
+#include "sagat/scenarios/policy_rollout.h"
+#include "sagat/scenarios/success.h"
 
 namespace sagat::analysis {
 

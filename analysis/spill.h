@@ -28,17 +28,17 @@
 
 #include <Eigen/Core>
 
-#include "common/pose.h"
-#include "common/trajectory.h"
-#include "dmp/dmp_policy.h"
-#include "physics/liquid.h"
-#include "plot/plot.h"
-#include "rendering/camera_view.h"
-#include "scenarios/grasp.h"
-#include "scenarios/object.h"
-#include "scenarios/rollout.h"
-#include "scenarios/scene_cache.h"
-#include "scenarios/task.h"
+#include "sagat/common/pose.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/dmp/dmp_policy.h"
+#include "sagat/physics/liquid.h"
+#include "sagat/plot/plot.h"
+#include "sagat/rendering/camera_view.h"
+#include "sagat/scenarios/grasp.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/scenarios/rollout.h"
+#include "sagat/scenarios/scene_cache.h"
+#include "sagat/scenarios/task.h"
 
 namespace sagat::analysis {
 

@@ -1,4 +1,4 @@
-#include "assessment/batch_jobs.h"
+#include "sagat/assessment/batch_jobs.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,14 +9,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "assessment/internal/sha256.h"
-#include "assessment/scoring.h"
-#include "common/error.h"
-#include "common/pose.h"
-#include "common/read_file.h"
-#include "rendering/camera_view.h"
-#include "scenarios/catalogue.h"
-#include "scenarios/fill.h"
+#include "sagat/assessment/internal/sha256.h"
+#include "sagat/assessment/scoring.h"
+#include "sagat/common/error.h"
+#include "sagat/common/pose.h"
+#include "sagat/common/read_file.h"
+#include "sagat/rendering/camera_view.h"
+#include "sagat/scenarios/catalogue.h"
+#include "sagat/scenarios/fill.h"
 
 namespace sagat::assessment {
 namespace {

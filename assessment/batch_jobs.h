@@ -32,12 +32,12 @@
 #include <string>
 #include <vector>
 
-#include "assessment/library.h"
-#include "batch/pool.h"
-#include "scenarios/candidates.h"
-#include "scenarios/object.h"
-#include "scenarios/rollout.h"
-#include "scenarios/task.h"
+#include "sagat/assessment/library.h"
+#include "sagat/batch/pool.h"
+#include "sagat/scenarios/candidates.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/scenarios/rollout.h"
+#include "sagat/scenarios/task.h"
 
 namespace sagat::assessment {
 

@@ -1,13 +1,13 @@
-#include "assessment/divergence.h"
+#include "sagat/assessment/divergence.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-#include "assessment/internal/confidence.h"
-#include "common/error.h"
-#include "common/fields.h"
+#include "sagat/assessment/internal/confidence.h"
+#include "sagat/common/error.h"
+#include "sagat/common/fields.h"
 
 namespace sagat::assessment {
 namespace {

@@ -34,7 +34,7 @@
 
 #include <Eigen/Core>
 
-#include "assessment/outcome.h"
+#include "sagat/assessment/outcome.h"
 
 namespace sagat::assessment {
 

@@ -1,10 +1,10 @@
-#include "assessment/learning.h"
+#include "sagat/assessment/learning.h"
 
 #include <algorithm>
 #include <cmath>
 #include <set>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::assessment {
 

@@ -34,8 +34,8 @@
 #include <utility>
 #include <vector>
 
-#include "assessment/library.h"
-#include "scenarios/grasp.h"
+#include "sagat/assessment/library.h"
+#include "sagat/scenarios/grasp.h"
 
 namespace sagat::assessment {
 

@@ -1,18 +1,18 @@
-#include "assessment/library.h"
+#include "sagat/assessment/library.h"
 
 #include <cmath>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
 
-#include "assessment/internal/sha256.h"
-#include "common/atomic_file.h"
-#include "common/error.h"
-#include "common/internal/json_fields.h"
-#include "common/internal/json_reader.h"
-#include "common/read_file.h"
-#include "dmp/policy_io.h"
-#include "scenarios/catalogue.h"
+#include "sagat/assessment/internal/sha256.h"
+#include "sagat/common/atomic_file.h"
+#include "sagat/common/error.h"
+#include "sagat/common/internal/json_fields.h"
+#include "sagat/common/internal/json_reader.h"
+#include "sagat/common/read_file.h"
+#include "sagat/dmp/policy_io.h"
+#include "sagat/scenarios/catalogue.h"
 
 namespace sagat::assessment {
 namespace {

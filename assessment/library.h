@@ -56,13 +56,13 @@
 #include <string>
 #include <vector>
 
-#include "assessment/divergence.h"
-#include "assessment/one_shot.h"
-#include "assessment/outcome.h"
-#include "assessment/threshold.h"
-#include "dmp/dmp_policy.h"
-#include "rendering/camera.h"
-#include "scenarios/rollout.h"
+#include "sagat/assessment/divergence.h"
+#include "sagat/assessment/one_shot.h"
+#include "sagat/assessment/outcome.h"
+#include "sagat/assessment/threshold.h"
+#include "sagat/dmp/dmp_policy.h"
+#include "sagat/rendering/camera.h"
+#include "sagat/scenarios/rollout.h"
 
 namespace sagat::assessment {
 

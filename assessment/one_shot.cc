@@ -1,11 +1,11 @@
-#include "assessment/one_shot.h"
+#include "sagat/assessment/one_shot.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <sstream>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::assessment {
 namespace {

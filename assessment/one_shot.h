@@ -29,9 +29,9 @@
 
 #include <Eigen/Core>
 
-#include "common/pose.h"
-#include "scenarios/grasp.h"
-#include "scenarios/object.h"
+#include "sagat/common/pose.h"
+#include "sagat/scenarios/grasp.h"
+#include "sagat/scenarios/object.h"
 
 namespace sagat::assessment {
 

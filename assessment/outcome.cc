@@ -1,14 +1,14 @@
-#include "assessment/outcome.h"
+#include "sagat/assessment/outcome.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-#include "common/error.h"
-#include "common/fields.h"
-#include "physics/liquid.h"
-#include "scenarios/rollout_camera.h"
+#include "sagat/common/error.h"
+#include "sagat/common/fields.h"
+#include "sagat/physics/liquid.h"
+#include "sagat/scenarios/rollout_camera.h"
 
 namespace sagat::assessment {
 namespace {

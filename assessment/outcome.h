@@ -67,9 +67,9 @@
 
 #include <Eigen/Core>
 
-#include "rendering/camera.h"
-#include "rendering/segmentation.h"
-#include "scenarios/rollout.h"
+#include "sagat/rendering/camera.h"
+#include "sagat/rendering/segmentation.h"
+#include "sagat/scenarios/rollout.h"
 
 namespace sagat::assessment {
 

@@ -1,4 +1,4 @@
-#include "assessment/scoring.h"
+#include "sagat/assessment/scoring.h"
 
 #include <algorithm>
 #include <chrono>
@@ -6,10 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "batch/pool.h"
-#include "common/error.h"
-#include "common/internal/json_reader.h"
-#include "scenarios/candidates.h"
+#include "sagat/batch/pool.h"
+#include "sagat/common/error.h"
+#include "sagat/common/internal/json_reader.h"
+#include "sagat/scenarios/candidates.h"
 
 namespace sagat::assessment {
 

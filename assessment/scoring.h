@@ -11,15 +11,15 @@
 #include <string>
 #include <vector>
 
-#include "assessment/library.h"
-#include "assessment/transfer.h"
-#include "rendering/camera_view.h"
-#include "scenarios/grasp.h"
-#include "scenarios/object.h"
-#include "scenarios/policy_rollout.h"
-#include "scenarios/rollout_camera.h"
-#include "scenarios/scene_cache.h"
-#include "scenarios/task.h"
+#include "sagat/assessment/library.h"
+#include "sagat/assessment/transfer.h"
+#include "sagat/rendering/camera_view.h"
+#include "sagat/scenarios/grasp.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/scenarios/policy_rollout.h"
+#include "sagat/scenarios/rollout_camera.h"
+#include "sagat/scenarios/scene_cache.h"
+#include "sagat/scenarios/task.h"
 
 namespace sagat::assessment {
 

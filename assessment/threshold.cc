@@ -1,4 +1,4 @@
-#include "assessment/threshold.h"
+#include "sagat/assessment/threshold.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <random>
 #include <sstream>
 
-#include "common/error.h"
-#include "common/fields.h"
+#include "sagat/common/error.h"
+#include "sagat/common/fields.h"
 
 namespace sagat::assessment {
 namespace {

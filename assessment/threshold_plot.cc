@@ -1,11 +1,11 @@
-#include "assessment/threshold_plot.h"
+#include "sagat/assessment/threshold_plot.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "common/error.h"
-#include "plot/plot.h"
+#include "sagat/common/error.h"
+#include "sagat/plot/plot.h"
 
 namespace sagat::assessment {
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "assessment/threshold.h"
+#include "sagat/assessment/threshold.h"
 
 namespace sagat::assessment {
 

@@ -1,9 +1,9 @@
-#include "assessment/transfer.h"
+#include "sagat/assessment/transfer.h"
 
 #include <cmath>
 
-#include "assessment/internal/confidence.h"
-#include "common/error.h"
+#include "sagat/assessment/internal/confidence.h"
+#include "sagat/common/error.h"
 
 namespace sagat::assessment {
 namespace {

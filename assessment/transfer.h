@@ -30,10 +30,10 @@
 #include <functional>
 #include <vector>
 
-#include "assessment/divergence.h"
-#include "assessment/library.h"
-#include "assessment/outcome.h"
-#include "scenarios/grasp.h"
+#include "sagat/assessment/divergence.h"
+#include "sagat/assessment/library.h"
+#include "sagat/assessment/outcome.h"
+#include "sagat/scenarios/grasp.h"
 
 namespace sagat::assessment {
 

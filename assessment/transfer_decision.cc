@@ -1,13 +1,13 @@
-#include "assessment/transfer_decision.h"
+#include "sagat/assessment/transfer_decision.h"
 
 #include <nlohmann/json.hpp>
 
-#include "assessment/one_shot.h"
-#include "common/error.h"
-#include "common/pose.h"
-#include "rendering/camera_view.h"
-#include "scenarios/candidates.h"
-#include "scenarios/scene_cache.h"
+#include "sagat/assessment/one_shot.h"
+#include "sagat/common/error.h"
+#include "sagat/common/pose.h"
+#include "sagat/rendering/camera_view.h"
+#include "sagat/scenarios/candidates.h"
+#include "sagat/scenarios/scene_cache.h"
 
 namespace sagat::assessment {
 

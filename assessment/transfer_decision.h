@@ -13,12 +13,12 @@
 #include <string>
 #include <vector>
 
-#include "assessment/library.h"
-#include "assessment/scoring.h"
-#include "assessment/transfer.h"
-#include "scenarios/grasp.h"
-#include "scenarios/object.h"
-#include "scenarios/task.h"
+#include "sagat/assessment/library.h"
+#include "sagat/assessment/scoring.h"
+#include "sagat/assessment/transfer.h"
+#include "sagat/scenarios/grasp.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/scenarios/task.h"
 
 namespace sagat::assessment {
 

@@ -1,7 +1,7 @@
 // Whether mpirun started this process: the same for builds with and without MPI.
 #include <cstdlib>
 
-#include "batch/mpi_pool.h"
+#include "sagat/batch/mpi_pool.h"
 
 namespace sagat::batch {
 

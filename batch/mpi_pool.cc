@@ -1,4 +1,4 @@
-#include "batch/mpi_pool.h"
+#include "sagat/batch/mpi_pool.h"
 
 #include <mpi.h>
 
@@ -11,7 +11,7 @@
 #include <string>
 #include <thread>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::batch {
 namespace {

@@ -7,7 +7,7 @@
 
 #include <functional>
 
-#include "batch/pool.h"
+#include "sagat/batch/pool.h"
 
 namespace sagat::batch {
 

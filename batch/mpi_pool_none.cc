@@ -1,8 +1,8 @@
 // The MPI pool of a build without MPI: never active; refuses to run under mpirun.
 #include <cstdlib>
 
-#include "batch/mpi_pool.h"
-#include "common/error.h"
+#include "sagat/batch/mpi_pool.h"
+#include "sagat/common/error.h"
 
 namespace sagat::batch {
 

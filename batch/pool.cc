@@ -1,4 +1,4 @@
-#include "batch/pool.h"
+#include "sagat/batch/pool.h"
 
 #include <sched.h>
 
@@ -13,8 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "batch/shard.h"
-#include "common/error.h"
+#include "sagat/batch/shard.h"
+#include "sagat/common/error.h"
 
 namespace sagat::batch {
 

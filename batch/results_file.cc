@@ -1,4 +1,4 @@
-#include "batch/results_file.h"
+#include "sagat/batch/results_file.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -10,9 +10,9 @@
 #include <nlohmann/json.hpp>
 #include <sys/stat.h>
 
-#include "common/atomic_file.h"
-#include "common/checksum.h"
-#include "common/error.h"
+#include "sagat/common/atomic_file.h"
+#include "sagat/common/checksum.h"
+#include "sagat/common/error.h"
 
 namespace sagat::batch {
 namespace {

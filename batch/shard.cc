@@ -1,11 +1,11 @@
-#include "batch/shard.h"
+#include "sagat/batch/shard.h"
 
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::batch {
 namespace {

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "batch/pool.h"
-#include "batch/results_file.h"
+#include "sagat/batch/pool.h"
+#include "sagat/batch/results_file.h"
 
 namespace sagat::batch {
 

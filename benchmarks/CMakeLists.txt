@@ -1,5 +1,6 @@
 # Google Benchmark programs for the performance figures of the README. May include: every
 # module.
+include_directories(${PROJECT_SOURCE_DIR})  # the tests' synthetic demonstrations ("tests/...")
 # dmp: a 4 s pose DMP integrated with dense output at 240 Hz
 add_executable(dmp_benchmark dmp_benchmark.cc)
 target_link_libraries(dmp_benchmark PRIVATE sagat::dmp benchmark::benchmark)

@@ -6,8 +6,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "assessment/transfer.h"
-#include "scenarios/rollout_camera.h"
+#include "sagat/assessment/transfer.h"
+#include "sagat/scenarios/rollout_camera.h"
 
 namespace sagat::assessment {
 namespace {

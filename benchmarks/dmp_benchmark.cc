@@ -2,8 +2,8 @@
 // rollout pays to get its end-effector trajectory. Fitting is outside the timed loop.
 #include <benchmark/benchmark.h>
 
-#include "dmp/fit.h"
-#include "dmp/generate.h"
+#include "sagat/dmp/fit.h"
+#include "sagat/dmp/generate.h"
 #include "tests/dmp/synthetic_demos.h"
 
 namespace sagat::dmp {

@@ -7,9 +7,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include "common/trajectory.h"
-#include "kinematics/arm_file.h"
-#include "kinematics/reach.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/kinematics/arm_file.h"
+#include "sagat/kinematics/reach.h"
 
 namespace sagat::kinematics {
 namespace {

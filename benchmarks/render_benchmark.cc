@@ -4,8 +4,8 @@
 // table, cap, target and 300 liquid particles drawn as impostors or as 80-triangle spheres.
 #include <benchmark/benchmark.h>
 
-#include "rendering/renderer.h"
-#include "rendering/segmentation.h"
+#include "sagat/rendering/renderer.h"
+#include "sagat/rendering/segmentation.h"
 #include "tests/rendering/test_scene.h"
 
 namespace sagat::rendering {

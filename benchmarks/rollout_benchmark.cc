@@ -8,9 +8,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include "common/trajectory.h"
-#include "scenarios/policy_rollout.h"
-#include "scenarios/rollout.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/scenarios/policy_rollout.h"
+#include "sagat/scenarios/rollout.h"
 
 namespace {
 

@@ -10,12 +10,24 @@ function(sagat_set_warnings target)
 endfunction()
 
 # sagat_add_module(<name> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
-# One library per module: sagat_<name>, aliased sagat::<name>.
+# One library per module: sagat_<name>, aliased sagat::<name>, installed with its public headers
+# under include/sagat/<name>/ and exported as sagat::<name> (sagatConfig.cmake). Headers are
+# included as "sagat/<name>/x.h": in the build tree through build/include/sagat, a link to the
+# source tree; installed, from include/.
 function(sagat_add_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(sagat_${name} STATIC ${ARG_SOURCES})
   add_library(sagat::${name} ALIAS sagat_${name})
-  target_include_directories(sagat_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+  target_include_directories(sagat_${name} PUBLIC $<BUILD_INTERFACE:${SAGAT_INCLUDE_DIR}>
+                                                  $<INSTALL_INTERFACE:include>)
+  set_target_properties(sagat_${name} PROPERTIES EXPORT_NAME ${name})
+  install(TARGETS sagat_${name} EXPORT sagatTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  file(GLOB headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.h
+       ${CMAKE_CURRENT_SOURCE_DIR}/internal/*.h)
+  foreach(header ${headers})
+    get_filename_component(folder ${header} DIRECTORY)
+    install(FILES ${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sagat/${name}/${folder})
+  endforeach()
   target_compile_features(sagat_${name} PUBLIC cxx_std_17)
   set_target_properties(sagat_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_link_libraries(sagat_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
@@ -33,6 +45,7 @@ function(sagat_add_test path)
   get_filename_component(dir ${path} DIRECTORY)
   set(target ${dir}_${unit}_test)
   add_executable(${target} ${PROJECT_SOURCE_DIR}/tests/${path}_test.cc)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})  # "tests/test_util.h"
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} sagat_test_main GTest::gtest)
   target_compile_definitions(${target} PRIVATE
     SAGAT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"

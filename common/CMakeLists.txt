@@ -6,7 +6,7 @@
 # pickle reader); in internal/, the JSON and YAML field readers that name the file, the field and
 # the value (their users link nlohmann_json or yaml-cpp) and the JSON archive of field lists.
 # May include: no other module (Eigen; yaml-cpp and libzip privately).
-configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/common/version.h @ONLY)
+configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/sagat/common/version.h @ONLY)
 sagat_add_module(common
   SOURCES
     atomic_file.cc
@@ -22,3 +22,5 @@ sagat_add_module(common
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS yaml-cpp PkgConfig::LIBZIP)
 target_include_directories(sagat_common PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
+install(FILES ${PROJECT_BINARY_DIR}/generated/sagat/common/version.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sagat/common)

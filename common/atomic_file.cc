@@ -1,4 +1,4 @@
-#include "common/atomic_file.h"
+#include "sagat/common/atomic_file.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -7,7 +7,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat {
 

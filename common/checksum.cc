@@ -1,4 +1,4 @@
-#include "common/checksum.h"
+#include "sagat/common/checksum.h"
 
 #include <cstdio>
 

@@ -1,4 +1,4 @@
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 #include <cstdio>
 #include <cstdlib>

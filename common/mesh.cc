@@ -1,4 +1,4 @@
-#include "common/mesh.h"
+#include "sagat/common/mesh.h"
 
 #include <algorithm>
 #include <cctype>
@@ -11,9 +11,9 @@
 #include <sstream>
 #include <tuple>
 
-#include "common/atomic_file.h"
-#include "common/error.h"
-#include "common/read_file.h"
+#include "sagat/common/atomic_file.h"
+#include "sagat/common/error.h"
+#include "sagat/common/read_file.h"
 
 namespace sagat {
 namespace {

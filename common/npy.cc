@@ -1,4 +1,4 @@
-#include "common/npy.h"
+#include "sagat/common/npy.h"
 
 #include <zip.h>
 
@@ -8,9 +8,9 @@
 #include <cstring>
 #include <memory>
 
-#include "common/error.h"
-#include "common/internal/pickle.h"
-#include "common/read_file.h"
+#include "sagat/common/error.h"
+#include "sagat/common/internal/pickle.h"
+#include "sagat/common/read_file.h"
 
 namespace sagat {
 namespace {

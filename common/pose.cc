@@ -1,9 +1,9 @@
-#include "common/pose.h"
+#include "sagat/common/pose.h"
 
 #include <cmath>
 #include <sstream>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat {
 

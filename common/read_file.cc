@@ -1,9 +1,9 @@
-#include "common/read_file.h"
+#include "sagat/common/read_file.h"
 
 #include <fstream>
 #include <sstream>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat {
 

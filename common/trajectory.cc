@@ -1,4 +1,4 @@
-#include "common/trajectory.h"
+#include "sagat/common/trajectory.h"
 
 #include <algorithm>
 #include <array>
@@ -9,8 +9,8 @@
 #include <limits>
 #include <sstream>
 
-#include "common/atomic_file.h"
-#include "common/error.h"
+#include "sagat/common/atomic_file.h"
+#include "sagat/common/error.h"
 
 namespace sagat {
 namespace {

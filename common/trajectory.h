@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "common/pose.h"
+#include "sagat/common/pose.h"
 
 namespace sagat {
 

@@ -1,11 +1,11 @@
-#include "dmp/dmp_policy.h"
+#include "sagat/dmp/dmp_policy.h"
 
 #include <cmath>
 #include <sstream>
 
-#include "common/error.h"
-#include "common/fields.h"
-#include "dmp/internal/basis.h"
+#include "sagat/common/error.h"
+#include "sagat/common/fields.h"
+#include "sagat/dmp/internal/basis.h"
 
 namespace sagat::dmp {
 namespace {

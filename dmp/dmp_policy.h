@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "common/pose.h"
+#include "sagat/common/pose.h"
 
 namespace sagat::dmp {
 

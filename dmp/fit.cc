@@ -1,4 +1,4 @@
-#include "dmp/fit.h"
+#include "sagat/dmp/fit.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,13 +8,13 @@
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 
-#include "common/checksum.h"
-#include "common/error.h"
-#include "common/read_file.h"
-#include "dmp/generate.h"
-#include "dmp/internal/basis.h"
-#include "dmp/internal/differentiator.h"
-#include "dmp/internal/so3.h"
+#include "sagat/common/checksum.h"
+#include "sagat/common/error.h"
+#include "sagat/common/read_file.h"
+#include "sagat/dmp/generate.h"
+#include "sagat/dmp/internal/basis.h"
+#include "sagat/dmp/internal/differentiator.h"
+#include "sagat/dmp/internal/so3.h"
 
 namespace sagat::dmp {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "common/trajectory.h"
-#include "dmp/dmp_policy.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/dmp/dmp_policy.h"
 
 namespace sagat::dmp {
 

@@ -1,4 +1,4 @@
-#include "dmp/generate.h"
+#include "sagat/dmp/generate.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <memory>
 #include <sstream>
 
-#include "common/error.h"
-#include "dmp/internal/cvode_integrator.h"
-#include "dmp/internal/so3.h"
+#include "sagat/common/error.h"
+#include "sagat/dmp/internal/cvode_integrator.h"
+#include "sagat/dmp/internal/so3.h"
 
 namespace sagat::dmp {
 namespace {

@@ -9,9 +9,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "common/pose.h"
-#include "common/trajectory.h"
-#include "dmp/dmp_policy.h"
+#include "sagat/common/pose.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/dmp/dmp_policy.h"
 
 namespace sagat::dmp {
 

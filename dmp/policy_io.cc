@@ -1,13 +1,13 @@
-#include "dmp/policy_io.h"
+#include "sagat/dmp/policy_io.h"
 
 #include <cmath>
 
 #include <nlohmann/json.hpp>
 
-#include "common/atomic_file.h"
-#include "common/error.h"
-#include "common/internal/json_reader.h"
-#include "common/read_file.h"
+#include "sagat/common/atomic_file.h"
+#include "sagat/common/error.h"
+#include "sagat/common/internal/json_reader.h"
+#include "sagat/common/read_file.h"
 
 namespace sagat::dmp {
 namespace {

@@ -23,7 +23,7 @@
 
 #include <string>
 
-#include "dmp/dmp_policy.h"
+#include "sagat/dmp/dmp_policy.h"
 
 namespace sagat::dmp {
 

@@ -1,4 +1,4 @@
-#include "experiments/config.h"
+#include "sagat/experiments/config.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,10 +6,10 @@
 #include <set>
 #include <sstream>
 
-#include "assessment/library.h"
-#include "common/error.h"
-#include "common/internal/yaml_fields.h"
-#include "scenarios/catalogue.h"
+#include "sagat/assessment/library.h"
+#include "sagat/common/error.h"
+#include "sagat/common/internal/yaml_fields.h"
+#include "sagat/scenarios/catalogue.h"
 
 namespace sagat::experiments {
 namespace {

@@ -1,8 +1,8 @@
-#include "experiments/plots.h"
+#include "sagat/experiments/plots.h"
 
 #include <cstdio>
 
-#include "plot/plot.h"
+#include "sagat/plot/plot.h"
 
 namespace sagat::experiments {
 

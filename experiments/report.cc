@@ -1,4 +1,4 @@
-#include "experiments/report.h"
+#include "sagat/experiments/report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,12 +14,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "assessment/threshold.h"
-#include "common/atomic_file.h"
-#include "common/error.h"
-#include "common/pose.h"
-#include "common/rng.h"
-#include "experiments/plots.h"
+#include "sagat/assessment/threshold.h"
+#include "sagat/common/atomic_file.h"
+#include "sagat/common/error.h"
+#include "sagat/common/pose.h"
+#include "sagat/common/rng.h"
+#include "sagat/experiments/plots.h"
 
 namespace sagat::experiments {
 namespace {

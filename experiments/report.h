@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/runner.h"
+#include "sagat/experiments/runner.h"
 
 namespace sagat::experiments {
 

@@ -1,4 +1,4 @@
-#include "experiments/runner.h"
+#include "sagat/experiments/runner.h"
 
 #include <algorithm>
 #include <chrono>
@@ -12,22 +12,22 @@
 
 #include <nlohmann/json.hpp>
 
-#include "assessment/library.h"
-#include "assessment/one_shot.h"
-#include "batch/pool.h"
-#include "batch/progress.h"
-#include "batch/results_file.h"
-#include "common/checksum.h"
-#include "common/error.h"
-#include "common/read_file.h"
-#include "common/rng.h"
-#include "common/version.h"
-#include "physics/liquid.h"
-#include "rendering/media.h"
-#include "scenarios/candidates.h"
-#include "scenarios/catalogue.h"
-#include "scenarios/fill.h"
-#include "scenarios/policy_rollout.h"
+#include "sagat/assessment/library.h"
+#include "sagat/assessment/one_shot.h"
+#include "sagat/batch/pool.h"
+#include "sagat/batch/progress.h"
+#include "sagat/batch/results_file.h"
+#include "sagat/common/checksum.h"
+#include "sagat/common/error.h"
+#include "sagat/common/read_file.h"
+#include "sagat/common/rng.h"
+#include "sagat/common/version.h"
+#include "sagat/physics/liquid.h"
+#include "sagat/rendering/media.h"
+#include "sagat/scenarios/candidates.h"
+#include "sagat/scenarios/catalogue.h"
+#include "sagat/scenarios/fill.h"
+#include "sagat/scenarios/policy_rollout.h"
 
 namespace sagat::experiments {
 namespace {

@@ -45,9 +45,9 @@
 
 #include <Eigen/Core>
 
-#include "assessment/scoring.h"
-#include "assessment/transfer.h"
-#include "experiments/config.h"
+#include "sagat/assessment/scoring.h"
+#include "sagat/assessment/transfer.h"
+#include "sagat/experiments/config.h"
 
 namespace sagat::experiments {
 

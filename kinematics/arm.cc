@@ -1,11 +1,11 @@
-#include "kinematics/arm.h"
+#include "sagat/kinematics/arm.h"
 
 #include <cmath>
 #include <set>
 #include <sstream>
 #include <utility>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::kinematics {
 namespace {

@@ -22,7 +22,7 @@
 
 #include <Eigen/Core>
 
-#include "common/pose.h"
+#include "sagat/common/pose.h"
 
 namespace sagat::kinematics {
 

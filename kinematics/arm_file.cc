@@ -1,11 +1,11 @@
-#include "kinematics/arm_file.h"
+#include "sagat/kinematics/arm_file.h"
 
 #include <sstream>
 #include <string>
 #include <utility>
 
-#include "common/error.h"
-#include "common/internal/yaml_fields.h"
+#include "sagat/common/error.h"
+#include "sagat/common/internal/yaml_fields.h"
 
 namespace sagat::kinematics {
 namespace {

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "kinematics/arm.h"
+#include "sagat/kinematics/arm.h"
 
 namespace sagat::kinematics {
 

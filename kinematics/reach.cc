@@ -1,4 +1,4 @@
-#include "kinematics/reach.h"
+#include "sagat/kinematics/reach.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <limits>
 #include <sstream>
 
-#include "common/error.h"
-#include "kinematics/internal/kdl_arm.h"
+#include "sagat/common/error.h"
+#include "sagat/kinematics/internal/kdl_arm.h"
 
 namespace sagat::kinematics {
 namespace {

@@ -9,8 +9,8 @@
 
 #include <Eigen/Core>
 
-#include "common/pose.h"
-#include "kinematics/arm.h"
+#include "sagat/common/pose.h"
+#include "sagat/kinematics/arm.h"
 
 namespace sagat::kinematics {
 

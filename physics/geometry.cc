@@ -1,10 +1,10 @@
-#include "physics/geometry.h"
+#include "sagat/physics/geometry.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::physics {
 namespace {

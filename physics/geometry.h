@@ -13,8 +13,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "common/mesh.h"
-#include "common/pose.h"
+#include "sagat/common/mesh.h"
+#include "sagat/common/pose.h"
 
 namespace sagat::physics {
 

@@ -1,9 +1,9 @@
-#include "physics/liquid.h"
+#include "sagat/physics/liquid.h"
 
 #include <cmath>
 #include <sstream>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::physics {
 

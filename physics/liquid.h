@@ -10,8 +10,8 @@
 
 #include <Eigen/Core>
 
-#include "common/pose.h"
-#include "physics/geometry.h"
+#include "sagat/common/pose.h"
+#include "sagat/physics/geometry.h"
 
 namespace sagat::physics {
 

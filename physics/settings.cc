@@ -1,4 +1,4 @@
-#include "physics/settings.h"
+#include "sagat/physics/settings.h"
 
 #include <cmath>
 #include <mutex>
@@ -8,7 +8,7 @@
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::physics {
 

@@ -1,9 +1,9 @@
-#include "physics/shapes.h"
+#include "sagat/physics/shapes.h"
 
 #include <cmath>
 #include <sstream>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::physics {
 

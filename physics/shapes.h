@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "physics/geometry.h"
+#include "sagat/physics/geometry.h"
 
 namespace sagat::physics {
 

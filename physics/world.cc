@@ -1,4 +1,4 @@
-#include "physics/world.h"
+#include "sagat/physics/world.h"
 
 #include <btBulletDynamicsCommon.h>
 
@@ -9,8 +9,8 @@
 #include <BulletCollision/CollisionDispatch/btSphereBoxCollisionAlgorithm.h>
 #include <Eigen/Eigenvalues>
 
-#include "common/error.h"
-#include "physics/internal/grasp_constraints.h"
+#include "sagat/common/error.h"
+#include "sagat/physics/internal/grasp_constraints.h"
 
 namespace sagat::physics {
 namespace {

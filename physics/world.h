@@ -11,9 +11,9 @@
 
 #include <Eigen/Core>
 
-#include "common/pose.h"
-#include "physics/geometry.h"
-#include "physics/settings.h"
+#include "sagat/common/pose.h"
+#include "sagat/physics/geometry.h"
+#include "sagat/physics/settings.h"
 
 namespace sagat::physics {
 

@@ -1,4 +1,4 @@
-#include "plot/plot.h"
+#include "sagat/plot/plot.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,8 +11,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "common/atomic_file.h"
-#include "common/error.h"
+#include "sagat/common/atomic_file.h"
+#include "sagat/common/error.h"
 
 namespace sagat::plot {
 namespace {

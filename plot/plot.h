@@ -30,7 +30,7 @@
 
 #include <Eigen/Core>
 
-#include "common/image.h"
+#include "sagat/common/image.h"
 
 namespace sagat::plot {
 

@@ -1,10 +1,10 @@
-#include "rendering/camera.h"
+#include "sagat/rendering/camera.h"
 
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::rendering {
 namespace {

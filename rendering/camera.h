@@ -20,7 +20,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "common/pose.h"
+#include "sagat/common/pose.h"
 
 namespace sagat::rendering {
 

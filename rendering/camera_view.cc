@@ -1,4 +1,4 @@
-#include "rendering/camera_view.h"
+#include "sagat/rendering/camera_view.h"
 
 #include <utility>
 

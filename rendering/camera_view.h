@@ -4,11 +4,11 @@
 
 #include <memory>
 
-#include "rendering/camera.h"
-#include "rendering/image.h"
-#include "rendering/renderer.h"
-#include "rendering/scene.h"
-#include "rendering/segmentation.h"
+#include "sagat/rendering/camera.h"
+#include "sagat/rendering/image.h"
+#include "sagat/rendering/renderer.h"
+#include "sagat/rendering/scene.h"
+#include "sagat/rendering/segmentation.h"
 
 namespace sagat::rendering {
 

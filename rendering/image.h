@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "common/image.h"
+#include "sagat/common/image.h"
 
 namespace sagat::rendering {
 

@@ -1,8 +1,8 @@
-#include "rendering/labels.h"
+#include "sagat/rendering/labels.h"
 
 #include <cctype>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::rendering {
 namespace {

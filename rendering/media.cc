@@ -1,4 +1,4 @@
-#include "rendering/media.h"
+#include "sagat/rendering/media.h"
 
 #include <unistd.h>
 
@@ -15,9 +15,9 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "common/atomic_file.h"
-#include "common/error.h"
-#include "rendering/labels.h"
+#include "sagat/common/atomic_file.h"
+#include "sagat/common/error.h"
+#include "sagat/rendering/labels.h"
 
 namespace sagat::rendering {
 namespace {

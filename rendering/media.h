@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "rendering/image.h"
+#include "sagat/rendering/image.h"
 
 namespace sagat::rendering {
 

@@ -1,4 +1,4 @@
-#include "rendering/renderer.h"
+#include "sagat/rendering/renderer.h"
 
 #include <malloc.h>
 
@@ -15,8 +15,8 @@
 #include <GL/osmesa.h>
 #include <opencv2/core.hpp>
 
-#include "common/error.h"
-#include "rendering/shapes.h"
+#include "sagat/common/error.h"
+#include "sagat/rendering/shapes.h"
 
 namespace sagat::rendering {
 namespace {

@@ -9,10 +9,10 @@
 
 #include <Eigen/Core>
 
-#include "common/mesh.h"
-#include "rendering/camera.h"
-#include "rendering/image.h"
-#include "rendering/scene.h"
+#include "sagat/common/mesh.h"
+#include "sagat/rendering/camera.h"
+#include "sagat/rendering/image.h"
+#include "sagat/rendering/scene.h"
 
 namespace sagat::rendering {
 

@@ -6,8 +6,8 @@
 
 #include <Eigen/Core>
 
-#include "common/pose.h"
-#include "rendering/labels.h"
+#include "sagat/common/pose.h"
+#include "sagat/rendering/labels.h"
 
 namespace sagat::rendering {
 

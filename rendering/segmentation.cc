@@ -1,4 +1,4 @@
-#include "rendering/segmentation.h"
+#include "sagat/rendering/segmentation.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::rendering {
 namespace {

@@ -10,8 +10,8 @@
 
 #include <Eigen/Core>
 
-#include "rendering/image.h"
-#include "rendering/labels.h"
+#include "sagat/rendering/image.h"
+#include "sagat/rendering/labels.h"
 
 namespace sagat::rendering {
 

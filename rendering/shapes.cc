@@ -1,4 +1,4 @@
-#include "rendering/shapes.h"
+#include "sagat/rendering/shapes.h"
 
 #include <algorithm>
 #include <array>
@@ -7,7 +7,7 @@
 #include <set>
 #include <utility>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::rendering {
 

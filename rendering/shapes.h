@@ -3,7 +3,7 @@
 /// Procedural meshes for scenes and tests: boxes, cylinders (closed, or as a flat disc cap) and
 /// spheres. All are closed and counter-clockwise seen from outside, centred on their frame.
 
-#include "common/mesh.h"
+#include "sagat/common/mesh.h"
 
 namespace sagat::rendering {
 

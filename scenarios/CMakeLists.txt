@@ -35,5 +35,6 @@ if(SAGAT_SCENARIOS_SOURCES)
   sagat_add_module(scenarios SOURCES ${SAGAT_SCENARIOS_SOURCES} PUBLIC_DEPS ${scenario_deps})
   # where ScenariosDir() finds the shipped catalogue, tasks and libraries (catalogue.h)
   target_compile_definitions(sagat_scenarios PRIVATE
-    SAGAT_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+    SAGAT_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+    SAGAT_INSTALLED_SCENARIOS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/sagat/scenarios")
 endif()

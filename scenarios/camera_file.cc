@@ -1,8 +1,8 @@
-#include "scenarios/camera_file.h"
+#include "sagat/scenarios/camera_file.h"
 
-#include "common/error.h"
-#include "common/internal/yaml_fields.h"
-#include "common/read_file.h"
+#include "sagat/common/error.h"
+#include "sagat/common/internal/yaml_fields.h"
+#include "sagat/common/read_file.h"
 
 namespace sagat::scenarios {
 

@@ -25,7 +25,7 @@
 
 #include <string>
 
-#include "rendering/camera.h"
+#include "sagat/rendering/camera.h"
 
 namespace sagat::scenarios {
 

@@ -1,4 +1,4 @@
-#include "scenarios/candidates.h"
+#include "sagat/scenarios/candidates.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,10 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/atomic_file.h"
-#include "common/error.h"
-#include "common/npy.h"
-#include "common/rng.h"
+#include "sagat/common/atomic_file.h"
+#include "sagat/common/error.h"
+#include "sagat/common/npy.h"
+#include "sagat/common/rng.h"
 
 namespace sagat::scenarios {
 

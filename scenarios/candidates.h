@@ -24,11 +24,11 @@
 
 #include <Eigen/Core>
 
-#include "common/pose.h"
-#include "physics/world.h"
-#include "scenarios/grasp.h"
-#include "scenarios/object.h"
-#include "scenarios/task.h"
+#include "sagat/common/pose.h"
+#include "sagat/physics/world.h"
+#include "sagat/scenarios/grasp.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/scenarios/task.h"
 
 namespace sagat::scenarios {
 

@@ -1,11 +1,11 @@
-#include "scenarios/catalogue.h"
+#include "sagat/scenarios/catalogue.h"
 
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::scenarios {
 
@@ -54,9 +54,17 @@ TaskSpec ResolveTask(const std::string& name_or_path, const std::string& tasks_d
 }
 
 std::string ScenariosDir() {
+  namespace fs = std::filesystem;
   if (const char* env = std::getenv("SAGAT_SCENARIOS_DIR"); env != nullptr && *env != '\0')
     return env;
-  return SAGAT_SCENARIOS_DIR;
+  std::error_code ec;
+  const fs::path program = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path beside = program.parent_path().parent_path() / "share/sagat/scenarios";
+    if (fs::is_directory(beside / "objects", ec)) return beside.string();
+  }
+  if (fs::is_directory(fs::path(SAGAT_SCENARIOS_DIR) / "objects", ec)) return SAGAT_SCENARIOS_DIR;
+  return SAGAT_INSTALLED_SCENARIOS_DIR;
 }
 
 std::shared_ptr<const ObjectModel> LoadCatalogueObject(const std::string& name_or_path) {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "scenarios/object.h"
-#include "scenarios/task.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/scenarios/task.h"
 
 namespace sagat::scenarios {
 
@@ -25,8 +25,11 @@ std::string ResolveObjectFile(const std::string& name_or_path, const std::string
 /// @throws InputError for anything else.
 TaskSpec ResolveTask(const std::string& name_or_path, const std::string& tasks_dir);
 
-/// Where the shipped scenarios live: $SAGAT_SCENARIOS_DIR when set and not empty, else the
-/// source tree's scenarios/ folder (compiled in), e.g. "/src/sagat/scenarios".
+/// Where the shipped scenarios live: $SAGAT_SCENARIOS_DIR when set and not empty; else
+/// share/sagat/scenarios beside the running program's prefix (an installed `sagat` in
+/// PREFIX/bin finds PREFIX/share/sagat/scenarios, wherever the prefix was moved); else the source
+/// tree's scenarios/ folder when it exists (a build tree); else the installed prefix's, both
+/// compiled in.
 std::string ScenariosDir();
 
 /// An object by catalogue name (ScenariosDir()/objects/<name>.yaml) or file, built.

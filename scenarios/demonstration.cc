@@ -1,10 +1,10 @@
-#include "scenarios/demonstration.h"
+#include "sagat/scenarios/demonstration.h"
 
 #include <cmath>
 #include <random>
 
-#include "common/error.h"
-#include "common/rng.h"
+#include "sagat/common/error.h"
+#include "sagat/common/rng.h"
 
 namespace sagat::scenarios {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "common/pose.h"
-#include "common/trajectory.h"
+#include "sagat/common/pose.h"
+#include "sagat/common/trajectory.h"
 
 namespace sagat::scenarios {
 

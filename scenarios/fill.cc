@@ -1,4 +1,4 @@
-#include "scenarios/fill.h"
+#include "sagat/scenarios/fill.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <mutex>
 #include <utility>
 
-#include "common/error.h"
-#include "physics/liquid.h"
+#include "sagat/common/error.h"
+#include "sagat/physics/liquid.h"
 
 namespace sagat::scenarios {
 namespace {

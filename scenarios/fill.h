@@ -16,8 +16,8 @@
 
 #include <string>
 
-#include "scenarios/object.h"
-#include "scenarios/task.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/scenarios/task.h"
 
 namespace sagat::scenarios {
 

@@ -1,7 +1,7 @@
-#include "scenarios/grasp.h"
+#include "sagat/scenarios/grasp.h"
 
-#include "common/error.h"
-#include "common/internal/yaml_fields.h"
+#include "sagat/common/error.h"
+#include "sagat/common/internal/yaml_fields.h"
 
 namespace sagat::scenarios {
 

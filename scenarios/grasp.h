@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "common/pose.h"
-#include "physics/world.h"
+#include "sagat/common/pose.h"
+#include "sagat/physics/world.h"
 
 namespace sagat::scenarios {
 

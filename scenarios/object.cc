@@ -1,13 +1,13 @@
-#include "scenarios/object.h"
+#include "sagat/scenarios/object.h"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
 
-#include "common/error.h"
-#include "common/internal/yaml_fields.h"
-#include "common/mesh.h"
+#include "sagat/common/error.h"
+#include "sagat/common/internal/yaml_fields.h"
+#include "sagat/common/mesh.h"
 
 namespace sagat::scenarios {
 

@@ -9,10 +9,10 @@
 
 #include <Eigen/Core>
 
-#include "common/pose.h"
-#include "physics/geometry.h"
-#include "physics/shapes.h"
-#include "physics/world.h"
+#include "sagat/common/pose.h"
+#include "sagat/physics/geometry.h"
+#include "sagat/physics/shapes.h"
+#include "sagat/physics/world.h"
 
 namespace sagat::internal {
 class YamlFields;  // common/internal/yaml_fields.h

@@ -1,15 +1,15 @@
-#include "scenarios/policy_rollout.h"
+#include "sagat/scenarios/policy_rollout.h"
 
 #include <map>
 #include <memory>
 #include <mutex>
 
-#include "common/error.h"
-#include "dmp/fit.h"
-#include "dmp/generate.h"
-#include "kinematics/arm_file.h"
-#include "kinematics/reach.h"
-#include "scenarios/task_motion.h"
+#include "sagat/common/error.h"
+#include "sagat/dmp/fit.h"
+#include "sagat/dmp/generate.h"
+#include "sagat/kinematics/arm_file.h"
+#include "sagat/kinematics/reach.h"
+#include "sagat/scenarios/task_motion.h"
 
 namespace sagat::scenarios {
 namespace {

@@ -18,14 +18,14 @@
 #include <cstdint>
 #include <string>
 
-#include "common/pose.h"
-#include "common/trajectory.h"
-#include "dmp/dmp_policy.h"
-#include "scenarios/grasp.h"
-#include "scenarios/object.h"
-#include "scenarios/rollout.h"
-#include "scenarios/success.h"
-#include "scenarios/task.h"
+#include "sagat/common/pose.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/dmp/dmp_policy.h"
+#include "sagat/scenarios/grasp.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/scenarios/rollout.h"
+#include "sagat/scenarios/success.h"
+#include "sagat/scenarios/task.h"
 
 namespace sagat::scenarios {
 

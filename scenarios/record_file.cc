@@ -1,4 +1,4 @@
-#include "scenarios/record_file.h"
+#include "sagat/scenarios/record_file.h"
 
 #include <array>
 #include <cmath>
@@ -6,11 +6,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/atomic_file.h"
-#include "common/error.h"
-#include "common/internal/json_fields.h"
-#include "physics/world.h"
-#include "scenarios/rollout_camera.h"
+#include "sagat/common/atomic_file.h"
+#include "sagat/common/error.h"
+#include "sagat/common/internal/json_fields.h"
+#include "sagat/physics/world.h"
+#include "sagat/scenarios/rollout_camera.h"
 
 namespace sagat::scenarios {
 namespace {

@@ -10,10 +10,10 @@
 
 #include <Eigen/Core>
 
-#include "common/pose.h"
-#include "rendering/camera.h"
-#include "rendering/camera_view.h"
-#include "scenarios/rollout.h"
+#include "sagat/common/pose.h"
+#include "sagat/rendering/camera.h"
+#include "sagat/rendering/camera_view.h"
+#include "sagat/scenarios/rollout.h"
 
 namespace sagat::scenarios {
 

@@ -1,13 +1,13 @@
-#include "scenarios/render_scene_file.h"
+#include "sagat/scenarios/render_scene_file.h"
 
 #include <map>
 #include <utility>
 
-#include "common/error.h"
-#include "common/internal/yaml_fields.h"
-#include "rendering/labels.h"
-#include "rendering/shapes.h"
-#include "scenarios/camera_file.h"
+#include "sagat/common/error.h"
+#include "sagat/common/internal/yaml_fields.h"
+#include "sagat/rendering/labels.h"
+#include "sagat/rendering/shapes.h"
+#include "sagat/scenarios/camera_file.h"
 
 namespace sagat::scenarios {
 namespace {

@@ -27,10 +27,10 @@
 #include <string>
 #include <vector>
 
-#include "common/mesh.h"
-#include "rendering/camera.h"
-#include "rendering/renderer.h"
-#include "rendering/scene.h"
+#include "sagat/common/mesh.h"
+#include "sagat/rendering/camera.h"
+#include "sagat/rendering/renderer.h"
+#include "sagat/rendering/scene.h"
 
 namespace sagat::scenarios {
 

@@ -1,4 +1,4 @@
-#include "scenarios/rollout.h"
+#include "sagat/scenarios/rollout.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,11 +7,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "common/error.h"
-#include "common/fields.h"
-#include "common/rng.h"
-#include "physics/liquid.h"
-#include "scenarios/rollout_camera.h"
+#include "sagat/common/error.h"
+#include "sagat/common/fields.h"
+#include "sagat/common/rng.h"
+#include "sagat/physics/liquid.h"
+#include "sagat/scenarios/rollout_camera.h"
 
 namespace sagat::scenarios {
 namespace {

@@ -12,17 +12,17 @@
 
 #include <Eigen/Core>
 
-#include "common/pose.h"
-#include "common/trajectory.h"
-#include "physics/liquid.h"
-#include "physics/world.h"
-#include "rendering/camera.h"
-#include "rendering/camera_view.h"
-#include "rendering/segmentation.h"
-#include "scenarios/grasp.h"
-#include "scenarios/object.h"
-#include "scenarios/rollout_camera.h"
-#include "scenarios/task.h"
+#include "sagat/common/pose.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/physics/liquid.h"
+#include "sagat/physics/world.h"
+#include "sagat/rendering/camera.h"
+#include "sagat/rendering/camera_view.h"
+#include "sagat/rendering/segmentation.h"
+#include "sagat/scenarios/grasp.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/scenarios/rollout_camera.h"
+#include "sagat/scenarios/task.h"
 
 namespace sagat::scenarios {
 

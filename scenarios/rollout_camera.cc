@@ -1,14 +1,14 @@
-#include "scenarios/rollout_camera.h"
+#include "sagat/scenarios/rollout_camera.h"
 
 #include <algorithm>
 #include <array>
 #include <cstdio>
 
-#include "common/atomic_file.h"
-#include "common/error.h"
-#include "rendering/media.h"
-#include "rendering/shapes.h"
-#include "scenarios/rollout.h"
+#include "sagat/common/atomic_file.h"
+#include "sagat/common/error.h"
+#include "sagat/rendering/media.h"
+#include "sagat/rendering/shapes.h"
+#include "sagat/scenarios/rollout.h"
 
 namespace sagat::scenarios {
 namespace {

@@ -10,13 +10,13 @@
 
 #include <Eigen/Core>
 
-#include "rendering/camera.h"
-#include "rendering/camera_view.h"
-#include "rendering/image.h"
-#include "rendering/media.h"
-#include "rendering/segmentation.h"
-#include "scenarios/object.h"
-#include "scenarios/task.h"
+#include "sagat/rendering/camera.h"
+#include "sagat/rendering/camera_view.h"
+#include "sagat/rendering/image.h"
+#include "sagat/rendering/media.h"
+#include "sagat/rendering/segmentation.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/scenarios/task.h"
 
 namespace sagat::scenarios {
 

@@ -1,10 +1,10 @@
-#include "scenarios/scene_cache.h"
+#include "sagat/scenarios/scene_cache.h"
 
 #include <algorithm>
 #include <stdexcept>
 #include <string>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::scenarios {
 

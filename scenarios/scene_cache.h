@@ -11,9 +11,9 @@
 #include <mutex>
 #include <utility>
 
-#include "scenarios/object.h"
-#include "scenarios/rollout.h"
-#include "scenarios/task.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/scenarios/rollout.h"
+#include "sagat/scenarios/task.h"
 
 namespace sagat::scenarios {
 

@@ -1,4 +1,4 @@
-#include "scenarios/success.h"
+#include "sagat/scenarios/success.h"
 
 #include <algorithm>
 #include <cmath>

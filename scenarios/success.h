@@ -34,12 +34,12 @@
 
 #include <Eigen/Core>
 
-#include "common/pose.h"
-#include "common/trajectory.h"
-#include "physics/world.h"
-#include "scenarios/object.h"
-#include "scenarios/rollout.h"
-#include "scenarios/task.h"
+#include "sagat/common/pose.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/physics/world.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/scenarios/rollout.h"
+#include "sagat/scenarios/task.h"
 
 namespace sagat::scenarios {
 

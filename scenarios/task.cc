@@ -1,11 +1,11 @@
-#include "scenarios/task.h"
+#include "sagat/scenarios/task.h"
 
 #include <filesystem>
 
-#include "common/error.h"
-#include "common/internal/yaml_fields.h"
-#include "scenarios/camera_file.h"
-#include "scenarios/object.h"
+#include "sagat/common/error.h"
+#include "sagat/common/internal/yaml_fields.h"
+#include "sagat/scenarios/camera_file.h"
+#include "sagat/scenarios/object.h"
 
 namespace sagat::scenarios {
 

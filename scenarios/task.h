@@ -10,12 +10,12 @@
 
 #include <Eigen/Core>
 
-#include "common/pose.h"
-#include "dmp/dmp_policy.h"
-#include "physics/settings.h"
-#include "physics/shapes.h"
-#include "physics/world.h"
-#include "rendering/camera.h"
+#include "sagat/common/pose.h"
+#include "sagat/dmp/dmp_policy.h"
+#include "sagat/physics/settings.h"
+#include "sagat/physics/shapes.h"
+#include "sagat/physics/world.h"
+#include "sagat/rendering/camera.h"
 
 namespace sagat::scenarios {
 

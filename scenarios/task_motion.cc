@@ -1,14 +1,14 @@
-#include "scenarios/task_motion.h"
+#include "sagat/scenarios/task_motion.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>
 
-#include "common/error.h"
-#include "dmp/fit.h"
-#include "dmp/generate.h"
-#include "scenarios/policy_rollout.h"
+#include "sagat/common/error.h"
+#include "sagat/dmp/fit.h"
+#include "sagat/dmp/generate.h"
+#include "sagat/scenarios/policy_rollout.h"
 
 namespace sagat::scenarios {
 namespace {

@@ -27,3 +27,13 @@ add_test(NAME format/clang_format
   COMMAND sh -c "git ls-files -z '*.cc' '*.h' | xargs -0 '${SAGAT_CLANG_FORMAT}' --dry-run -Werror"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(format/clang_format PROPERTIES LABELS format TIMEOUT 300)
+
+# An installed sagat used by another project (find_package, <sagat/...> headers, the installed
+# scenarios), and the installed command: install/consumer (tests/install/run_consumer.sh).
+if(SAGAT_BUILD_TOOLS)
+  add_test(NAME install/consumer
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/install/run_consumer.sh ${PROJECT_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test_tmp/install_consumer)
+  set_tests_properties(install/consumer PROPERTIES LABELS install TIMEOUT 600
+    ENVIRONMENT "SAGAT_SCENARIOS_DIR=")
+endif()

@@ -18,7 +18,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::test {
 

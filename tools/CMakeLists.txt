@@ -19,3 +19,4 @@ add_executable(sagat
   experiment_command.cc)
 target_link_libraries(sagat PRIVATE sagat::analysis sagat::rendering sagat::plot sagat::kinematics sagat::common sagat::dmp sagat::scenarios sagat::assessment sagat::experiments sagat::batch CLI11::CLI11)
 sagat_set_warnings(sagat)
+install(TARGETS sagat RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -8,14 +8,14 @@
 #include <string>
 #include <vector>
 
-#include "assessment/scoring.h"
-#include "batch/progress.h"
-#include "common/error.h"
-#include "rendering/camera_view.h"
-#include "scenarios/candidates.h"
-#include "scenarios/catalogue.h"
-#include "tools/catalogue_paths.h"
-#include "tools/detector_options.h"
+#include "sagat/assessment/scoring.h"
+#include "sagat/batch/progress.h"
+#include "sagat/common/error.h"
+#include "sagat/rendering/camera_view.h"
+#include "sagat/scenarios/candidates.h"
+#include "sagat/scenarios/catalogue.h"
+#include "sagat/tools/catalogue_paths.h"
+#include "sagat/tools/detector_options.h"
 
 namespace sagat::tools {
 

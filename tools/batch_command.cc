@@ -8,16 +8,16 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "assessment/batch_jobs.h"
-#include "batch/mpi_pool.h"
-#include "batch/pool.h"
-#include "batch/progress.h"
-#include "batch/results_file.h"
-#include "batch/shard.h"
-#include "common/error.h"
-#include "tools/catalogue_paths.h"
-#include "tools/command.h"
-#include "tools/output_paths.h"
+#include "sagat/assessment/batch_jobs.h"
+#include "sagat/batch/mpi_pool.h"
+#include "sagat/batch/pool.h"
+#include "sagat/batch/progress.h"
+#include "sagat/batch/results_file.h"
+#include "sagat/batch/shard.h"
+#include "sagat/common/error.h"
+#include "sagat/tools/catalogue_paths.h"
+#include "sagat/tools/command.h"
+#include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {

@@ -12,15 +12,15 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "assessment/library.h"
-#include "assessment/scoring.h"
-#include "common/atomic_file.h"
-#include "dmp/generate.h"
-#include "rendering/camera_view.h"
-#include "scenarios/policy_rollout.h"
-#include "tools/assessment_support.h"
-#include "tools/command.h"
-#include "tools/output_paths.h"
+#include "sagat/assessment/library.h"
+#include "sagat/assessment/scoring.h"
+#include "sagat/common/atomic_file.h"
+#include "sagat/dmp/generate.h"
+#include "sagat/rendering/camera_view.h"
+#include "sagat/scenarios/policy_rollout.h"
+#include "sagat/tools/assessment_support.h"
+#include "sagat/tools/command.h"
+#include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {

@@ -7,16 +7,16 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/error.h"
-#include "common/pose.h"
-#include "scenarios/candidates.h"
-#include "scenarios/catalogue.h"
-#include "scenarios/object.h"
-#include "scenarios/task.h"
-#include "tools/catalogue_paths.h"
-#include "tools/command.h"
-#include "tools/detector_options.h"
-#include "tools/output_paths.h"
+#include "sagat/common/error.h"
+#include "sagat/common/pose.h"
+#include "sagat/scenarios/candidates.h"
+#include "sagat/scenarios/catalogue.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/scenarios/task.h"
+#include "sagat/tools/catalogue_paths.h"
+#include "sagat/tools/command.h"
+#include "sagat/tools/detector_options.h"
+#include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {

@@ -1,7 +1,7 @@
 #pragma once
 // Where the shipped scenarios live: scenarios::ScenariosDir() ($SAGAT_SCENARIOS_DIR, else the
 // source tree's scenarios/ folder).
-#include "scenarios/catalogue.h"
+#include "sagat/scenarios/catalogue.h"
 
 namespace sagat::tools {
 

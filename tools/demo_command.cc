@@ -5,14 +5,14 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/error.h"
-#include "common/trajectory.h"
-#include "scenarios/demonstration.h"
-#include "scenarios/grasp.h"
-#include "scenarios/policy_rollout.h"
-#include "scenarios/task.h"
-#include "tools/command.h"
-#include "tools/output_paths.h"
+#include "sagat/common/error.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/scenarios/demonstration.h"
+#include "sagat/scenarios/grasp.h"
+#include "sagat/scenarios/policy_rollout.h"
+#include "sagat/scenarios/task.h"
+#include "sagat/tools/command.h"
+#include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {

@@ -8,9 +8,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/error.h"
-#include "common/pose.h"
-#include "scenarios/candidates.h"
+#include "sagat/common/error.h"
+#include "sagat/common/pose.h"
+#include "sagat/scenarios/candidates.h"
 
 namespace sagat::tools {
 

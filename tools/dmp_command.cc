@@ -6,15 +6,15 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/error.h"
-#include "common/pose.h"
-#include "common/trajectory.h"
-#include "dmp/dmp_policy.h"
-#include "dmp/fit.h"
-#include "dmp/generate.h"
-#include "dmp/policy_io.h"
-#include "tools/command.h"
-#include "tools/output_paths.h"
+#include "sagat/common/error.h"
+#include "sagat/common/pose.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/dmp/dmp_policy.h"
+#include "sagat/dmp/fit.h"
+#include "sagat/dmp/generate.h"
+#include "sagat/dmp/policy_io.h"
+#include "sagat/tools/command.h"
+#include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {

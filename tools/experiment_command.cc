@@ -9,13 +9,13 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/error.h"
-#include "experiments/config.h"
-#include "experiments/report.h"
-#include "experiments/runner.h"
-#include "rendering/renderer.h"
-#include "tools/catalogue_paths.h"
-#include "tools/command.h"
+#include "sagat/common/error.h"
+#include "sagat/experiments/config.h"
+#include "sagat/experiments/report.h"
+#include "sagat/experiments/runner.h"
+#include "sagat/rendering/renderer.h"
+#include "sagat/tools/catalogue_paths.h"
+#include "sagat/tools/command.h"
 
 namespace sagat::tools {
 namespace {

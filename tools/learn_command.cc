@@ -9,18 +9,18 @@
 
 #include <CLI/CLI.hpp>
 
-#include "assessment/learning.h"
-#include "assessment/library.h"
-#include "assessment/threshold_plot.h"
-#include "common/checksum.h"
-#include "common/read_file.h"
-#include "common/version.h"
-#include "dmp/fit.h"
-#include "scenarios/fill.h"
-#include "scenarios/policy_rollout.h"
-#include "tools/assessment_support.h"
-#include "tools/command.h"
-#include "tools/output_paths.h"
+#include "sagat/assessment/learning.h"
+#include "sagat/assessment/library.h"
+#include "sagat/assessment/threshold_plot.h"
+#include "sagat/common/checksum.h"
+#include "sagat/common/read_file.h"
+#include "sagat/common/version.h"
+#include "sagat/dmp/fit.h"
+#include "sagat/scenarios/fill.h"
+#include "sagat/scenarios/policy_rollout.h"
+#include "sagat/tools/assessment_support.h"
+#include "sagat/tools/command.h"
+#include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {

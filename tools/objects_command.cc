@@ -5,10 +5,10 @@
 
 #include <CLI/CLI.hpp>
 
-#include "scenarios/catalogue.h"
-#include "scenarios/object.h"
-#include "tools/catalogue_paths.h"
-#include "tools/command.h"
+#include "sagat/scenarios/catalogue.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/tools/catalogue_paths.h"
+#include "sagat/tools/command.h"
 
 namespace sagat::tools {
 namespace {

@@ -6,7 +6,7 @@
 #include <initializer_list>
 #include <string>
 
-#include "common/atomic_file.h"
+#include "sagat/common/atomic_file.h"
 
 namespace sagat::tools {
 

@@ -7,16 +7,16 @@
 #include <optional>
 #include <string>
 
-#include "common/error.h"
-#include "rendering/camera_view.h"
-#include "rendering/media.h"
-#include "rendering/renderer.h"
-#include "rendering/segmentation.h"
-#include "scenarios/camera_file.h"
-#include "scenarios/record_file.h"
-#include "scenarios/render_scene_file.h"
-#include "tools/command.h"
-#include "tools/output_paths.h"
+#include "sagat/common/error.h"
+#include "sagat/rendering/camera_view.h"
+#include "sagat/rendering/media.h"
+#include "sagat/rendering/renderer.h"
+#include "sagat/rendering/segmentation.h"
+#include "sagat/scenarios/camera_file.h"
+#include "sagat/scenarios/record_file.h"
+#include "sagat/scenarios/render_scene_file.h"
+#include "sagat/tools/command.h"
+#include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {

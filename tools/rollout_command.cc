@@ -5,22 +5,22 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/error.h"
-#include "common/pose.h"
-#include "common/trajectory.h"
-#include "physics/liquid.h"
-#include "rendering/camera_view.h"
-#include "scenarios/camera_file.h"
-#include "scenarios/catalogue.h"
-#include "scenarios/fill.h"
-#include "scenarios/grasp.h"
-#include "scenarios/object.h"
-#include "scenarios/record_file.h"
-#include "scenarios/rollout.h"
-#include "scenarios/task.h"
-#include "tools/catalogue_paths.h"
-#include "tools/command.h"
-#include "tools/output_paths.h"
+#include "sagat/common/error.h"
+#include "sagat/common/pose.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/physics/liquid.h"
+#include "sagat/rendering/camera_view.h"
+#include "sagat/scenarios/camera_file.h"
+#include "sagat/scenarios/catalogue.h"
+#include "sagat/scenarios/fill.h"
+#include "sagat/scenarios/grasp.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/scenarios/record_file.h"
+#include "sagat/scenarios/rollout.h"
+#include "sagat/scenarios/task.h"
+#include "sagat/tools/catalogue_paths.h"
+#include "sagat/tools/command.h"
+#include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {

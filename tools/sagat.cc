@@ -5,9 +5,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/error.h"
-#include "common/version.h"
-#include "tools/command.h"
+#include "sagat/common/error.h"
+#include "sagat/common/version.h"
+#include "sagat/tools/command.h"
 
 namespace sagat::tools {
 namespace {

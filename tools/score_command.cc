@@ -6,14 +6,14 @@
 
 #include <CLI/CLI.hpp>
 
-#include "assessment/library.h"
-#include "common/atomic_file.h"
-#include "rendering/media.h"
-#include "scenarios/fill.h"
-#include "tools/assessment_support.h"
-#include "tools/command.h"
-#include "tools/detector_options.h"
-#include "tools/output_paths.h"
+#include "sagat/assessment/library.h"
+#include "sagat/common/atomic_file.h"
+#include "sagat/rendering/media.h"
+#include "sagat/scenarios/fill.h"
+#include "sagat/tools/assessment_support.h"
+#include "sagat/tools/command.h"
+#include "sagat/tools/detector_options.h"
+#include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {

@@ -7,22 +7,22 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/atomic_file.h"
-#include "common/error.h"
-#include "dmp/policy_io.h"
-#include "physics/liquid.h"
-#include "rendering/camera_view.h"
-#include "scenarios/catalogue.h"
-#include "scenarios/fill.h"
-#include "scenarios/grasp.h"
-#include "scenarios/object.h"
-#include "scenarios/policy_rollout.h"
-#include "scenarios/record_file.h"
-#include "scenarios/success.h"
-#include "scenarios/task.h"
-#include "tools/catalogue_paths.h"
-#include "tools/command.h"
-#include "tools/output_paths.h"
+#include "sagat/common/atomic_file.h"
+#include "sagat/common/error.h"
+#include "sagat/dmp/policy_io.h"
+#include "sagat/physics/liquid.h"
+#include "sagat/rendering/camera_view.h"
+#include "sagat/scenarios/catalogue.h"
+#include "sagat/scenarios/fill.h"
+#include "sagat/scenarios/grasp.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/scenarios/policy_rollout.h"
+#include "sagat/scenarios/record_file.h"
+#include "sagat/scenarios/success.h"
+#include "sagat/scenarios/task.h"
+#include "sagat/tools/catalogue_paths.h"
+#include "sagat/tools/command.h"
+#include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {

@@ -6,17 +6,17 @@
 
 #include <CLI/CLI.hpp>
 
-#include "assessment/library.h"
-#include "assessment/transfer_decision.h"
-#include "batch/progress.h"
-#include "common/atomic_file.h"
-#include "common/pose.h"
-#include "scenarios/candidates.h"
-#include "scenarios/fill.h"
-#include "tools/assessment_support.h"
-#include "tools/command.h"
-#include "tools/detector_options.h"
-#include "tools/output_paths.h"
+#include "sagat/assessment/library.h"
+#include "sagat/assessment/transfer_decision.h"
+#include "sagat/batch/progress.h"
+#include "sagat/common/atomic_file.h"
+#include "sagat/common/pose.h"
+#include "sagat/scenarios/candidates.h"
+#include "sagat/scenarios/fill.h"
+#include "sagat/tools/assessment_support.h"
+#include "sagat/tools/command.h"
+#include "sagat/tools/detector_options.h"
+#include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
 namespace {

@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <limits>
 
-#include "assessment/divergence.h"
+#include "sagat/assessment/divergence.h"
 
 namespace sagat::assessment::internal {
 

@@ -1,11 +1,11 @@
-#include "assessment/internal/sha256.h"
+#include "sagat/assessment/internal/sha256.h"
 
 #include <cstdio>
 #include <memory>
 
 #include <openssl/evp.h>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::assessment::internal {
 

@@ -15,8 +15,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "common/fields.h"
-#include "common/internal/json_reader.h"
+#include "sagat/common/fields.h"
+#include "sagat/common/internal/json_reader.h"
 
 namespace sagat::internal {
 

@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::internal {
 

@@ -1,10 +1,10 @@
-#include "common/internal/pickle.h"
+#include "sagat/common/internal/pickle.h"
 
 #include <cstdio>
 #include <cstring>
 #include <map>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::internal {
 namespace {

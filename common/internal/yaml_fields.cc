@@ -1,9 +1,9 @@
-#include "common/internal/yaml_fields.h"
+#include "sagat/common/internal/yaml_fields.h"
 
 #include <cmath>
 #include <sstream>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::internal {
 namespace {

@@ -14,9 +14,9 @@
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
 
-#include "common/error.h"
-#include "common/fields.h"
-#include "common/pose.h"
+#include "sagat/common/error.h"
+#include "sagat/common/fields.h"
+#include "sagat/common/pose.h"
 
 namespace sagat::internal {
 

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "dmp/dmp_policy.h"
+#include "sagat/dmp/dmp_policy.h"
 
 namespace sagat::dmp::internal {
 

@@ -1,4 +1,4 @@
-#include "dmp/internal/cvode_integrator.h"
+#include "sagat/dmp/internal/cvode_integrator.h"
 
 #include <cmath>
 #include <string>

@@ -1,10 +1,10 @@
-#include "dmp/internal/differentiator.h"
+#include "sagat/dmp/internal/differentiator.h"
 
 #include <algorithm>
 
 #include <Eigen/QR>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::dmp::internal {
 

@@ -1,4 +1,4 @@
-#include "kinematics/internal/kdl_arm.h"
+#include "sagat/kinematics/internal/kdl_arm.h"
 
 #include <cmath>
 

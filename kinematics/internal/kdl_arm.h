@@ -12,8 +12,8 @@
 #include <kdl/frames.hpp>
 #include <kdl/jntarray.hpp>
 
-#include "common/pose.h"
-#include "kinematics/arm.h"
+#include "sagat/common/pose.h"
+#include "sagat/kinematics/arm.h"
 
 namespace sagat::kinematics::internal {
 

@@ -1,4 +1,4 @@
-#include "physics/internal/grasp_constraints.h"
+#include "sagat/physics/internal/grasp_constraints.h"
 
 #include <cmath>
 

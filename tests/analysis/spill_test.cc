@@ -1,6 +1,6 @@
 // The spill analysis on real pours (Bullet, the blue mug's handle pinch, the demonstrated
 // pour): bookkeeping, volumes, a wide target, a target moved aside, plots, determinism.
-#include "analysis/spill.h"
+#include "sagat/analysis/spill.h"
 
 #include <cmath>
 #include <filesystem>
@@ -9,11 +9,11 @@
 
 #include <gtest/gtest.h>
 
-#include "common/trajectory.h"
-#include "rendering/media.h"
-#include "scenarios/grasp.h"
-#include "scenarios/object.h"
-#include "scenarios/task.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/rendering/media.h"
+#include "sagat/scenarios/grasp.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/scenarios/task.h"
 #include "tests/test_util.h"
 
 namespace sagat::analysis {

@@ -1,5 +1,5 @@
 // Planning a batch: jobs that name the same files share what was loaded from them.
-#include "assessment/batch_jobs.h"
+#include "sagat/assessment/batch_jobs.h"
 
 #include <fstream>
 #include <string>
@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::assessment {
 namespace {

@@ -1,11 +1,11 @@
-#include "assessment/divergence.h"
+#include "sagat/assessment/divergence.h"
 
 #include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 #include "tests/assessment/test_outcomes.h"
 
 namespace sagat::assessment {

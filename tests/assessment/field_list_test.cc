@@ -8,20 +8,20 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "assessment/divergence.h"
-#include "assessment/outcome.h"
-#include "assessment/threshold.h"
-#include "common/error.h"
-#include "common/fields.h"
-#include "common/internal/json_fields.h"
-#include "dmp/dmp_policy.h"
-#include "physics/settings.h"
-#include "physics/shapes.h"
-#include "physics/world.h"
-#include "rendering/camera.h"
-#include "scenarios/record_file.h"
-#include "scenarios/rollout.h"
-#include "scenarios/task.h"
+#include "sagat/assessment/divergence.h"
+#include "sagat/assessment/outcome.h"
+#include "sagat/assessment/threshold.h"
+#include "sagat/common/error.h"
+#include "sagat/common/fields.h"
+#include "sagat/common/internal/json_fields.h"
+#include "sagat/dmp/dmp_policy.h"
+#include "sagat/physics/settings.h"
+#include "sagat/physics/shapes.h"
+#include "sagat/physics/world.h"
+#include "sagat/rendering/camera.h"
+#include "sagat/scenarios/record_file.h"
+#include "sagat/scenarios/rollout.h"
+#include "sagat/scenarios/task.h"
 
 namespace sagat {
 namespace {

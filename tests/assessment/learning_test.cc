@@ -1,8 +1,8 @@
-#include "assessment/learning.h"
+#include "sagat/assessment/learning.h"
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 #include "tests/assessment/test_outcomes.h"
 
 namespace sagat::assessment {

@@ -1,4 +1,4 @@
-#include "assessment/library.h"
+#include "sagat/assessment/library.h"
 
 #include <cmath>
 #include <fstream>
@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "assessment/internal/sha256.h"
-#include "common/error.h"
+#include "sagat/assessment/internal/sha256.h"
+#include "sagat/common/error.h"
 #include "tests/assessment/test_outcomes.h"
 
 namespace sagat::assessment {

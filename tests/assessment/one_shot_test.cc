@@ -1,10 +1,10 @@
-#include "assessment/one_shot.h"
+#include "sagat/assessment/one_shot.h"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::assessment {
 namespace {

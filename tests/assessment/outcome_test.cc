@@ -1,11 +1,11 @@
-#include "assessment/outcome.h"
+#include "sagat/assessment/outcome.h"
 
 #include <cmath>
 #include <limits>
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 #include "tests/assessment/test_outcomes.h"
 
 namespace sagat::assessment {

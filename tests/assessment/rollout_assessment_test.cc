@@ -6,11 +6,11 @@
 
 #include <gtest/gtest.h>
 
-#include "assessment/learning.h"
-#include "assessment/transfer.h"
-#include "common/trajectory.h"
-#include "rendering/camera_view.h"
-#include "scenarios/rollout.h"
+#include "sagat/assessment/learning.h"
+#include "sagat/assessment/transfer.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/rendering/camera_view.h"
+#include "sagat/scenarios/rollout.h"
 #include "tests/assessment/test_outcomes.h"
 
 namespace sagat::assessment {

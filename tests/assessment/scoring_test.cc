@@ -1,12 +1,12 @@
 // The shipped library against held-out candidates of the training mug, with real rollouts.
-#include "assessment/scoring.h"
+#include "sagat/assessment/scoring.h"
 
 #include <gtest/gtest.h>
 
-#include "assessment/library.h"
-#include "assessment/threshold.h"
-#include "scenarios/candidates.h"
-#include "scenarios/catalogue.h"
+#include "sagat/assessment/library.h"
+#include "sagat/assessment/threshold.h"
+#include "sagat/scenarios/candidates.h"
+#include "sagat/scenarios/catalogue.h"
 
 namespace sagat::assessment {
 namespace {

@@ -5,10 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include "assessment/divergence.h"
-#include "assessment/outcome.h"
-#include "assessment/threshold.h"
-#include "common/error.h"
+#include "sagat/assessment/divergence.h"
+#include "sagat/assessment/outcome.h"
+#include "sagat/assessment/threshold.h"
+#include "sagat/common/error.h"
 #include "tests/assessment/test_outcomes.h"
 
 namespace sagat::assessment {

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "assessment/library.h"
-#include "assessment/outcome.h"
-#include "dmp/fit.h"
-#include "scenarios/rollout_camera.h"
+#include "sagat/assessment/library.h"
+#include "sagat/assessment/outcome.h"
+#include "sagat/dmp/fit.h"
+#include "sagat/scenarios/rollout_camera.h"
 
 namespace sagat::assessment::testing {
 

@@ -1,10 +1,10 @@
-#include "assessment/threshold.h"
+#include "sagat/assessment/threshold.h"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::assessment {
 namespace {

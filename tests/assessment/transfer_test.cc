@@ -1,11 +1,11 @@
-#include "assessment/transfer.h"
+#include "sagat/assessment/transfer.h"
 
 #include <map>
 #include <thread>
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 #include "tests/assessment/test_outcomes.h"
 
 namespace sagat::assessment {

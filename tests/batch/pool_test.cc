@@ -1,4 +1,4 @@
-#include "batch/pool.h"
+#include "sagat/batch/pool.h"
 
 #include <map>
 #include <mutex>
@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "common/rng.h"
-#include "physics/world.h"
+#include "sagat/common/rng.h"
+#include "sagat/physics/world.h"
 
 namespace sagat::batch {
 namespace {

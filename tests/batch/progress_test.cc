@@ -1,4 +1,4 @@
-#include "batch/progress.h"
+#include "sagat/batch/progress.h"
 
 #include <cstdio>
 #include <string>

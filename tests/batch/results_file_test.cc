@@ -1,4 +1,4 @@
-#include "batch/results_file.h"
+#include "sagat/batch/results_file.h"
 
 #include <unistd.h>
 
@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::batch {
 namespace {

@@ -1,5 +1,5 @@
 // Shards of a batch (from --shard or a Slurm job array) and what resuming a results file skips.
-#include "batch/shard.h"
+#include "sagat/batch/shard.h"
 
 #include <sched.h>
 #include <stdlib.h>
@@ -12,8 +12,8 @@
 
 #include <gtest/gtest.h>
 
-#include "batch/results_file.h"
-#include "common/error.h"
+#include "sagat/batch/results_file.h"
+#include "sagat/common/error.h"
 #include "tests/test_util.h"
 
 namespace sagat::batch {

@@ -1,10 +1,10 @@
-#include "common/mesh.h"
+#include "sagat/common/mesh.h"
 
 #include <fstream>
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat {
 namespace {

@@ -1,13 +1,13 @@
 // NumPy .npy and .npz files, written by NumPy itself at test time.
-#include "common/npy.h"
+#include "sagat/common/npy.h"
 
 #include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
-#include "common/read_file.h"
+#include "sagat/common/error.h"
+#include "sagat/common/read_file.h"
 #include "tests/test_util.h"
 
 namespace sagat {

@@ -1,10 +1,10 @@
-#include "common/pose.h"
+#include "sagat/common/pose.h"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat {
 namespace {

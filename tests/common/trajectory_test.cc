@@ -1,11 +1,11 @@
-#include "common/trajectory.h"
+#include "sagat/common/trajectory.h"
 
 #include <cstdio>
 #include <fstream>
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat {
 namespace {

@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
-#include "dmp/fit.h"
+#include "sagat/common/error.h"
+#include "sagat/dmp/fit.h"
 
 namespace sagat::dmp {
 namespace {

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
-#include "common/trajectory.h"
+#include "sagat/common/trajectory.h"
 #include "tests/dmp/synthetic_demos.h"
 
 namespace sagat {

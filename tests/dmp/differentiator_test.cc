@@ -1,4 +1,4 @@
-#include "dmp/internal/differentiator.h"
+#include "sagat/dmp/internal/differentiator.h"
 
 #include <cmath>
 

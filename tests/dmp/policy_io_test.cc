@@ -1,12 +1,12 @@
-#include "dmp/policy_io.h"
+#include "sagat/dmp/policy_io.h"
 
 #include <fstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "common/error.h"
-#include "dmp/fit.h"
+#include "sagat/common/error.h"
+#include "sagat/dmp/fit.h"
 #include "tests/dmp/synthetic_demos.h"
 
 namespace sagat::dmp {

@@ -2,9 +2,9 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
-#include "dmp/fit.h"
-#include "dmp/generate.h"
+#include "sagat/common/error.h"
+#include "sagat/dmp/fit.h"
+#include "sagat/dmp/generate.h"
 #include "tests/dmp/synthetic_demos.h"
 
 namespace sagat::dmp {

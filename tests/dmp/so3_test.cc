@@ -1,4 +1,4 @@
-#include "dmp/internal/so3.h"
+#include "sagat/dmp/internal/so3.h"
 
 #include <gtest/gtest.h>
 

@@ -8,8 +8,8 @@
 
 #include <Eigen/Geometry>
 
-#include "common/pose.h"
-#include "common/trajectory.h"
+#include "sagat/common/pose.h"
+#include "sagat/common/trajectory.h"
 
 namespace sagat::dmp::testing {
 

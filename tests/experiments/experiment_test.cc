@@ -13,11 +13,11 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
-#include "common/error.h"
-#include "experiments/config.h"
-#include "experiments/report.h"
-#include "experiments/runner.h"
-#include "rendering/media.h"
+#include "sagat/common/error.h"
+#include "sagat/experiments/config.h"
+#include "sagat/experiments/report.h"
+#include "sagat/experiments/runner.h"
+#include "sagat/rendering/media.h"
 #include "tests/test_util.h"
 
 namespace sagat::experiments {

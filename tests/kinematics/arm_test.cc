@@ -1,7 +1,7 @@
 // The Panda arm file, its forward kinematics against hand-computed poses, and path reachability:
 // round trips, the taught demonstrations, a wrist past its limit, a pose out of reach,
 // continuity, determinism and bad input.
-#include "kinematics/arm.h"
+#include "sagat/kinematics/arm.h"
 
 #include <cmath>
 #include <fstream>
@@ -11,10 +11,10 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
-#include "common/trajectory.h"
-#include "kinematics/arm_file.h"
-#include "kinematics/reach.h"
+#include "sagat/common/error.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/kinematics/arm_file.h"
+#include "sagat/kinematics/reach.h"
 
 namespace sagat::kinematics {
 namespace {

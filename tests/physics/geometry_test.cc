@@ -1,12 +1,12 @@
-#include "physics/geometry.h"
+#include "sagat/physics/geometry.h"
 
 #include <memory>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include "common/error.h"
-#include "physics/shapes.h"
+#include "sagat/common/error.h"
+#include "sagat/physics/shapes.h"
 
 namespace sagat::physics {
 namespace {

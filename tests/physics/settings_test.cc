@@ -1,8 +1,8 @@
-#include "physics/settings.h"
+#include "sagat/physics/settings.h"
 
 #include <gtest/gtest.h>
 
-#include "physics/world.h"
+#include "sagat/physics/world.h"
 
 namespace sagat::physics {
 namespace {

@@ -1,4 +1,4 @@
-#include "physics/world.h"
+#include "sagat/physics/world.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,10 +8,10 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
-#include "common/rng.h"
-#include "physics/liquid.h"
-#include "physics/shapes.h"
+#include "sagat/common/error.h"
+#include "sagat/common/rng.h"
+#include "sagat/physics/liquid.h"
+#include "sagat/physics/shapes.h"
 
 namespace sagat::physics {
 namespace {

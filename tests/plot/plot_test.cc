@@ -1,5 +1,5 @@
 // Plots drawn with OpenCV: size, content where the data says, determinism, bad input.
-#include "plot/plot.h"
+#include "sagat/plot/plot.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "rendering/media.h"
+#include "sagat/rendering/media.h"
 #include "tests/test_util.h"
 
 namespace sagat::plot {

@@ -1,10 +1,10 @@
-#include "rendering/camera.h"
+#include "sagat/rendering/camera.h"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 
 namespace sagat::rendering {
 namespace {

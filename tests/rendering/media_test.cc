@@ -1,4 +1,4 @@
-#include "rendering/media.h"
+#include "sagat/rendering/media.h"
 
 #include <unistd.h>
 
@@ -11,9 +11,9 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
-#include "rendering/renderer.h"
-#include "rendering/segmentation.h"
+#include "sagat/common/error.h"
+#include "sagat/rendering/renderer.h"
+#include "sagat/rendering/segmentation.h"
 #include "tests/rendering/test_scene.h"
 
 namespace sagat::rendering {

@@ -1,4 +1,4 @@
-#include "rendering/renderer.h"
+#include "sagat/rendering/renderer.h"
 
 #include <malloc.h>
 
@@ -11,9 +11,9 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include "common/error.h"
-#include "rendering/segmentation.h"
-#include "rendering/shapes.h"
+#include "sagat/common/error.h"
+#include "sagat/rendering/segmentation.h"
+#include "sagat/rendering/shapes.h"
 #include "tests/rendering/test_scene.h"
 
 namespace sagat::rendering {

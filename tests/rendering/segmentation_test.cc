@@ -1,12 +1,12 @@
-#include "rendering/segmentation.h"
+#include "sagat/rendering/segmentation.h"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include "common/error.h"
-#include "rendering/renderer.h"
+#include "sagat/common/error.h"
+#include "sagat/rendering/renderer.h"
 #include "tests/rendering/test_scene.h"
 
 namespace sagat::rendering {

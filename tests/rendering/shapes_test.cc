@@ -1,12 +1,12 @@
-#include "rendering/shapes.h"
+#include "sagat/rendering/shapes.h"
 
 #include <cstdio>
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
-#include "rendering/renderer.h"
-#include "rendering/segmentation.h"
+#include "sagat/common/error.h"
+#include "sagat/rendering/renderer.h"
+#include "sagat/rendering/segmentation.h"
 #include "tests/rendering/test_scene.h"
 
 namespace sagat::rendering {

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "common/mesh.h"
-#include "common/pose.h"
-#include "rendering/renderer.h"
-#include "rendering/shapes.h"
+#include "sagat/common/mesh.h"
+#include "sagat/common/pose.h"
+#include "sagat/rendering/renderer.h"
+#include "sagat/rendering/shapes.h"
 
 namespace sagat::rendering::test {
 

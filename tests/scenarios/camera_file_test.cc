@@ -1,6 +1,6 @@
 // Tests of the camera file and render scene file loaders (scenarios/camera_file.h and
 // scenarios/render_scene_file.h).
-#include "scenarios/camera_file.h"
+#include "sagat/scenarios/camera_file.h"
 
 #include <unistd.h>
 
@@ -10,10 +10,10 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
-#include "rendering/renderer.h"
-#include "rendering/segmentation.h"
-#include "scenarios/render_scene_file.h"
+#include "sagat/common/error.h"
+#include "sagat/rendering/renderer.h"
+#include "sagat/rendering/segmentation.h"
+#include "sagat/scenarios/render_scene_file.h"
 
 namespace sagat::scenarios {
 namespace {

@@ -1,4 +1,4 @@
-#include "scenarios/candidates.h"
+#include "sagat/scenarios/candidates.h"
 
 #include <cmath>
 #include <fstream>
@@ -6,11 +6,11 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
-#include "common/read_file.h"
-#include "scenarios/grasp.h"
-#include "scenarios/object.h"
-#include "scenarios/task.h"
+#include "sagat/common/error.h"
+#include "sagat/common/read_file.h"
+#include "sagat/scenarios/grasp.h"
+#include "sagat/scenarios/object.h"
+#include "sagat/scenarios/task.h"
 #include "tests/test_util.h"
 
 namespace sagat::scenarios {

@@ -1,4 +1,4 @@
-#include "scenarios/catalogue.h"
+#include "sagat/scenarios/catalogue.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -9,11 +9,11 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include "common/error.h"
-#include "common/trajectory.h"
-#include "physics/liquid.h"
-#include "scenarios/candidates.h"
-#include "scenarios/rollout.h"
+#include "sagat/common/error.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/physics/liquid.h"
+#include "sagat/scenarios/candidates.h"
+#include "sagat/scenarios/rollout.h"
 #include "tests/test_util.h"
 
 namespace sagat::scenarios {

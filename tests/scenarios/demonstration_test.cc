@@ -1,18 +1,18 @@
-#include "scenarios/demonstration.h"
+#include "sagat/scenarios/demonstration.h"
 
 #include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
-#include "common/trajectory.h"
-#include "dmp/fit.h"
-#include "scenarios/grasp.h"
-#include "scenarios/policy_rollout.h"
-#include "scenarios/success.h"
-#include "scenarios/task.h"
-#include "scenarios/task_motion.h"
+#include "sagat/common/error.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/dmp/fit.h"
+#include "sagat/scenarios/grasp.h"
+#include "sagat/scenarios/policy_rollout.h"
+#include "sagat/scenarios/success.h"
+#include "sagat/scenarios/task.h"
+#include "sagat/scenarios/task_motion.h"
 
 namespace sagat::scenarios {
 namespace {

@@ -1,8 +1,8 @@
-#include "scenarios/fill.h"
+#include "sagat/scenarios/fill.h"
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
+#include "sagat/common/error.h"
 #include "tests/test_util.h"
 
 namespace sagat::scenarios {

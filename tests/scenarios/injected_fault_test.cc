@@ -9,10 +9,10 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
-#include "scenarios/candidates.h"
-#include "scenarios/grasp.h"
-#include "scenarios/policy_rollout.h"
+#include "sagat/common/error.h"
+#include "sagat/scenarios/candidates.h"
+#include "sagat/scenarios/grasp.h"
+#include "sagat/scenarios/policy_rollout.h"
 #include "tests/test_util.h"
 
 namespace sagat::scenarios {

@@ -1,4 +1,4 @@
-#include "scenarios/object.h"
+#include "sagat/scenarios/object.h"
 
 #include <fstream>
 #include <functional>
@@ -6,9 +6,9 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include "common/error.h"
-#include "scenarios/grasp.h"
-#include "scenarios/task.h"
+#include "sagat/common/error.h"
+#include "sagat/scenarios/grasp.h"
+#include "sagat/scenarios/task.h"
 #include "tests/test_util.h"
 
 namespace sagat::scenarios {

@@ -1,4 +1,4 @@
-#include "scenarios/rollout.h"
+#include "sagat/scenarios/rollout.h"
 
 #include <cmath>
 #include <limits>
@@ -8,11 +8,11 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
-#include "common/trajectory.h"
-#include "scenarios/demonstration.h"
-#include "scenarios/record_file.h"
-#include "scenarios/scene_cache.h"
+#include "sagat/common/error.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/scenarios/demonstration.h"
+#include "sagat/scenarios/record_file.h"
+#include "sagat/scenarios/scene_cache.h"
 
 namespace sagat::scenarios {
 namespace {

@@ -1,12 +1,12 @@
-#include "scenarios/success.h"
+#include "sagat/scenarios/success.h"
 
 #include <gtest/gtest.h>
 
-#include "scenarios/candidates.h"
-#include "scenarios/catalogue.h"
-#include "scenarios/fill.h"
-#include "scenarios/grasp.h"
-#include "scenarios/policy_rollout.h"
+#include "sagat/scenarios/candidates.h"
+#include "sagat/scenarios/catalogue.h"
+#include "sagat/scenarios/fill.h"
+#include "sagat/scenarios/grasp.h"
+#include "sagat/scenarios/policy_rollout.h"
 
 namespace sagat::scenarios {
 namespace {

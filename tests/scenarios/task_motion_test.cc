@@ -1,11 +1,11 @@
-#include "scenarios/task_motion.h"
+#include "sagat/scenarios/task_motion.h"
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
-#include "common/trajectory.h"
-#include "scenarios/policy_rollout.h"
-#include "scenarios/rollout.h"
+#include "sagat/common/error.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/scenarios/policy_rollout.h"
+#include "sagat/scenarios/rollout.h"
 
 namespace sagat::scenarios {
 namespace {

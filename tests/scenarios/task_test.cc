@@ -1,14 +1,14 @@
-#include "scenarios/task.h"
+#include "sagat/scenarios/task.h"
 
 #include <fstream>
 #include <functional>
 
 #include <gtest/gtest.h>
 
-#include "common/error.h"
-#include "common/trajectory.h"
-#include "scenarios/grasp.h"
-#include "scenarios/policy_rollout.h"
+#include "sagat/common/error.h"
+#include "sagat/common/trajectory.h"
+#include "sagat/scenarios/grasp.h"
+#include "sagat/scenarios/policy_rollout.h"
 #include "tests/test_util.h"
 
 namespace sagat::scenarios {

@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
-#include "common/version.h"
-#include "rendering/media.h"
+#include "sagat/common/version.h"
+#include "sagat/rendering/media.h"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "rendering/media.h"
+#include "sagat/rendering/media.h"
 #include "tests/test_util.h"
 
 namespace {
