@@ -25,7 +25,8 @@ int main() {
       assessment::ScoreCandidates(*object, task, *entry.policy, &entry, candidates, 1, 2);
   for (const auto& e : evaluations) {
     std::printf("%s C = %.4g %s, ground truth %s\n", e.grasp.id.c_str(), e.confidence.confidence,
-                e.accepted ? "accepted" : "rejected", e.run.success.success ? "success" : "failure");
+                e.accepted ? "accepted" : "rejected",
+                e.run.success.success ? "success" : "failure");
   }
   return evaluations.size() == 2 ? 0 : 1;
 }
