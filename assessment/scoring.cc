@@ -117,6 +117,7 @@ std::vector<CandidateEvaluation> ScoreCandidates(
 std::vector<ScoredCandidate> ReadScoreResults(const std::string& path) {
   std::ifstream in(path);
   if (!in) ThrowInputError(path, "", "cannot open the results file");
+  const ::sagat::internal::JsonReader reader(path);
   std::vector<ScoredCandidate> out;
   std::string text;
   for (int number = 1; std::getline(in, text); ++number) {
@@ -129,7 +130,6 @@ std::vector<ScoredCandidate> ReadScoreResults(const std::string& path) {
       ThrowInputError(path, line, std::string("not JSON: ") + e.what());
     }
     if (j.is_object() && j.contains("format")) continue;  // a batch file's header
-    const ::sagat::internal::JsonReader reader(path);
     ScoredCandidate c;
     c.grasp.id = j.contains("candidate") ? reader.String(j, line, "candidate")
                                          : reader.String(j, line, "id");

@@ -1,12 +1,14 @@
 #pragma once
-// Loading shared by `sagat learn`, `sagat score` and `sagat transfer`: the object and task by
-// name or file, the candidates (a file or the sampler), and scoring many candidates on a pool
-// of threads, each with its own camera view.
+// Loading and options shared by `sagat learn`, `sagat score` and `sagat transfer`: the object and
+// task by name or file, the candidates (a file or the sampler), and scoring many candidates on a
+// pool of threads, each with its own camera view.
 
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "sagat/assessment/scoring.h"
 #include "sagat/batch/progress.h"
@@ -44,6 +46,17 @@ inline std::vector<scenarios::GraspCandidate> LoadOrSampleCandidates(
   scenarios::CandidateOptions options;
   options.num_candidates = sample;
   return scenarios::SampleAntipodalCandidates(object, task, options, seed);
+}
+
+// --seed (of the sampler and of the settled scene every candidate starts from) and --threads,
+// as learn, score and transfer take them.
+inline void AddSeedAndThreadsOptions(CLI::App* cmd, uint64_t* seed, int* threads) {
+  cmd->add_option(
+         "--seed", *seed,
+         "seed of the sampler and of the scene every candidate starts from (the settled liquid)")
+      ->capture_default_str();
+  cmd->add_option("--threads", *threads, "threads (0: the CPUs this process may use)")
+      ->capture_default_str();
 }
 
 // ScoreCandidates with the batch progress display on stderr (a bar with rate and ETA on a

@@ -384,12 +384,7 @@ void AddLearnCommand(CLI::App* app) {
          "pad friction per level, e.g. 0.8,0.3: the replays run at the first; while a class is "
          "short, the reachable grasps are replayed at the next (up to --max-replays each)")
       ->delimiter(',');
-  cmd->add_option(
-         "--seed", args->seed,
-         "seed of the sampler and of the scene every candidate starts from (the settled liquid)")
-      ->capture_default_str();
-  cmd->add_option("--threads", args->threads, "threads (0: the CPUs this process may use)")
-      ->capture_default_str();
+  AddSeedAndThreadsOptions(cmd, &args->seed, &args->threads);
   cmd->add_flag("--quiet", args->quiet, "no progress");
   cmd->add_option("--out", args->out, "library file (JSON); other tasks already in it are kept")
       ->required();

@@ -139,12 +139,7 @@ void AddScoreCommand(CLI::App* app) {
   cmd->add_option("--particles", args->particles,
                   "liquid particles (overrides the task's, as a batch job's \"particles\")")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option(
-         "--seed", args->seed,
-         "seed of the sampler and of the scene every candidate starts from (the settled liquid)")
-      ->capture_default_str();
-  cmd->add_option("--threads", args->threads, "threads (0: the CPUs this process may use)")
-      ->capture_default_str();
+  AddSeedAndThreadsOptions(cmd, &args->seed, &args->threads);
   cmd->add_option("--top", args->top, "rows of the ranked table")->capture_default_str();
   cmd->add_option("--media", args->media,
                   "write a contact sheet and a video of the best and the worst candidate here");

@@ -117,12 +117,7 @@ void AddTransferCommand(CLI::App* app) {
                 "choose by eq. 4 (the arg max of C with C > delta) instead of Algorithm 1");
   cmd->add_flag("--one-shot-only", args->one_shot_only,
                 "simulate only Algorithm 1's candidates, one at a time (no arg-max variant)");
-  cmd->add_option(
-         "--seed", args->seed,
-         "seed of the sampler and of the scene every candidate starts from (the settled liquid)")
-      ->capture_default_str();
-  cmd->add_option("--threads", args->threads, "threads (0: the CPUs this process may use)")
-      ->capture_default_str();
+  AddSeedAndThreadsOptions(cmd, &args->seed, &args->threads);
   cmd->add_flag("--quiet", args->quiet, "no progress");
   cmd->add_option("--out", args->out, "write the decision as JSON");
   cmd->callback([args] { Run(*args); });

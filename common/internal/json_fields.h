@@ -91,10 +91,7 @@ void ReadFieldsJson(const JsonReader& in, const json& j, const std::string& fiel
 
 template <typename T>
 void ReadFieldValueImpl(const JsonReader& in, const json& v, const std::string& field, T* out) {
-  const auto text = [&] {
-    std::string s = v.dump();
-    return s.size() > 40 ? s.substr(0, 37) + "..." : s;
-  };
+  const auto text = [&] { return JsonReader::Short(v); };
   if constexpr (HasFieldList<T>::value) {
     ReadFieldsJson(in, v, field, out);
   } else if constexpr (std::is_base_of_v<Eigen::MatrixBase<T>, T>) {

@@ -113,13 +113,14 @@ class JsonReader {
 
   const std::string& file() const { return file_; }
 
- protected:
+  // A value as written, cut to 40 characters, for messages.
   static std::string Short(const json& v) {
     std::string s = v.dump();
     if (s.size() > 40) s = s.substr(0, 37) + "...";
     return s;
   }
 
+ protected:
   std::string file_;
 };
 
