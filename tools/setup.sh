@@ -37,3 +37,9 @@ if [ ! -f "$build_dir/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" >&2
 fi
 cmake --build "$build_dir" -j "$(nproc)" >&2
+
+# the shipped library is learnt, not tracked (6.8 MB): once, when it is missing
+if [ ! -f "$root/scenarios/libraries/blue_mug.json" ]; then
+  echo "sagat setup: learning scenarios/libraries/blue_mug.json (tools/learn_library.sh, ~90 s)" >&2
+  "$root/tools/learn_library.sh" "$build_dir" >&2
+fi

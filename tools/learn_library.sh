@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Learns the shipped task-affordance library, scenarios/libraries/blue_mug.json (pour, shake and
+# handover on the training mug, seed 1), and its δ plots blue_mug_<task>.png, with `sagat learn`.
+# Deterministic: the same build gives the same library bit for bit (about 90 s on two cores).
+# tools/setup.sh runs it when the library is missing; delete the library to learn it again.
+#   learn_library.sh [BUILD_DIR]
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build_dir=${1:-${SAGAT_BUILD_DIR:-$root/build}}
+sagat="$build_dir/tools/sagat"
+libraries="$root/scenarios/libraries"
+work=$(mktemp -d "$libraries/.learning.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+"$sagat" learn --quiet --task pour --object blue_mug --max-replays 60 --friction-levels 0.8,0.3 \
+  --out "$work/blue_mug.json"
+"$sagat" learn --quiet --task shake --object blue_mug --out "$work/blue_mug.json"
+"$sagat" learn --quiet --task handover --object blue_mug --out "$work/blue_mug.json"
+# the plots first, the library last: a library in place means a finished learning
+mv "$work"/blue_mug_*.png "$libraries/"
+mv "$work/blue_mug.json" "$libraries/blue_mug.json"
