@@ -9,6 +9,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir=${1:-${SAGAT_BUILD_DIR:-$root/build}}
 sagat="$build_dir/tools/sagat"
 libraries="$root/scenarios/libraries"
+mkdir -p "$libraries"  # a fresh clone has no such folder
 work=$(mktemp -d "$libraries/.learning.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 "$sagat" learn --quiet --task pour --object blue_mug --max-replays 60 --friction-levels 0.8,0.3 \
