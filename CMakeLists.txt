@@ -37,6 +37,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)  # .npz archives (common/npy.h)
+find_package(assimp 5 REQUIRED)  # mesh import (common/mesh.h)
 find_package(Threads REQUIRED)
 find_package(MPI COMPONENTS CXX)  # optional: `mpirun sagat batch` past one machine
 

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <limits>
@@ -11,9 +12,12 @@
 #include <sstream>
 #include <tuple>
 
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
 #include "sagat/common/atomic_file.h"
 #include "sagat/common/error.h"
-#include "sagat/common/read_file.h"
 
 namespace sagat {
 namespace {
@@ -27,105 +31,28 @@ std::string LowerExtension(const std::string& path) {
   return ext;
 }
 
-TriangleMesh LoadObj(const std::string& path, double scale) {
-  std::ifstream in(path);
-  if (!in) ThrowInputError(path, "", "cannot open mesh file");
-  TriangleMesh mesh;
-  std::string line;
-  int line_number = 0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    std::istringstream s(line);
-    std::string tag;
-    if (!(s >> tag)) continue;
-    const std::string where = path + ":" + std::to_string(line_number);
-    if (tag == "v") {
-      Eigen::Vector3d v;
-      if (!(s >> v.x() >> v.y() >> v.z()) || !v.allFinite()) {
-        ThrowInputError(where, "v", "expected three finite coordinates in '" + line + "'");
-      }
-      mesh.vertices.push_back(scale * v);
-    } else if (tag == "f") {
-      std::vector<int> polygon;
-      std::string corner;
-      while (s >> corner) {
-        // "i", "i/t", "i//n" or "i/t/n"; negative indices count from the end
-        int index = 0;
-        try {
-          index = std::stoi(corner.substr(0, corner.find('/')));
-        } catch (const std::exception&) {
-          ThrowInputError(where, "f", "bad vertex index '" + corner + "'");
-        }
-        const int n = static_cast<int>(mesh.vertices.size());
-        const int resolved = index > 0 ? index - 1 : n + index;
-        if (index == 0 || resolved < 0 || resolved >= n) {
-          ThrowInputError(where, "f",
-                          "vertex index " + std::to_string(index) + " out of range (have " +
-                              std::to_string(n) + " vertices)");
-        }
-        polygon.push_back(resolved);
-      }
-      if (polygon.size() < 3) ThrowInputError(where, "f", "a face needs at least 3 vertices");
-      for (size_t k = 1; k + 1 < polygon.size(); ++k) {
-        mesh.triangles.emplace_back(polygon[0], polygon[k], polygon[k + 1]);
-      }
+// Appends the triangles of `node` and its children, with their accumulated transforms.
+void AppendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, double scale,
+                TriangleMesh* mesh) {
+  const aiMatrix4x4 transform = parent * node.mTransformation;
+  for (unsigned m = 0; m < node.mNumMeshes; ++m) {
+    const aiMesh& part = *scene.mMeshes[node.mMeshes[m]];
+    const int offset = static_cast<int>(mesh->vertices.size());
+    for (unsigned v = 0; v < part.mNumVertices; ++v) {
+      const aiVector3D p = transform * part.mVertices[v];
+      mesh->vertices.push_back(scale * Eigen::Vector3d(p.x, p.y, p.z));
+    }
+    for (unsigned f = 0; f < part.mNumFaces; ++f) {
+      const aiFace& face = part.mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines bound no solid
+      mesh->triangles.emplace_back(offset + static_cast<int>(face.mIndices[0]),
+                                   offset + static_cast<int>(face.mIndices[1]),
+                                   offset + static_cast<int>(face.mIndices[2]));
     }
   }
-  return mesh;
-}
-
-TriangleMesh LoadStl(const std::string& path, double scale) {
-  const std::string bytes = ReadWholeFile(path, "mesh file");
-  TriangleMesh mesh;
-  // a binary STL has an 80-byte header, a count and 50 bytes per triangle
-  bool binary = false;
-  uint32_t count = 0;
-  if (bytes.size() >= 84) {
-    std::memcpy(&count, bytes.data() + 80, 4);
-    binary = bytes.size() == 84 + 50ull * count;
+  for (unsigned c = 0; c < node.mNumChildren; ++c) {
+    AppendNode(scene, *node.mChildren[c], transform, scale, mesh);
   }
-  std::map<std::tuple<float, float, float>, int> index_of;
-  auto add_vertex = [&](float x, float y, float z) {
-    const auto key = std::make_tuple(x, y, z);
-    const auto found = index_of.find(key);
-    if (found != index_of.end()) return found->second;
-    const int index = static_cast<int>(mesh.vertices.size());
-    mesh.vertices.push_back(scale * Eigen::Vector3d(x, y, z));
-    index_of.emplace(key, index);
-    return index;
-  };
-  if (binary) {
-    for (uint32_t t = 0; t < count; ++t) {
-      float values[12];
-      std::memcpy(values, bytes.data() + 84 + 50ull * t, sizeof(values));
-      int corner[3];
-      for (int k = 0; k < 3; ++k) {
-        const float* p = values + 3 + 3 * k;
-        if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
-          ThrowInputError(path, "facet " + std::to_string(t), "vertex is not finite");
-        }
-        corner[k] = add_vertex(p[0], p[1], p[2]);
-      }
-      mesh.triangles.emplace_back(corner[0], corner[1], corner[2]);
-    }
-    return mesh;
-  }
-  std::istringstream s(bytes);
-  std::string token;
-  std::vector<int> corners;
-  while (s >> token) {
-    if (token != "vertex") continue;
-    float x, y, z;
-    if (!(s >> x >> y >> z) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
-      ThrowInputError(path, "vertex", "expected three finite coordinates");
-    }
-    corners.push_back(add_vertex(x, y, z));
-    if (corners.size() == 3) {
-      mesh.triangles.emplace_back(corners[0], corners[1], corners[2]);
-      corners.clear();
-    }
-  }
-  return mesh;
 }
 
 }  // namespace
@@ -146,20 +73,61 @@ void TriangleMesh::Append(const TriangleMesh& other) {
   for (const auto& t : other.triangles) triangles.push_back(t + Eigen::Vector3i::Constant(offset));
 }
 
-TriangleMesh LoadMesh(const std::string& path, double scale) {
+TriangleMesh LoadMesh(const std::string& path, double scale, const std::string& node) {
   if (!(scale > 0) || !std::isfinite(scale)) {
     std::ostringstream s;
     s << "scale must be positive and finite, got " << scale;
     ThrowInputError(path, "scale", s.str());
   }
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    ThrowInputError(path, "",
+                    std::filesystem::exists(path, error) ? "not a regular file" : "no such file");
+  }
   const std::string ext = LowerExtension(path);
+  Assimp::Importer importer;
+  if (!importer.IsExtensionSupported("." + ext)) {
+    ThrowInputError(path, "",
+                    "unknown mesh format '." + ext + "' (read: " + std::string(kMeshFormats) + ")");
+  }
+  // positions only: normals, texture coordinates and colours would keep seams apart
+  importer.SetPropertyInteger(
+      AI_CONFIG_PP_RVC_FLAGS,
+      aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS | aiComponent_COLORS |
+          aiComponent_TEXCOORDS | aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS |
+          aiComponent_TEXTURES | aiComponent_LIGHTS | aiComponent_CAMERAS | aiComponent_MATERIALS);
+  const aiScene* scene = importer.ReadFile(path, aiProcess_RemoveComponent | aiProcess_Triangulate |
+                                                     aiProcess_JoinIdenticalVertices |
+                                                     aiProcess_ValidateDataStructure);
+  if (scene == nullptr || scene->mRootNode == nullptr) {
+    ThrowInputError(path, "", "cannot read the mesh: " + std::string(importer.GetErrorString()));
+  }
   TriangleMesh mesh;
-  if (ext == "obj") {
-    mesh = LoadObj(path, scale);
-  } else if (ext == "stl") {
-    mesh = LoadStl(path, scale);
+  if (node.empty()) {
+    AppendNode(*scene, *scene->mRootNode, aiMatrix4x4(), scale, &mesh);
   } else {
-    ThrowInputError(path, "", "unknown mesh format '." + ext + "' (expected .obj or .stl)");
+    const aiNode* chosen = scene->mRootNode->FindNode(node.c_str());
+    if (chosen == nullptr) {
+      std::string names;
+      std::vector<const aiNode*> stack = {scene->mRootNode};
+      int listed = 0;
+      while (!stack.empty() && listed < 40) {
+        const aiNode* n = stack.back();
+        stack.pop_back();
+        if (n != scene->mRootNode)
+          names += (listed++ > 0 ? ", " : "") + std::string(n->mName.C_Str());
+        for (unsigned c = n->mNumChildren; c-- > 0;) stack.push_back(n->mChildren[c]);
+      }
+      ThrowInputError(path, "node", "no node '" + node + "' in the file (nodes: " + names + ")");
+    }
+    aiMatrix4x4 above;  // the transforms of the node's ancestors
+    for (const aiNode* n = chosen->mParent; n != nullptr; n = n->mParent) {
+      above = n->mTransformation * above;
+    }
+    AppendNode(*scene, *chosen, above, scale, &mesh);
+  }
+  for (const Eigen::Vector3d& v : mesh.vertices) {
+    if (!v.allFinite()) ThrowInputError(path, "vertices", "a vertex is not finite");
   }
   if (mesh.triangles.empty()) ThrowInputError(path, "", "mesh has no triangles");
   return mesh;

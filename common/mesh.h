@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Triangle meshes: loading (OBJ, ASCII or binary STL), checks and mass properties.
+/// Triangle meshes: loading (through assimp: OBJ, STL, PLY, glTF, DAE, OFF and the other formats
+/// it reads), checks and mass properties.
 
 #include <string>
 #include <vector>
@@ -32,12 +33,18 @@ struct MassProperties {
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
 };
 
-/// Loads a mesh by extension (.obj or .stl, case-insensitive), scaling every vertex by `scale`
-/// (e.g. 0.01 for centimetres). OBJ polygons are fan-triangulated; normals and texture
-/// coordinates are ignored.
-/// @throws InputError naming the file (and line) if it cannot be read, has a malformed line,
-///   an index out of range, or no triangle.
-TriangleMesh LoadMesh(const std::string& path, double scale = 1.0);
+/// The mesh formats LoadMesh reads, for messages; assimp reads some more (3DS, FBX, AC3D, ...).
+inline constexpr const char* kMeshFormats = ".obj, .stl, .ply, .gltf, .glb, .dae, .off";
+
+/// Loads a mesh with assimp, scaling every vertex by `scale` (e.g. 0.01 for centimetres). Every
+/// mesh of the file's scene graph is taken, in the frame of the file (node transforms applied);
+/// polygons are triangulated, points and lines dropped, and vertices that differ only in
+/// normals or texture coordinates joined. A non-empty `node` takes only the meshes of that node of
+/// the scene graph and its children (one object of a file that holds several).
+/// @throws InputError naming the file if it is missing, names no node `node`, not a regular file,
+/// of a format assimp
+///   does not read, malformed (with assimp's reason), or has no triangle or a non-finite vertex.
+TriangleMesh LoadMesh(const std::string& path, double scale = 1.0, const std::string& node = "");
 
 /// Integrates volume, centroid and inertia over the solid (divergence theorem on the
 /// triangles).

@@ -7,6 +7,8 @@ sagat_add_module(physics
     geometry.cc
     internal/grasp_constraints.cc
     liquid.cc
+    mesh_solid.cc
+    rest_pose.cc
     settings.cc
     shapes.cc
     world.cc

@@ -191,25 +191,7 @@ bool SolidDescription::Contains(const Eigen::Vector3d& p_O) const {
   for (const auto& b : boxes) {
     if (b.Contains(p_O)) return true;
   }
-  if (mesh) {
-    // ray parity along +z, from a point nudged off the axes of the mesh's tessellation
-    const Eigen::Vector2d q(p_O.x() + 1.37e-9, p_O.y() + 0.71e-9);
-    int crossings = 0;
-    for (const auto& t : mesh->triangles) {
-      const Eigen::Vector3d& a = mesh->vertices[t[0]];
-      const Eigen::Vector3d& b = mesh->vertices[t[1]];
-      const Eigen::Vector3d& c = mesh->vertices[t[2]];
-      const double d = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
-      if (std::abs(d) < 1e-18) continue;
-      const double u = ((b.x() - q.x()) * (c.y() - q.y()) - (c.x() - q.x()) * (b.y() - q.y())) / d;
-      const double v = ((c.x() - q.x()) * (a.y() - q.y()) - (a.x() - q.x()) * (c.y() - q.y())) / d;
-      const double w = 1 - u - v;
-      if (u < 0 || v < 0 || w < 0) continue;
-      if (u * a.z() + v * b.z() + w * c.z() > p_O.z()) ++crossings;
-    }
-    if (crossings % 2 == 1) return true;
-  }
-  return false;
+  return mesh && mesh->Contains(p_O);
 }
 
 Eigen::AlignedBox3d SolidDescription::CalcBounds() const {
@@ -222,14 +204,14 @@ Eigen::AlignedBox3d SolidDescription::CalcBounds() const {
     box.extend(Eigen::Vector3d(r, r, z1));
   }
   for (const auto& b : boxes) box.extend(b.ToMesh().CalcBounds());
-  if (mesh) box.extend(mesh->CalcBounds());
+  if (mesh) box.extend(mesh->bounds());
   return box;
 }
 
 RigidMassProperties CalcMassProperties(const SolidDescription& solid, double density, double cell) {
   RigidMassProperties props;
-  if (solid.mesh && solid.walls.empty() && solid.boxes.empty()) {
-    const MassProperties m = sagat::CalcMassProperties(*solid.mesh, "mesh");
+  if (solid.mesh && solid.mesh_is_simple && solid.walls.empty() && solid.boxes.empty()) {
+    const MassProperties m = sagat::CalcMassProperties(solid.mesh->mesh(), "mesh");
     props.mass = density * m.volume;
     props.com_O = m.centroid;
     props.inertia_O = density * m.inertia;
@@ -243,14 +225,36 @@ RigidMassProperties CalcMassProperties(const SolidDescription& solid, double den
   double mass = 0;
   Eigen::Vector3d first = Eigen::Vector3d::Zero();
   Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
-  for (int k = 0; k < n.z(); ++k) {
+  const bool mesh_only = solid.mesh && solid.walls.empty() && solid.boxes.empty();
+  if (mesh_only) {
+    // the winding number along one ray per column
+    std::vector<double> winding;
     for (int j = 0; j < n.y(); ++j) {
       for (int i = 0; i < n.x(); ++i) {
-        const Eigen::Vector3d p = bounds.min() + cell * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
-        if (!solid.Contains(p)) continue;
-        mass += dv;
-        first += dv * p;
-        second += dv * p * p.transpose();
+        const Eigen::Vector2d xy =
+            bounds.min().head<2>() + cell * Eigen::Vector2d(i + 0.5, j + 0.5);
+        const double z0 = bounds.min().z() + 0.5 * cell;
+        solid.mesh->SampleColumn(xy.x(), xy.y(), z0, cell, n.z(), &winding);
+        for (int k = 0; k < n.z(); ++k) {
+          if (winding[k] < 0.5) continue;
+          const Eigen::Vector3d p(xy.x(), xy.y(), z0 + cell * k);
+          mass += dv;
+          first += dv * p;
+          second += dv * p * p.transpose();
+        }
+      }
+    }
+  } else {
+    for (int k = 0; k < n.z(); ++k) {
+      for (int j = 0; j < n.y(); ++j) {
+        for (int i = 0; i < n.x(); ++i) {
+          const Eigen::Vector3d p =
+              bounds.min() + cell * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
+          if (!solid.Contains(p)) continue;
+          mass += dv;
+          first += dv * p;
+          second += dv * p * p.transpose();
+        }
       }
     }
   }
@@ -317,32 +321,6 @@ ObjectGeometry BuildRevolvedObject(const std::vector<WallSegment>& walls,
 
 namespace {
 
-// Vertical-ray parity voxeliser: for each column centre (x, y) the sorted heights at which the
-// surface is crossed.
-std::vector<double> ColumnCrossings(const TriangleMesh& mesh, const std::vector<int>& candidates,
-                                    double x, double y) {
-  std::vector<double> hits;
-  for (const int index : candidates) {
-    const auto& t = mesh.triangles[index];
-    const Eigen::Vector3d& a = mesh.vertices[t[0]];
-    const Eigen::Vector3d& b = mesh.vertices[t[1]];
-    const Eigen::Vector3d& c = mesh.vertices[t[2]];
-    const double d = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
-    if (std::abs(d) < 1e-20) continue;
-    const double u = ((b.x() - x) * (c.y() - y) - (c.x() - x) * (b.y() - y)) / d;
-    const double v = ((c.x() - x) * (a.y() - y) - (a.x() - x) * (c.y() - y)) / d;
-    const double w = 1 - u - v;
-    if (u < 0 || v < 0 || w < 0) continue;
-    hits.push_back(u * a.z() + v * b.z() + w * c.z());
-  }
-  std::sort(hits.begin(), hits.end());
-  return hits;
-}
-
-}  // namespace
-
-namespace {
-
 // A solid voxel grid over a mesh's bounds, one voxel of margin around them.
 struct VoxelGrid {
   Eigen::Vector3d origin;
@@ -354,51 +332,32 @@ struct VoxelGrid {
   }
 };
 
-// The voxels holding at least one inside sample of a supersampled column scan.
-VoxelGrid VoxelizeSolid(const TriangleMesh& mesh, const VoxelOptions& options) {
+// The voxels holding at least one inside sample (w ≥ ½) of a supersampled column scan.
+VoxelGrid VoxelizeSolid(const MeshSolid& solid, const VoxelOptions& options, double* max_winding) {
   VoxelGrid grid;
   grid.voxel = options.voxel;
   const double voxel = grid.voxel;
   const int ss = std::max(1, options.supersampling);
   const double fine = voxel / ss;
-  Eigen::AlignedBox3d bounds = mesh.CalcBounds();
+  const Eigen::AlignedBox3d& bounds = solid.bounds();
   grid.origin = bounds.min() - Eigen::Vector3d::Constant(voxel);
   const Eigen::Vector3d& origin = grid.origin;
   grid.dims = ((bounds.max() - origin) / voxel).array().ceil().cast<int>() + 1;
   const Eigen::Vector3i& dims = grid.dims;
   grid.solid.assign(static_cast<size_t>(dims.x()) * dims.y() * dims.z(), 0);
-
-  // bin triangles by the fine columns their xy bounds touch
-  const Eigen::Vector2i fine_dims(dims.x() * ss, dims.y() * ss);
-  std::vector<std::vector<int>> bins(static_cast<size_t>(fine_dims.x()) * fine_dims.y());
-  for (int t = 0; t < static_cast<int>(mesh.triangles.size()); ++t) {
-    Eigen::AlignedBox2d box;
-    for (int k = 0; k < 3; ++k) box.extend(mesh.vertices[mesh.triangles[t][k]].head<2>());
-    const Eigen::Vector2d lo = (box.min() - origin.head<2>()) / fine;
-    const Eigen::Vector2d hi = (box.max() - origin.head<2>()) / fine;
-    for (int j = std::max(0, static_cast<int>(std::floor(lo.y() - 0.5)));
-         j <= std::min(fine_dims.y() - 1, static_cast<int>(std::ceil(hi.y() - 0.5))); ++j) {
-      for (int i = std::max(0, static_cast<int>(std::floor(lo.x() - 0.5)));
-           i <= std::min(fine_dims.x() - 1, static_cast<int>(std::ceil(hi.x() - 0.5))); ++i) {
-        bins[static_cast<size_t>(j) * fine_dims.x() + i].push_back(t);
-      }
-    }
-  }
-  // mark voxels holding at least one inside sample; samples are nudged off the voxel lattice
+  // samples are nudged off the voxel lattice, where tessellated meshes put their vertices
   const double nudge = 0.0137 * fine;
-  for (int fj = 0; fj < fine_dims.y(); ++fj) {
-    for (int fi = 0; fi < fine_dims.x(); ++fi) {
+  const int samples = dims.z() * ss;
+  std::vector<double> winding;
+  *max_winding = 0;
+  for (int fj = 0; fj < dims.y() * ss; ++fj) {
+    for (int fi = 0; fi < dims.x() * ss; ++fi) {
       const double x = origin.x() + (fi + 0.5) * fine + nudge;
       const double y = origin.y() + (fj + 0.5) * fine + 0.61 * nudge;
-      const std::vector<double> hits =
-          ColumnCrossings(mesh, bins[static_cast<size_t>(fj) * fine_dims.x() + fi], x, y);
-      if (hits.size() % 2 != 0) continue;  // grazing column: skip rather than guess
-      for (size_t h = 0; h + 1 < hits.size(); h += 2) {
-        const int k0 = static_cast<int>(std::ceil((hits[h] - origin.z()) / fine - 0.5));
-        const int k1 = static_cast<int>(std::floor((hits[h + 1] - origin.z()) / fine - 0.5));
-        for (int fk = std::max(0, k0); fk <= std::min(dims.z() * ss - 1, k1); ++fk) {
-          grid.solid[grid.at(fi / ss, fj / ss, fk / ss)] = 1;
-        }
+      solid.SampleColumn(x, y, origin.z() + 0.5 * fine, fine, samples, &winding);
+      for (int fk = 0; fk < samples; ++fk) {
+        *max_winding = std::max(*max_winding, winding[fk]);
+        if (winding[fk] >= 0.5) grid.solid[grid.at(fi / ss, fj / ss, fk / ss)] = 1;
       }
     }
   }
@@ -483,22 +442,41 @@ std::vector<uint8_t> FindCavityVoxels(const VoxelGrid& grid) {
 ObjectGeometry DecomposeMesh(std::shared_ptr<const TriangleMesh> mesh, const VoxelOptions& options,
                              const std::string& what) {
   if (!mesh || mesh->empty()) ThrowInputError(what, "", "mesh is empty");
-  if (!IsWatertight(*mesh)) {
-    ThrowInputError(what, "",
-                    "mesh is not watertight (every edge must join exactly two triangles); "
-                    "repair it (e.g. close holes) before using it as a container");
+  auto solid = std::make_shared<const MeshSolid>(mesh);
+  // a loop in the open wider than a few voxels is no seam: the winding number would fill it
+  const double widest_open_loop = std::max(kMaxExposedLoop, 4 * options.voxel);
+  for (const MeshSolid::OpenLoop& loop : solid->OpenLoops()) {
+    if (loop.winding_at_centre >= kBuriedLoopWinding || 2 * loop.radius <= widest_open_loop) {
+      continue;
+    }
+    std::ostringstream s;
+    s.precision(3);
+    s << "the mesh has an open boundary loop " << 200 * loop.radius << " cm across at ("
+      << 100 * loop.centre.x() << ", " << 100 * loop.centre.y() << ", " << 100 * loop.centre.z()
+      << ") cm that no solid covers: a surface without wall thickness, or a hole wider than "
+      << 100 * widest_open_loop
+      << " cm; it can hold no liquid (give the walls thickness, or close the hole)";
+    ThrowInputError(what, "", s.str());
   }
-  sagat::CalcMassProperties(*mesh, what);  // throws on degenerate or inside-out meshes
-  VoxelGrid grid = VoxelizeSolid(*mesh, options);
+  double max_winding = 0;
+  VoxelGrid grid = VoxelizeSolid(*solid, options, &max_winding);
   ObjectGeometry g;
   g.collision = MergeIntoBoxes(grid);
-  if (g.collision.empty()) ThrowInputError(what, "", "mesh is thinner than one voxel everywhere");
+  if (g.collision.empty()) {
+    ThrowInputError(what, "",
+                    "the mesh encloses no solid a voxel can see: its winding number stays below "
+                    "1/2 everywhere (a single surface without wall thickness, or thinner than "
+                    "the voxel)");
+  }
   if (options.find_cavity) {
     std::vector<uint8_t> cavity = FindCavityVoxels(grid);
     g.cavity = Cavity::Voxels(grid.origin, grid.voxel, grid.dims, std::move(cavity));
   }
   g.visual.push_back(*mesh);
-  g.solid.mesh = std::move(mesh);
+  // overlapping shells (w ≥ 3/2 somewhere) would count twice in the surface integrals
+  g.solid.mesh_is_simple = solid->closed() && max_winding < 1.5;
+  if (g.solid.mesh_is_simple) sagat::CalcMassProperties(*mesh, what);  // throws if degenerate
+  g.solid.mesh = std::move(solid);
   return g;
 }
 

@@ -15,6 +15,7 @@
 
 #include "sagat/common/mesh.h"
 #include "sagat/common/pose.h"
+#include "sagat/physics/mesh_solid.h"
 
 namespace sagat::physics {
 
@@ -73,11 +74,14 @@ class Cavity {
 };
 
 /// What defines the solid for inside tests and mass integration: revolved wall segments and
-/// boxes (procedural objects), or a closed mesh (mesh objects).
+/// boxes (procedural objects), or a mesh's winding-number solid (mesh objects).
 struct SolidDescription {
   std::vector<WallSegment> walls;
   std::vector<BoxPiece> boxes;
-  std::shared_ptr<const TriangleMesh> mesh;  // shared read-only: meshes can be large
+  std::shared_ptr<const MeshSolid> mesh;  // shared read-only: meshes can be large
+  /// True when the mesh is closed and no two shells overlap: its mass properties are then
+  /// integrated exactly over its triangles, else on a grid of the winding number.
+  bool mesh_is_simple = false;
 
   bool Contains(const Eigen::Vector3d& p_O) const;
   Eigen::AlignedBox3d CalcBounds() const;
@@ -119,17 +123,24 @@ ObjectGeometry BuildRevolvedObject(const std::vector<WallSegment>& walls,
                                    const std::vector<double>& cavity_radius,
                                    const RevolveOptions& options = {});
 
-/// Options for decomposing a closed mesh into boxes.
+/// Options for decomposing a mesh into boxes.
 struct VoxelOptions {
   double voxel = 3e-3;      ///< voxel edge (m)
   int supersampling = 2;    ///< inside samples per voxel edge; a voxel is solid if any is
   bool find_cavity = true;  ///< find the open cavity (a container) by horizontal enclosure
 };
 
-/// Decomposes a closed mesh into a union of boxes: voxelise the solid by ray parity, merge
-/// voxels greedily into boxes, and find the cavity as the empty voxels enclosed horizontally
-/// by solid and floored by it.
-/// @throws InputError naming `what` if the mesh is not watertight, empty or degenerate.
+/// Open boundary loops wider than this (or 4 voxels) whose centre has a winding number below
+/// kBuriedLoopWinding (in the open, not pushed into a wall) are refused by DecomposeMesh.
+inline constexpr double kMaxExposedLoop = 0.01;  // m
+inline constexpr double kBuriedLoopWinding = 0.75;
+
+/// Decomposes a mesh into a union of boxes: voxelise its winding-number solid (MeshSolid:
+/// overlapping shells unite, small holes and seams close), merge voxels greedily into boxes,
+/// and find the cavity as the empty voxels enclosed horizontally by solid and floored by it.
+/// @pre the mesh's shells are consistently wound (RepairMesh).
+/// @throws InputError naming `what` if the mesh is empty, encloses no voxel of solid, or has an
+///   open boundary loop in the open wider than kMaxExposedLoop (or 4 voxels).
 ObjectGeometry DecomposeMesh(std::shared_ptr<const TriangleMesh> mesh, const VoxelOptions& options,
                              const std::string& what = "mesh");
 

@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <map>
 #include <sstream>
 
 #include "sagat/common/error.h"
 #include "sagat/common/internal/yaml_fields.h"
 #include "sagat/common/mesh.h"
+#include "sagat/common/mesh_repair.h"
 
 namespace sagat::scenarios {
 
@@ -237,13 +240,33 @@ ObjectSpec LoadObjectSpec(const std::string& path) {
     spec.cup = internal::ReadCupParams(shape);
   } else {
     const YamlFields mesh = f.Child("mesh");
-    mesh.RejectUnknown({"file", "scale", "pose", "voxel"});
+    mesh.RejectUnknown({"file", "node", "scale", "units", "place", "pose", "voxel"});
     spec.shape = ObjectSpec::Shape::kMesh;
     std::filesystem::path mesh_path = mesh.String("file");
     if (mesh_path.is_relative()) mesh_path = std::filesystem::path(path).parent_path() / mesh_path;
     spec.mesh_path = mesh_path.string();
-    spec.mesh_scale = mesh.Positive("scale", 1.0);
-    spec.X_OM = mesh.ReadPose("pose", Pose::Identity());
+    spec.mesh_node = mesh.String("node", "");
+    if (mesh.Has("units") && mesh.Has("scale")) mesh.Fail("units", "give units or scale, not both");
+    if (mesh.Has("units")) {
+      const std::string units = mesh.String("units");
+      const std::map<std::string, double> known = {{"m", 1.0}, {"cm", 0.01}, {"mm", 0.001}};
+      const auto it = known.find(units);
+      if (it == known.end()) mesh.Fail("units", "unknown units '" + units + "' (known: m, cm, mm)");
+      spec.mesh_scale = it->second;
+    } else {
+      spec.mesh_scale = mesh.Positive("scale", 1.0);
+    }
+    // a file that gives a pose places the mesh by it; otherwise the mesh is stood on its rest
+    const std::string place = mesh.String("place", mesh.Has("pose") ? "pose" : "rest");
+    if (place == "rest") {
+      if (mesh.Has("pose")) mesh.Fail("pose", "a pose is read only with 'place: pose'");
+      spec.mesh_place = ObjectSpec::MeshPlace::kRest;
+    } else if (place == "pose") {
+      spec.mesh_place = ObjectSpec::MeshPlace::kPose;
+      spec.X_OM = mesh.ReadPose("pose", Pose::Identity());
+    } else {
+      mesh.Fail("place", "unknown placement '" + place + "' (known: rest, pose)");
+    }
     spec.voxel = mesh.Positive("voxel", spec.voxel);
     if (spec.voxel < 0.5e-3 || spec.voxel > 0.02) mesh.Fail("voxel", "must be in [0.5 mm, 20 mm]");
   }
@@ -505,6 +528,35 @@ physics::RigidBodyDesc ObjectModel::BodyDesc() const {
   return desc;
 }
 
+namespace {
+
+// The object frame from the mesh frame: the file's pose, or the mesh's rest on a plane.
+Pose PlaceMesh(const ObjectSpec& spec, const TriangleMesh& mesh, physics::RestPose* rest) {
+  const std::string what = spec.file.empty() ? spec.name : spec.file;
+  if (spec.mesh_place == ObjectSpec::MeshPlace::kRest) {
+    // the centre of mass on a coarse grid is enough to tell the stable faces
+    physics::SolidDescription solid;
+    solid.mesh =
+        std::make_shared<const physics::MeshSolid>(std::make_shared<const TriangleMesh>(mesh));
+    const double cell = std::max(1e-3, mesh.CalcBounds().sizes().maxCoeff() / 100);
+    const Eigen::Vector3d com = physics::CalcMassProperties(solid, 1.0, cell).com_O;
+    *rest = physics::FindRestPose(mesh, com, what + " (mesh " + spec.mesh_path + ")");
+    return rest->X_OM;
+  }
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& v : mesh.vertices) lowest = std::min(lowest, (spec.X_OM * v).z());
+  constexpr double kBelowBaseTolerance = 1e-3;  // m
+  if (lowest < -kBelowBaseTolerance) {
+    std::ostringstream s;
+    s << "with this pose the mesh reaches z = " << 100 * lowest
+      << " cm, below the base plane z = 0 it must stand on; use 'place: rest' or move it up";
+    ThrowInputError(what, "mesh.pose", s.str());
+  }
+  return spec.X_OM;
+}
+
+}  // namespace
+
 std::shared_ptr<const ObjectModel> BuildObjectModel(const ObjectSpec& spec) {
   auto model = std::make_shared<ObjectModel>();
   model->spec = spec;
@@ -512,9 +564,10 @@ std::shared_ptr<const ObjectModel> BuildObjectModel(const ObjectSpec& spec) {
   if (spec.shape == ObjectSpec::Shape::kCup) {
     model->geometry = physics::BuildCup(spec.cup, what);
   } else {
-    auto mesh =
-        std::make_shared<TriangleMesh>(CleanMesh(LoadMesh(spec.mesh_path, spec.mesh_scale), 1e-7));
-    mesh->Transform(spec.X_OM);
+    auto mesh = std::make_shared<TriangleMesh>(RepairMesh(
+        LoadMesh(spec.mesh_path, spec.mesh_scale, spec.mesh_node), 1e-7, &model->mesh_diagnosis));
+    model->spec.X_OM = PlaceMesh(spec, *mesh, &model->rest);
+    mesh->Transform(model->spec.X_OM);
     physics::VoxelOptions options;
     options.voxel = spec.voxel;
     model->geometry =

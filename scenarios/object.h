@@ -9,8 +9,10 @@
 
 #include <Eigen/Core>
 
+#include "sagat/common/mesh_repair.h"
 #include "sagat/common/pose.h"
 #include "sagat/physics/geometry.h"
+#include "sagat/physics/rest_pose.h"
 #include "sagat/physics/shapes.h"
 #include "sagat/physics/world.h"
 
@@ -66,10 +68,14 @@ struct ObjectSpec {
   std::string file;  ///< where it was read from ("" if built in code)
   enum class Shape { kCup, kMesh };
   Shape shape = Shape::kCup;
-  physics::CupParams cup;        ///< for kCup
-  std::string mesh_path;         ///< for kMesh: absolute, or relative to the object file
-  double mesh_scale = 1.0;       ///< e.g. 0.01 for a mesh in centimetres
-  Pose X_OM = Pose::Identity();  ///< the mesh's frame in the object frame
+  physics::CupParams cup;   ///< for kCup
+  std::string mesh_path;    ///< for kMesh: absolute, or relative to the object file
+  std::string mesh_node;    ///< for kMesh: one node of the file's scene ("" = all)
+  double mesh_scale = 1.0;  ///< e.g. 0.01 for a mesh in centimetres
+  /// How the mesh is put in the object frame: stood on its rest (FindRestPose), or by X_OM.
+  enum class MeshPlace { kRest, kPose };
+  MeshPlace mesh_place = MeshPlace::kPose;
+  Pose X_OM = Pose::Identity();  ///< the mesh's frame in the object frame (set when built)
   double voxel = 3e-3;           ///< decomposition voxel for meshes (m)
   double density = 2000.0;       ///< kg/m³ of the solid (ceramic ≈ 2000–2400)
   double mass = 0;               ///< kg; if > 0 the density is scaled to give this mass
@@ -135,6 +141,8 @@ struct ObjectModel {
   ObjectSpec spec;
   physics::ObjectGeometry geometry;
   physics::RigidMassProperties mass;
+  MeshDiagnosis mesh_diagnosis;  ///< for a mesh object: what its mesh needed
+  physics::RestPose rest;        ///< for a mesh placed by its rest: how it rests
 
   physics::RigidBodyDesc BodyDesc() const;
 };

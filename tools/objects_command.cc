@@ -25,6 +25,29 @@ std::string Join(const std::vector<std::string>& items) {
   return out;
 }
 
+// What the mesh needed and how it was placed, one indented line each.
+void PrintMeshFindings(const scenarios::ObjectModel& model) {
+  const MeshDiagnosis& d = model.mesh_diagnosis;
+  std::printf("      mesh      %s: %d vertices, %d triangles, %d shell%s%s\n",
+              model.spec.mesh_path.c_str(), d.input_vertices, d.input_triangles, d.shells,
+              d.shells == 1 ? "" : "s", d.closed() ? ", closed" : "");
+  std::string findings = d.Describe();
+  size_t start = 0;
+  while (start < findings.size()) {
+    const size_t end = findings.find('\n', start);
+    std::printf("      repair    %s\n", findings.substr(start, end - start).c_str());
+    start = end + 1;
+  }
+  if (model.spec.mesh_place == scenarios::ObjectSpec::MeshPlace::kRest) {
+    const physics::RestPose& r = model.rest;
+    std::printf(
+        "      rest      on the face with mesh normal (%.2f, %.2f, %.2f): support %.0f cm^2, "
+        "open volume %.0f ml, margin %.1f cm (%d stable faces)\n",
+        r.down_M.x(), r.down_M.y(), r.down_M.z(), 1e4 * r.support_area, 1e6 * r.open_volume,
+        100 * r.stability_margin, r.stable_faces);
+  }
+}
+
 void Run(const ObjectsArgs& a) {
   const std::string dir = a.dir.empty() ? ScenariosDir() + "/objects" : a.dir;
   const std::vector<std::string> files = scenarios::ListObjectFiles(dir);
@@ -54,6 +77,7 @@ void Run(const ObjectsArgs& a) {
     }
     std::printf("  %-16s %-32s %9.0f %12.0f  %s%s\n", e.name.c_str(), e.shape.c_str(), 1e3 * e.mass,
                 1e6 * e.cavity_volume, Join(e.parts).c_str(), s.parts_derived ? " (derived)" : "");
+    if (s.shape == scenarios::ObjectSpec::Shape::kMesh) PrintMeshFindings(*model);
     if (!a.regions) continue;
     for (const std::string& task : scenarios::KnownTasks()) {
       const auto g = s.grasp_region.find(task);

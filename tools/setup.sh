@@ -16,7 +16,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin libssl-dev
   libmujoco-samples fonts-dejavu-core liborocos-kdl-dev clang-format
-  libzip-dev python3-dev pybind11-dev python3-numpy python3-pytest
+  libzip-dev libassimp-dev python3-dev pybind11-dev python3-numpy python3-pytest
 )
 
 missing=()
@@ -37,6 +37,10 @@ if [ ! -f "$build_dir/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" >&2
 fi
 cmake --build "$build_dir" -j "$(nproc)" >&2
+
+# the real kitchenware meshes of scenarios/objects/real come from Debian's archive, unpacked
+# without installing their packages (tools/fetch_meshes.sh; a few seconds, once)
+"$root/tools/fetch_meshes.sh" >&2
 
 # the shipped library is learnt, not tracked (6.8 MB): once, when it is missing
 if [ ! -f "$root/scenarios/libraries/blue_mug.json" ]; then

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "sagat/common/error.h"
+#include "tests/test_util.h"
 
 namespace sagat {
 namespace {
@@ -75,20 +76,64 @@ TEST(Mesh, ObjAndStlRoundTrip) {
   EXPECT_NEAR(CalcMassProperties(from_stl).volume, 1.0, 1e-12);
 }
 
+TEST(Mesh, PlyAndOffAreReadThroughAssimp) {
+  const TriangleMesh box = Box(0.5, 0.5, 0.5, Eigen::Vector3d::Zero());
+  const std::string ply = ::testing::TempDir() + "box.ply";
+  {
+    std::ofstream out(ply);
+    out << "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\n"
+           "property float z\nelement face 12\nproperty list uchar int vertex_indices\n"
+           "end_header\n";
+    for (const auto& v : box.vertices) out << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+    for (const auto& t : box.triangles) out << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+  }
+  EXPECT_NEAR(CalcMassProperties(CleanMesh(LoadMesh(ply))).volume, 1.0, 1e-9);
+  const std::string off = ::testing::TempDir() + "box.off";
+  {
+    std::ofstream out(off);
+    out << "OFF\n8 12 0\n";
+    for (const auto& v : box.vertices) out << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+    for (const auto& t : box.triangles) out << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+  }
+  EXPECT_NEAR(CalcMassProperties(CleanMesh(LoadMesh(off, 0.1))).volume, 1e-3, 1e-12);
+}
+
+TEST(Mesh, ANodeOfTheSceneIsTakenAlone) {
+  const std::string obj = ::testing::TempDir() + "two.obj";
+  {
+    std::ofstream out(obj);
+    out << "o small\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
+           "o large\nv 0 0 5\nv 3 0 5\nv 0 3 5\nv 3 3 5\nf 4 5 6\nf 5 7 6\n";
+  }
+  EXPECT_EQ(LoadMesh(obj).triangles.size(), 3u);
+  EXPECT_EQ(LoadMesh(obj, 1.0, "large").triangles.size(), 2u);
+  const std::string e = test::ErrorOf([&] { LoadMesh(obj, 1.0, "lid"); });
+  EXPECT_NE(e.find("no node 'lid'"), std::string::npos) << e;
+  EXPECT_NE(e.find("small"), std::string::npos) << e;  // the nodes there are are listed
+}
+
 TEST(Mesh, BadFilesAreRejectedWithTheirName) {
   const std::string empty = ::testing::TempDir() + "empty.obj";
   std::ofstream(empty) << "# nothing\n";
-  try {
-    LoadMesh(empty);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("empty.obj"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("no triangles"), std::string::npos);
-  }
+  std::string e = test::ErrorOf([&] { LoadMesh(empty); });
+  EXPECT_NE(e.find("empty.obj"), std::string::npos) << e;
+  const std::string lines = ::testing::TempDir() + "lines.obj";
+  std::ofstream(lines) << "# a polyline is no surface\nv 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2 3\n";
+  e = test::ErrorOf([&] { LoadMesh(lines); });
+  EXPECT_NE(e.find("lines.obj"), std::string::npos) << e;
+  EXPECT_NE(e.find("no triangles"), std::string::npos) << e;
   const std::string bad_index = ::testing::TempDir() + "bad.obj";
   std::ofstream(bad_index) << "v 0 0 0\nv 1 0 0\nf 1 2 3\n";
-  EXPECT_THROW(LoadMesh(bad_index), InputError);
-  EXPECT_THROW(LoadMesh(::testing::TempDir() + "box.ply"), InputError);
+  e = test::ErrorOf([&] { LoadMesh(bad_index); });
+  EXPECT_NE(e.find("out of range"), std::string::npos) << e;
+  e = test::ErrorOf([&] { LoadMesh(::testing::TempDir() + "missing.ply"); });
+  EXPECT_NE(e.find("no such file"), std::string::npos) << e;
+  e = test::ErrorOf([&] { LoadMesh(::testing::TempDir()); });
+  EXPECT_NE(e.find("not a regular file"), std::string::npos) << e;
+  const std::string unknown = ::testing::TempDir() + "box.xyz123";
+  std::ofstream(unknown) << "x\n";
+  e = test::ErrorOf([&] { LoadMesh(unknown); });
+  EXPECT_NE(e.find("unknown mesh format"), std::string::npos) << e;
 }
 
 }  // namespace

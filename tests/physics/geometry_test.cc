@@ -55,13 +55,6 @@ TEST(Geometry, VisualComponentsAreClosed) {
   for (const TriangleMesh& m : g.visual) EXPECT_TRUE(IsWatertight(m));
 }
 
-TEST(Geometry, DecomposeRejectsAnOpenMesh) {
-  auto open = std::make_shared<TriangleMesh>(
-      BoxPiece{Pose::Identity(), Eigen::Vector3d(0.05, 0.05, 0.05)}.ToMesh());
-  open->triangles.pop_back();
-  EXPECT_THROW(DecomposeMesh(open, VoxelOptions{}, "open.obj"), InputError);
-}
-
 TEST(Geometry, DecomposeKeepsASolidBoxVolume) {
   auto box = std::make_shared<TriangleMesh>(
       BoxPiece{Pose::Identity(), Eigen::Vector3d(0.03, 0.02, 0.01)}.ToMesh());

@@ -1,6 +1,8 @@
 sagat_add_test(scenarios/camera_file LIBS sagat::scenarios sagat::rendering)
 sagat_add_test(scenarios/rollout LIBS sagat::scenarios sagat::rendering)
 sagat_add_test(scenarios/object LIBS sagat::scenarios)
+sagat_add_test(scenarios/mesh_defects LIBS sagat::scenarios)
+sagat_add_test(scenarios/real_meshes LIBS sagat::scenarios)
 sagat_add_test(scenarios/task LIBS sagat::scenarios)
 sagat_add_test(scenarios/success LIBS sagat::scenarios)
 sagat_add_test(scenarios/demonstration LIBS sagat::scenarios sagat::dmp)

@@ -140,7 +140,7 @@ TEST(RenderSceneFile, MissingMeshFileIsAClearError) {
   } catch (const InputError& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find(path + ": field 'meshes[0].file': "), std::string::npos) << message;
-    EXPECT_NE(message.find("no_such_mug.obj: cannot open mesh file"), std::string::npos) << message;
+    EXPECT_NE(message.find("no_such_mug.obj: no such file"), std::string::npos) << message;
   }
 }
 

@@ -14,6 +14,7 @@
 #include "sagat/physics/liquid.h"
 #include "sagat/scenarios/candidates.h"
 #include "sagat/scenarios/rollout.h"
+#include "tests/scenarios/hold_liquid.h"
 #include "tests/test_util.h"
 
 namespace sagat::scenarios {
@@ -123,30 +124,9 @@ TEST_P(EveryObject, HasSampledCandidatesInsideGStarForEveryTask) {
   }
 }
 
-// Every shipped container holds its liquid at rest for 10 s: RunRollout with the gripper far
-// away and no target. Small cavities get fewer particles (what fits in about half their volume
-// on the spawn lattice), at most 200 to keep the suite near a minute.
+// Every shipped container holds its liquid at rest for 10 s (hold_liquid.h).
 TEST_P(EveryObject, HoldsItsLiquidAtRestFor10Seconds) {
-  const auto model = Load();
-  TaskSpec task = DefaultPourTask();
-  task.has_target = false;
-  const double cell = std::pow(2 * task.liquid.radius + physics::kSpawnGap, 3);
-  task.particles =
-      std::clamp(static_cast<int>(0.35 * model->geometry.cavity.CalcVolume() / cell), 6, 200);
-  task.settle_time = 10.0;
-  task.close_time = 0.01;
-  task.hold_time = 0;
-  GraspCandidate away;
-  away.X_OG.translation() = Eigen::Vector3d(0.5, 0.5, 0.3);
-  const PoseTrajectory still({0.0, 0.01}, {Pose::Identity(), Pose::Identity()});
-  const RolloutRecord r = RunRollout(*model, task, away, still, TrajectoryFrame::kRelative, 2);
-  EXPECT_EQ(r.num_particles, task.particles);
-  for (const RolloutFrame& f : r.frames) {
-    ASSERT_EQ(physics::AtFate(f.fates, physics::ParticleFate::kInSource), r.num_particles)
-        << "at t = " << f.t;
-  }
-  // the object itself stays put
-  EXPECT_LT((r.final_frame().X_WO.translation() - task.X_WO.translation()).norm(), 2e-3);
+  test::ExpectHoldsLiquidAtRestFor10Seconds(*Load());
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, EveryObject, ::testing::ValuesIn(CatalogueNames()),
