@@ -174,6 +174,158 @@ OrientedBox ReadGraspRegion(const YamlFields& f, const std::vector<ObjectPart>& 
   return box;
 }
 
+}  // namespace
+}  // namespace internal
+
+MeshParts FindMeshParts(const physics::ObjectGeometry& geometry) {
+  constexpr double kPi = 3.14159265358979323846;
+  MeshParts found;
+  const Eigen::AlignedBox3d bounds = geometry.solid.CalcBounds();
+  const double h = std::max(kPartCell, bounds.sizes().maxCoeff() / 80);
+  const Eigen::Vector3i n = (bounds.sizes() / h).array().ceil().cast<int>().max(1);
+  std::vector<uint8_t> solid(static_cast<size_t>(n.x()) * n.y() * n.z(), 0);
+  auto at = [&](int i, int j, int k) { return (static_cast<size_t>(k) * n.y() + j) * n.x() + i; };
+  auto centre = [&](int i, int j, int k) {
+    return Eigen::Vector3d(bounds.min() + h * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5));
+  };
+  std::vector<double> winding;
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  int count = 0;
+  for (int j = 0; j < n.y(); ++j) {
+    for (int i = 0; i < n.x(); ++i) {
+      const Eigen::Vector3d c = centre(i, j, 0);
+      if (geometry.solid.mesh) {
+        geometry.solid.mesh->SampleColumn(c.x(), c.y(), c.z(), h, n.z(), &winding);
+      }
+      for (int k = 0; k < n.z(); ++k) {
+        const bool inside =
+            geometry.solid.mesh ? winding[k] >= 0.5 : geometry.solid.Contains(centre(i, j, k));
+        if (!inside) continue;
+        solid[at(i, j, k)] = 1;
+        centroid += c.head<2>();
+        ++count;
+      }
+    }
+  }
+  if (count == 0) return found;
+  // the body's axis: through the cavity when there is one, else through the solid's centroid
+  found.axis = geometry.cavity.empty()
+                   ? Eigen::Vector2d(centroid / count)
+                   : Eigen::Vector2d(geometry.cavity.bounds().center().head<2>());
+  // the body's radius: the widest ring of the solid that covers most directions round the
+  // axis (a handle covers few)
+  constexpr int kSectors = 48;
+  const int rings = static_cast<int>(std::ceil(bounds.sizes().head<2>().norm() / h)) + 1;
+  std::vector<std::vector<uint8_t>> covered(rings, std::vector<uint8_t>(kSectors, 0));
+  for (int k = 0; k < n.z(); ++k) {
+    for (int j = 0; j < n.y(); ++j) {
+      for (int i = 0; i < n.x(); ++i) {
+        if (!solid[at(i, j, k)]) continue;
+        const Eigen::Vector2d d = centre(i, j, k).head<2>() - found.axis;
+        const int ring = std::min(rings - 1, static_cast<int>(d.norm() / h));
+        const double angle = std::atan2(d.y(), d.x()) + kPi;
+        covered[ring][std::min(kSectors - 1, static_cast<int>(angle / (2 * kPi) * kSectors))] = 1;
+      }
+    }
+  }
+  int body_ring = 0;
+  for (int r = 0; r < rings; ++r) {
+    const int sectors = std::count(covered[r].begin(), covered[r].end(), 1);
+    if (2 * sectors >= kSectors) body_ring = r;
+  }
+  const double radius = (body_ring + 1) * h;
+  // the body: the solid within that radius
+  double z_low = std::numeric_limits<double>::infinity(), z_high = -z_low;
+  std::vector<int> label(solid.size(), -1);
+  for (int k = 0; k < n.z(); ++k) {
+    for (int j = 0; j < n.y(); ++j) {
+      for (int i = 0; i < n.x(); ++i) {
+        if (!solid[at(i, j, k)]) continue;
+        const Eigen::Vector3d c = centre(i, j, k);
+        if ((c.head<2>() - found.axis).norm() <= radius) {
+          z_low = std::min(z_low, c.z() - 0.5 * h);
+          z_high = std::max(z_high, c.z() + 0.5 * h);
+        } else if ((c.head<2>() - found.axis).norm() > radius + h) {
+          label[at(i, j, k)] = 0;  // outside the body: a handle's candidate
+        }
+      }
+    }
+  }
+  ObjectPart body;
+  body.name = "body";
+  body.kind = ObjectPart::Kind::kCylinder;
+  body.X_OP.translation() << found.axis.x(), found.axis.y(), 0.5 * (z_low + z_high);
+  body.half_size = Eigen::Vector3d(radius, radius, 0.5 * (z_high - z_low));
+  found.parts.push_back(body);
+  // the handle: the largest connected piece of solid outside the body
+  int best = 0, best_size = 0, next = 1;
+  for (size_t seed = 0; seed < label.size(); ++seed) {
+    if (label[seed] != 0) continue;
+    const int id = next++;
+    std::vector<size_t> stack = {seed};
+    label[seed] = id;
+    int size = 0;
+    while (!stack.empty()) {
+      const size_t v = stack.back();
+      stack.pop_back();
+      ++size;
+      const int i = static_cast<int>(v % n.x()), j = static_cast<int>((v / n.x()) % n.y()),
+                k = static_cast<int>(v / (static_cast<size_t>(n.x()) * n.y()));
+      const int d[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+      for (const auto& s6 : d) {
+        const int ii = i + s6[0], jj = j + s6[1], kk = k + s6[2];
+        if (ii < 0 || jj < 0 || kk < 0 || ii >= n.x() || jj >= n.y() || kk >= n.z()) continue;
+        if (label[at(ii, jj, kk)] != 0) continue;
+        label[at(ii, jj, kk)] = id;
+        stack.push_back(at(ii, jj, kk));
+      }
+    }
+    if (size > best_size) best = id, best_size = size;
+  }
+  // a handle is a real piece of the object, not a burr of the rim
+  if (best_size >= std::max(kMinHandleCells, static_cast<int>(kMinHandleFraction * count))) {
+    Eigen::AlignedBox3d box;
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (int k = 0; k < n.z(); ++k) {
+      for (int j = 0; j < n.y(); ++j) {
+        for (int i = 0; i < n.x(); ++i) {
+          if (label[at(i, j, k)] != best) continue;
+          const Eigen::Vector3d c = centre(i, j, k);
+          box.extend(c - Eigen::Vector3d::Constant(0.5 * h));
+          box.extend(c + Eigen::Vector3d::Constant(0.5 * h));
+          sum += c.head<2>() - found.axis;
+        }
+      }
+    }
+    ObjectPart handle;
+    handle.name = "handle";
+    handle.X_OP.translation() = box.center();
+    handle.half_size = 0.5 * box.sizes();
+    found.parts.push_back(handle);
+    found.handle_azimuth = std::atan2(sum.y(), sum.x());
+    found.has_handle = true;
+  }
+  if (!geometry.cavity.empty()) {
+    // the opening: a disc across the cavity's top
+    const Eigen::AlignedBox3d& c = geometry.cavity.bounds();
+    ObjectPart opening;
+    opening.name = "opening";
+    opening.kind = ObjectPart::Kind::kCylinder;
+    const double r = 0.25 * (c.sizes().x() + c.sizes().y());
+    opening.X_OP.translation() << c.center().x(), c.center().y(), geometry.cavity.rim_z() - 0.002;
+    opening.half_size = Eigen::Vector3d(r, r, 0.005);
+    found.parts.insert(found.parts.begin() + 1, opening);
+  }
+  return found;
+}
+
+namespace internal {
+namespace {
+
+std::vector<ObjectPart> ProposeMeshParts(const physics::ObjectGeometry& geometry) {
+  return FindMeshParts(geometry).parts;
+}
+
 // Fills in parts (from the cup parameters) and the regions a file left out.
 void CompleteParts(ObjectSpec* spec, const physics::ObjectGeometry* geometry) {
   const std::string what = spec->file.empty() ? spec->name : spec->file;
@@ -182,24 +334,7 @@ void CompleteParts(ObjectSpec* spec, const physics::ObjectGeometry* geometry) {
       spec->parts = DeriveCupParts(spec->cup);
       spec->parts_derived = true;
     } else if (geometry != nullptr) {
-      // a mesh without parts: its bounding box as the body, the cavity's top as the opening
-      const Eigen::AlignedBox3d b = geometry->solid.CalcBounds();
-      ObjectPart body;
-      body.name = "body";
-      body.X_OP.translation() = b.center();
-      body.half_size = 0.5 * b.sizes();
-      spec->parts.push_back(body);
-      if (!geometry->cavity.empty()) {
-        const Eigen::AlignedBox3d& c = geometry->cavity.bounds();
-        ObjectPart opening;
-        opening.name = "opening";
-        opening.kind = ObjectPart::Kind::kCylinder;
-        const double r = 0.25 * (c.sizes().x() + c.sizes().y());
-        opening.X_OP.translation() << c.center().x(), c.center().y(),
-            geometry->cavity.rim_z() - 0.002;
-        opening.half_size = Eigen::Vector3d(r, r, 0.005);
-        spec->parts.push_back(opening);
-      }
+      spec->parts = ProposeMeshParts(*geometry);
       spec->parts_derived = true;
     } else {
       return;  // a mesh: completed once its geometry is built
@@ -564,14 +699,33 @@ std::shared_ptr<const ObjectModel> BuildObjectModel(const ObjectSpec& spec) {
   if (spec.shape == ObjectSpec::Shape::kCup) {
     model->geometry = physics::BuildCup(spec.cup, what);
   } else {
-    auto mesh = std::make_shared<TriangleMesh>(RepairMesh(
-        LoadMesh(spec.mesh_path, spec.mesh_scale, spec.mesh_node), 1e-7, &model->mesh_diagnosis));
-    model->spec.X_OM = PlaceMesh(spec, *mesh, &model->rest);
-    mesh->Transform(model->spec.X_OM);
+    const TriangleMesh repaired = RepairMesh(
+        LoadMesh(spec.mesh_path, spec.mesh_scale, spec.mesh_node), 1e-7, &model->mesh_diagnosis);
+    model->spec.X_OM = PlaceMesh(spec, repaired, &model->rest);
     physics::VoxelOptions options;
     options.voxel = spec.voxel;
-    model->geometry =
-        physics::DecomposeMesh(mesh, options, what + " (mesh " + spec.mesh_path + ")");
+    auto decompose = [&] {
+      auto mesh = std::make_shared<TriangleMesh>(repaired);
+      mesh->Transform(model->spec.X_OM);
+      model->geometry =
+          physics::DecomposeMesh(mesh, options, what + " (mesh " + spec.mesh_path + ")");
+    };
+    decompose();
+    // a mesh stood on its rest, with parts still to be found, is turned about its body's axis
+    // so that its handle points along +x, as the object frame has it
+    if (spec.mesh_place == ObjectSpec::MeshPlace::kRest && spec.parts.empty()) {
+      const MeshParts found = FindMeshParts(model->geometry);
+      constexpr double kAlignedHandle = 0.5 * 3.14159265358979323846 / 180;  // rad
+      if (found.has_handle && (std::abs(found.handle_azimuth) > kAlignedHandle ||
+                               found.axis.norm() > 0.5 * spec.voxel)) {
+        Pose turn = Pose::Identity();
+        turn.linear() =
+            Eigen::AngleAxisd(-found.handle_azimuth, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        turn.translation() = -(turn.linear() * Eigen::Vector3d(found.axis.x(), found.axis.y(), 0));
+        model->spec.X_OM = turn * model->spec.X_OM;
+        decompose();
+      }
+    }
   }
   model->mass = physics::CalcMassProperties(model->geometry.solid, spec.density, 1e-3);
   if (spec.mass > 0) {

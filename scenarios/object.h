@@ -131,6 +131,23 @@ inline constexpr double kMinReceiverHeight = 0.02;  ///< m
 std::map<std::string, OrientedBox> DeriveGraspRegions(const std::vector<ObjectPart>& parts,
                                                       const std::string& what);
 
+/// Parts found on a mesh's solid (a grid of kPartCell or 1/80 of its size): a `body` cylinder
+/// round the cavity's axis (or the solid's), as wide as the widest ring of solid that covers
+/// most directions round it; an `opening` disc across the cavity's top; and a `handle` box
+/// round the largest connected piece of solid outside the body, if it has kMinHandleCells and
+/// kMinHandleFraction of the solid's cells. A mesh placed by its rest without parts in its file
+/// is turned about the body's axis so that the handle points along +x, the axis at the origin.
+struct MeshParts {
+  std::vector<ObjectPart> parts;
+  Eigen::Vector2d axis = Eigen::Vector2d::Zero();  ///< the body's axis (x, y) in O
+  bool has_handle = false;
+  double handle_azimuth = 0;  ///< rad: the handle's direction round the axis, from +x
+};
+inline constexpr double kPartCell = 2e-3;  ///< m
+inline constexpr int kMinHandleCells = 8;
+inline constexpr double kMinHandleFraction = 0.02;
+MeshParts FindMeshParts(const physics::ObjectGeometry& geometry);
+
 /// Reads an object file.
 /// @throws InputError naming the file, the field and the value for anything malformed.
 ObjectSpec LoadObjectSpec(const std::string& path);

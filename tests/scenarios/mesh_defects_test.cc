@@ -169,6 +169,7 @@ TEST(MeshDefects, AnOffCentreOriginIsStoodOnItsBase) {
   // as YCB and ShapeNet ship them: the origin at the centre, y up
   TriangleMesh mug = MakeCup().mesh;
   mug.Append(MakeOpenTubeHandle());
+  mug.Transform(Pose(Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitZ())));  // handle off +x
   Pose centre_y_up = Pose::Identity();
   centre_y_up.linear() = Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
   centre_y_up.translation() = Eigen::Vector3d(0.011, -0.3 * kHeight, 0.02);
@@ -178,9 +179,18 @@ TEST(MeshDefects, AnOffCentreOriginIsStoodOnItsBase) {
   EXPECT_NEAR(b.min().z(), 0, 1e-9);
   EXPECT_NEAR(b.max().z(), kHeight, 1e-6);
   // the base's centre, not the handle's side, is at the origin
-  EXPECT_NEAR(b.min().x(), -kRadius, 1e-3);
-  EXPECT_NEAR(b.min().y(), -kRadius, 1e-3);
+  EXPECT_NEAR(b.min().x(), -kRadius, 2e-3);
+  EXPECT_NEAR(b.min().y(), -kRadius, 2e-3);
   EXPECT_GT(model->rest.open_volume, 0.8 * model->geometry.cavity.CalcVolume());
+  // the parts were found, and the mug turned about its axis to put the handle along +x
+  const ObjectPart* handle = model->spec.FindPart("handle");
+  ASSERT_NE(handle, nullptr);
+  EXPECT_GT(handle->X_OP.translation().x(), kRadius);
+  EXPECT_NEAR(handle->X_OP.translation().y(), 0, 2e-3);
+  const ObjectPart* body = model->spec.FindPart("body");
+  ASSERT_NE(body, nullptr);
+  EXPECT_NEAR(body->half_size.x(), kRadius, 3e-3);
+  EXPECT_NEAR(body->X_OP.translation().head<2>().norm(), 0, 2e-3);
   test::ExpectHoldsLiquidAtRestFor10Seconds(*model);
   // placed by an explicit pose instead, it would sit half in the table: refused, naming why
   const std::string e =

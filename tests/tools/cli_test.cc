@@ -405,3 +405,38 @@ TEST(Cli, ScoreMediaIsCaptionedAndShowColoursResults) {
 }
 
 }  // namespace
+
+TEST(Cli, ObjectsListsEveryFileAndTheReasonForEachBadOne) {
+  const std::string dir = ::testing::TempDir() + "objects_dir/";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(kScenarios + "objects/cup.yaml", dir + "cup.yaml",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::ofstream(dir + "a_mesh_that_is_missing_from_disk.yaml")
+      << "name: a_mesh_that_is_missing_from_disk\nmesh: {file: nowhere.obj}\n";
+  std::ofstream(dir + "typo.yaml") << "name: typo\nshape: {type: cup, radius: 0.04, height: 0.09}\n"
+                                      "densty: 100\n";
+  const Result r = RunSagat("objects --dir " + dir + " --no-regions");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("cup "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("a_mesh_that_is_missing_from_disk.yaml REFUSED"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("nowhere.obj: no such file"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("densty"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("2 of 3 files refused"), std::string::npos) << r.output;
+}
+
+TEST(Cli, ObjectsProposesPartsForAMeshWithoutThem) {
+  // the MuJoCo mug stood on its rest (its mesh path is absolute: the file can move)
+  const std::string dir = ::testing::TempDir() + "propose_dir/";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(kScenarios + "objects/real/mujoco_mug_rest.yaml",
+                             dir + "mujoco_mug_rest.yaml",
+                             std::filesystem::copy_options::overwrite_existing);
+  const Result r = RunSagat("objects --dir " + dir + " --no-regions --propose");
+  EXPECT_EQ(r.code, 0) << r.output;
+  // its handle found and turned to +x
+  const size_t mug = r.output.find("parts to paste into " + dir + "mujoco_mug_rest.yaml");
+  ASSERT_NE(mug, std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("{name: handle, type: box, center: [0.06", mug), std::string::npos)
+      << r.output.substr(mug);
+}
