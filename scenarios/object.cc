@@ -379,7 +379,7 @@ ObjectSpec LoadObjectSpec(const std::string& path) {
     spec.shape = ObjectSpec::Shape::kMesh;
     std::filesystem::path mesh_path = mesh.String("file");
     if (mesh_path.is_relative()) mesh_path = std::filesystem::path(path).parent_path() / mesh_path;
-    spec.mesh_path = mesh_path.string();
+    spec.mesh_path = mesh_path.lexically_normal().string();
     spec.mesh_node = mesh.String("node", "");
     if (mesh.Has("units") && mesh.Has("scale")) mesh.Fail("units", "give units or scale, not both");
     if (mesh.Has("units")) {

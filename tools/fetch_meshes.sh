@@ -11,7 +11,6 @@ meshes=(
   "morse-simulator-data|usr/share/morse/data/props/kitchen_objects.blend"
   "lazpaint-qt5|usr/share/lazpaint/models/greek_vase.obj"
   "assimp-testmodels|usr/share/assimp/models/SMD/holy_grailref.smd"
-  "assimp-testmodels|usr/share/assimp/models/Collada/teapots.DAE"
   "tachyon-doc|usr/share/doc/tachyon/examples/scenes/goblet.ac"
   "bouncy|usr/share/games/bouncy/data/bucket.obj"
   "minetest-mod-homedecor|usr/share/games/minetest/mods/homedecor/homedecor_3d_extras/models/homedecor_3d_vessels_drink.obj"

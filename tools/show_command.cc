@@ -82,9 +82,15 @@ struct ResultColors {
   double max_confidence = 0;
 };
 
+// G*'s wire box, and the candidates drawn without results
+const Eigen::Vector3f kGStarColor{0.1f, 0.9f, 0.2f};
+const Eigen::Vector3f kInsideColor{0.2f, 1.0f, 0.3f};
+const Eigen::Vector3f kOutsideColor{0.55f, 0.55f, 0.6f};
+const Eigen::Vector3f kBaselineColor{1.0f, 0.1f, 0.1f};
+
 // part colours, in the order of the object's parts; the body keeps the object's colour
-const Eigen::Vector3f kPartColors[] = {{0.95f, 0.55f, 0.1f}, {0.2f, 0.75f, 0.3f},
-                                       {0.85f, 0.2f, 0.6f},  {0.2f, 0.7f, 0.85f},
+const Eigen::Vector3f kPartColors[] = {{0.95f, 0.55f, 0.1f}, {0.85f, 0.2f, 0.6f},
+                                       {0.2f, 0.7f, 0.85f},  {0.2f, 0.75f, 0.3f},
                                        {0.9f, 0.85f, 0.2f},  {0.55f, 0.35f, 0.85f}};
 
 rendering::MeshInstance Instance(rendering::Renderer* r, const TriangleMesh& mesh, const Pose& X_WM,
@@ -230,6 +236,8 @@ void Run(const ShowArgs& a) {
   const Eigen::Vector3f base_color = spec.color.cast<float>();
   std::printf("sagat show: %s on the table, task %s\n", spec.name.c_str(), task.name.c_str());
   int color_index = 0;
+  // the legend names every part drawn and G*, then what the candidates' colours mean
+  std::vector<rendering::LegendEntry> legend;
   for (size_t i = 0; i < pieces.size(); ++i) {
     const bool is_body =
         i == spec.parts.size() || spec.parts[i].name == "body" || spec.parts[i].name == "bowl";
@@ -239,9 +247,12 @@ void Run(const ShowArgs& a) {
                   spec.parts[i].name.c_str(), pieces[i].triangles.size(), color.x(), color.y(),
                   color.z());
     }
-    if (!pieces[i].empty())
+    if (!pieces[i].empty()) {
       scene.meshes.push_back(Instance(&renderer, pieces[i], task.X_WO, color));
+      if (i < spec.parts.size()) legend.push_back({spec.parts[i].name, ResultColors::Bytes(color)});
+    }
   }
+  legend.push_back({"G* (" + task.name + ")", ResultColors::Bytes(kGStarColor)});
   // G*: the box's twelve edges
   const Pose X_WB = task.X_WO * region.X_OB;
   const Eigen::Vector3d& h = region.half_size;
@@ -253,7 +264,7 @@ void Run(const ShowArgs& a) {
       Eigen::Vector3d q = p;
       p[axis] = -h[axis];
       q[axis] = h[axis];
-      scene.meshes.push_back(Bar(&renderer, X_WB * p, X_WB * q, 0.0015, {0.1f, 0.9f, 0.2f}));
+      scene.meshes.push_back(Bar(&renderer, X_WB * p, X_WB * q, 0.0015, kGStarColor));
     }
   }
   // candidates, best first: two fingers, a cross bar, a stem
@@ -274,9 +285,9 @@ void Run(const ShowArgs& a) {
     const bool inside = scenarios::InGraspRegion(region, c);
     in_region_drawn += inside ? 1 : 0;
     const Eigen::Vector3f color = !results.empty()             ? colors.Of(results[i])
-                                  : baseline && i == *baseline ? Eigen::Vector3f(1.0f, 0.1f, 0.1f)
-                                  : inside                     ? Eigen::Vector3f(0.2f, 1.0f, 0.3f)
-                                           : Eigen::Vector3f(0.55f, 0.55f, 0.6f);
+                                  : baseline && i == *baseline ? kBaselineColor
+                                  : inside                     ? kInsideColor
+                                                               : kOutsideColor;
     const Pose X_WG = task.X_WO * c.X_OG;
     const double w = 0.5 * (c.width > 0 ? c.width : task.gripper.max_opening);
     const double t = baseline && i == *baseline ? 0.004 : 0.0025;
@@ -326,8 +337,15 @@ void Run(const ShowArgs& a) {
                                                     center, Eigen::Vector3d::UnitX()));
   renderer.Render(top, scene, &frame);
   panels.push_back(frame.rgb);
-  rendering::WritePng(
-      a.out, rendering::DrawLegend(rendering::ConcatenateHorizontally(panels), colors.Legend()));
+  if (!results.empty()) {
+    for (const rendering::LegendEntry& e : colors.Legend()) legend.push_back(e);
+  } else if (!candidates.empty()) {
+    legend.push_back({"candidate in G*", ResultColors::Bytes(kInsideColor)});
+    legend.push_back({"candidate outside G*", ResultColors::Bytes(kOutsideColor)});
+    if (baseline) legend.push_back({"baseline", ResultColors::Bytes(kBaselineColor)});
+  }
+  rendering::WritePng(a.out,
+                      rendering::DrawLegend(rendering::ConcatenateHorizontally(panels), legend));
   std::printf("  G*             %s (green wire box)\n", scenarios::FormatBox(region).c_str());
   if (results.empty()) {
     std::printf("  candidates     %zu read, %zu drawn (%d inside G*, green; others grey)\n",
