@@ -4,8 +4,6 @@
 #include <mutex>
 #include <sstream>
 
-#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
-#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 
 #include "sagat/common/error.h"
@@ -39,25 +37,17 @@ bool PhysicsSettings::IsValid(std::string* error) const {
 
 namespace {
 std::once_flag g_once;
-PhysicsSettings g_applied;
 }  // namespace
 
-void InitializeBulletGlobals(const PhysicsSettings& settings) {
-  std::call_once(g_once, [&] {
-    gContactBreakingThreshold = static_cast<btScalar>(settings.contact_breaking_threshold);
-    gDbvtMargin = static_cast<btScalar>(settings.broadphase_margin);
+void InitializeBulletGlobals() {
+  std::call_once(g_once, [] {
     // settled particles may sleep after 0.5 s below the sleeping thresholds
     gDeactivationTime = btScalar(0.5);
-    g_applied = settings;
   });
-  SAGAT_DEMAND(settings.contact_breaking_threshold == g_applied.contact_breaking_threshold &&
-               settings.broadphase_margin == g_applied.broadphase_margin);
 }
 
 const char* BulletPrecision() { return sizeof(btScalar) == sizeof(double) ? "double" : "float"; }
 
-BulletGlobals ReadBulletGlobals() {
-  return {gContactBreakingThreshold, gDbvtMargin, gDeactivationTime};
-}
+BulletGlobals ReadBulletGlobals() { return {gDeactivationTime}; }
 
 }  // namespace sagat::physics

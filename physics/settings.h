@@ -14,9 +14,11 @@ struct PhysicsSettings {
   int solver_iterations = 10;                ///< sequential-impulse iterations per step
   double gravity = 9.81;                     ///< m/s², along −z
   double collision_margin = 1e-3;            ///< margin of every collision shape (m)
-  double contact_breaking_threshold = 1e-3;  ///< absolute, process-wide (m)
-  double broadphase_margin = 1e-3;           ///< DBVT margin, process-wide (m)
-  bool particle_ccd = true;                  ///< continuous collision for liquid particles
+  double contact_breaking_threshold = 1e-3;  ///< absolute, per world (m)
+  /// Bullet's DBVT margin (m): recorded, but the sweep-and-prune broadphase of every world
+  /// does not use it
+  double broadphase_margin = 1e-3;
+  bool particle_ccd = true;  ///< continuous collision for liquid particles
   /// A body faster than this (m/s) is unstable. Nothing in a table-top task moves faster than
   /// a drop from the table to the floor (≈ 4.5 m/s) or the hand (≈ 2 m/s).
   double max_speed = 10.0;
@@ -47,19 +49,17 @@ struct PhysicsSettings {
   bool IsValid(std::string* error) const;
 };
 
-/// Sets Bullet's process-wide globals (contact breaking threshold, broadphase margin,
-/// deactivation time) to the values of `settings`, once per process, before any world exists.
-/// Thread-safe; later calls with other values are refused (SAGAT_DEMAND): the globals cannot
-/// differ between concurrent rollouts.
-void InitializeBulletGlobals(const PhysicsSettings& settings = {});
+/// Sets the one Bullet global sagat changes (the deactivation time, the same for every world),
+/// once per process, before any world exists. Thread-safe. The contact breaking threshold is
+/// the world's own (World applies it to its manifolds and bounding boxes); Bullet's DBVT
+/// margin global is not used by the sweep-and-prune broadphase every world builds.
+void InitializeBulletGlobals();
 
 /// "float" or "double": the precision of the Bullet build in use, for records.
 const char* BulletPrecision();
 
-/// The current values of Bullet's globals, for tests and records.
+/// The current values of the Bullet globals sagat sets, for tests and records.
 struct BulletGlobals {
-  double contact_breaking_threshold;
-  double broadphase_margin;
   double deactivation_time;
 };
 BulletGlobals ReadBulletGlobals();

@@ -115,6 +115,66 @@ bool LiquidParams::IsValid(std::string* error) const {
   return s.str().empty();
 }
 
+// Bullet reads the contact breaking threshold from a process-wide global
+// (gContactBreakingThreshold) in two places that matter here: the threshold of each new contact
+// manifold, and the margin of every body's bounding box. These two overrides use the world's own
+// value instead, so worlds with different thresholds run side by side in one process (the
+// arithmetic is Bullet's own, so a world with the default value steps bit for bit as before).
+class ThresholdDispatcher : public btCollisionDispatcher {
+ public:
+  ThresholdDispatcher(btCollisionConfiguration* configuration, btScalar threshold)
+      : btCollisionDispatcher(configuration), threshold_(threshold) {}
+  btPersistentManifold* getNewManifold(const btCollisionObject* b0,
+                                       const btCollisionObject* b1) override {
+    btPersistentManifold* manifold = btCollisionDispatcher::getNewManifold(b0, b1);
+    if (manifold != nullptr) manifold->setContactBreakingThreshold(threshold_);
+    return manifold;
+  }
+
+ private:
+  btScalar threshold_;
+};
+
+class ThresholdWorld : public btDiscreteDynamicsWorld {
+ public:
+  ThresholdWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase,
+                 btConstraintSolver* solver, btCollisionConfiguration* configuration,
+                 btScalar threshold)
+      : btDiscreteDynamicsWorld(dispatcher, broadphase, solver, configuration),
+        threshold_(threshold) {}
+
+  // btCollisionWorld::updateAabbs and updateSingleAabb, with the world's threshold
+  void updateAabbs() override {
+    const btVector3 margin(threshold_, threshold_, threshold_);
+    for (int i = 0; i < m_collisionObjects.size(); ++i) {
+      btCollisionObject* body = m_collisionObjects[i];
+      if (!m_forceUpdateAllAabbs && !body->isActive()) continue;
+      btVector3 low, high;
+      body->getCollisionShape()->getAabb(body->getWorldTransform(), low, high);
+      low -= margin;
+      high += margin;
+      if (getDispatchInfo().m_useContinuous &&
+          body->getInternalType() == btCollisionObject::CO_RIGID_BODY &&
+          !body->isStaticOrKinematicObject()) {
+        btVector3 low2, high2;
+        body->getCollisionShape()->getAabb(body->getInterpolationWorldTransform(), low2, high2);
+        low2 -= margin;
+        high2 += margin;
+        low.setMin(low2);
+        high.setMax(high2);
+      }
+      if (body->isStaticObject() || (high - low).length2() < btScalar(1e12)) {
+        m_broadphasePairCache->setAabb(body->getBroadphaseHandle(), low, high, m_dispatcher1);
+      } else {
+        body->setActivationState(DISABLE_SIMULATION);  // as Bullet does for an overflowing box
+      }
+    }
+  }
+
+ private:
+  btScalar threshold_;
+};
+
 struct World::Impl {
   PhysicsSettings settings;
   // Bullet parts, destroyed in reverse order of creation
@@ -210,11 +270,12 @@ struct World::Impl {
 World::World(const PhysicsSettings& settings, uint64_t seed) : impl_(std::make_unique<Impl>()) {
   std::string error;
   if (!settings.IsValid(&error)) ThrowInputError("", "physics", error);
-  InitializeBulletGlobals(settings);
+  InitializeBulletGlobals();
   Impl& m = *impl_;
   m.settings = settings;
   m.configuration = std::make_unique<btDefaultCollisionConfiguration>();
-  m.dispatcher = std::make_unique<btCollisionDispatcher>(m.configuration.get());
+  const auto threshold = static_cast<btScalar>(settings.contact_breaking_threshold);
+  m.dispatcher = std::make_unique<ThresholdDispatcher>(m.configuration.get(), threshold);
   // contact thresholds are absolute, not scaled by each shape's size
   m.dispatcher->setDispatcherFlags(
       m.dispatcher->getDispatcherFlags() &
@@ -231,8 +292,8 @@ World::World(const PhysicsSettings& settings, uint64_t seed) : impl_(std::make_u
   m.broadphase = std::make_unique<btAxisSweep3>(btVector3(-e, -e, -e), btVector3(e, e, e), 16384);
   m.solver = std::make_unique<btSequentialImpulseConstraintSolver>();
   m.solver->setRandSeed(static_cast<unsigned long>(seed & 0xffffffffu));
-  m.world = std::make_unique<btDiscreteDynamicsWorld>(m.dispatcher.get(), m.broadphase.get(),
-                                                      m.solver.get(), m.configuration.get());
+  m.world = std::make_unique<ThresholdWorld>(m.dispatcher.get(), m.broadphase.get(), m.solver.get(),
+                                             m.configuration.get(), threshold);
   m.world->setGravity(btVector3(0, 0, btScalar(-settings.gravity)));
   m.world->getDispatchInfo().m_deterministicOverlappingPairs = true;
   btContactSolverInfo& info = m.world->getSolverInfo();

@@ -161,10 +161,11 @@ struct GripperGeometry {
 GripperGeometry CalcGripperGeometry(const GripperParams& gripper, const Pose& X_WE, double opening);
 
 /// A Bullet world for one rollout. Owns every Bullet object. Not thread-safe: one world per
-/// thread at a time; separate worlds may run concurrently (Bullet's globals are set once by
-/// InitializeBulletGlobals before the first world). Bodies must be added in a canonical order
-/// (static bodies, object, particles, gripper) for reproducible results: the same calls in the
-/// same order with the same seed give bit-identical states.
+/// thread at a time; separate worlds may run concurrently, each with its own settings, the
+/// contact breaking threshold included (InitializeBulletGlobals sets the one global they share).
+/// Bodies must be added in a canonical order (static bodies, object, particles, gripper) for
+/// reproducible results: the same calls in the same order with the same seed give bit-identical
+/// states.
 class World {
  public:
   /// @throws InputError if the settings are invalid.

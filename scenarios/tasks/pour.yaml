@@ -29,7 +29,7 @@ physics:
   time_step: 0.004166666666666667   # 240 Hz
   solver_iterations: 10
   particle_ccd: true
-  contact_breaking_threshold: 0.001 # m, process-wide
+  contact_breaking_threshold: 0.001 # m, per world
   freeze_speed: 0.02         # m/s: liquid resting in the target this slow for
   freeze_time: 0.1           # s is made static (0 disables)
 timing:

@@ -9,10 +9,7 @@ namespace {
 
 TEST(BulletGlobals, AreSetBeforeTheFirstWorld) {
   const World world(PhysicsSettings{}, 1);
-  const BulletGlobals g = ReadBulletGlobals();
-  EXPECT_FLOAT_EQ(g.contact_breaking_threshold, 0.001f);
-  EXPECT_FLOAT_EQ(g.broadphase_margin, 0.001f);
-  EXPECT_FLOAT_EQ(g.deactivation_time, 0.5f);
+  EXPECT_FLOAT_EQ(ReadBulletGlobals().deactivation_time, 0.5f);
 }
 
 TEST(PhysicsSettings, RejectsOutOfRangeValues) {

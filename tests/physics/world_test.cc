@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 #include <numeric>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -53,16 +54,22 @@ TEST(World, FreeFallMatchesTheAnalyticSolution) {
   EXPECT_NEAR(world.object_linear_velocity().z(), -settings.gravity * t, 1e-4);
 }
 
+// The mug on the table with `particles` particles spawned in its cavity (seed 3); returns them.
+std::vector<Eigen::Vector3d> AddFilledMug(World* world, ObjectGeometry* mug, int particles) {
+  world->AddStaticBox(Table(), 0.8);
+  const Pose X_WO = MakePose(Eigen::Vector3d(0, 0, 0.0005), Eigen::Quaterniond::Identity());
+  world->AddObject(Mug(mug), X_WO);
+  std::mt19937_64 rng = MakeGenerator(3);
+  auto p = SpawnInCavity(mug->cavity, particles, 0.004, kSpawnGap, kSpawnJitter, &rng);
+  for (auto& q : p) q = X_WO * q;
+  world->AddParticles(p, LiquidParams{});
+  return p;
+}
+
 TEST(World, FilledMugAtRestKeepsEveryParticleFor10Seconds) {
   ObjectGeometry mug;
   World world(PhysicsSettings{}, 3);
-  world.AddStaticBox(Table(), 0.8);
-  const Pose X_WO = MakePose(Eigen::Vector3d(0, 0, 0.0005), Eigen::Quaterniond::Identity());
-  world.AddObject(Mug(&mug), X_WO);
-  std::mt19937_64 rng = MakeGenerator(3);
-  auto p = SpawnInCavity(mug.cavity, 300, 0.004, kSpawnGap, kSpawnJitter, &rng);
-  for (auto& q : p) q = X_WO * q;
-  world.AddParticles(p, LiquidParams{});
+  auto p = AddFilledMug(&world, &mug, 300);
   FateRegions regions;
   regions.source = &mug.cavity;
   regions.table_xy = Eigen::AlignedBox2d(Eigen::Vector2d(-0.5, -0.45), Eigen::Vector2d(0.7, 0.45));
@@ -296,6 +303,33 @@ TEST(Liquid, OverfillIsRejected) {
   Mug(&mug);
   std::mt19937_64 rng = MakeGenerator(2);
   EXPECT_THROW(SpawnInCavity(mug.cavity, 5000, 0.004, kSpawnGap, kSpawnJitter, &rng), InputError);
+}
+
+// Particle positions after 0.5 s of liquid settling in the mug, in a world of its own.
+std::vector<Eigen::Vector3d> SettleWithThreshold(double threshold) {
+  PhysicsSettings settings;
+  settings.contact_breaking_threshold = threshold;
+  ObjectGeometry mug;
+  World world(settings, 3);
+  auto p = AddFilledMug(&world, &mug, 150);
+  for (int i = 0; i < 120; ++i) world.Step();
+  world.GetParticlePositions(&p);
+  return p;
+}
+
+TEST(World, ContactThresholdIsPerWorldSoWorldsOfDifferentThresholdsRunSideBySide) {
+  const auto a = SettleWithThreshold(1e-3);
+  const auto b = SettleWithThreshold(4e-3);
+  EXPECT_NE(a, b);  // the threshold matters
+  // again, after a world of another threshold, and both at once on two threads
+  EXPECT_EQ(SettleWithThreshold(1e-3), a);
+  std::vector<Eigen::Vector3d> a2, b2;
+  std::thread ta([&] { a2 = SettleWithThreshold(1e-3); });
+  std::thread tb([&] { b2 = SettleWithThreshold(4e-3); });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(a2, a);
+  EXPECT_EQ(b2, b);
 }
 
 }  // namespace

@@ -426,3 +426,45 @@ TEST(BatchCli, ReadOnlyFolderAndFullDiskGiveClearErrorsAndKeepEarlierResults) {
 }
 
 }  // namespace
+
+// Jobs whose task files differ only in the contact breaking threshold, which Bullet keeps in a
+// process-wide global: each world applies its own, so the batch runs, and gives the same file
+// on one thread, two threads and when resumed.
+TEST(BatchCli, JobsOfDifferentContactThresholdsRunInOneBatch) {
+  const std::string pour = Read(kScenarios + "tasks/pour.yaml");
+  const std::string key = "contact_breaking_threshold: 0.001";
+  ASSERT_NE(pour.find(key), std::string::npos);
+  // copies in the test's folder, their relative paths made absolute
+  std::string tight = pour;
+  for (size_t at = tight.find("../"); at != std::string::npos; at = tight.find("../", at)) {
+    tight.replace(at, 3, kScenarios);
+  }
+  std::string loose = tight;
+  loose.replace(loose.find(key), key.size(), "contact_breaking_threshold: 0.003");
+  const std::string tight_task = Dir() + "tight_pour.yaml", loose_task = Dir() + "loose_pour.yaml";
+  WriteText(tight_task, tight);
+  WriteText(loose_task, loose);
+  std::string jobs;
+  for (const std::string& task : {tight_task, loose_task}) {
+    jobs +=
+        R"({"id": ")" + std::string(task == loose_task ? "loose" : "tight") +
+        R"(", "object": "blue_mug", "task": ")" + task + R"(", "library": ")" + kScenarios +
+        R"(libraries/blue_mug.json", "candidates": {"sample": 2, "seed": 3}, "particles": 30})" +
+        "\n";
+  }
+  const std::string jobs_file = Dir() + "thresholds.jsonl";
+  WriteText(jobs_file, jobs);
+  const std::string one = Dir() + "thresholds1.jsonl", two = Dir() + "thresholds2.jsonl";
+  const Result r1 = Sagat("batch --quiet --jobs " + jobs_file + " --out " + one + " --threads 1");
+  const Result r2 = Sagat("batch --quiet --jobs " + jobs_file + " --out " + two + " --threads 2");
+  ASSERT_LE(r1.code, 1) << r1.output;
+  ASSERT_LE(r2.code, 1) << r2.output;
+  EXPECT_EQ(Read(one), Read(two));
+  const std::vector<std::string> lines = ResultLines(one);
+  ASSERT_EQ(lines.size(), 4u);
+  // resuming the finished file runs nothing and keeps it
+  const Result again =
+      Sagat("batch --quiet --resume --jobs " + jobs_file + " --out " + one + " --threads 2");
+  EXPECT_LE(again.code, 1) << again.output;
+  EXPECT_EQ(ResultLines(one), lines);
+}
