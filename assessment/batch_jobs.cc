@@ -12,6 +12,7 @@
 #include "sagat/assessment/internal/sha256.h"
 #include "sagat/assessment/scoring.h"
 #include "sagat/common/error.h"
+#include "sagat/common/internal/json_reader.h"
 #include "sagat/common/pose.h"
 #include "sagat/common/read_file.h"
 #include "sagat/rendering/camera_view.h"
@@ -218,12 +219,7 @@ std::vector<BatchJob> ReadJobs(const std::string& path, const CatalogueDirs& cat
     ++line;
     const size_t first = text.find_first_not_of(" \t\r");
     if (first == std::string::npos || text[first] == '#') continue;
-    json j;
-    try {
-      j = json::parse(text);
-    } catch (const json::parse_error& e) {
-      ThrowInputError(path, "line " + std::to_string(line), std::string("not JSON: ") + e.what());
-    }
+    const json j = ::sagat::internal::ParseJson(text, path, "line " + std::to_string(line));
     for (BatchJob& job : JobReader(path, line, j, catalogue).Read()) {
       if (!ids.insert(job.id).second) {
         ThrowInputError(path, "line " + std::to_string(line) + ": id",

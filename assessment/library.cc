@@ -378,12 +378,7 @@ std::string LibraryToJson(const Library& library) {
 
 Library LibraryFromJson(const std::string& text, const std::string& file) {
   const Reader in(file);
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    in.Fail("", std::string("not valid JSON (truncated or damaged file?): ") + e.what());
-  }
+  const json root = ::sagat::internal::ParseJson(text, file);
   if (!root.is_object()) in.Fail("", "expected a JSON object");
   // the format first, so that other files get a clear message
   const std::string format = in.String(root, "", "format");

@@ -123,12 +123,7 @@ std::vector<ScoredCandidate> ReadScoreResults(const std::string& path) {
   for (int number = 1; std::getline(in, text); ++number) {
     if (text.empty()) continue;
     const std::string line = "line " + std::to_string(number);
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception& e) {
-      ThrowInputError(path, line, std::string("not JSON: ") + e.what());
-    }
+    const nlohmann::json j = ::sagat::internal::ParseJson(text, path, line);
     if (j.is_object() && j.contains("format")) continue;  // a batch file's header
     ScoredCandidate c;
     c.grasp.id = j.contains("candidate") ? reader.String(j, line, "candidate")

@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -51,6 +52,13 @@ bool VerifyChecksum(const std::string& line) {
 
 ResultsContent ReadResults(const std::string& path) {
   ResultsContent content;
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  if (!std::filesystem::exists(status)) return content;
+  // a device (/dev/zero) or a pipe could be read forever
+  if (!std::filesystem::is_regular_file(status)) {
+    ThrowInputError(path, "", "the results file is not a regular file");
+  }
   std::ifstream in(path);
   if (!in) return content;
   std::string line;

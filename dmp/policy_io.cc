@@ -90,12 +90,7 @@ std::string PolicyToJson(const DmpPolicy& policy) {
 
 DmpPolicy PolicyFromJson(const std::string& text, const std::string& file) {
   const Reader in(file);
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    in.Fail("", std::string("not valid JSON: ") + e.what());
-  }
+  const json root = ::sagat::internal::ParseJson(text, file);
   if (!root.is_object()) in.Fail("", "expected a JSON object");
   // format and version first, so that other files get a clear message
   const std::string format = in.String(root, "", "format");

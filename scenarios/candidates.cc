@@ -12,7 +12,9 @@
 
 #include "sagat/common/atomic_file.h"
 #include "sagat/common/error.h"
+#include "sagat/common/internal/json_reader.h"
 #include "sagat/common/npy.h"
+#include "sagat/common/read_file.h"
 #include "sagat/common/rng.h"
 
 namespace sagat::scenarios {
@@ -606,14 +608,7 @@ void ReadEntry(std::vector<RejectedCandidate>* rejected, const std::string& id, 
 }
 
 CandidateSet ReadSagatJson(const std::string& path, std::vector<RejectedCandidate>* rejected) {
-  std::ifstream in(path);
-  if (!in) ThrowInputError(path, "", "cannot open file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    ThrowInputError(path, "", std::string("JSON syntax error: ") + e.what());
-  }
+  const nlohmann::json j = ::sagat::internal::ParseJson(ReadWholeFile(path, "file"), path);
   if (!j.is_object()) ThrowInputError(path, "", "expected a JSON object at the top level");
   for (const auto& [key, value] : j.items()) {
     if (key != "format" && key != "object" && key != "task" && key != "source" &&

@@ -9,6 +9,8 @@
 #include "sagat/common/atomic_file.h"
 #include "sagat/common/error.h"
 #include "sagat/common/internal/json_fields.h"
+#include "sagat/common/internal/json_reader.h"
+#include "sagat/common/read_file.h"
 #include "sagat/physics/world.h"
 #include "sagat/scenarios/rollout_camera.h"
 
@@ -26,14 +28,7 @@ Pose PoseFrom(const nlohmann::json& v, const std::string& file, const std::strin
 }  // namespace
 
 RecordedFrame ReadRecordFrame(const std::string& path, double t) {
-  std::ifstream in(path);
-  if (!in) ThrowInputError(path, "", "cannot open the record");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    ThrowInputError(path, "", std::string("not JSON: ") + e.what());
-  }
+  const nlohmann::json j = ::sagat::internal::ParseJson(ReadWholeFile(path, "the record"), path);
   if (j.value("format", "") != kRolloutFormat) {
     ThrowInputError(
         path, "format",

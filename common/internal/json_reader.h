@@ -5,7 +5,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <set>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -19,6 +21,41 @@ using json = nlohmann::json;
 // "parent.key", or "key" at the top.
 inline std::string JoinField(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;
+}
+
+// Parses JSON text read from `file` (`field` says where in it, e.g. "line 3", or ""). A syntax
+// error, invalid UTF-8, a number beyond double's range (1e400) and a key given twice in one
+// object are InputErrors naming the file (and the key): nlohmann keeps the last of two equal
+// keys, which would drop data without a word.
+inline json ParseJson(const std::string& text, const std::string& file,
+                      const std::string& field = "") {
+  std::vector<std::set<std::string>> keys;  // of each open object
+  std::string duplicate;
+  const json::parser_callback_t check = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) {
+      keys.emplace_back();
+    } else if (event == json::parse_event_t::object_end && !keys.empty()) {
+      keys.pop_back();
+    } else if (event == json::parse_event_t::key && !keys.empty()) {
+      const std::string key = parsed.get<std::string>();
+      if (!keys.back().insert(key).second && duplicate.empty()) duplicate = key;
+    }
+    return true;
+  };
+  json j;
+  try {
+    j = json::parse(text, check);
+  } catch (const json::parse_error& e) {
+    ThrowInputError(file, field,
+                    std::string("not valid JSON (truncated or damaged?): ") + e.what());
+  } catch (const json::exception& e) {
+    ThrowInputError(file, field, std::string("not valid JSON: ") + e.what());
+  }
+  if (!duplicate.empty()) {
+    ThrowInputError(file, field.empty() ? duplicate : field + ": " + duplicate,
+                    "the key is given twice in one object");
+  }
+  return j;
 }
 
 class JsonReader {

@@ -1,9 +1,11 @@
 #include "sagat/common/internal/yaml_fields.h"
 
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "sagat/common/error.h"
+#include "sagat/common/read_file.h"
 
 namespace sagat::internal {
 namespace {
@@ -23,13 +25,38 @@ T ReadAs(const YamlFields& parent, const std::string& key, T fallback,
 
 }  // namespace
 
+namespace {
+
+// A key given twice in one mapping: yaml-cpp keeps the first and drops the other unread.
+void RejectDuplicateKeys(const YAML::Node& node, const std::string& file, const std::string& path) {
+  if (node.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& pair : node) {
+      const std::string key = pair.first.IsScalar() ? pair.first.Scalar() : YAML::Dump(pair.first);
+      const std::string field = path.empty() ? key : path + "." + key;
+      if (!seen.insert(key).second) {
+        ThrowInputError(
+            file, field,
+            "the key is given twice (line " + std::to_string(pair.first.Mark().line + 1) + ")");
+      }
+      RejectDuplicateKeys(pair.second, file, field);
+    }
+  } else if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i) {
+      RejectDuplicateKeys(node[i], file, path + "[" + std::to_string(i) + "]");
+    }
+  }
+}
+
+}  // namespace
+
 YamlFields YamlFields::Load(const std::string& file, const std::string& what) {
+  const std::string text = ReadTextFile(file, what);
   try {
-    YAML::Node node = YAML::LoadFile(file);
+    YAML::Node node = YAML::Load(text);
     if (!node.IsMap()) ThrowInputError(file, "", "expected a YAML mapping at the top level");
+    RejectDuplicateKeys(node, file, "");
     return YamlFields(node, file);
-  } catch (const YAML::BadFile&) {
-    ThrowInputError(file, "", "cannot open " + what);
   } catch (const YAML::Exception& e) {
     ThrowInputError(file, "", std::string("not valid YAML: ") + e.what());
   }
@@ -38,7 +65,9 @@ YamlFields YamlFields::Load(const std::string& file, const std::string& what) {
 YamlFields YamlFields::Parse(const std::string& text, const std::string& file,
                              const std::string& path) {
   try {
-    return YamlFields(YAML::Load(text), file, path);
+    YAML::Node node = YAML::Load(text);
+    RejectDuplicateKeys(node, file, path);
+    return YamlFields(node, file, path);
   } catch (const YAML::Exception& e) {
     ThrowInputError(file, path, std::string("not valid YAML: ") + e.what());
   }

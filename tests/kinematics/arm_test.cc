@@ -338,7 +338,7 @@ std::string WriteArm(const std::string& name, const std::string& from, const std
 
 TEST(ArmFile, ErrorsNameFileFieldAndValue) {
   EXPECT_EQ(LoadError(WriteArm("arm_valid.yaml", "", "")), "");
-  ExpectContains(LoadError("/nonexistent/arm.yaml"), "/nonexistent/arm.yaml: cannot open file");
+  ExpectContains(LoadError("/nonexistent/arm.yaml"), "/nonexistent/arm.yaml: no such file");
   std::string path = WriteArm("arm_convention.yaml", "convention: modified_dh", "convention: dh");
   ExpectContains(LoadError(path), path + ": field 'convention': expected 'modified_dh', got 'dh'");
   path = WriteArm("arm_limits.yaml", "lower: -3.0718, upper: -0.0698", "lower: -3.0718, upper: -4");

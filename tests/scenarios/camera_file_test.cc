@@ -94,7 +94,7 @@ TEST(CameraFile, ErrorsNameTheFileFieldAndValue) {
     ReadCameraFile("/no/such/camera.yaml");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "/no/such/camera.yaml: cannot open camera file");
+    EXPECT_STREQ(e.what(), "/no/such/camera.yaml: no such camera file");
   }
 }
 

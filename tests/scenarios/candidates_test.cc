@@ -303,10 +303,7 @@ TEST(Candidates, ReadersRejectMalformedFilesNamingFileFieldAndValue) {
   const std::string ok_item =
       R"({"id": "a", "pose": [0, 0, 0, 0, 0, 0, 1], "width": 0.04, "score": 0.5})";
   const std::vector<Case> cases = {
-      {"syntax.json",
-       "{\"format\": ",
-       CandidateFormat::kSagat,
-       {"syntax.json", "JSON syntax error"}},
+      {"syntax.json", "{\"format\": ", CandidateFormat::kSagat, {"syntax.json", "not valid JSON"}},
       {"tag.json",
        R"({"format": "other/2", "candidates": []})",
        CandidateFormat::kSagat,
@@ -365,7 +362,7 @@ TEST(Candidates, ReadersRejectMalformedFilesNamingFileFieldAndValue) {
   }
   EXPECT_NE(ErrorOf([] {
               ReadCandidates("/nonexistent/c.json", CandidateFormat::kSagat);
-            }).find("cannot open"),
+            }).find("no such file"),
             std::string::npos);
   EXPECT_NE(ErrorOf([] { ParseCandidateFormat("dexnet"); }).find("dexnet"), std::string::npos);
 }

@@ -468,3 +468,19 @@ TEST(BatchCli, JobsOfDifferentContactThresholdsRunInOneBatch) {
   EXPECT_LE(again.code, 1) << again.output;
   EXPECT_EQ(ResultLines(one), lines);
 }
+
+TEST(BatchCli, MergeRefusesADeviceAndJobsRefuseAKeyGivenTwice) {
+  const Result device = Sagat("merge /dev/zero --out " + Dir() + "merged_zero.jsonl");
+  EXPECT_EQ(device.code, 2) << device.output;
+  EXPECT_NE(device.output.find("/dev/zero: the results file is not a regular file"),
+            std::string::npos)
+      << device.output;
+  const std::string jobs = Dir() + "twice.jsonl";
+  WriteText(jobs, R"({"id": "a", "object": "blue_mug", "task": "pour", "object": "travel_mug"})"
+                  "\n");
+  const Result twice = Sagat("batch --jobs " + jobs + " --out " + Dir() + "twice_out.jsonl");
+  EXPECT_EQ(twice.code, 2) << twice.output;
+  EXPECT_NE(twice.output.find("line 1: object"), std::string::npos) << twice.output;
+  EXPECT_NE(twice.output.find("given twice"), std::string::npos) << twice.output;
+  EXPECT_FALSE(fs::exists(Dir() + "twice_out.jsonl"));
+}
