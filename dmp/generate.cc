@@ -155,8 +155,9 @@ bool GenerateOptions::IsValid(std::string* error) const {
   }
   if (output_times.empty()) {
     finite_positive(rate, "rate");
-    if (std::isfinite(rate) && std::isfinite(duration) && duration * rate > 1e7) {
-      why << "duration * rate = " << duration * rate << " exceeds 1e7 samples; ";
+    if (std::isfinite(rate) && std::isfinite(duration) && duration * rate > kMaxTrajectorySamples) {
+      why << "duration * rate = " << duration * rate << " exceeds " << kMaxTrajectorySamples
+          << " samples; ";
     }
   } else {
     if (output_times.size() < 2) why << "output_times needs at least 2 times; ";
@@ -356,6 +357,14 @@ DmpRollout GenerateRollout(const DmpPolicy& policy, const Pose& X_WE_start, cons
                    : (spec.demo.duration > 0 ? spec.demo.duration : 3 * policy.demo_time_scale());
   }
   out.duration = duration;
+  // the policy's own duration (its τ) is bounded like a requested one
+  if (options.output_times.empty() &&
+      !(std::isfinite(duration) && duration * options.rate <= kMaxTrajectorySamples)) {
+    std::ostringstream why;
+    why << "duration " << duration << " s at " << options.rate << " Hz is "
+        << duration * options.rate << " samples, over the limit of " << kMaxTrajectorySamples;
+    ThrowInputError("", options.duration == 0 ? "tau" : "duration", why.str());
+  }
   // discrete: the demonstrated rest scaled with the duration, then the motion
   out.start_rest = discrete ? spec.start_rest * (duration / spec.tau) : 0.0;
   out.tau = discrete ? duration - out.start_rest : spec.tau / options.frequency_scale;

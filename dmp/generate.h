@@ -27,6 +27,9 @@ struct GoalChange {
   Pose X_WG = Pose::Identity();  ///< the new goal pose in the world frame W
 };
 
+/// The most output samples (duration × rate) one rollout generates.
+inline constexpr double kMaxTrajectorySamples = 1e7;
+
 /// How to roll a policy out. Defaults are given inline.
 struct GenerateOptions {
   /// Discrete: the duration T (s) of the run, the demonstrated rest at the start (scaled by

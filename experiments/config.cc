@@ -9,6 +9,7 @@
 #include "sagat/assessment/library.h"
 #include "sagat/common/error.h"
 #include "sagat/common/internal/yaml_fields.h"
+#include "sagat/scenarios/candidates.h"
 #include "sagat/scenarios/catalogue.h"
 
 namespace sagat::experiments {
@@ -86,7 +87,15 @@ bool ExperimentConfig::IsValid(std::string* error) const {
     return fail("candidates.max_sample",
                 "must be ≥ candidates.in_region, got " + std::to_string(max_sample));
   }
-  if (trials < 1) return fail("trials", "must be ≥ 1, got " + std::to_string(trials));
+  if (trials < 1 || trials > kMaxTrials) {
+    return fail("trials", "must be in [1, " + std::to_string(kMaxTrials) + "], got " +
+                              std::to_string(trials));
+  }
+  if (max_sample > scenarios::kMaxSampledCandidates) {
+    return fail("candidates.max_sample", "must be ≤ " +
+                                             std::to_string(scenarios::kMaxSampledCandidates) +
+                                             ", got " + std::to_string(max_sample));
+  }
   if (random_orders < 1)
     return fail("random_orders", "must be ≥ 1, got " + std::to_string(random_orders));
   if (!(particle_scale > 0 && particle_scale <= 1)) {

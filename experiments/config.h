@@ -48,6 +48,9 @@ struct PerturbationRanges {
   double target_offset = 0.02;        ///< m, radius of the disc the pour target moves in
 };
 
+/// The most perturbed trials per pick an experiment runs.
+inline constexpr int kMaxTrials = 100000;
+
 /// An experiment. Value type; paths are resolved when loaded.
 struct ExperimentConfig {
   std::string file;  ///< where it was read from ("" if built in code)
@@ -64,7 +67,7 @@ struct ExperimentConfig {
   int candidates_in_region =
       20;                ///< G* candidates per object and task (fewer if the sampler finds fewer)
   int max_sample = 800;  ///< the most candidates sampled to find them
-  int trials = 20;       ///< perturbed trials per pick
+  int trials = 20;       ///< perturbed trials per pick, ≤ kMaxTrials
   int random_orders = 200;      ///< seeded permutations for the random-order cost
   double particle_scale = 1.0;  ///< × the nominal particle count, in (0, 1]
   bool pictures = true;

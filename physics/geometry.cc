@@ -333,7 +333,8 @@ struct VoxelGrid {
 };
 
 // The voxels holding at least one inside sample (w ≥ ½) of a supersampled column scan.
-VoxelGrid VoxelizeSolid(const MeshSolid& solid, const VoxelOptions& options, double* max_winding) {
+VoxelGrid VoxelizeSolid(const MeshSolid& solid, const VoxelOptions& options,
+                        const std::string& what, double* max_winding) {
   VoxelGrid grid;
   grid.voxel = options.voxel;
   const double voxel = grid.voxel;
@@ -342,7 +343,14 @@ VoxelGrid VoxelizeSolid(const MeshSolid& solid, const VoxelOptions& options, dou
   const Eigen::AlignedBox3d& bounds = solid.bounds();
   grid.origin = bounds.min() - Eigen::Vector3d::Constant(voxel);
   const Eigen::Vector3d& origin = grid.origin;
-  grid.dims = ((bounds.max() - origin) / voxel).array().ceil().cast<int>() + 1;
+  const Eigen::Vector3d cells = ((bounds.max() - origin) / voxel).array().ceil() + 1;
+  if (!(cells.prod() * ss * ss * ss <= kMaxVoxelSamples)) {
+    std::ostringstream s;
+    s << "a " << voxel << " m voxel grid over the mesh needs " << cells.prod() * ss * ss * ss
+      << " samples, over the limit of " << kMaxVoxelSamples << "; give a larger mesh.voxel";
+    ThrowInputError(what, "mesh.voxel", s.str());
+  }
+  grid.dims = cells.cast<int>();
   const Eigen::Vector3i& dims = grid.dims;
   grid.solid.assign(static_cast<size_t>(dims.x()) * dims.y() * dims.z(), 0);
   // samples are nudged off the voxel lattice, where tessellated meshes put their vertices
@@ -459,7 +467,7 @@ ObjectGeometry DecomposeMesh(std::shared_ptr<const TriangleMesh> mesh, const Vox
     ThrowInputError(what, "", s.str());
   }
   double max_winding = 0;
-  VoxelGrid grid = VoxelizeSolid(*solid, options, &max_winding);
+  VoxelGrid grid = VoxelizeSolid(*solid, options, what, &max_winding);
   ObjectGeometry g;
   g.collision = MergeIntoBoxes(grid);
   if (g.collision.empty()) {

@@ -134,6 +134,8 @@ struct VoxelOptions {
 /// kBuriedLoopWinding (in the open, not pushed into a wall) are refused by DecomposeMesh.
 inline constexpr double kMaxExposedLoop = 0.01;  // m
 inline constexpr double kBuriedLoopWinding = 0.75;
+/// The most inside samples DecomposeMesh takes (voxels × supersampling³).
+inline constexpr double kMaxVoxelSamples = 2e8;
 
 /// Decomposes a mesh into a union of boxes: voxelise its winding-number solid (MeshSolid:
 /// overlapping shells unite, small holes and seams close), merge voxels greedily into boxes,

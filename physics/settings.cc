@@ -12,8 +12,8 @@ namespace sagat::physics {
 
 bool PhysicsSettings::IsValid(std::string* error) const {
   std::ostringstream s;
-  if (!(time_step > 0 && time_step <= 0.02))
-    s << "time_step must be in (0, 0.02] s, got " << time_step;
+  if (!(time_step >= kMinTimeStep && time_step <= 0.02))
+    s << "time_step must be in [" << kMinTimeStep << ", 0.02] s, got " << time_step;
   else if (solver_iterations < 1 || solver_iterations > 1000)
     s << "solver_iterations must be in [1, 1000], got " << solver_iterations;
   else if (!(gravity >= 0 && std::isfinite(gravity)))

@@ -9,6 +9,9 @@ namespace sagat::physics {
 /// Bullet settings for a rollout. Changing any of them changes pour outcomes, so they are
 /// pinned here and recorded with every result. Defaults are the measured ones of the README's
 /// physical model.
+/// The shortest time step a world takes (s): 10 kHz; shorter ones run for hours.
+inline constexpr double kMinTimeStep = 1e-4;
+
 struct PhysicsSettings {
   double time_step = 1.0 / 240.0;            ///< fixed step h (s); 240 Hz keeps v·h below r
   int solver_iterations = 10;                ///< sequential-impulse iterations per step

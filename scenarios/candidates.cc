@@ -425,6 +425,11 @@ std::vector<GraspCandidate> SampleAntipodalCandidates(const ObjectModel& object,
                                                       uint64_t seed, SamplingReport* report) {
   std::string error;
   if (!options.IsValid(&error)) ThrowInputError("", "candidate options", error);
+  if (options.num_candidates < 1 || options.num_candidates > kMaxSampledCandidates) {
+    ThrowInputError("", "sample",
+                    "asks for " + std::to_string(options.num_candidates) +
+                        " candidates; give 1 to " + std::to_string(kMaxSampledCandidates));
+  }
   const std::vector<Box> boxes = ObjectBoxes(object);
   if (boxes.empty())
     ThrowInputError(object.spec.file, "", "the object has no collision boxes to sample on");

@@ -48,9 +48,12 @@ inline constexpr int kNumCandidateChecks = 8;
 /// "closing_blocked", "palm_collides", "table_collision".
 const char* CandidateCheckName(CandidateCheck check);
 
+/// The most candidates one sampling asks for (`--sample`, a job's `candidates.sample`).
+inline constexpr int kMaxSampledCandidates = 100000;
+
 /// Options of EvaluateGrasp() and SampleAntipodalCandidates(). Defaults inline.
 struct CandidateOptions {
-  int num_candidates = 100;     ///< accepted candidates wanted (SampleAntipodalCandidates)
+  int num_candidates = 100;     ///< accepted candidates wanted, ≤ kMaxSampledCandidates
   int max_surface_points = 0;   ///< surface points tried before giving up; 0: 40 × num_candidates
   int approaches_per_pair = 6;  ///< approach directions per contact pair, evenly around y_E
   double friction = -1;         ///< μ of the friction cone; < 0: the task gripper's friction

@@ -665,6 +665,18 @@ physics::RigidBodyDesc ObjectModel::BodyDesc() const {
 
 namespace {
 
+// Refuses an object larger than kMaxObjectSize: its grids (voxels, mass) would take minutes.
+void CheckObjectSize(const Eigen::AlignedBox3d& bounds, const std::string& what,
+                     const std::string& field) {
+  const double size = bounds.sizes().maxCoeff();
+  if (!(size <= kMaxObjectSize)) {
+    std::ostringstream s;
+    s << "the object is " << size << " m across, over the limit of " << kMaxObjectSize
+      << " m (a mesh in millimetres read as metres? set mesh.units)";
+    ThrowInputError(what, field, s.str());
+  }
+}
+
 // The object frame from the mesh frame: the file's pose, or the mesh's rest on a plane.
 Pose PlaceMesh(const ObjectSpec& spec, const TriangleMesh& mesh, physics::RestPose* rest) {
   const std::string what = spec.file.empty() ? spec.name : spec.file;
@@ -698,9 +710,11 @@ std::shared_ptr<const ObjectModel> BuildObjectModel(const ObjectSpec& spec) {
   const std::string what = spec.file.empty() ? spec.name : spec.file;
   if (spec.shape == ObjectSpec::Shape::kCup) {
     model->geometry = physics::BuildCup(spec.cup, what);
+    CheckObjectSize(model->geometry.solid.CalcBounds(), what, "shape");
   } else {
     const TriangleMesh repaired = RepairMesh(
         LoadMesh(spec.mesh_path, spec.mesh_scale, spec.mesh_node), 1e-7, &model->mesh_diagnosis);
+    if (!repaired.empty()) CheckObjectSize(repaired.CalcBounds(), what, "mesh.scale");
     model->spec.X_OM = PlaceMesh(spec, repaired, &model->rest);
     physics::VoxelOptions options;
     options.voxel = spec.voxel;

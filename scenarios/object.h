@@ -164,7 +164,11 @@ struct ObjectModel {
   physics::RigidBodyDesc BodyDesc() const;
 };
 
+/// The largest object sagat builds (m, its longest side): kitchenware is well under it.
+inline constexpr double kMaxObjectSize = 1.0;
+
 /// Builds the geometry (decomposing a mesh if needed) and integrates the mass properties.
+/// @throws InputError naming the file if the object is larger than kMaxObjectSize.
 /// @throws InputError naming the object file for a bad mesh or shape.
 std::shared_ptr<const ObjectModel> BuildObjectModel(const ObjectSpec& spec);
 

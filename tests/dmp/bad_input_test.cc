@@ -2,9 +2,12 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "sagat/common/error.h"
 #include "sagat/dmp/fit.h"
+#include "sagat/dmp/generate.h"
+#include "sagat/dmp/policy_io.h"
 
 namespace sagat::dmp {
 namespace {
@@ -93,6 +96,39 @@ TEST(DmpBadInput, InvalidFitOptions) {
   std::string error;
   EXPECT_FALSE(options.IsValid(&error));
   ExpectContains(error, "smoothing_degree = 1");
+}
+
+}  // namespace
+}  // namespace sagat::dmp
+
+namespace sagat::dmp {
+namespace {
+
+// A policy whose τ is 2e9 s, or a rate of 1e8 Hz, would allocate billions of samples: refused.
+TEST(DmpBadInput, DurationTimesRateIsBounded) {
+  FitOptions options;
+  options.num_basis = 30;
+  const DmpPolicy fitted = FitDmpFromCsv(WriteDemo("bounded.csv"), DmpKind::kDiscrete, options);
+  nlohmann::json j = nlohmann::json::parse(PolicyToJson(fitted));
+  j["parameters"]["tau"] = 2e9;
+  const DmpPolicy slow = PolicyFromJson(j.dump(), "slow.json");
+  const Pose start = MakePose(fitted.spec().p_start, fitted.spec().q_start);
+  const Pose goal = MakePose(fitted.spec().p_goal, fitted.spec().q_goal);
+  try {
+    GenerateRollout(slow, start, goal, GenerateOptions{});
+    FAIL() << "a 2e9 s rollout was generated";
+  } catch (const InputError& e) {
+    ExpectContains(e.what(), "field 'tau'");
+    ExpectContains(e.what(), "over the limit of");
+  }
+  GenerateOptions fast;
+  fast.rate = 1e8;
+  try {
+    GenerateRollout(fitted, start, goal, fast);
+    FAIL() << "a 1e8 Hz rollout was generated";
+  } catch (const InputError& e) {
+    ExpectContains(e.what(), "samples");
+  }
 }
 
 }  // namespace

@@ -440,3 +440,37 @@ TEST(Cli, ObjectsProposesPartsForAMeshWithoutThem) {
   EXPECT_NE(r.output.find("{name: handle, type: box, center: [0.06", mug), std::string::npos)
       << r.output.substr(mug);
 }
+
+// Sizes, counts and durations a file or flag can give are bounded before work starts (exit 2,
+// naming the field, the value and the limit), so no input runs for hours or exhausts memory.
+TEST(Cli, BoundsAreCheckedBeforeWorkStarts) {
+  Result r = RunSagat("candidates --object blue_mug --task pour --sample 10000000 --out " +
+                      ::testing::TempDir() + "too_many.json");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("give 1 to 100000"), std::string::npos) << r.output;
+  const std::string huge =
+      Write("huge_cup.yaml", "name: huge\nshape: {type: cup, radius: 1.5, height: 0.09}\n");
+  r = RunSagat("objects --dir " + ::testing::TempDir() + " --no-regions");
+  EXPECT_NE(r.output.find("over the limit of 1 m"), std::string::npos) << r.output;
+  std::string pour;
+  {
+    std::ifstream in(kScenarios + "tasks/pour.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    pour = text.str();
+  }
+  const std::string key = "time_step: 0.004166666666666667";
+  ASSERT_NE(pour.find(key), std::string::npos);
+  pour.replace(pour.find(key), key.size(), "time_step: 1e-6");
+  for (size_t at = pour.find("../"); at != std::string::npos; at = pour.find("../", at)) {
+    pour.replace(at, 3, kScenarios);
+  }
+  const std::string task = Write("microstep_pour.yaml", pour);
+  r = RunSagat("candidates --object blue_mug --task " + task + " --sample 2 --out " +
+               ::testing::TempDir() + "micro.json");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("physics.time_step': must be in [0.0001, 0.02] s, got 1e-06"),
+            std::string::npos)
+      << r.output;
+  std::filesystem::remove(huge);
+}
