@@ -176,7 +176,7 @@ std::string MeshDiagnosis::Describe() const {
   s.precision(3);
   if (welded_vertices > 0) s << welded_vertices << " coincident vertices welded\n";
   if (degenerate_triangles > 0) s << degenerate_triangles << " zero-area triangles dropped\n";
-  if (shells > 1) s << shells << " shells, one solid where they overlap\n";
+  if (shells > 1) s << shells << " shells\n";
   if (flipped_triangles > 0) {
     s << flipped_triangles << " inconsistently wound triangles turned to match their shell\n";
   }

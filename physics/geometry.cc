@@ -483,6 +483,7 @@ ObjectGeometry DecomposeMesh(std::shared_ptr<const TriangleMesh> mesh, const Vox
   g.visual.push_back(*mesh);
   // overlapping shells (w ≥ 3/2 somewhere) would count twice in the surface integrals
   g.solid.mesh_is_simple = solid->closed() && max_winding < 1.5;
+  g.solid.mesh_max_winding = max_winding;
   if (g.solid.mesh_is_simple) sagat::CalcMassProperties(*mesh, what);  // throws if degenerate
   g.solid.mesh = std::move(solid);
   return g;

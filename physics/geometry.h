@@ -82,6 +82,8 @@ struct SolidDescription {
   /// True when the mesh is closed and no two shells overlap: its mass properties are then
   /// integrated exactly over its triangles, else on a grid of the winding number.
   bool mesh_is_simple = false;
+  /// The largest winding number a voxel sample of the mesh saw: 2 or more where shells overlap.
+  double mesh_max_winding = 0;
 
   bool Contains(const Eigen::Vector3d& p_O) const;
   Eigen::AlignedBox3d CalcBounds() const;

@@ -42,6 +42,11 @@ void PrintMeshFindings(const scenarios::ObjectModel& model) {
     std::printf("      repair    %s\n", findings.substr(start, end - start).c_str());
     start = end + 1;
   }
+  const double w = model.geometry.solid.mesh_max_winding;
+  if (w >= 1.5) {
+    std::printf(
+        "      repair    shells overlap (winding number up to %.1f): united, counted once\n", w);
+  }
   if (model.spec.mesh_place == scenarios::ObjectSpec::MeshPlace::kRest) {
     const physics::RestPose& r = model.rest;
     std::printf(

@@ -63,6 +63,7 @@ TEST(MeshSolid, OverlappingShellsUniteInMassAndBoxes) {
   options.find_cavity = false;
   const ObjectGeometry g = DecomposeMesh(two, options, "two boxes");
   EXPECT_FALSE(g.solid.mesh_is_simple);
+  EXPECT_NEAR(g.solid.mesh_max_winding, 2.0, 1e-9);  // the overlap is seen
   const RigidMassProperties m = CalcMassProperties(g.solid, 1000.0, 1e-3);
   const double union_volume = 0.06 * 0.04 * 0.04;  // not the sum, 2 × 0.04³
   EXPECT_NEAR(m.mass, 1000.0 * union_volume, 0.02 * 1000.0 * union_volume);
