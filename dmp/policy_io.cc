@@ -101,6 +101,9 @@ DmpPolicy PolicyFromJson(const std::string& text, const std::string& file) {
     in.Fail("version", "unsupported version " + std::to_string(version) + " (this build reads " +
                            std::to_string(kPolicyFormatVersion) + ")");
   }
+  in.RejectUnknown(root, "",
+                   {"format", "version", "type", "parameters", "start", "goal", "amplitude",
+                    "weights", "demo", "fit"});
   DmpPolicySpec s;
   const std::string type = in.String(root, "", "type");
   if (type == "discrete") {
@@ -111,6 +114,12 @@ DmpPolicy PolicyFromJson(const std::string& text, const std::string& file) {
     in.Fail("type", "expected 'discrete' or 'rhythmic', got '" + type + "'");
   }
   const json& p = in.Field(root, "", "parameters");
+  in.RejectUnknown(
+      p, "parameters",
+      {"alpha_z", "beta_z", "alpha_g", "alpha_x", "tau", "start_rest", "basis_width", "num_basis"});
+  for (const char* pose : {"start", "goal"}) {
+    if (root.contains(pose)) in.RejectUnknown(root[pose], pose, {"position", "orientation"});
+  }
   s.gains.alpha_z = in.Number(p, "parameters", "alpha_z");
   s.gains.beta_z = in.Number(p, "parameters", "beta_z");
   s.gains.alpha_g = in.Number(p, "parameters", "alpha_g");
@@ -127,14 +136,17 @@ DmpPolicy PolicyFromJson(const std::string& text, const std::string& file) {
   in.ReadPose(root, "goal", &s.p_goal, &s.q_goal);
   s.amplitude = in.Vector(root, "", "amplitude", 6);
   const json& w = in.Field(root, "", "weights");
+  in.RejectUnknown(w, "weights", std::vector<std::string>(kWeightRows, kWeightRows + 6));
   s.weights.resize(6, num_basis);
   for (int r = 0; r < 6; ++r) s.weights.row(r) = in.Vector(w, "weights", kWeightRows[r], num_basis);
   const json& demo = in.Field(root, "", "demo");
+  in.RejectUnknown(demo, "demo", {"path", "checksum", "num_samples", "duration"});
   s.demo.path = in.String(demo, "demo", "path");
   s.demo.checksum = in.String(demo, "demo", "checksum");
   s.demo.num_samples = in.Integer(demo, "demo", "num_samples");
   s.demo.duration = in.Number(demo, "demo", "duration");
   const json& fit = in.Field(root, "", "fit");
+  in.RejectUnknown(fit, "fit", {"ridge", "smoothing_half_window", "smoothing_degree"});
   s.ridge = in.Number(fit, "fit", "ridge");
   s.smoothing_half_window = in.Integer(fit, "fit", "smoothing_half_window");
   s.smoothing_degree = in.Integer(fit, "fit", "smoothing_degree");

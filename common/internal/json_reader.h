@@ -3,6 +3,7 @@
 // value (e.g. "lib.json: field 'tasks.pour.threshold.delta': expected a number, got \"x\"").
 // Shared by the policy (dmp) and library (assessment) readers; not API.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <set>
@@ -64,6 +65,19 @@ class JsonReader {
 
   [[noreturn]] void Fail(const std::string& field, const std::string& detail) const {
     ThrowInputError(file_, field, detail);
+  }
+
+  // Refuses a key of `object` (the field `name`) that is not in `known`, listing the known ones:
+  // a misspelt key would otherwise be ignored without a word.
+  void RejectUnknown(const json& object, const std::string& name,
+                     const std::vector<std::string>& known) const {
+    if (!object.is_object()) return;
+    for (const auto& item : object.items()) {
+      if (std::find(known.begin(), known.end(), item.key()) != known.end()) continue;
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      Fail(JoinField(name, item.key()), "unknown field (known: " + list + ")");
+    }
   }
 
   const json& Field(const json& parent, const std::string& parent_name,

@@ -133,3 +133,30 @@ TEST(DmpBadInput, DurationTimesRateIsBounded) {
 
 }  // namespace
 }  // namespace sagat::dmp
+
+namespace sagat::dmp {
+namespace {
+
+// A policy file with a misspelt or foreign key is refused, naming it, not read without it.
+TEST(DmpBadInput, UnknownPolicyFieldsAreRefused) {
+  FitOptions options;
+  options.num_basis = 30;
+  const DmpPolicy fitted = FitDmpFromCsv(WriteDemo("unknown.csv"), DmpKind::kDiscrete, options);
+  const nlohmann::json good = nlohmann::json::parse(PolicyToJson(fitted));
+  EXPECT_NO_THROW(PolicyFromJson(good.dump(), "good.json"));
+  for (const auto& [where, key] : std::vector<std::pair<std::string, std::string>>{
+           {"", "taus"}, {"parameters", "alpha"}, {"demo", "pth"}, {"weights", "w"}}) {
+    nlohmann::json bad = good;
+    (where.empty() ? bad : bad[where])[key] = 1;
+    try {
+      PolicyFromJson(bad.dump(), "bad.json");
+      FAIL() << "accepted " << where << "." << key;
+    } catch (const InputError& e) {
+      ExpectContains(e.what(), "bad.json: field '" + (where.empty() ? key : where + "." + key));
+      ExpectContains(e.what(), "unknown field");
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sagat::dmp
