@@ -104,11 +104,16 @@ TEST(DmpBadInput, InvalidFitOptions) {
 namespace sagat::dmp {
 namespace {
 
-// A policy whose τ is 2e9 s, or a rate of 1e8 Hz, would allocate billions of samples: refused.
-TEST(DmpBadInput, DurationTimesRateIsBounded) {
+// The policy fitted to the valid demonstration, written as `name`.
+DmpPolicy FitValidDemo(const std::string& name) {
   FitOptions options;
   options.num_basis = 30;
-  const DmpPolicy fitted = FitDmpFromCsv(WriteDemo("bounded.csv"), DmpKind::kDiscrete, options);
+  return FitDmpFromCsv(WriteDemo(name), DmpKind::kDiscrete, options);
+}
+
+// A policy whose τ is 2e9 s, or a rate of 1e8 Hz, would allocate billions of samples: refused.
+TEST(DmpBadInput, DurationTimesRateIsBounded) {
+  const DmpPolicy fitted = FitValidDemo("bounded.csv");
   nlohmann::json j = nlohmann::json::parse(PolicyToJson(fitted));
   j["parameters"]["tau"] = 2e9;
   const DmpPolicy slow = PolicyFromJson(j.dump(), "slow.json");
@@ -139,9 +144,7 @@ namespace {
 
 // A policy file with a misspelt or foreign key is refused, naming it, not read without it.
 TEST(DmpBadInput, UnknownPolicyFieldsAreRefused) {
-  FitOptions options;
-  options.num_basis = 30;
-  const DmpPolicy fitted = FitDmpFromCsv(WriteDemo("unknown.csv"), DmpKind::kDiscrete, options);
+  const DmpPolicy fitted = FitValidDemo("unknown.csv");
   const nlohmann::json good = nlohmann::json::parse(PolicyToJson(fitted));
   EXPECT_NO_THROW(PolicyFromJson(good.dump(), "good.json"));
   for (const auto& [where, key] : std::vector<std::pair<std::string, std::string>>{
