@@ -35,7 +35,6 @@ class MeshSolid {
                     std::vector<double>* winding) const;
 
   const TriangleMesh& mesh() const { return *mesh_; }
-  std::shared_ptr<const TriangleMesh> shared_mesh() const { return mesh_; }
   const Eigen::AlignedBox3d& bounds() const { return bounds_; }
   /// True when the mesh has no open edge (no cap was needed).
   bool closed() const { return caps_.empty(); }

@@ -322,23 +322,14 @@ MeshParts FindMeshParts(const physics::ObjectGeometry& geometry) {
 namespace internal {
 namespace {
 
-std::vector<ObjectPart> ProposeMeshParts(const physics::ObjectGeometry& geometry) {
-  return FindMeshParts(geometry).parts;
-}
-
-// Fills in parts (from the cup parameters) and the regions a file left out.
-void CompleteParts(ObjectSpec* spec, const physics::ObjectGeometry* geometry) {
+// Fills in parts (from the cup parameters) and the regions a file left out. A mesh's parts
+// come from its geometry (FindMeshParts, in BuildObjectModel): until then it is left as it is.
+void CompleteParts(ObjectSpec* spec) {
   const std::string what = spec->file.empty() ? spec->name : spec->file;
   if (spec->parts.empty()) {
-    if (spec->shape == ObjectSpec::Shape::kCup) {
-      spec->parts = DeriveCupParts(spec->cup);
-      spec->parts_derived = true;
-    } else if (geometry != nullptr) {
-      spec->parts = ProposeMeshParts(*geometry);
-      spec->parts_derived = true;
-    } else {
-      return;  // a mesh: completed once its geometry is built
-    }
+    if (spec->shape != ObjectSpec::Shape::kCup) return;
+    spec->parts = DeriveCupParts(spec->cup);
+    spec->parts_derived = true;
   }
   for (const auto& [task, part] : DeriveActionRegions(spec->parts))
     spec->action_region.emplace(task, part);
@@ -451,7 +442,7 @@ ObjectSpec LoadObjectSpec(const std::string& path) {
       spec.grasp_region[task] = internal::ReadGraspRegion(g.Child(task), spec.parts);
     }
   }
-  internal::CompleteParts(&spec, nullptr);
+  internal::CompleteParts(&spec);
   return spec;
 }
 
@@ -725,20 +716,24 @@ std::shared_ptr<const ObjectModel> BuildObjectModel(const ObjectSpec& spec) {
           physics::DecomposeMesh(mesh, options, what + " (mesh " + spec.mesh_path + ")");
     };
     decompose();
-    // a mesh stood on its rest, with parts still to be found, is turned about its body's axis
-    // so that its handle points along +x, as the object frame has it
-    if (spec.mesh_place == ObjectSpec::MeshPlace::kRest && spec.parts.empty()) {
-      const MeshParts found = FindMeshParts(model->geometry);
+    if (spec.parts.empty()) {
+      MeshParts found = FindMeshParts(model->geometry);
+      // a mesh stood on its rest is turned about its body's axis so that its handle points
+      // along +x, as the object frame has it, and its parts found again
       constexpr double kAlignedHandle = 0.5 * 3.14159265358979323846 / 180;  // rad
-      if (found.has_handle && (std::abs(found.handle_azimuth) > kAlignedHandle ||
-                               found.axis.norm() > 0.5 * spec.voxel)) {
+      if (spec.mesh_place == ObjectSpec::MeshPlace::kRest && found.has_handle &&
+          (std::abs(found.handle_azimuth) > kAlignedHandle ||
+           found.axis.norm() > 0.5 * spec.voxel)) {
         Pose turn = Pose::Identity();
         turn.linear() =
             Eigen::AngleAxisd(-found.handle_azimuth, Eigen::Vector3d::UnitZ()).toRotationMatrix();
         turn.translation() = -(turn.linear() * Eigen::Vector3d(found.axis.x(), found.axis.y(), 0));
         model->spec.X_OM = turn * model->spec.X_OM;
         decompose();
+        found = FindMeshParts(model->geometry);
       }
+      model->spec.parts = std::move(found.parts);
+      model->spec.parts_derived = true;
     }
   }
   model->mass = physics::CalcMassProperties(model->geometry.solid, spec.density, 1e-3);
@@ -747,7 +742,7 @@ std::shared_ptr<const ObjectModel> BuildObjectModel(const ObjectSpec& spec) {
     model->mass.mass = spec.mass;
     model->mass.inertia_O *= scale;
   }
-  internal::CompleteParts(&model->spec, &model->geometry);
+  internal::CompleteParts(&model->spec);
   return model;
 }
 
