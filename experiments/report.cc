@@ -39,9 +39,11 @@ std::string Format(const char* format, ...) {
 
 std::string Percent(double fraction) { return Format("%.1f %%", 100 * fraction); }
 
-// arm 0 stand-alone, 1 +sagat (Algorithm 1), 2 +sagat arg max, 3 oracle
+// arm 0 stand-alone, 1 +sagat (Algorithm 1), 2 +sagat arg max, 3 oracle, 4 stand-alone with
+// the hand-frame policy
 const ArmResult& Arm(const CellResult& cell, int arm) { return cell.arm(arm); }
-const char* kArmNames[kNumArms] = {"stand-alone", "+sagat", "+sagat arg max", "oracle"};
+const char* kArmNames[kNumArms] = {"stand-alone", "+sagat", "+sagat arg max", "oracle",
+                                   "stand-alone, hand-frame policy"};
 
 // the cells' task names in the configuration's order
 std::vector<std::string> TaskNames(const ExperimentResult& r) {
@@ -106,6 +108,18 @@ std::vector<PairedCell> PairedCells(const ExperimentResult& r,
 
 std::string FormatDifference(const PairedDifference& d) {
   return Format("%+.1f points [%+.1f, %+.1f]", 100 * d.difference, 100 * d.low, 100 * d.high);
+}
+
+// "the stand-alone pick with the hand-frame policy: pour 12.5 %, …; mean 30.1 % (−46.8 points)"
+std::string DescribeHandFrameArm(const ExperimentResult& r) {
+  std::string out = "the stand-alone pick with the hand-frame policy (the taught hand path):";
+  const std::vector<std::string> tasks = TaskNames(r);
+  for (size_t i = 0; i < tasks.size(); ++i) {
+    out += (i ? ", " : " ") + tasks[i] + " " + Percent(TaskRate(r, tasks[i], kHandFrameArm).rate);
+  }
+  const double hand = MeanOverTasks(r, kHandFrameArm), object = MeanOverTasks(r, 0);
+  return out + Format("; mean %s (%+.1f points against the object-centric policy)",
+                      Percent(hand).c_str(), 100 * (hand - object));
 }
 
 // The paper's novel objects (Table I of the paper is over these)
@@ -302,6 +316,7 @@ std::string CellLines(const ExperimentResult& r) {
               {"sagat", ArmJson(c.sagat)},
               {"sagat_argmax", ArmJson(c.sagat_argmax)},
               {"oracle", ArmJson(c.oracle)},
+              {"stand_alone_hand", ArmJson(c.stand_alone_hand)},
               {"random_in_region", c.random_in_region},
               {"seed", c.seed},
               {"choice_exists", c.choice_exists()},
@@ -483,6 +498,7 @@ std::string FormatTableOne(const ExperimentResult& r) {
   out +=
       Format("  %-10s %-30s %-30s %+5.1f points %-30s %+.1f points\n", "mean", Percent(a).c_str(),
              Percent(b).c_str(), 100 * (b - a), Percent(m).c_str(), 100 * (m - a));
+  out += "  " + DescribeHandFrameArm(r) + "\n";
   const std::string infeasible = InfeasibleList(r);
   if (!infeasible.empty())
     out += "  infeasible (no grasp tried succeeded; left out of the rates): " + infeasible + "\n";
@@ -527,8 +543,9 @@ void WriteTables(const ReportContext& x,
   std::vector<std::vector<std::string>> table1 = {{"task", "object", "arm", "grasp", "successes",
                                                    "trials", "rate", "wilson_low", "wilson_high",
                                                    "infeasible"}};
+  const int table_arms[] = {0, 1, 2, kHandFrameArm};
   for (const CellResult& c : r.cells) {
-    for (int a = 0; a < 3; ++a) {
+    for (const int a : table_arms) {
       const ArmResult& arm = Arm(c, a);
       const Rate rate = CalcWilsonRate(arm.successes(), static_cast<int>(arm.trials.size()));
       table1.push_back({c.task, c.object, arm.arm, arm.grasp_id, std::to_string(rate.successes),
@@ -537,12 +554,13 @@ void WriteTables(const ReportContext& x,
     }
   }
   for (const std::string& task : x.tasks) {
-    for (int a = 0; a < 3; ++a) {
+    for (const int a : table_arms) {
       const Rate rate = TaskRate(r, task, a);
       table1.push_back({task, "all",
                         a == 0   ? "stand_alone"
                         : a == 1 ? "sagat"
-                                 : "sagat_argmax",
+                        : a == 2 ? "sagat_argmax"
+                                 : "stand_alone_hand",
                         "", std::to_string(rate.successes), std::to_string(rate.trials),
                         Num(rate.rate), Num(rate.low), Num(rate.high), ""});
     }
@@ -681,6 +699,9 @@ void WriteTableOne(std::ostringstream& md, const ReportContext& x) {
      << Format("%+.1f points", 100 * (MeanOverTasks(r, 2) - MeanOverTasks(r, 0))) << " |\n";
   md << "| all trials | " << FormatRate(AllRate(r, 0)) << " | " << FormatRate(AllRate(r, 1))
      << " | | | " << FormatRate(AllRate(r, 2)) << " | |\n\n";
+  md << "The policy's arm: " << DescribeHandFrameArm(r)
+     << ". The same pick in the same trials, executed as the taught hand path from its grasp "
+        "instead of the demonstrated motion of the object's action region.\n\n";
   if (const std::string infeasible = InfeasibleList(r); !infeasible.empty()) {
     md << "Infeasible, left out of the rates above (no candidate's selection rollout and no trial "
           "of any arm succeeded, so no grasp we tried can do the task there): "
@@ -798,7 +819,10 @@ void WritePairedSection(std::ostringstream& md, const ReportContext& x) {
   md << "*Oracle*: the best detector score among the candidates whose selection rollout "
         "succeeded, judged in the same trials (an upper bound from this candidate set). *Random "
         "in G\\**: the fraction of selection rollouts that succeeded (the expected success of a "
-        "uniformly random G* candidate in one nominal rollout; no trials).\n\n";
+        "uniformly random G* candidate in one nominal rollout; no trials). *Hand-frame policy*: "
+        "the "
+        "stand-alone pick in the same trials, executed as the taught hand path from its grasp "
+        "(the policy before it became object-centric).\n\n";
   for (int scope = 0; scope < 3; ++scope) {
     const std::function<bool(const CellResult&)> keep =
         scope == 0   ? std::function<bool(const CellResult&)>(choice)
@@ -811,8 +835,8 @@ void WritePairedSection(std::ostringstream& md, const ReportContext& x) {
           "(2000 resamples, within each task), cells where the arm did better / worse, exact "
           "sign test.\n\n";
     md << "| task | cells | stand-alone | +sagat − stand-alone | arg max − stand-alone | oracle "
-          "− stand-alone | random in G* | sign test (+sagat) "
-          "|\n|---|---|---|---|---|---|---|---|\n";
+          "− stand-alone | hand-frame policy − stand-alone | random in G* | sign test (+sagat) "
+          "|\n|---|---|---|---|---|---|---|---|---|\n";
     std::vector<std::string> rows = x.tasks;
     rows.push_back("");  // the mean over the tasks
     for (const std::string& task : rows) {
@@ -845,8 +869,8 @@ void WritePairedSection(std::ostringstream& md, const ReportContext& x) {
       const double gap = d[3].difference;
       md << "| " << (task.empty() ? "mean over tasks" : task) << " | " << n << " | "
          << Percent(sa / groups) << " | " << diff(d[1]) << " | " << diff(d[2]) << " | "
-         << diff(d[3]) << " | " << Percent(random / groups) << " | "
-         << Format("p = %.3g", d[1].sign_p)
+         << diff(d[3]) << " | " << diff(d[kHandFrameArm]) << " | " << Percent(random / groups)
+         << " | " << Format("p = %.3g", d[1].sign_p)
          << (gap > 0 ? Format("; +sagat closes %.0f %% of the gap to the oracle",
                               100 * d[1].difference / gap)
                      : std::string())

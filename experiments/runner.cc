@@ -145,8 +145,9 @@ struct ExperimentInputs {
   assessment::Library library;
   std::vector<std::shared_ptr<const scenarios::ObjectModel>> objects;
   std::vector<scenarios::TaskSpec> tasks;
-  std::string input_hash;         // CalcExperimentInputHash, when there is a journal
-  batch::ResultsContent resumed;  // the journal's trials (--resume)
+  std::vector<dmp::DmpPolicy> hand_policies;  // per task: its demonstration in the hand frame
+  std::string input_hash;                     // CalcExperimentInputHash, when there is a journal
+  batch::ResultsContent resumed;              // the journal's trials (--resume)
 };
 
 // The journal of an earlier run, checked before any work: its trials with `resume`, else the
@@ -328,6 +329,8 @@ void SelectPicks(const ExperimentConfig& config, const ExperimentInputs& in,
   const auto baseline = scenarios::FindBaseline(grasps, in.objects[o]->spec.GraspRegion(task.name));
   SAGAT_DEMAND(baseline.has_value());
   cell.stand_alone = MakeArm("stand_alone", cell, static_cast<int>(*baseline), *in.objects[o]);
+  cell.stand_alone_hand = cell.stand_alone;
+  cell.stand_alone_hand.arm = "stand_alone_hand";
   int chosen = -1;
   if (one_shot.found) {
     chosen = index_of.at(one_shot.choice().grasp.id);
@@ -399,10 +402,11 @@ TrialParams DrawPickTrialParams(const ExperimentConfig& config, const CellResult
   return params;
 }
 
-// A trial's journal id: the cell and the pick (trials are shared by the arms of one pick).
-std::string TrialId(const CellResult& cell, const std::string& grasp_id, int k) {
-  return cell.object + "/" + cell.task + "/" + std::to_string(cell.seed) + "/" + grasp_id + "/" +
-         std::to_string(k);
+// A trial's journal id: the cell, the pick and the policy (trials are shared by the arms of one
+// pick and policy).
+std::string TrialId(const CellResult& cell, const std::string& grasp_id, bool hand_frame, int k) {
+  return cell.object + "/" + cell.task + "/" + std::to_string(cell.seed) + "/" + grasp_id +
+         (hand_frame ? "@hand" : "") + "/" + std::to_string(k);
 }
 
 // A trial's outcome as a journal line (its parameters are drawn again on reading).
@@ -444,10 +448,13 @@ TrialResult TrialFromJournal(const std::string& line, const TrialParams& params,
 void RunTrials(const ExperimentConfig& config, const ExperimentInputs& in,
                const RunOptions& options, batch::Progress* progress, ExperimentResult* out) {
   ExperimentResult& result = *out;
-  // the earlier arm with the same candidate, or −1
+  // the earlier arm with the same candidate and policy, or −1
   auto shared_with = [](const CellResult& cell, int arm) {
     for (int b = 0; b < arm; ++b) {
-      if (cell.arm(b).candidate == cell.arm(arm).candidate) return b;
+      if (cell.arm(b).candidate == cell.arm(arm).candidate &&
+          (b == kHandFrameArm) == (arm == kHandFrameArm)) {
+        return b;
+      }
     }
     return -1;
   };
@@ -472,7 +479,7 @@ void RunTrials(const ExperimentConfig& config, const ExperimentInputs& in,
       const assessment::CandidateEvaluation& pick =
           cell.candidates[static_cast<size_t>(cell.arm(arm).candidate)];
       for (int k = 0; k < config.trials; ++k) {
-        const std::string id = TrialId(cell, pick.grasp.id, k);
+        const std::string id = TrialId(cell, pick.grasp.id, arm == kHandFrameArm, k);
         const auto found = done.by_id.find(id);
         if (found != done.by_id.end()) {
           cell.arm(arm).trials[static_cast<size_t>(k)] = TrialFromJournal(
@@ -487,37 +494,42 @@ void RunTrials(const ExperimentConfig& config, const ExperimentInputs& in,
     }
   }
   struct TrialWorker : batch::Worker {
-    TrialWorker(const ExperimentConfig& cf, const assessment::Library& l,
-                const std::vector<std::shared_ptr<const scenarios::ObjectModel>>& o,
-                const std::vector<scenarios::TaskSpec>& t, std::vector<CellResult>* c,
+    TrialWorker(const ExperimentConfig& cf, const ExperimentInputs& in, std::vector<CellResult>* c,
                 const std::vector<TrialItem>& i)
-        : config(cf), library(l), objects(o), tasks(t), cells(c), items(i) {}
+        : config(cf),
+          library(in.library),
+          objects(in.objects),
+          tasks(in.tasks),
+          hand_policies(in.hand_policies),
+          cells(c),
+          items(i) {}
     batch::ItemResult Evaluate(const batch::WorkItem& w) override {
       const TrialItem& item = items[w.index];
       CellResult& cell = (*cells)[item.cell];
       const scenarios::ObjectModel& object = *objects[cell.object_index];
-      const scenarios::TaskSpec task = CellTask(tasks[cell.task_index], cell.particles);
+      scenarios::TaskSpec task = CellTask(tasks[cell.task_index], cell.particles);
       ArmResult& arm = cell.arm(item.arm);
       const assessment::CandidateEvaluation& pick =
           cell.candidates[static_cast<size_t>(arm.candidate)];
       const TrialParams params = DrawPickTrialParams(config, cell, task, pick, item.k);
       TrialResult& trial = arm.trials[static_cast<size_t>(item.k)];
-      trial = JudgeTrial(object, task, *library.task(task.name).policy, pick.grasp, params);
+      const bool hand_frame = item.arm == kHandFrameArm;
+      if (hand_frame) task.policy.frame = scenarios::PolicyFrame::kHand;
+      const dmp::DmpPolicy& policy =
+          hand_frame ? hand_policies[cell.task_index] : *library.task(task.name).policy;
+      trial = JudgeTrial(object, task, policy, pick.grasp, params);
       return {w.id, TrialToJournal(w.id, trial), false};
     }
     const ExperimentConfig& config;
     const assessment::Library& library;
     const std::vector<std::shared_ptr<const scenarios::ObjectModel>>& objects;
     const std::vector<scenarios::TaskSpec>& tasks;
+    const std::vector<dmp::DmpPolicy>& hand_policies;
     std::vector<CellResult>* cells;
     const std::vector<TrialItem>& items;
   };
   batch::RunThreadPool(
-      work,
-      [&] {
-        return std::make_unique<TrialWorker>(config, in.library, in.objects, in.tasks,
-                                             &result.cells, items);
-      },
+      work, [&] { return std::make_unique<TrialWorker>(config, in, &result.cells, items); },
       options.threads,
       [&](batch::ItemResult r) {
         if (journal) journal->Append(r.json);
@@ -540,7 +552,9 @@ void RunTrials(const ExperimentConfig& config, const ExperimentInputs& in,
       for (int k = 0; k < config.trials; ++k) progress->Add(false);
     }
     bool any = cell.selection_successes > 0;
-    for (int arm = 0; arm < kNumArms; ++arm) any = any || cell.arm(arm).successes() > 0;
+    for (int arm = 0; arm < kNumArms; ++arm) {
+      if (arm != kHandFrameArm) any = any || cell.arm(arm).successes() > 0;
+    }
     cell.infeasible = !any;
   }
 }
@@ -694,8 +708,12 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const RunOptions&
   in.library = assessment::LoadLibrary(config.library);
   for (const std::string& file : config.object_files)
     in.objects.push_back(scenarios::LoadObject(file));
-  for (const std::string& name : config.tasks)
+  for (const std::string& name : config.tasks) {
     in.tasks.push_back(scenarios::ResolveTask(name, config.tasks_dir));
+    scenarios::TaskSpec hand = in.tasks.back();
+    hand.policy.frame = scenarios::PolicyFrame::kHand;
+    in.hand_policies.push_back(scenarios::FitTaskPolicy(hand));
+  }
   OpenJournal(config, options, &in);
   result.demo_spatial = CalcDemoSpatial(config, in);
 

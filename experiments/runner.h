@@ -29,6 +29,9 @@
 ///     selection seed.
 ///  5. Infeasible cells: when neither a selection rollout nor any trial of any arm succeeds, the
 ///     cell is flagged `infeasible`; Table I's rates leave it out (the report lists it).
+///  6. The hand-frame arm: the stand-alone pick executed with the hand-frame policy (the task's
+///     demonstration fitted as the taught hand path, TaskPolicySpec::frame kHand), in the same
+///     trials; its trials are never shared with an object-centric arm.
 ///
 /// Particles: the nominal count of an object is the fill every command uses
 /// (scenarios::ChooseFill: the task's fill of the training object carried over by capacity, or
@@ -77,7 +80,7 @@ struct TrialResult {
 
 /// One arm of a cell. Value type.
 struct ArmResult {
-  std::string arm;     ///< "stand_alone", "sagat", "sagat_argmax" or "oracle"
+  std::string arm;     ///< "stand_alone", "sagat", "sagat_argmax", "oracle" or "stand_alone_hand"
   int candidate = -1;  ///< index into CellResult::candidates; −1: no pick (no trials)
   std::string grasp_id;
   double confidence = 0;           ///< C of its selection rollout
@@ -92,7 +95,10 @@ struct ArmResult {
 };
 
 /// The arms of a cell, in CellResult::arm's order.
-inline constexpr int kNumArms = 4;
+inline constexpr int kNumArms = 5;
+/// The arm that executes the hand-frame policy (TaskPolicySpec::frame kHand); the others run
+/// the library's object-centric one.
+inline constexpr int kHandFrameArm = 4;
 
 /// One object, task and scene seed (a replicate). Value type.
 struct CellResult {
@@ -120,6 +126,10 @@ struct CellResult {
   /// The upper bound from this candidate set: the best detector score among the candidates
   /// whose selection rollout succeeded (candidate −1 when none did).
   ArmResult oracle;
+  /// The stand-alone pick executed with the hand-frame policy (the taught hand path from the
+  /// candidate's grasp, as before the policy became object-centric), in the same trials: what
+  /// the object-centric policy adds. Not counted in `infeasible`.
+  ArmResult stand_alone_hand;
   /// The expected success of a uniformly random G* candidate: the fraction of the selection
   /// rollouts that succeeded (no extra rollouts).
   double random_in_region = 0;
@@ -132,9 +142,14 @@ struct CellResult {
   /// grasp can serve counts against neither arm.
   bool infeasible = false;
 
-  /// Arm a: 0 stand-alone, 1 +sagat, 2 +sagat arg max, 3 oracle.
+  /// Arm a: 0 stand-alone, 1 +sagat, 2 +sagat arg max, 3 oracle, 4 stand-alone with the
+  /// hand-frame policy.
   ArmResult& arm(int a) {
-    return a == 0 ? stand_alone : a == 1 ? sagat : a == 2 ? sagat_argmax : oracle;
+    return a == 0   ? stand_alone
+           : a == 1 ? sagat
+           : a == 2 ? sagat_argmax
+           : a == 3 ? oracle
+                    : stand_alone_hand;
   }
   const ArmResult& arm(int a) const { return const_cast<CellResult*>(this)->arm(a); }
   /// A selector can matter here: some selection rollouts succeeded and some failed.

@@ -176,7 +176,7 @@ TEST(Experiment, TablesAgreeWithTheRawRecords) {
     EXPECT_LE(std::stod(f[8]), 1);
     ++checked;
   }
-  EXPECT_EQ(checked, 2 * 3 + 3);  // three arms per object, and per task
+  EXPECT_EQ(checked, 2 * 4 + 4);  // four arms per object, and per task
   // the report's Table I rows are those rates
   const std::string report = Read(dir + "/report.md");
   for (const char* arm : {"stand_alone", "sagat"}) {
@@ -244,6 +244,36 @@ TEST(Experiment, TrialsRecordSeedsAndParametersThatDifferFromTheSelection) {
   // 2 objects × 3 trials, each drawn afresh; the arms of one trial share it (paired)
   EXPECT_EQ(seeds.size(), 6u);
   EXPECT_EQ(frictions.size(), 6u);
+}
+
+// The hand-frame arm runs the stand-alone pick in the same trials with the taught hand path:
+// same grasp and draws, its own rollouts (on the quick cells the hand path is mostly
+// unreachable from grasps the object-centric policy pours from).
+TEST(Experiment, HandFrameArmRunsTheStandAlonePickWithTheHandFramePolicy) {
+  const auto trials = ReadLines(QuickDir() + "/trials.jsonl");
+  std::map<std::string, json> stand_alone;
+  const auto key = [](const json& t) {
+    return t["object"].get<std::string>() + "/" + t["grasp"].get<std::string>() + "/" +
+           std::to_string(t["trial"].get<int>());
+  };
+  for (const json& t : trials) {
+    if (t["arm"] == "stand_alone") stand_alone[key(t)] = t;
+  }
+  int paired = 0, differ = 0;
+  for (const json& t : trials) {
+    if (t["arm"] != "stand_alone_hand") continue;
+    ASSERT_TRUE(stand_alone.count(key(t))) << t.dump();
+    const json& a = stand_alone.at(key(t));
+    for (const char* field : {"seed", "friction", "particles", "position_offset_mm"})
+      EXPECT_EQ(t[field], a[field]) << field;
+    ++paired;
+    differ +=
+        t["status"] != a["status"] || t["success"] != a["success"] || t["liquid"] != a["liquid"];
+  }
+  EXPECT_EQ(paired, 2 * 3);
+  EXPECT_GT(differ, 0) << "the hand-frame arm gave the object-centric policy's outcomes";
+  const std::string report = Read(QuickDir() + "/report.md");
+  EXPECT_NE(report.find("the stand-alone pick with the hand-frame policy"), std::string::npos);
 }
 
 TEST(Experiment, SameConfigurationGivesTheSameReportOnAnyThreadCount) {
