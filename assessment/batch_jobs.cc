@@ -221,6 +221,7 @@ std::vector<BatchJob> ReadJobs(const std::string& path, const CatalogueDirs& cat
     if (first == std::string::npos || text[first] == '#') continue;
     const json j = ::sagat::internal::ParseJson(text, path, "line " + std::to_string(line));
     for (BatchJob& job : JobReader(path, line, j, catalogue).Read()) {
+      job.text = text;
       if (!ids.insert(job.id).second) {
         ThrowInputError(path, "line " + std::to_string(line) + ": id",
                         "duplicate job id '" + job.id + "'");
@@ -235,9 +236,12 @@ std::vector<BatchJob> ReadJobs(const std::string& path, const CatalogueDirs& cat
 BatchPlan PlanBatch(const std::string& jobs_path, const std::vector<BatchJob>& jobs) {
   BatchPlan plan;
   std::string hashed = "sagat.batch/1\n" + ReadWholeFile(jobs_path, "jobs file");
+  std::string job_hashed;  // the current job's line and files
   auto hash_file = [&](const std::string& path) {
-    hashed += "\n--- " + fs::path(path).filename().string() + "\n" +
-              ReadWholeFile(path, "a file " + jobs_path + " names");
+    const std::string text = "\n--- " + fs::path(path).filename().string() + "\n" +
+                             ReadWholeFile(path, "a file " + jobs_path + " names");
+    hashed += text;
+    job_hashed += text;
   };
   // each file is loaded once, however many jobs name it (a library is megabytes in memory, a
   // mesh object is voxelised on loading)
@@ -279,11 +283,14 @@ BatchPlan PlanBatch(const std::string& jobs_path, const std::vector<BatchJob>& j
     } catch (const InputError& e) {
       ThrowInputError(jobs_path, where, e.what());
     }
+    job_hashed = "sagat.job/1\n" + spec.id + "\n" + spec.text;
     hash_file(spec.object);
     if (!job.object->spec.mesh_path.empty()) hash_file(job.object->spec.mesh_path);
     hash_file(spec.task);
     hash_file(spec.library);
     if (!spec.candidates.file.empty()) hash_file(spec.candidates.file);
+    const std::string digest = internal::Sha256Text(job_hashed);  // "sha256:<64 hex>"
+    job.input_hash = digest.substr(digest.find(':') + 1, 16);
     const size_t j = plan.jobs.size();
     std::set<std::string> ids;
     auto add = [&](bool rejected, size_t index, const std::string& candidate) {
@@ -346,6 +353,7 @@ class BatchWorker : public batch::Worker {
     }
     j["id"] = item.id;
     j["job"] = job.spec.id;
+    j["job_hash"] = job.input_hash;
     j["candidate"] = candidate;
     return {item.id, j.dump(), scenarios::IsFailure(status)};
   }

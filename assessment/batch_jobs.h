@@ -61,6 +61,7 @@ struct BatchJob {
   uint64_t seed = 1;
   int particles = -1;  ///< the task's liquid particle count when ≥ 0
   std::map<std::string, scenarios::InjectedFault> faults;  ///< by candidate id
+  std::string text;  ///< the jobs file's line it came from, as written
 };
 
 /// The catalogue folders that object and task names are looked up in.
@@ -83,6 +84,10 @@ struct BatchPlan {
     const TaskAffordance* entry = nullptr;  ///< library->task(task.name)
     std::vector<scenarios::GraspCandidate> candidates;
     std::vector<scenarios::RejectedCandidate> rejected;  ///< malformed entries of its file
+    /// SHA-256 (16 hex digits) over its id, its line and every file it names: each of its
+    /// results carries it as "job_hash", so a resume with changed inputs re-runs only the
+    /// results of the jobs that changed.
+    std::string input_hash;
   };
   /// One candidate of one job (read or rejected).
   struct Item {
@@ -108,9 +113,9 @@ struct BatchOptions {
 
 /// Workers for the pool: each owns a CameraView (so it must be created in the thread that
 /// uses it) and evaluates plan.items[item.index]. A result is the candidate's evaluation
-/// (EvaluationToJson without timing) with "id", "job" and "candidate"; rejected candidates
-/// (invalid_candidate), failed rollouts and runtime errors (error) are results with their
-/// status and message, and a result is failed when scenarios::IsFailure(status).
+/// (EvaluationToJson without timing) with "id", "job", "job_hash" and "candidate"; rejected
+/// candidates (invalid_candidate), failed rollouts and runtime errors (error) are results with
+/// their status and message, and a result is failed when scenarios::IsFailure(status).
 batch::WorkerFactory MakeBatchWorkerFactory(const BatchPlan& plan, const BatchOptions& options);
 
 /// The work items of shard `shard` of `num_shards` (item k when k mod num_shards == shard),

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include <nlohmann/json.hpp>
 #include <sys/stat.h>
@@ -14,6 +15,7 @@
 #include "sagat/common/atomic_file.h"
 #include "sagat/common/checksum.h"
 #include "sagat/common/error.h"
+#include "sagat/common/read_file.h"
 
 namespace sagat::batch {
 namespace {
@@ -50,6 +52,17 @@ bool VerifyChecksum(const std::string& line) {
   return line.compare(at + 13, 16, Fnv1a64Hex(original)) == 0;
 }
 
+std::string MakeResultsHeader(const std::string& input_hash, int shard_index, int shard_count,
+                              long long expected, const std::string& meta_json) {
+  nlohmann::json header;
+  header["format"] = kResultsFormat;
+  header["input_hash"] = input_hash;
+  header["shard"] = {{"index", shard_index}, {"count", shard_count}};
+  header["expected"] = expected;
+  header["meta"] = nlohmann::json::parse(meta_json);
+  return header.dump();
+}
+
 ResultsContent ReadResults(const std::string& path) {
   ResultsContent content;
   std::error_code error;
@@ -75,6 +88,17 @@ ResultsContent ReadResults(const std::string& path) {
     }
     content.input_hash = header.value("input_hash", "");
     content.header = line;
+    if (header.contains("shard")) {
+      content.shard_index = header["shard"].at("index").get<int>();
+      content.shard_count = header["shard"].at("count").get<int>();
+      if (content.shard_count < 1 || content.shard_index < 0 ||
+          content.shard_index >= content.shard_count) {
+        ThrowInputError(path, "shard",
+                        "index " + std::to_string(content.shard_index) + " of " +
+                            std::to_string(content.shard_count) + " is no shard");
+      }
+    }
+    content.expected = header.value("expected", -1LL);
   } catch (const nlohmann::json::exception&) {
     ThrowInputError(path, "", "the header line is not JSON (not a sagat results file?)");
   }
@@ -126,39 +150,102 @@ void ResultsAppender::Append(const std::string& json_object) {
     ThrowInputError(path_, "", std::string("cannot sync: ") + std::strerror(errno));
 }
 
-size_t SortResultsFile(const std::string& path) {
+size_t SortResultsFile(const std::string& path, const std::string& new_header) {
   const ResultsContent content = ReadResults(path);
   if (!content.exists) ThrowInputError(path, "", "no such results file");
-  std::string text = content.header + "\n";
+  std::string text = (new_header.empty() ? content.header : new_header) + "\n";
   for (const auto& [id, line] : content.by_id) text += line + "\n";
-  WriteFileAtomically(path, text);
+  if (ReadWholeFile(path, "results file") != text) WriteFileAtomically(path, text);
   return content.by_id.size();
 }
 
-size_t MergeResultsFiles(const std::vector<std::string>& inputs, const std::string& output) {
+size_t SetAsideResults(const std::string& path, const std::string& header,
+                       const std::set<std::string>& keep, const std::string& set_aside) {
+  const ResultsContent content = ReadResults(path);
+  if (!content.exists) ThrowInputError(path, "", "no such results file");
+  std::string text = header + "\n";
+  std::vector<std::string> stale;
+  for (const auto& [id, line] : content.by_id) {
+    if (keep.count(id)) {
+      text += line + "\n";
+    } else {
+      stale.push_back(line);
+    }
+  }
+  if (!stale.empty()) {
+    ResultsAppender aside(set_aside, content.header);
+    for (const std::string& line : stale) {  // as written: their checksums stay valid
+      aside.Append(line.substr(0, line.rfind(",\"checksum\":")) + "}");
+    }
+  }
+  WriteFileAtomically(path, text);
+  return stale.size();
+}
+
+MergeReport MergeResultsFiles(const std::vector<std::string>& inputs, const std::string& output) {
   if (inputs.empty()) ThrowInputError("", "inputs", "no results files to merge");
   ResultsContent merged;
+  MergeReport report;
+  std::map<int, long long> shards;  // index → its expected results (−1 unknown)
+  long long expected_total = -1;    // the batch's results (a whole batch's file)
   for (const std::string& path : inputs) {
     const ResultsContent c = ReadResults(path);
     if (!c.exists) ThrowInputError(path, "", "no such results file");
+    const std::string shard =
+        "shard " + std::to_string(c.shard_index) + "/" + std::to_string(c.shard_count);
     if (merged.header.empty()) {
-      merged.header = c.header;
-      merged.input_hash = c.input_hash;
+      merged = c;
+      merged.by_id.clear();
     } else if (c.input_hash != merged.input_hash) {
       ThrowInputError(path, "input_hash",
                       "'" + c.input_hash + "' differs from '" + merged.input_hash + "' of " +
                           inputs.front() + ": not shards of one batch");
+    } else if (c.shard_count != merged.shard_count) {
+      ThrowInputError(path, "shard",
+                      shard + " is not one of the " + std::to_string(merged.shard_count) +
+                          " shards of " + inputs.front());
     }
+    shards.emplace(c.shard_index, c.expected);
+    if (c.invalid_lines > 0) {
+      report.problems.push_back(path + ": " + std::to_string(c.invalid_lines) +
+                                " torn or invalid lines (checksum mismatch, CRLF or truncated) "
+                                "were left out; run the shard again with --resume");
+    }
+    if (c.expected >= 0 && static_cast<long long>(c.by_id.size()) < c.expected) {
+      report.problems.push_back(path + " (" + shard + "): " + std::to_string(c.by_id.size()) +
+                                " of " + std::to_string(c.expected) + " results, " +
+                                std::to_string(c.expected - c.by_id.size()) + " missing");
+    }
+    if (c.shard_count == 1) expected_total = c.expected;
     for (const auto& [id, line] : c.by_id) {
       const auto [it, inserted] = merged.by_id.emplace(id, line);
       if (!inserted && it->second != line)
         ThrowInputError(path, id, "conflicts with another shard's result");
     }
   }
-  std::string text = merged.header + "\n";
+  for (int i = 0; i < merged.shard_count; ++i) {
+    if (!shards.count(i)) {
+      report.problems.push_back("shard " + std::to_string(i) + "/" +
+                                std::to_string(merged.shard_count) + " is missing (its " +
+                                "results.shard-" + std::to_string(i) + "-of-" +
+                                std::to_string(merged.shard_count) + ".jsonl was not given)");
+    }
+  }
+  if (expected_total >= 0 && static_cast<long long>(merged.by_id.size()) < expected_total) {
+    report.problems.push_back(std::to_string(merged.by_id.size()) + " of the batch's " +
+                              std::to_string(expected_total) + " results");
+  }
+  // the merged file is the whole batch: shard 0/1, expecting every shard's results
+  nlohmann::json header = nlohmann::json::parse(merged.header);
+  long long expected = static_cast<int>(shards.size()) == merged.shard_count ? 0 : -1;
+  for (const auto& [index, n] : shards) expected = n < 0 || expected < 0 ? -1 : expected + n;
+  header["shard"] = {{"index", 0}, {"count", 1}};
+  header["expected"] = expected;
+  std::string text = header.dump() + "\n";
   for (const auto& [id, line] : merged.by_id) text += line + "\n";
   WriteFileAtomically(output, text);
-  return merged.by_id.size();
+  report.results = merged.by_id.size();
+  return report;
 }
 
 }  // namespace sagat::batch

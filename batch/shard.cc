@@ -204,8 +204,8 @@ std::string ShardPath(const std::string& out, const Shard& shard) {
 }
 
 ResumeState PrepareResume(const std::string& out, const std::string& input_hash,
-                          const std::vector<WorkItem>& work, bool resume,
-                          bool allow_changed_inputs) {
+                          const std::vector<WorkItem>& work, bool resume, bool allow_changed_inputs,
+                          const RunAgainPredicate& run_again) {
   ResumeState state;
   state.existing = ReadResults(out);
   if (state.existing.exists) {
@@ -221,11 +221,16 @@ ResumeState PrepareResume(const std::string& out, const std::string& input_hash,
                           "to resume anyway");
     }
   }
+  state.inputs_changed = state.existing.exists && state.existing.input_hash != input_hash;
   for (const WorkItem& item : work) {
-    if (state.existing.by_id.count(item.id)) {
-      ++state.already;
-    } else {
+    const auto held = state.existing.by_id.find(item.id);
+    if (held == state.existing.by_id.end()) {
       state.todo.push_back(item);
+    } else if (run_again && run_again(held->second, state.inputs_changed)) {
+      ++state.again;
+      state.todo.push_back(item);
+    } else {
+      ++state.already;
     }
   }
   return state;

@@ -56,17 +56,24 @@ std::string ShardPath(const std::string& out, const Shard& shard);
 
 /// What an existing results file means for a run that wants to write it. Value type.
 struct ResumeState {
-  ResultsContent existing;     ///< what the file holds (exists = false if there is none)
-  std::vector<WorkItem> todo;  ///< the items of `work` not in it, in order
-  size_t already = 0;          ///< items of `work` it holds
+  ResultsContent existing;      ///< what the file holds (exists = false if there is none)
+  std::vector<WorkItem> todo;   ///< the items of `work` not in it (or to run again), in order
+  size_t already = 0;           ///< items of `work` it holds and keeps
+  size_t again = 0;             ///< items of `work` it holds but that `run_again` sends back
+  bool inputs_changed = false;  ///< its input hash differs (allowed by allow_changed_inputs)
 };
 
-/// Reads `out` and splits `work` into done and to do.
+/// Says whether an existing result line must be run again (e.g. it timed out, or its job's
+/// inputs changed); nullptr: none.
+using RunAgainPredicate = std::function<bool(const std::string& line, bool inputs_changed)>;
+
+/// Reads `out` and splits `work` into done and to do; a held result for which `run_again`
+/// is true goes back into to do (its new line replaces it when the file is sorted).
 /// @throws InputError naming `out` if it exists and `resume` is false, or if its input hash
 ///   differs from `input_hash` and `allow_changed_inputs` is false.
 ResumeState PrepareResume(const std::string& out, const std::string& input_hash,
-                          const std::vector<WorkItem>& work, bool resume,
-                          bool allow_changed_inputs);
+                          const std::vector<WorkItem>& work, bool resume, bool allow_changed_inputs,
+                          const RunAgainPredicate& run_again = nullptr);
 
 namespace internal {
 /// A whole number written in 1 to 9 decimal digits and nothing else; nullopt otherwise.

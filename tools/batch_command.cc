@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -27,15 +28,33 @@ struct BatchArgs {
   int threads = 0, shards = 0;
   double timeout_s = 0;
   double log_interval_s = 10;
-  bool resume = false, allow_changed_inputs = false, quiet = false;
+  bool resume = false, allow_changed_inputs = false, keep_timeouts = false, quiet = false;
 };
 
-std::string HeaderJson(const assessment::BatchPlan& plan) {
-  nlohmann::json header;
-  header["format"] = batch::kResultsFormat;
-  header["input_hash"] = plan.input_hash;
-  header["meta"] = {{"jobs", plan.jobs.size()}, {"candidates", plan.items.size()}};
-  return header.dump();
+// the shard's header: the batch's size in meta, the shard's results expected (merge checks)
+std::string HeaderJson(const assessment::BatchPlan& plan, const batch::Shard& shard,
+                       size_t shard_results) {
+  const nlohmann::json meta = {{"jobs", plan.jobs.size()}, {"candidates", plan.items.size()}};
+  return batch::MakeResultsHeader(plan.input_hash, shard.index, shard.count,
+                                  static_cast<long long>(shard_results), meta.dump());
+}
+
+// A held result runs again when it timed out (a wall-clock stop, which another run may not
+// hit) unless asked to keep it, or when the inputs changed and its job's hash is not the job's
+// now (or the job is gone).
+batch::RunAgainPredicate MakeRunAgain(const assessment::BatchPlan& plan, bool keep_timeouts) {
+  auto job_hashes = std::make_shared<std::map<std::string, std::string>>();
+  for (const auto& job : plan.jobs) (*job_hashes)[job.spec.id] = job.input_hash;
+  return [job_hashes, keep_timeouts](const std::string& line, bool inputs_changed) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    if (!keep_timeouts &&
+        j.value("status", "") == scenarios::StatusName(scenarios::RolloutStatus::kTimedOut)) {
+      return true;
+    }
+    if (!inputs_changed) return false;
+    const auto job = job_hashes->find(j.value("job", ""));
+    return job == job_hashes->end() || j.value("job_hash", "") != job->second;
+  };
 }
 
 // Per job: candidates, accepted, successes and the most confident; then counts per status.
@@ -115,7 +134,9 @@ void RunBatch(const BatchArgs& a, const batch::MpiSession* mpi) {
   const std::string out = batch::ShardPath(a.out, shard);
   const auto work = assessment::SelectWork(plan, shard.index, shard.count, {});
   const batch::ResumeState resume =
-      batch::PrepareResume(out, plan.input_hash, work, a.resume, a.allow_changed_inputs);
+      batch::PrepareResume(out, plan.input_hash, work, a.resume, a.allow_changed_inputs,
+                           MakeRunAgain(plan, a.keep_timeouts));
+  const std::string header = HeaderJson(plan, shard, work.size());
   CreateOutputFolders({out});
   const batch::ResultsContent& existing = resume.existing;
   const std::vector<batch::WorkItem>& todo = resume.todo;
@@ -124,7 +145,11 @@ void RunBatch(const BatchArgs& a, const batch::MpiSession* mpi) {
   if (shard.count > 1)
     std::printf("; shard %d/%d (%s): %zu", shard.index, shard.count, shard.origin.c_str(),
                 work.size());
-  if (already > 0) std::printf("; %zu done before, %zu to run", already, todo.size());
+  if (already > 0 || resume.again > 0)
+    std::printf("; %zu done before, %zu to run", already, todo.size());
+  if (resume.again > 0)
+    std::printf(" (%zu of them again: %s)", resume.again,
+                resume.inputs_changed ? "timed out, or their job's inputs changed" : "timed out");
   if (existing.invalid_lines > 0)
     std::printf("; %zu torn or invalid lines skipped", existing.invalid_lines);
   std::printf("\n");
@@ -132,9 +157,9 @@ void RunBatch(const BatchArgs& a, const batch::MpiSession* mpi) {
 
   if (todo.empty()) {
     batch::RunPool(mpi, a.threads, {}, make_worker, nullptr, kWorkerErrors);  // frees MPI workers
-    if (!existing.exists) batch::ResultsAppender header_only(out, HeaderJson(plan));  // empty shard
+    if (!existing.exists) batch::ResultsAppender header_only(out, header);    // empty shard
   } else {
-    batch::ResultsAppender appender(out, HeaderJson(plan));
+    batch::ResultsAppender appender(out, header);
     batch::Progress progress(work.size(), already, a.quiet ? nullptr : stderr, a.log_interval_s);
     auto on_result = [&](batch::ItemResult result) {
       appender.Append(result.json);
@@ -148,7 +173,18 @@ void RunBatch(const BatchArgs& a, const batch::MpiSession* mpi) {
     batch::RunPool(mpi, a.threads, todo, make_worker, on_result, kWorkerErrors);
     progress.Finish();
   }
-  batch::SortResultsFile(out);
+  if (resume.inputs_changed) {
+    // every result of this shard's work is now of the current inputs; any other (a job no
+    // longer in the jobs file) is set aside, not lost
+    std::set<std::string> current;
+    for (const batch::WorkItem& item : work) current.insert(item.id);
+    const std::string aside = out + ".stale";
+    if (const size_t n = batch::SetAsideResults(out, header, current, aside); n > 0)
+      std::printf("  %zu results of jobs no longer in the jobs file moved to %s\n", n,
+                  aside.c_str());
+  } else {
+    batch::SortResultsFile(out, header);
+  }
   PrintSummary(batch::ReadResults(out), out, work.size());
 }
 
@@ -159,10 +195,20 @@ struct MergeArgs {
 
 void RunMerge(const MergeArgs& a) {
   CreateOutputFolders({a.out});
-  const size_t n = batch::MergeResultsFiles(a.inputs, a.out);
-  std::printf("sagat merge: %zu results from %zu files into %s\n", n, a.inputs.size(),
+  const batch::MergeReport report = batch::MergeResultsFiles(a.inputs, a.out);
+  std::printf("sagat merge: %zu results from %zu files into %s\n", report.results, a.inputs.size(),
               a.out.c_str());
-  PrintSummary(batch::ReadResults(a.out), a.out, n);
+  const batch::ResultsContent merged = batch::ReadResults(a.out);
+  PrintSummary(merged, a.out,
+               merged.expected >= 0 ? static_cast<size_t>(merged.expected) : report.results);
+  if (!report.problems.empty()) {
+    std::fprintf(stderr,
+                 "sagat merge: INCOMPLETE (%zu problems; the valid results were written):\n",
+                 report.problems.size());
+    for (const std::string& problem : report.problems)
+      std::fprintf(stderr, "  %s\n", problem.c_str());
+    SetExitCode(kExitFailure);
+  }
 }
 
 }  // namespace
@@ -181,7 +227,10 @@ void AddBatchCommand(CLI::App* app) {
   cmd->add_flag("--resume", args->resume,
                 "continue an existing results file, skipping finished candidates");
   cmd->add_flag("--allow-changed-inputs", args->allow_changed_inputs,
-                "resume even though the inputs' hash changed");
+                "resume even though the inputs' hash changed: the results of jobs whose inputs "
+                "changed run again, those of jobs no longer in the file are moved to OUT.stale");
+  cmd->add_flag("--keep-timeouts", args->keep_timeouts,
+                "on --resume, keep timed-out results instead of running them again");
   auto* shard = cmd->add_option("--shard", args->shard,
                                 "run shard i of n (i/n); default: the job array's index (Slurm, "
                                 "SGE, LSF, PBS, Kubernetes; see README)");

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include "sagat/common/error.h"
 
@@ -135,9 +136,94 @@ TEST(ResultsFile, MergeJoinsShardsAndRefusesAnotherBatch) {
   ResultsAppender(c, R"({"format":"sagat.results/1","input_hash":"zzz"})")
       .Append(R"({"id":"z","v":3})");
   const std::string merged = Fresh("merged.jsonl");
-  EXPECT_EQ(MergeResultsFiles({a, b}, merged), 2u);
+  const MergeReport report = MergeResultsFiles({a, b}, merged);
+  EXPECT_EQ(report.results, 2u);
+  EXPECT_TRUE(report.problems.empty());  // headers without shards or counts: nothing to check
   EXPECT_EQ(ReadResults(merged).by_id.size(), 2u);
   EXPECT_THROW(MergeResultsFiles({a, c}, merged), InputError);
+}
+
+// Three shards of five results: a complete merge, then one with a shard missing, a torn line,
+// a CRLF line and a short shard, each named; the valid results are written either way.
+TEST(ResultsFile, MergeVerifiesChecksumsCountsAndTheShardSet) {
+  std::string shard[3];
+  for (int i = 0; i < 3; ++i) {
+    shard[i] = Fresh("part" + std::to_string(i) + ".jsonl");
+    const int n = i == 0 ? 2 : i == 1 ? 2 : 1;  // items k with k mod 3 = i, of 0..4
+    ResultsAppender out(shard[i], MakeResultsHeader("abc", i, 3, n));
+    for (int k = i; k < 5; k += 3) out.Append(R"({"id":"c)" + std::to_string(k) + R"("})");
+  }
+  const std::string merged = Fresh("verified.jsonl");
+  MergeReport report = MergeResultsFiles({shard[0], shard[1], shard[2]}, merged);
+  EXPECT_EQ(report.results, 5u);
+  EXPECT_TRUE(report.problems.empty()) << report.problems.front();
+  const ResultsContent whole = ReadResults(merged);
+  EXPECT_EQ(whole.shard_count, 1);
+  EXPECT_EQ(whole.expected, 5);
+
+  // shard 1 torn in its last line and one line turned CRLF; shard 2 not given
+  std::ifstream in(shard[1]);
+  std::string header, first, second;
+  std::getline(in, header);
+  std::getline(in, first);
+  std::getline(in, second);
+  in.close();
+  std::ofstream(shard[1]) << header << "\n" << first << "\r\n" << second.substr(0, 10);
+  report = MergeResultsFiles({shard[0], shard[1]}, merged);
+  EXPECT_EQ(report.results, 2u);
+  std::string all;
+  for (const std::string& p : report.problems) all += p + "\n";
+  ASSERT_EQ(report.problems.size(), 3u) << all;
+  EXPECT_NE(all.find(shard[1] + ": 2 torn or invalid lines"), std::string::npos) << all;
+  EXPECT_NE(all.find(shard[1] + " (shard 1/3): 0 of 2 results, 2 missing"), std::string::npos)
+      << all;
+  EXPECT_NE(all.find("shard 2/3 is missing"), std::string::npos) << all;
+  EXPECT_EQ(ReadResults(merged).by_id.size(), 2u);
+  EXPECT_EQ(ReadResults(merged).expected, -1);  // a shard is missing: the total is unknown
+
+  // shards of another count are not one batch
+  const std::string other = Fresh("part_of_4.jsonl");
+  ResultsAppender(other, MakeResultsHeader("abc", 3, 4, 1)).Append(R"({"id":"c3"})");
+  EXPECT_THROW(MergeResultsFiles({shard[0], other}, merged), InputError);
+}
+
+// An already sorted file is left alone (it may be on read-only media); an unsorted one is
+// replaced.
+TEST(ResultsFile, SortingASortedFileDoesNotWriteIt) {
+  const std::string path = Fresh("sorted.jsonl");
+  {
+    ResultsAppender out(path, kHeader);
+    out.Append(R"({"id":"b"})");
+    out.Append(R"({"id":"a"})");
+  }
+  const auto inode = [&] {
+    struct stat info {};
+    ::stat(path.c_str(), &info);
+    return info.st_ino;
+  };
+  const auto before = inode();
+  SortResultsFile(path);
+  const auto sorted = inode();
+  EXPECT_NE(sorted, before);  // rewritten through a temporary file and a rename
+  SortResultsFile(path);
+  EXPECT_EQ(inode(), sorted);
+}
+
+TEST(ResultsFile, SetAsideMovesResultsWithTheirChecksums) {
+  const std::string path = Fresh("aside.jsonl"), aside = Fresh("aside.jsonl.stale");
+  {
+    ResultsAppender out(path, kHeader);
+    for (const char* id : {"a", "b", "c"}) out.Append(R"({"id":")" + std::string(id) + "\"}");
+  }
+  const std::string header = MakeResultsHeader("new", 0, 1, 2);
+  EXPECT_EQ(SetAsideResults(path, header, {"a", "c"}, aside), 1u);
+  const ResultsContent kept = ReadResults(path), moved = ReadResults(aside);
+  EXPECT_EQ(kept.input_hash, "new");
+  EXPECT_EQ(kept.by_id.size(), 2u);
+  EXPECT_EQ(moved.input_hash, "abc");
+  ASSERT_EQ(moved.by_id.size(), 1u);
+  EXPECT_EQ(moved.by_id.count("b"), 1u);
+  EXPECT_EQ(moved.invalid_lines, 0u);
 }
 
 }  // namespace

@@ -230,6 +230,19 @@ TEST(BatchCli, ShardsMergeIntoTheSameFile) {
   EXPECT_EQ(mixed.code, 2) << mixed.output;
   EXPECT_NE(mixed.output.find("input_hash"), std::string::npos) << mixed.output;
   EXPECT_FALSE(fs::exists(Dir() + "bad.jsonl"));
+  // a shard not given, and a torn one, are named and the merge exits 1
+  const Result alone = Sagat("merge " + a + " --out " + Dir() + "alone.jsonl");
+  EXPECT_EQ(alone.code, 1) << alone.output;
+  EXPECT_NE(alone.output.find("INCOMPLETE"), std::string::npos) << alone.output;
+  EXPECT_NE(alone.output.find("shard 1/2 is missing"), std::string::npos) << alone.output;
+  std::string torn = Read(b);
+  WriteText(Dir() + "torn.shard-1-of-2.jsonl", torn.substr(0, torn.size() - 20));
+  const Result cut =
+      Sagat("merge " + a + " " + Dir() + "torn.shard-1-of-2.jsonl --out " + Dir() + "cut.jsonl");
+  EXPECT_EQ(cut.code, 1) << cut.output;
+  EXPECT_NE(cut.output.find("torn.shard-1-of-2.jsonl: 1 torn or invalid lines"), std::string::npos)
+      << cut.output;
+  EXPECT_NE(cut.output.find("2 of 3 results, 1 missing"), std::string::npos) << cut.output;
 }
 
 size_t CountLines(const std::string& path) {
@@ -311,6 +324,66 @@ TEST(BatchCli, ExistingResultsAreKeptUnlessResumedAndChangedInputsRefuse) {
   EXPECT_EQ(Read(out), Read(Reference()));
 }
 
+// --allow-changed-inputs runs again only the results of the jobs whose inputs changed (here the
+// blue mug's scene seed) and gives the file a fresh run of the new jobs gives; the results of a
+// job no longer in the jobs file are moved aside, not lost.
+TEST(BatchCli, ChangedInputsRunAgainOnlyTheJobsThatChanged) {
+  std::string text = JobsText();
+  text.replace(text.find("\"seed\": 5"), 9, "\"seed\": 6");
+  const std::string changed = Dir() + "changed_seed.jsonl";
+  WriteText(changed, text);
+  const std::string fresh = Dir() + "changed_fresh.jsonl";
+  fs::remove(fresh);
+  ASSERT_EQ(Sagat("batch --quiet --jobs " + changed + " --out " + fresh).code, kRanWithFailures);
+  const std::string out = Dir() + "changed_resumed.jsonl";
+  fs::copy_file(Reference(), out, fs::copy_options::overwrite_existing);
+  const Result r =
+      Sagat("batch --quiet --resume --allow-changed-inputs --jobs " + changed + " --out " + out);
+  ASSERT_EQ(r.code, kRanWithFailures) << r.output;
+  EXPECT_NE(r.output.find("3 done before, 4 to run (4 of them again"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(Read(out), Read(fresh));
+  // only the mug's job left: the travel mug's three results go to OUT.stale
+  const std::string mug_only = Dir() + "mug_only.jsonl";
+  WriteText(mug_only, text.substr(0, text.find("{\"id\": \"travel\"")));
+  fs::remove(out + ".stale");
+  const Result fewer =
+      Sagat("batch --quiet --resume --allow-changed-inputs --jobs " + mug_only + " --out " + out);
+  ASSERT_EQ(fewer.code, 0) << fewer.output;
+  EXPECT_NE(fewer.output.find("3 results of jobs no longer in the jobs file moved to"),
+            std::string::npos)
+      << fewer.output;
+  EXPECT_EQ(ResultLines(out).size(), 4u);
+  ASSERT_EQ(ResultLines(out + ".stale").size(), 3u);
+  for (const std::string& line : ResultLines(out + ".stale"))
+    EXPECT_EQ(nlohmann::json::parse(line)["job"], "travel") << line;
+}
+
+// A timed-out result is a wall-clock stop another run may not hit: --resume runs it again unless
+// --keep-timeouts.
+TEST(BatchCli, TimedOutResultsRunAgainOnResume) {
+  std::string first;
+  for (const std::string& line : ResultLines(Reference())) {
+    const auto j = nlohmann::json::parse(line);
+    if (j["job"] == "mug") {
+      first = j["candidate"];
+      break;
+    }
+  }
+  const std::string jobs = Dir() + "timeouts.jsonl";
+  WriteText(jobs, JobsText("\"" + first + "\": \"timeout\""));
+  const std::string out = Dir() + "timeouts_out.jsonl";
+  fs::remove(out);
+  ASSERT_EQ(Sagat("batch --quiet --jobs " + jobs + " --out " + out).code, kRanWithFailures);
+  const Result kept =
+      Sagat("batch --quiet --resume --keep-timeouts --jobs " + jobs + " --out " + out);
+  EXPECT_NE(kept.output.find("7 done before, 0 to run"), std::string::npos) << kept.output;
+  const Result again = Sagat("batch --quiet --resume --jobs " + jobs + " --out " + out);
+  EXPECT_NE(again.output.find("6 done before, 1 to run (1 of them again: timed out)"),
+            std::string::npos)
+      << again.output;
+}
+
 TEST(BatchCli, InjectedFaultsAreRecordedAndEveryOtherResultIsUnchanged) {
   // the ids of the first three sampled candidates of the blue mug
   std::vector<std::string> sampled;
@@ -345,7 +418,15 @@ TEST(BatchCli, InjectedFaultsAreRecordedAndEveryOtherResultIsUnchanged) {
     const auto j = nlohmann::json::parse(faulty[i]);
     const auto it = expected.find(j["id"]);
     if (it == expected.end() || it->second == "invalid_candidate") {
-      EXPECT_EQ(faulty[i], clean[i]);  // bit-identical to the clean run
+      // bit-identical to the clean run but for the job's hash (its line names the faults)
+      const auto without_hash = [](const std::string& line) {
+        auto result = nlohmann::json::parse(line);
+        result.erase("job_hash");
+        result.erase("checksum");
+        return result.dump();
+      };
+      EXPECT_NE(faulty[i], clean[i]);
+      EXPECT_EQ(without_hash(faulty[i]), without_hash(clean[i]));
     } else {
       EXPECT_EQ(j["status"], it->second) << faulty[i];
       EXPECT_FALSE(j["message"].get<std::string>().empty()) << faulty[i];
@@ -423,6 +504,13 @@ TEST(BatchCli, ReadOnlyFolderAndFullDiskGiveClearErrorsAndKeepEarlierResults) {
   ASSERT_GE(after.size(), 2u);
   EXPECT_EQ(after[0], lines[0]);
   EXPECT_EQ(after[1], lines[1]);
+  // a finished file on read-only media resumes as nothing to do
+  r = RunCommand("unshare -rm sh -c 'mount -t tmpfs -o size=1m tmpfs " + mnt + " && cp " +
+                 Reference() + " " + mnt + "/results.jsonl && mount -o remount,ro " + mnt + " && " +
+                 batch + keep + "'");
+  EXPECT_EQ(r.code, kRanWithFailures) << r.output;
+  EXPECT_NE(r.output.find("7 done before, 0 to run"), std::string::npos) << r.output;
+  EXPECT_EQ(Read(Dir() + "after.jsonl"), Read(Reference()));
 }
 
 }  // namespace
