@@ -18,6 +18,7 @@
 #include "sagat/scenarios/catalogue.h"
 #include "sagat/tools/catalogue_paths.h"
 #include "sagat/tools/detector_options.h"
+#include "sagat/tools/option_checks.h"
 
 namespace sagat::tools {
 
@@ -56,6 +57,7 @@ inline void AddSeedAndThreadsOptions(CLI::App* cmd, uint64_t* seed, int* threads
          "seed of the sampler and of the scene every candidate starts from (the settled liquid)")
       ->capture_default_str();
   cmd->add_option("--threads", *threads, "threads (0: the CPUs this process may use)")
+      ->check(kNonNegative)
       ->capture_default_str();
 }
 

@@ -18,6 +18,7 @@
 #include "sagat/common/error.h"
 #include "sagat/tools/catalogue_paths.h"
 #include "sagat/tools/command.h"
+#include "sagat/tools/option_checks.h"
 #include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
@@ -223,6 +224,7 @@ void AddBatchCommand(CLI::App* app) {
   cmd->add_option("--out", args->out, "results file, JSON Lines with a checksum per line")
       ->required();
   cmd->add_option("--threads", args->threads, "worker threads (0: the CPUs this process may use)")
+      ->check(kNonNegative)
       ->capture_default_str();
   cmd->add_flag("--resume", args->resume,
                 "continue an existing results file, skipping finished candidates");
@@ -242,9 +244,11 @@ void AddBatchCommand(CLI::App* app) {
   shards->excludes(shard);
   cmd->add_option("--timeout", args->timeout_s,
                   "seconds per rollout before it is stopped (0: none)")
+      ->check(kNonNegative)
       ->capture_default_str();
   cmd->add_option("--log-interval", args->log_interval_s,
                   "seconds between progress lines when not on a terminal")
+      ->check(kPositive)
       ->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress display");
   cmd->callback([args] { Run(*args); });

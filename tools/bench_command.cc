@@ -20,6 +20,7 @@
 #include "sagat/scenarios/policy_rollout.h"
 #include "sagat/tools/assessment_support.h"
 #include "sagat/tools/command.h"
+#include "sagat/tools/option_checks.h"
 #include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
@@ -148,13 +149,17 @@ void AddBenchCommand(CLI::App* app) {
   CLI::App* cmd =
       app->add_subcommand("bench", "Time the standard pour end to end on 1 and 2 threads");
   cmd->add_option("--rollouts", args->rollouts, "rollouts per run (one batch job)")
+      ->check(kPositive)
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--repetitions", args->repetitions,
                   "runs on 1 and on 2 threads, alternating; medians are reported")
+      ->check(kPositive)
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--particles", args->particles, "liquid particles")->capture_default_str();
+  cmd->add_option("--particles", args->particles, "liquid particles")
+      ->check(kPositive)
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "write the figures as JSON");
   cmd->callback([args] { Run(*args); });
 }

@@ -16,6 +16,7 @@
 #include "sagat/tools/catalogue_paths.h"
 #include "sagat/tools/command.h"
 #include "sagat/tools/detector_options.h"
+#include "sagat/tools/option_checks.h"
 #include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
@@ -133,6 +134,7 @@ void AddCandidatesCommand(CLI::App* app) {
       cmd->add_option("--sample", args->sample, "sample N candidates with the antipodal sampler");
   cmd->add_option("--seed", args->seed, "sampler seed")->capture_default_str();
   cmd->add_option("--approaches", args->approaches, "approach directions per contact pair")
+      ->check(kPositive)
       ->capture_default_str();
   auto* from = cmd->add_option("--from", args->from, "read candidates from a file instead")
                    ->check(CLI::ExistingFile);

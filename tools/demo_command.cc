@@ -12,6 +12,7 @@
 #include "sagat/scenarios/policy_rollout.h"
 #include "sagat/scenarios/task.h"
 #include "sagat/tools/command.h"
+#include "sagat/tools/option_checks.h"
 #include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
@@ -77,6 +78,7 @@ void AddDemoCommand(CLI::App* app) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--rate", args->rate, "samples per second")
+      ->check(kPositive)
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", args->seed, "seed of the tremor")->capture_default_str();

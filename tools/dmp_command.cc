@@ -14,6 +14,7 @@
 #include "sagat/dmp/generate.h"
 #include "sagat/dmp/policy_io.h"
 #include "sagat/tools/command.h"
+#include "sagat/tools/option_checks.h"
 #include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
@@ -127,6 +128,7 @@ void AddDmpCommand(CLI::App* app) {
                 "fit a rhythmic (periodic) DMP instead of a discrete one");
   fit->add_option("--period", fit_args->period,
                   "rhythmic: the period in s (default: estimated from the demonstration)")
+      ->check(kPositive)
       ->check(CLI::PositiveNumber);
   fit->add_option("--out", fit_args->out, "policy JSON to write")->required();
   fit->callback([fit_args] { RunFit(*fit_args); });
@@ -149,17 +151,21 @@ void AddDmpCommand(CLI::App* app) {
   run->add_option("--duration", run_args->duration,
                   "discrete: duration τ in s; rhythmic: run length in s (default: the "
                   "demonstration's)")
+      ->check(kPositive)
       ->check(CLI::NonNegativeNumber);
   run->add_option("--rate", run_args->rate, "output rate in Hz")
+      ->check(kPositive)
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   run->add_option("--integrator", run_args->integrator, "cvode (error-controlled) or rk4")
       ->capture_default_str()
       ->check(CLI::IsMember({"cvode", "rk4"}));
   run->add_option("--amplitude", run_args->amplitude, "forcing amplitude scale")
+      ->check(kNonNegative)
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   run->add_option("--frequency", run_args->frequency, "rhythmic: frequency scale")
+      ->check(kPositive)
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   run->add_option("--out", run_args->out, "trajectory CSV to write")->required();

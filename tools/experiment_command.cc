@@ -16,6 +16,7 @@
 #include "sagat/rendering/renderer.h"
 #include "sagat/tools/catalogue_paths.h"
 #include "sagat/tools/command.h"
+#include "sagat/tools/option_checks.h"
 
 namespace sagat::tools {
 namespace {
@@ -101,6 +102,7 @@ void AddExperimentCommand(CLI::App* app) {
   cmd->add_flag("--quick", args->quick,
                 "two objects, one task, 6 candidates, 3 trials per pick, half the particles");
   cmd->add_option("--threads", args->threads, "threads (0: the CPUs this process may use)")
+      ->check(kNonNegative)
       ->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress display");
   cmd->add_option("--seeds", args->seeds,

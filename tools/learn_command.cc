@@ -20,6 +20,7 @@
 #include "sagat/scenarios/policy_rollout.h"
 #include "sagat/tools/assessment_support.h"
 #include "sagat/tools/command.h"
+#include "sagat/tools/option_checks.h"
 #include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
@@ -354,18 +355,23 @@ void AddLearnCommand(CLI::App* app) {
   cmd->add_option("--replicates", args->replicates,
                   "replays of the first batch (the demonstrated grasp, deviations of it, sampled "
                   "candidates)")
+      ->check(kPositive)
       ->capture_default_str();
   cmd->add_option("--min-per-class", args->min_per_class,
                   "replay until there are this many successes and failures")
+      ->check(kPositive)
       ->capture_default_str();
   cmd->add_option("--max-replays", args->max_replays,
                   "stop replaying here (δ then refuses if a class is short)")
+      ->check(kPositive)
       ->capture_default_str();
   cmd->add_option("--samples-per-period", args->samples_per_period,
                   "time bins per period of the demonstrated motion (task_features)")
+      ->check(kPositive)
       ->capture_default_str();
   cmd->add_option("--max-outcomes", args->max_outcomes,
                   "the most successful outcomes A keeps, evenly spaced (0: all)")
+      ->check(kNonNegative)
       ->capture_default_str();
   cmd->add_option("--position-unit", args->position_unit,
                   "task features' position unit: image (px / fx) or region (px / sqrt(area))")

@@ -16,6 +16,7 @@
 #include "sagat/scenarios/record_file.h"
 #include "sagat/scenarios/render_scene_file.h"
 #include "sagat/tools/command.h"
+#include "sagat/tools/option_checks.h"
 #include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
@@ -108,8 +109,9 @@ void AddRenderCommand(CLI::App* app) {
       command->add_option("--record", args->record, "a rollout record (JSON) instead of a scene")
           ->check(CLI::ExistingFile);
   scene->excludes(record);
-  command->add_option("--time", args->time,
-                      "with --record: the time to draw (s; the nearest frame)");
+  command
+      ->add_option("--time", args->time, "with --record: the time to draw (s; the nearest frame)")
+      ->check(kNonNegative);
   command->add_option("--camera", args->camera,
                       "camera file (YAML); default: the scene's camera, else the default head "
                       "camera");

@@ -20,6 +20,7 @@
 #include "sagat/scenarios/task.h"
 #include "sagat/tools/catalogue_paths.h"
 #include "sagat/tools/command.h"
+#include "sagat/tools/option_checks.h"
 #include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
@@ -138,11 +139,14 @@ void AddRolloutCommand(CLI::App* app) {
                   "the built-in pour");
   cmd->add_option("--seed", args->seed, "seed of the scene: the liquid's spawn jitter")
       ->capture_default_str();
-  cmd->add_option("--particles", args->particles,
-                  "number of liquid particles (overrides the task)");
-  cmd->add_option("--grip-force", args->grip_force, "grip force per pad (N, overrides the task)");
-  cmd->add_option("--friction", args->friction, "pad friction coefficient (overrides the task)");
-  cmd->add_option("--width", args->width, "opening before closing (m, overrides the grasp)");
+  cmd->add_option("--particles", args->particles, "number of liquid particles (overrides the task)")
+      ->check(kNonNegative);
+  cmd->add_option("--grip-force", args->grip_force, "grip force per pad (N, overrides the task)")
+      ->check(kPositive);
+  cmd->add_option("--friction", args->friction, "pad friction coefficient (overrides the task)")
+      ->check(kNonNegative);
+  cmd->add_option("--width", args->width, "opening before closing (m, overrides the grasp)")
+      ->check(kPositive);
   cmd->add_flag("--record-particles", args->record_particles,
                 "store every particle position at every frame");
   cmd->add_option("--camera", args->camera, "camera file (YAML); default: the task's head camera")

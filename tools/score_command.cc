@@ -13,6 +13,7 @@
 #include "sagat/tools/assessment_support.h"
 #include "sagat/tools/command.h"
 #include "sagat/tools/detector_options.h"
+#include "sagat/tools/option_checks.h"
 #include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
@@ -135,12 +136,16 @@ void AddScoreCommand(CLI::App* app) {
   cmd->add_option("--candidates", args->candidates, "candidates file (see --format)")
       ->check(CLI::ExistingFile);
   AddDetectorOptions(cmd, &args->detector, "--candidates");
-  cmd->add_option("--sample", args->sample, "sample N antipodal candidates instead");
+  cmd->add_option("--sample", args->sample, "sample N antipodal candidates instead")
+      ->check(kPositive);
   cmd->add_option("--particles", args->particles,
                   "liquid particles (overrides the task's, as a batch job's \"particles\")")
+      ->check(kNonNegative)
       ->check(CLI::NonNegativeNumber);
   AddSeedAndThreadsOptions(cmd, &args->seed, &args->threads);
-  cmd->add_option("--top", args->top, "rows of the ranked table")->capture_default_str();
+  cmd->add_option("--top", args->top, "rows of the ranked table")
+      ->check(kPositive)
+      ->capture_default_str();
   cmd->add_option("--media", args->media,
                   "write a contact sheet and a video of the best and the worst candidate here");
   cmd->add_flag("--quiet", args->quiet, "no progress");

@@ -28,6 +28,7 @@
 #include "sagat/tools/catalogue_paths.h"
 #include "sagat/tools/command.h"
 #include "sagat/tools/detector_options.h"
+#include "sagat/tools/option_checks.h"
 #include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
@@ -387,6 +388,7 @@ void AddShowCommand(CLI::App* app) {
   AddDetectorOptions(cmd, &args->detector, "--candidates");
   cmd->add_option("--max-draw", args->max_draw,
                   "draw at most this many candidates (best scores first)")
+      ->check(kPositive)
       ->capture_default_str();
   cmd->add_option("--out", args->out, "picture to write (PNG)")->required();
   cmd->add_option("--arm", args->arm,

@@ -26,6 +26,7 @@
 #include "sagat/tools/assessment_support.h"
 #include "sagat/tools/command.h"
 #include "sagat/tools/detector_options.h"
+#include "sagat/tools/option_checks.h"
 
 namespace sagat::tools {
 namespace {
@@ -255,13 +256,16 @@ void AddSpillCommand(CLI::App* app) {
   cmd->add_option("--sweep", args->sweeps,
                   "NAME=FROM:TO:STEP or NAME=a,b,c over fill, speed, target_dx, target_dy (m), "
                   "grip_force, friction; repeatable");
-  cmd->add_option("--particles", args->particles, "liquid particles (overrides the task)");
-  cmd->add_option("--fill", args->fill, "fill the cavity to this fraction instead (0-1]");
+  cmd->add_option("--particles", args->particles, "liquid particles (overrides the task)")
+      ->check(kPositive);
+  cmd->add_option("--fill", args->fill, "fill the cavity to this fraction instead (0-1]")
+      ->check(kPositive);
   cmd->add_option("--seed", args->seed,
                   "seed of the scene (the settled liquid) every pour starts from")
       ->capture_default_str();
   cmd->add_option("--threads", args->threads,
                   "threads for candidates and sweeps (0: the CPUs this process may use)")
+      ->check(kNonNegative)
       ->capture_default_str();
   cmd->add_flag("--no-video", args->no_video, "no video (physics only)");
   cmd->add_flag("--quiet", args->quiet, "no progress");

@@ -22,6 +22,7 @@
 #include "sagat/scenarios/task.h"
 #include "sagat/tools/catalogue_paths.h"
 #include "sagat/tools/command.h"
+#include "sagat/tools/option_checks.h"
 #include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
@@ -136,10 +137,12 @@ void AddTaskCommand(CLI::App* app) {
                   "policy file (JSON, sagat dmp fit); default: fit the task's demonstration")
       ->check(CLI::ExistingFile);
   cmd->add_option("--seed", args->seed, "seed of the rollout")->capture_default_str();
-  cmd->add_option("--particles", args->particles,
-                  "number of liquid particles (overrides the task)");
-  cmd->add_option("--grip-force", args->grip_force, "grip force per pad (N, overrides the task)");
-  cmd->add_option("--friction", args->friction, "pad friction coefficient (overrides the task)");
+  cmd->add_option("--particles", args->particles, "number of liquid particles (overrides the task)")
+      ->check(kNonNegative);
+  cmd->add_option("--grip-force", args->grip_force, "grip force per pad (N, overrides the task)")
+      ->check(kPositive);
+  cmd->add_option("--friction", args->friction, "pad friction coefficient (overrides the task)")
+      ->check(kNonNegative);
   cmd->add_option("--policy-frame", args->policy_frame,
                   "object (the demonstrated object motion through the grasp) or hand (the taught "
                   "hand path); default: the task's");

@@ -16,6 +16,7 @@
 #include "sagat/tools/assessment_support.h"
 #include "sagat/tools/command.h"
 #include "sagat/tools/detector_options.h"
+#include "sagat/tools/option_checks.h"
 #include "sagat/tools/output_paths.h"
 
 namespace sagat::tools {
@@ -112,7 +113,8 @@ void AddTransferCommand(CLI::App* app) {
   cmd->add_option("--candidates", args->candidates, "candidates file (see --format)")
       ->check(CLI::ExistingFile);
   AddDetectorOptions(cmd, &args->detector, "--candidates");
-  cmd->add_option("--sample", args->sample, "sample N antipodal candidates instead");
+  cmd->add_option("--sample", args->sample, "sample N antipodal candidates instead")
+      ->check(kPositive);
   cmd->add_flag("--exhaustive", args->exhaustive,
                 "choose by eq. 4 (the arg max of C with C > delta) instead of Algorithm 1");
   cmd->add_flag("--one-shot-only", args->one_shot_only,

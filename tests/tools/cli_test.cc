@@ -443,6 +443,31 @@ TEST(Cli, ObjectsProposesPartsForAMeshWithoutThem) {
 
 // Sizes, counts and durations a file or flag can give are bounded before work starts (exit 2,
 // naming the field, the value and the limit), so no input runs for hours or exhausts memory.
+// A numeric flag given is used or refused, naming it: 0, negative, NaN, infinity and overflow
+// are not silently replaced by the task's value.
+TEST(Cli, NumericFlagsRefuseZeroNegativeAndNonFiniteValues) {
+  const struct {
+    std::string args, expect;
+  } cases[] = {
+      {"task run --task pour --grip-force 0", "--grip-force: '0' must be more than 0"},
+      {"task run --task pour --grip-force nan", "--grip-force: 'nan' is not a finite number"},
+      {"task run --task pour --friction -0.5", "--friction: '-0.5' must be 0 or more"},
+      {"rollout --object blue_mug --particles -3", "--particles: '-3' must be 0 or more"},
+      {"score --object travel_mug --task pour --sample 0", "--sample: '0' must be more than 0"},
+      {"spill --object travel_mug --fill inf", "--fill: 'inf' is not a finite number"},
+      {"batch --jobs " + kScenarios + "jobs/example.jsonl --out x.jsonl --timeout 1e400",
+       "--timeout: '1e400' is not a finite number"},
+      {"experiment --config " + kScenarios + "experiments/quick.yaml --out x --threads -1",
+       "--threads: '-1' must be 0 or more"},
+      {"dmp run --policy x.json --rate 0x", "--rate: '0x' is not a number"},
+  };
+  for (const auto& c : cases) {
+    const Result r = RunSagat(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
+  }
+}
+
 TEST(Cli, BoundsAreCheckedBeforeWorkStarts) {
   Result r = RunSagat("candidates --object blue_mug --task pour --sample 10000000 --out " +
                       ::testing::TempDir() + "too_many.json");
