@@ -22,6 +22,7 @@
 #include "sagat/tools/command.h"
 #include "sagat/tools/option_checks.h"
 #include "sagat/tools/output_paths.h"
+#include "sagat/tools/task_overrides.h"
 
 namespace sagat::tools {
 namespace {
@@ -32,8 +33,8 @@ using physics::AtFate;
 struct RolloutArgs {
   std::string object, grasp_file, grasp_pose, trajectory, task, out, frame = "world";
   uint64_t seed = 1;
-  int particles = -1;
-  double grip_force = 0, friction = -1, width = 0;
+  TaskOverrides overrides;
+  double width = 0;
   bool record_particles = false;
   bool no_camera = false;
   std::string camera, frames, video, contact_sheet;
@@ -74,9 +75,8 @@ void Run(const RolloutArgs& a) {
       scenarios::LoadObject(scenarios::ResolveObjectFile(a.object, catalogue + "/objects"));
   scenarios::TaskSpec task = a.task.empty() ? scenarios::DefaultPourTask()
                                             : scenarios::ResolveTask(a.task, catalogue + "/tasks");
-  task = scenarios::WithFill(*object, task, {a.particles, 0});
-  if (a.grip_force > 0) task.gripper.grip_force = a.grip_force;
-  if (a.friction >= 0) task.gripper.friction = a.friction;
+  task = scenarios::WithFill(*object, task, {a.overrides.particles, 0});
+  ApplyGripOverrides(a.overrides, &task);
   scenarios::GraspCandidate grasp;
   if (!a.grasp_file.empty()) {
     grasp = scenarios::LoadGraspFile(a.grasp_file);
@@ -139,12 +139,7 @@ void AddRolloutCommand(CLI::App* app) {
                   "the built-in pour");
   cmd->add_option("--seed", args->seed, "seed of the scene: the liquid's spawn jitter")
       ->capture_default_str();
-  cmd->add_option("--particles", args->particles, "number of liquid particles (overrides the task)")
-      ->check(kNonNegative);
-  cmd->add_option("--grip-force", args->grip_force, "grip force per pad (N, overrides the task)")
-      ->check(kPositive);
-  cmd->add_option("--friction", args->friction, "pad friction coefficient (overrides the task)")
-      ->check(kNonNegative);
+  AddTaskOverrideOptions(cmd, &args->overrides);
   cmd->add_option("--width", args->width, "opening before closing (m, overrides the grasp)")
       ->check(kPositive);
   cmd->add_flag("--record-particles", args->record_particles,

@@ -24,6 +24,7 @@
 #include "sagat/tools/command.h"
 #include "sagat/tools/option_checks.h"
 #include "sagat/tools/output_paths.h"
+#include "sagat/tools/task_overrides.h"
 
 namespace sagat::tools {
 namespace {
@@ -34,8 +35,7 @@ using physics::AtFate;
 struct TaskRunArgs {
   std::string task, object, grasp, policy, out, success_out;
   uint64_t seed = 1;
-  int particles = -1;
-  double grip_force = -1, friction = -1;
+  TaskOverrides overrides;
   bool camera = false;
   std::string policy_frame, arm;
 };
@@ -73,8 +73,7 @@ void PrintRun(const scenarios::TaskRun& run, const dmp::DmpPolicy& policy,
 void Run(const TaskRunArgs& a) {
   const std::string catalogue = ScenariosDir();
   scenarios::TaskSpec task = scenarios::ResolveTask(a.task, catalogue + "/tasks");
-  if (a.grip_force > 0) task.gripper.grip_force = a.grip_force;
-  if (a.friction >= 0) task.gripper.friction = a.friction;
+  ApplyGripOverrides(a.overrides, &task);
   const std::string object_file =
       a.object.empty() ? task.policy.object
                        : scenarios::ResolveObjectFile(a.object, catalogue + "/objects");
@@ -84,7 +83,7 @@ void Run(const TaskRunArgs& a) {
   if (grasp_file.empty())
     ThrowInputError("", "--grasp", "the task names no demonstrated grasp; give one");
   const auto object = scenarios::LoadObject(object_file);
-  task = scenarios::WithFill(*object, task, {a.particles, 0});
+  task = scenarios::WithFill(*object, task, {a.overrides.particles, 0});
   const scenarios::GraspCandidate grasp = scenarios::LoadGraspFile(grasp_file);
   if (!a.policy_frame.empty()) {
     if (a.policy_frame != "object" && a.policy_frame != "hand") {
@@ -137,12 +136,7 @@ void AddTaskCommand(CLI::App* app) {
                   "policy file (JSON, sagat dmp fit); default: fit the task's demonstration")
       ->check(CLI::ExistingFile);
   cmd->add_option("--seed", args->seed, "seed of the rollout")->capture_default_str();
-  cmd->add_option("--particles", args->particles, "number of liquid particles (overrides the task)")
-      ->check(kNonNegative);
-  cmd->add_option("--grip-force", args->grip_force, "grip force per pad (N, overrides the task)")
-      ->check(kPositive);
-  cmd->add_option("--friction", args->friction, "pad friction coefficient (overrides the task)")
-      ->check(kNonNegative);
+  AddTaskOverrideOptions(cmd, &args->overrides);
   cmd->add_option("--policy-frame", args->policy_frame,
                   "object (the demonstrated object motion through the grasp) or hand (the taught "
                   "hand path); default: the task's");
