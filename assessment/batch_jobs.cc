@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -61,14 +62,24 @@ class JobReader {
     return object[key].get<std::string>();
   }
 
+  // An integer in [min, max] (by default an int's range: a count never wraps).
   int64_t Integer(const json& object, const std::string& key, const std::string& field,
-                  int64_t fallback, int64_t min) const {
+                  int64_t fallback, int64_t min,
+                  int64_t max = std::numeric_limits<int>::max()) const {
     if (!object.contains(key)) return fallback;
-    if (!object[key].is_number_integer())
-      Fail(field, "expected an integer, got " + object[key].dump());
-    const int64_t value = object[key].get<int64_t>();
+    return IntegerValue(object[key], field, min, max);
+  }
+  int64_t IntegerValue(const json& v, const std::string& field, int64_t min, int64_t max) const {
+    if (!v.is_number_integer()) Fail(field, "expected an integer, got " + v.dump());
+    if (v.is_number_unsigned() &&
+        v.get<uint64_t>() > static_cast<uint64_t>(std::numeric_limits<int64_t>::max())) {
+      Fail(field, "must be ≤ " + std::to_string(max) + ", got " + v.dump());
+    }
+    const int64_t value = v.get<int64_t>();
     if (value < min)
       Fail(field, "must be ≥ " + std::to_string(min) + ", got " + std::to_string(value));
+    if (value > max)
+      Fail(field, "must be ≤ " + std::to_string(max) + ", got " + std::to_string(value));
     return value;
   }
 
@@ -100,7 +111,8 @@ class JobReader {
     job.object = ResolveFile("object", Text(j_, "object", "object"), catalogue_.objects);
     job.task = ResolveFile("task", Text(j_, "task", "task"), catalogue_.tasks);
     job.library = ResolveFile("library", Text(j_, "library", "library"), "");
-    job.seed = static_cast<uint64_t>(Integer(j_, "seed", "seed", 1, 0));
+    job.seed = static_cast<uint64_t>(
+        Integer(j_, "seed", "seed", 1, 0, std::numeric_limits<int64_t>::max()));
     job.particles = static_cast<int>(Integer(j_, "particles", "particles", -1, 0));
     job.candidates = ReadCandidateSource();
     ReadFaults(&job);
@@ -113,9 +125,7 @@ class JobReader {
     std::set<int64_t> seen;
     for (size_t i = 0; i < seeds.size(); ++i) {
       const std::string field = "seeds[" + std::to_string(i) + "]";
-      if (!seeds[i].is_number_integer() || seeds[i].get<int64_t>() < 0)
-        Fail(field, "expected an integer ≥ 0, got " + seeds[i].dump());
-      const int64_t seed = seeds[i].get<int64_t>();
+      const int64_t seed = IntegerValue(seeds[i], field, 0, std::numeric_limits<int64_t>::max());
       if (!seen.insert(seed).second) Fail(field, "duplicate seed " + std::to_string(seed));
       BatchJob one = job;
       one.seed = static_cast<uint64_t>(seed);
@@ -142,7 +152,8 @@ class JobReader {
       }
       source.sample = static_cast<int>(Integer(c, "sample", "candidates.sample", 0, 1));
       if (source.sample == 0) Fail("candidates", "give 'file' or 'sample' (≥ 1)");
-      source.sample_seed = static_cast<uint64_t>(Integer(c, "seed", "candidates.seed", 1, 0));
+      source.sample_seed = static_cast<uint64_t>(
+          Integer(c, "seed", "candidates.seed", 1, 0, std::numeric_limits<int64_t>::max()));
       return source;
     }
     if (c.contains("sample")) Fail("candidates", "give either 'file' or 'sample', not both");

@@ -455,6 +455,12 @@ TEST(BatchCli, BadJobsNameTheFileLineFieldAndValue) {
       {R"({"id": "a", "object": "blue_mug", "task": "pour", "library": ")" + library +
            R"(", "candidates": {"sample": 0}})",
        "candidates.sample"},
+      {R"({"id": "a", "object": "blue_mug", "task": "pour", "library": ")" + library +
+           R"(", "candidates": {"sample": 2}, "particles": 4294967297})",
+       "line 1: particles': must be ≤ 2147483647, got 4294967297"},
+      {R"({"id": "a", "object": "blue_mug", "task": "pour", "library": ")" + library +
+           R"(", "candidates": {"sample": 2}, "seeds": [1, 18446744073709551615]})",
+       "seeds[1]': must be ≤ 9223372036854775807, got 18446744073709551615"},
       {"{not json", "line 1"},
   };
   for (const Case& c : cases) {
