@@ -1081,20 +1081,32 @@ CandidateSet ReadCandidates(const std::string& path, CandidateFormat format,
   if (!std::isnan(import.tool_offset) && !std::isfinite(import.tool_offset)) {
     ThrowInputError(path, "tool offset", "must be finite");
   }
+  const size_t rejected_before = rejected ? rejected->size() : 0;
+  CandidateSet set;
   switch (format) {
     case CandidateFormat::kSagat:
-      return ReadSagatJson(path, rejected);
+      set = ReadSagatJson(path, rejected);
+      break;
     case CandidateFormat::kContactGraspNet:
-      return ReadContactGraspNet(path, import, rejected);
+      set = ReadContactGraspNet(path, import, rejected);
+      break;
     case CandidateFormat::kGpd:
-      return ReadGpd(path, import, rejected);
+      set = ReadGpd(path, import, rejected);
+      break;
     case CandidateFormat::kContactGraspNetNpz:
-      return ReadContactGraspNetNpz(path, import, rejected);
+      set = ReadContactGraspNetNpz(path, import, rejected);
+      break;
     case CandidateFormat::kGraspNetNpy:
-      return ReadGraspNetNpy(path, import, rejected);
+      set = ReadGraspNetNpy(path, import, rejected);
+      break;
   }
-  SAGAT_DEMAND(false);
-  return {};
+  // an empty detector output is not a result of 0 candidates: nothing was given to judge
+  if (set.candidates.empty() && (rejected ? rejected->size() : 0) == rejected_before) {
+    ThrowInputError(path, "candidates",
+                    std::string("the file holds no grasp candidate (") +
+                        CandidateFormatName(format) + " format)");
+  }
+  return set;
 }
 
 CandidateSet CandidatesFromPoses(CandidateFormat format, const std::vector<Eigen::Matrix4d>& poses,

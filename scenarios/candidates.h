@@ -235,7 +235,8 @@ struct RejectedCandidate {
 ///   the file as a whole still throw. When null, the first fault throws.
 /// @throws InputError naming the file, the field or line, and the value for anything
 ///   malformed: bad JSON, a wrong format tag, a missing field, a non-finite or wrong-count
-///   number, a rotation that is not orthonormal and right-handed, a negative width.
+///   number, a rotation that is not orthonormal and right-handed, a negative width; and for a
+///   file without a single entry (an empty detector output).
 CandidateSet ReadCandidates(const std::string& path, CandidateFormat format,
                             const DetectorImport& import = {},
                             std::vector<RejectedCandidate>* rejected = nullptr);

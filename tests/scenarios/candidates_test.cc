@@ -304,6 +304,16 @@ TEST(Candidates, ReadersRejectMalformedFilesNamingFileFieldAndValue) {
       R"({"id": "a", "pose": [0, 0, 0, 0, 0, 0, 1], "width": 0.04, "score": 0.5})";
   const std::vector<Case> cases = {
       {"syntax.json", "{\"format\": ", CandidateFormat::kSagat, {"syntax.json", "not valid JSON"}},
+      // an empty detector output: nothing to judge, not a result of 0 candidates
+      {"empty.json",
+       R"({"format": "sagat.candidates/1", "candidates": []})",
+       CandidateFormat::kSagat,
+       {"empty.json", "'candidates'", "holds no grasp candidate"}},
+      {"empty_gpd.txt", "", CandidateFormat::kGpd, {"empty_gpd.txt", "holds no grasp candidate"}},
+      {"comments_cgn.txt",
+       "# no grasps this time\n",
+       CandidateFormat::kContactGraspNet,
+       {"comments_cgn.txt", "holds no grasp candidate (contact_graspnet format)"}},
       {"tag.json",
        R"({"format": "other/2", "candidates": []})",
        CandidateFormat::kSagat,
