@@ -106,12 +106,38 @@ bool InCavity(const Cavity& cavity, const Pose& X_WC, const Eigen::Vector3d& p_W
   return false;
 }
 
+// Deeper than `depth` inside the box.
+bool DeepInside(const BoxPiece& box, const Eigen::Vector3d& p_O, double depth) {
+  const Eigen::Vector3d p_B = box.X_OB.inverse() * p_O;
+  return (p_B.cwiseAbs().array() < box.half_extents.array() - depth).all();
+}
+
+// Inside the table's slab or the target's solid, where no particle can be.
+bool InsideStaticSolid(const Eigen::Vector3d& p, const FateRegions& regions) {
+  const double depth = regions.tunnel_depth;
+  if (regions.table_thickness > 0 && p.z() < regions.table_top_z - depth &&
+      p.z() > regions.table_top_z - regions.table_thickness + depth) {
+    Eigen::AlignedBox2d inner = regions.table_xy;
+    inner.min().array() += depth;
+    inner.max().array() -= depth;
+    if (inner.contains(p.head<2>())) return true;
+  }
+  if (regions.target_solid != nullptr) {
+    const Eigen::Vector3d p_T = regions.X_WTarget.inverse() * p;
+    for (const BoxPiece& box : *regions.target_solid) {
+      if (DeepInside(box, p_T, depth)) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 FateCounts ClassifyParticles(const std::vector<Eigen::Vector3d>& p_W, const FateRegions& regions,
-                             std::vector<ParticleFate>* fates) {
+                             std::vector<ParticleFate>* fates, int* tunnelled) {
   FateCounts counts{};
   fates->resize(p_W.size());
+  if (tunnelled) *tunnelled = 0;
   for (size_t i = 0; i < p_W.size(); ++i) {
     const Eigen::Vector3d& p = p_W[i];
     ParticleFate fate = ParticleFate::kInFlight;
@@ -128,6 +154,7 @@ FateCounts ClassifyParticles(const std::vector<Eigen::Vector3d>& p_W, const Fate
     }
     (*fates)[i] = fate;
     ++counts[static_cast<int>(fate)];
+    if (tunnelled && InsideStaticSolid(p, regions)) ++*tunnelled;
   }
   return counts;
 }

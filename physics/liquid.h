@@ -69,11 +69,23 @@ struct FateRegions {
   Eigen::AlignedBox2d table_xy;   ///< the table's extent in world x, y
   double resting_height = 0.012;  ///< above the table top, a particle counts as on it (m)
   double rim_tolerance = 0.004;   ///< a particle up to this far above a rim is still inside (m)
+  /// The table's slab: from table_top_z down by this (m); 0: no slab to check.
+  double table_thickness = 0;
+  /// Nullable: the target's solid pieces (walls, base) in its frame.
+  const std::vector<BoxPiece>* target_solid = nullptr;
+  /// How deep a particle's centre must be inside the table's slab or a piece of the target's
+  /// solid to have passed into it (m): the particles' radius, so that the whole sphere is inside
+  /// (a loaded contact lets a particle sink a few mm into a wall, never all of it; a piece
+  /// thinner than a particle cannot hold one).
+  double tunnel_depth = 0.004;
 };
 
-/// Classifies each particle; @param[out] fates resized to p_W.size(). Returns the counts,
-/// which always sum to the number of particles.
+/// Classifies each particle by where it is; @param[out] fates resized to p_W.size(). Returns
+/// the counts, which always sum to the number of particles. @param[out] tunnelled Nullable:
+/// the particles whose centre is more than tunnel_depth inside the table's slab or the
+/// target's solid, where no particle can be (a step or a solver too coarse for the liquid);
+/// their fate is still the one their place gives (below the table top: kSpilledFloor).
 FateCounts ClassifyParticles(const std::vector<Eigen::Vector3d>& p_W, const FateRegions& regions,
-                             std::vector<ParticleFate>* fates);
+                             std::vector<ParticleFate>* fates, int* tunnelled = nullptr);
 
 }  // namespace sagat::physics

@@ -210,6 +210,9 @@ class LiquidTracker {
     regions_.table_top_z = 0;
     regions_.table_xy = Eigen::AlignedBox2d(task.table.center - task.table.half_size,
                                             task.table.center + task.table.half_size);
+    regions_.table_thickness = task.table.thickness;
+    regions_.target_solid = task.has_target ? &target.collision : nullptr;
+    regions_.tunnel_depth = task.liquid.radius;
     freeze_ = task.has_target && task.physics.freeze_speed > 0;
     freeze_frames_ =
         std::max(1, static_cast<int>(std::lround(task.physics.freeze_time * task.frame_rate)));
@@ -243,12 +246,22 @@ class LiquidTracker {
 
   std::vector<Eigen::Vector3d>& positions() { return positions_; }
   const std::vector<physics::ParticleFate>& fates() const { return fates_; }
+  /// Particles inside the table's slab or the target's solid in the last update.
+  int tunnelled() const { return tunnelled_; }
+  /// Why the last update makes the run unstable ("" when it does not).
+  std::string TunnelledReason(double t) const {
+    if (tunnelled_ == 0) return "";
+    return std::to_string(tunnelled_) +
+           " particles inside the table or the target's solid at t = " + std::to_string(t) +
+           " s (they passed through it: a time step or solver iterations too coarse for the "
+           "liquid)";
+  }
   const std::vector<int>& resting_frames() const { return resting_frames_; }
 
  private:
   physics::FateCounts Classify(const Pose& X_WO) {
     regions_.X_WSource = X_WO;
-    return physics::ClassifyParticles(positions_, regions_, &fates_);
+    return physics::ClassifyParticles(positions_, regions_, &fates_, &tunnelled_);
   }
 
   const TaskSpec& task_;
@@ -256,6 +269,7 @@ class LiquidTracker {
   bool freeze_ = false;
   int freeze_frames_ = 1;
   std::vector<int> resting_frames_;
+  int tunnelled_ = 0;
   std::vector<Eigen::Vector3d> positions_, velocities_;
   std::vector<physics::ParticleFate> fates_;
 };
@@ -438,6 +452,11 @@ class RolloutRun {
       }
     }
     f.fates = liquid_.Update(f.X_WO, &world_);
+    if (const std::string tunnel = liquid_.TunnelledReason(f.t);
+        !tunnel.empty() && !scenarios::IsFailure(record_.status)) {
+      record_.status = RolloutStatus::kSimUnstable;
+      record_.message = tunnel;
+    }
     record_.frames.push_back(f);
     Observe(&world_);
   }
@@ -561,6 +580,11 @@ std::shared_ptr<const SettledScene> SettleScene(const ObjectModel& object, const
       break;
     }
     record_frame();
+    if (const std::string tunnel = liquid.TunnelledReason(world.time()); !tunnel.empty()) {
+      scene->status = RolloutStatus::kSimUnstable;
+      scene->message = tunnel;
+      break;
+    }
   }
   scene->X_WO = world.object_pose();
   scene->state = world.CaptureState();

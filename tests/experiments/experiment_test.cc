@@ -276,12 +276,13 @@ TEST(Experiment, HandFrameArmRunsTheStandAlonePickWithTheHandFramePolicy) {
   EXPECT_NE(report.find("the stand-alone pick with the hand-frame policy"), std::string::npos);
 }
 
+// Two replicates (scene seeds) on one and on two threads: bit-identical outputs.
 TEST(Experiment, SameConfigurationGivesTheSameReportOnAnyThreadCount) {
   const std::string config =
       test::Write("tiny_experiment.yaml",
                   "name: tiny\nlibrary: " + kScenarios +
                       "/libraries/blue_mug.json\n"
-                      "objects: [travel_mug]\ntasks: [handover]\nseed: 3\n"
+                      "objects: [travel_mug]\ntasks: [handover]\nseeds: [3, 4]\n"
                       "candidates: {in_region: 3, max_sample: 100}\ntrials: 2\nrandom_orders: 20\n"
                       "particle_scale: 0.3\npictures: false\n");
   std::string reports[2];
@@ -297,6 +298,7 @@ TEST(Experiment, SameConfigurationGivesTheSameReportOnAnyThreadCount) {
     }
   }
   EXPECT_FALSE(reports[0].empty());
+  EXPECT_NE(reports[0].find("\"seed\":4"), std::string::npos) << "the second replicate's cells";
   EXPECT_EQ(reports[0], reports[1]);
 }
 

@@ -298,6 +298,46 @@ TEST(Liquid, FatesSumToTheParticleCount) {
   EXPECT_EQ(std::accumulate(c.begin(), c.end(), 0), static_cast<int>(p.size()));
 }
 
+// A particle's fate comes from its place: wholly inside the table's slab or the target's base
+// it has passed through a solid, which the tunnelled count reports (the rollout then is
+// sim_unstable).
+TEST(Liquid, ParticlesInsideTheTableOrTheTargetAreCountedAsTunnelled) {
+  ObjectGeometry mug;
+  Mug(&mug);
+  FateRegions regions;
+  regions.source = &mug.cavity;
+  regions.X_WTarget.translation() = Eigen::Vector3d(0.3, 0, 0);
+  BoxPiece base;  // a target's 2 cm base on the table
+  base.X_OB.translation() = Eigen::Vector3d(0, 0, 0.01);
+  base.half_extents = Eigen::Vector3d(0.05, 0.05, 0.01);
+  const std::vector<BoxPiece> target_solid = {base};
+  regions.target_solid = &target_solid;
+  regions.table_xy = Eigen::AlignedBox2d(Eigen::Vector2d(-0.5, -0.45), Eigen::Vector2d(0.7, 0.45));
+  regions.table_thickness = 0.04;
+  regions.tunnel_depth = 0.004;
+  const std::vector<Eigen::Vector3d> p = {
+      {-0.2, 0.0, 0.004},   // resting on the table
+      {-0.2, 0.0, -0.02},   // inside the table's slab
+      {0.69, 0.0, -0.003},  // sunk into the table less than its radius
+      {0.8, 0.0, -0.3},     // past the table's edge, falling
+      {0.3, 0.0, 0.01},     // inside the target's base
+      {0.3, 0.0, 0.018},    // sunk into the base less than its radius
+  };
+  std::vector<ParticleFate> fates;
+  int tunnelled = -1;
+  const FateCounts c = ClassifyParticles(p, regions, &fates, &tunnelled);
+  EXPECT_EQ(tunnelled, 2);
+  EXPECT_EQ(fates[0], ParticleFate::kSpilledTable);
+  EXPECT_EQ(fates[1], ParticleFate::kSpilledFloor);
+  EXPECT_EQ(fates[3], ParticleFate::kSpilledFloor);
+  EXPECT_EQ(std::accumulate(c.begin(), c.end(), 0), static_cast<int>(p.size()));
+  // without a slab or a target solid nothing is checked
+  regions.table_thickness = 0;
+  regions.target_solid = nullptr;
+  ClassifyParticles(p, regions, &fates, &tunnelled);
+  EXPECT_EQ(tunnelled, 0);
+}
+
 TEST(Liquid, OverfillIsRejected) {
   ObjectGeometry mug;
   Mug(&mug);

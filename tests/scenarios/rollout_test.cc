@@ -138,6 +138,19 @@ TEST(Rollout, StandardPourLeavesNoParticleBelowTheTableOrInAWall) {
   }
 }
 
+// A step too coarse for the liquid (20 ms, which the time step's bounds allow) lets particles
+// pass into the table: their place says so, and the run is sim_unstable with the count, not a
+// pour that spilled onto the floor.
+TEST(Rollout, ParticlesThatPassIntoTheTableMakeTheRunUnstable) {
+  const Fixture& s = Shared();
+  TaskSpec coarse = s.task;
+  coarse.physics.time_step = 0.02;
+  const RolloutRecord r = RunRollout(*s.mug, coarse, s.handle, s.pour, TrajectoryFrame::kWorld, 1);
+  EXPECT_EQ(r.status, RolloutStatus::kSimUnstable) << r.message;
+  EXPECT_NE(r.message.find("particles inside the table or the target's solid"), std::string::npos)
+      << r.message;
+}
+
 // Liquid at rest in the target is frozen where it lies (PhysicsSettings::freeze_speed); the pour
 // ends the same as with every particle simulated to the end.
 TEST(Rollout, FreezingTheTargetPileKeepsThePourOutcome) {
