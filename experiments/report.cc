@@ -631,6 +631,9 @@ void WritePlots(const ReportContext& x, const std::string& dir, std::vector<std:
   }
 }
 
+void WritePairedTable(std::ostringstream& md, const ReportContext& x,
+                      const std::function<bool(const CellResult&)>& keep);
+
 // the configuration, the perturbations and the arms
 void WriteIntroduction(std::ostringstream& md, const ReportContext& x) {
   const ExperimentResult& r = x.result;
@@ -639,6 +642,12 @@ void WriteIntroduction(std::ostringstream& md, const ReportContext& x) {
   md << "**Headline.** " << FormatHeadline(r)
      << " The intervals of every arm, task and block of cells are under \"Paired differences\" "
         "below.\n\n";
+  if (std::any_of(r.cells.begin(), r.cells.end(),
+                  [](const CellResult& c) { return c.choice_exists() && !c.infeasible; })) {
+    md << "Where a choice exists, each arm against the stand-alone pick:\n\n";
+    WritePairedTable(md, x, [](const CellResult& c) { return c.choice_exists(); });
+    md << "\n";
+  }
   md << "Configuration `" << fs::path(cf.file).filename().string() << "`"
      << (cf.quick ? " (`--quick`)" : "") << ", library `"
      << fs::path(cf.library).filename().string() << "`, " << DescribeSeeds(cf) << ". "
@@ -797,6 +806,55 @@ void WriteRejection(std::ostringstream& md, const ReportContext& x) {
   }
 }
 
+// The paired-difference table over the cells that pass `keep`: per task and the mean, each arm
+// against stand-alone with its bootstrap interval, the cells better / worse and the sign test.
+void WritePairedTable(std::ostringstream& md, const ReportContext& x,
+                      const std::function<bool(const CellResult&)>& keep) {
+  const ExperimentResult& r = x.result;
+  md << "| task | cells | stand-alone | +sagat − stand-alone | arg max − stand-alone | oracle "
+        "− stand-alone | hand-frame policy − stand-alone | random in G* | sign test (+sagat) "
+        "|\n|---|---|---|---|---|---|---|---|---|\n";
+  std::vector<std::string> rows = x.tasks;
+  rows.push_back("");  // the mean over the tasks
+  for (const std::string& task : rows) {
+    PairedDifference d[kNumArms];
+    for (int b = 1; b < kNumArms; ++b)
+      d[b] = CalcPairedDifference(PairedCells(r, x.tasks, 0, b, keep, task));
+    double sa = 0, random = 0;
+    int n = 0, groups = 0;
+    std::map<std::string, std::pair<double, int>> sa_by_task, random_by_task;
+    for (const CellResult& c : r.cells) {
+      if (c.infeasible || !keep(c) || (!task.empty() && c.task != task)) continue;
+      auto& s = sa_by_task[c.task];
+      s.first += c.stand_alone.trials.empty()
+                     ? 0
+                     : double(c.stand_alone.successes()) / c.stand_alone.trials.size();
+      s.second += 1;
+      random_by_task[c.task].first += c.random_in_region;
+      ++n;
+    }
+    for (const auto& [t, v] : sa_by_task) {
+      sa += v.first / v.second;
+      random += random_by_task[t].first / v.second;
+      ++groups;
+    }
+    if (n == 0) continue;
+    const auto diff = [&](const PairedDifference& p) {
+      return FormatDifference(p) + " " + std::to_string(p.better) + "/" + std::to_string(p.worse) +
+             (p.contains_zero() ? " (interval contains 0)" : "");
+    };
+    const double gap = d[3].difference;
+    md << "| " << (task.empty() ? "mean over tasks" : task) << " | " << n << " | "
+       << Percent(sa / groups) << " | " << diff(d[1]) << " | " << diff(d[2]) << " | " << diff(d[3])
+       << " | " << diff(d[kHandFrameArm]) << " | " << Percent(random / groups) << " | "
+       << Format("p = %.3g", d[1].sign_p)
+       << (gap > 0 ? Format("; +sagat closes %.0f %% of the gap to the oracle",
+                            100 * d[1].difference / gap)
+                   : std::string())
+       << " |\n";
+  }
+}
+
 // Replicates, the oracle and random arms, paired differences with intervals, the cells, and
 // the paper's objects apart.
 void WritePairedSection(std::ostringstream& md, const ReportContext& x) {
@@ -834,48 +892,7 @@ void WritePairedSection(std::ostringstream& md, const ReportContext& x) {
        << ": difference to stand-alone in points, paired bootstrap 95 % interval over cells "
           "(2000 resamples, within each task), cells where the arm did better / worse, exact "
           "sign test.\n\n";
-    md << "| task | cells | stand-alone | +sagat − stand-alone | arg max − stand-alone | oracle "
-          "− stand-alone | hand-frame policy − stand-alone | random in G* | sign test (+sagat) "
-          "|\n|---|---|---|---|---|---|---|---|---|\n";
-    std::vector<std::string> rows = x.tasks;
-    rows.push_back("");  // the mean over the tasks
-    for (const std::string& task : rows) {
-      PairedDifference d[kNumArms];
-      for (int b = 1; b < kNumArms; ++b)
-        d[b] = CalcPairedDifference(PairedCells(r, x.tasks, 0, b, keep, task));
-      double sa = 0, random = 0;
-      int n = 0, groups = 0;
-      std::map<std::string, std::pair<double, int>> sa_by_task, random_by_task;
-      for (const CellResult& c : r.cells) {
-        if (c.infeasible || !keep(c) || (!task.empty() && c.task != task)) continue;
-        auto& s = sa_by_task[c.task];
-        s.first += c.stand_alone.trials.empty()
-                       ? 0
-                       : double(c.stand_alone.successes()) / c.stand_alone.trials.size();
-        s.second += 1;
-        random_by_task[c.task].first += c.random_in_region;
-        ++n;
-      }
-      for (const auto& [t, v] : sa_by_task) {
-        sa += v.first / v.second;
-        random += random_by_task[t].first / v.second;
-        ++groups;
-      }
-      if (n == 0) continue;
-      const auto diff = [&](const PairedDifference& p) {
-        return FormatDifference(p) + " " + std::to_string(p.better) + "/" +
-               std::to_string(p.worse) + (p.contains_zero() ? " (interval contains 0)" : "");
-      };
-      const double gap = d[3].difference;
-      md << "| " << (task.empty() ? "mean over tasks" : task) << " | " << n << " | "
-         << Percent(sa / groups) << " | " << diff(d[1]) << " | " << diff(d[2]) << " | "
-         << diff(d[3]) << " | " << diff(d[kHandFrameArm]) << " | " << Percent(random / groups)
-         << " | " << Format("p = %.3g", d[1].sign_p)
-         << (gap > 0 ? Format("; +sagat closes %.0f %% of the gap to the oracle",
-                              100 * d[1].difference / gap)
-                     : std::string())
-         << " |\n";
-    }
+    WritePairedTable(md, x, keep);
     md << "\n";
   }
 }

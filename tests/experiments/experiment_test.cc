@@ -80,6 +80,10 @@ TEST(Experiment, QuickRunsEndToEndAndWritesEveryOutput) {
                               "## One-shot efficiency", "## ROC", "## Pictures"}) {
     EXPECT_NE(report.find(section), std::string::npos) << section;
   }
+  // it opens with the headline and its table of paired intervals
+  EXPECT_EQ(report.find("**Headline.**"), report.find('\n') + 2);
+  EXPECT_LT(report.find("| task | cells | stand-alone | +sagat − stand-alone"),
+            report.find("## Table I"));
   // sheets of the two picks where they differ, captioned above the 3 x 4 frames
   for (const json& cell : ReadLines(dir + "/cells.jsonl")) {
     for (const char* arm : {"stand_alone", "sagat"}) {
