@@ -35,6 +35,14 @@ void WriteAll(int fd, const std::string& bytes, const std::string& path) {
   }
 }
 
+// A results file's text: its header and the lines sorted by id.
+std::string ResultsText(const std::string& header,
+                        const std::map<std::string, std::string>& by_id) {
+  std::string text = header + "\n";
+  for (const auto& [id, line] : by_id) text += line + "\n";
+  return text;
+}
+
 }  // namespace
 
 std::string AddChecksum(const std::string& json_object) {
@@ -153,8 +161,8 @@ void ResultsAppender::Append(const std::string& json_object) {
 size_t SortResultsFile(const std::string& path, const std::string& new_header) {
   const ResultsContent content = ReadResults(path);
   if (!content.exists) ThrowInputError(path, "", "no such results file");
-  std::string text = (new_header.empty() ? content.header : new_header) + "\n";
-  for (const auto& [id, line] : content.by_id) text += line + "\n";
+  const std::string text =
+      ResultsText(new_header.empty() ? content.header : new_header, content.by_id);
   if (ReadWholeFile(path, "results file") != text) WriteFileAtomically(path, text);
   return content.by_id.size();
 }
@@ -163,22 +171,22 @@ size_t SetAsideResults(const std::string& path, const std::string& header,
                        const std::set<std::string>& keep, const std::string& set_aside) {
   const ResultsContent content = ReadResults(path);
   if (!content.exists) ThrowInputError(path, "", "no such results file");
-  std::string text = header + "\n";
+  std::map<std::string, std::string> kept;
   std::vector<std::string> stale;
   for (const auto& [id, line] : content.by_id) {
     if (keep.count(id)) {
-      text += line + "\n";
+      kept.emplace(id, line);
     } else {
       stale.push_back(line);
     }
   }
   if (!stale.empty()) {
     ResultsAppender aside(set_aside, content.header);
-    for (const std::string& line : stale) {  // as written: their checksums stay valid
-      aside.Append(line.substr(0, line.rfind(",\"checksum\":")) + "}");
-    }
+    // without their checksums, which Append writes again
+    for (const std::string& line : stale)
+      aside.Append(line.substr(0, line.rfind(kChecksumKey)) + "}");
   }
-  WriteFileAtomically(path, text);
+  WriteFileAtomically(path, ResultsText(header, kept));
   return stale.size();
 }
 
@@ -226,9 +234,8 @@ MergeReport MergeResultsFiles(const std::vector<std::string>& inputs, const std:
   for (int i = 0; i < merged.shard_count; ++i) {
     if (!shards.count(i)) {
       report.problems.push_back("shard " + std::to_string(i) + "/" +
-                                std::to_string(merged.shard_count) + " is missing (its " +
-                                "results.shard-" + std::to_string(i) + "-of-" +
-                                std::to_string(merged.shard_count) + ".jsonl was not given)");
+                                std::to_string(merged.shard_count) +
+                                " is missing (no file given holds it)");
     }
   }
   if (expected_total >= 0 && static_cast<long long>(merged.by_id.size()) < expected_total) {
@@ -241,9 +248,7 @@ MergeReport MergeResultsFiles(const std::vector<std::string>& inputs, const std:
   for (const auto& [index, n] : shards) expected = n < 0 || expected < 0 ? -1 : expected + n;
   header["shard"] = {{"index", 0}, {"count", 1}};
   header["expected"] = expected;
-  std::string text = header.dump() + "\n";
-  for (const auto& [id, line] : merged.by_id) text += line + "\n";
-  WriteFileAtomically(output, text);
+  WriteFileAtomically(output, ResultsText(header.dump(), merged.by_id));
   report.results = merged.by_id.size();
   return report;
 }
