@@ -8,6 +8,9 @@ cmake_dependent_option(SAGAT_BUILD_BENCHMARKS "Build the Google Benchmark progra
   "SAGAT_BUILD_TESTS" OFF)
 option(SAGAT_EIGEN_NAN_INIT "Initialise Eigen matrices with NaN (debugging)" OFF)
 option(SAGAT_WERROR "Treat compiler warnings as errors" ON)
+# Sanitizer and fuzzing builds (tools/run_sanitizers.sh), each in a build folder of its own.
+set(SAGAT_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined or thread")
+option(SAGAT_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -17,6 +20,18 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+if(SAGAT_SANITIZE)
+  add_compile_options(-fsanitize=${SAGAT_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${SAGAT_SANITIZE})
+endif()
+if(SAGAT_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SAGAT_BUILD_FUZZERS needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # coverage for libFuzzer in every library; only the fuzz targets link libFuzzer's main
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 include(GNUInstallDirs)
 # "sagat/<module>/x.h" in the build tree: build/include/sagat links to the source tree
 set(SAGAT_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
@@ -83,6 +98,9 @@ if(SAGAT_BUILD_TESTS)
 endif()
 if(SAGAT_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(SAGAT_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # --- install: libraries, headers, the shipped scenarios and the package configuration -----

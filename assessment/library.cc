@@ -21,7 +21,12 @@ using nlohmann::json;
 
 using ::sagat::internal::FieldsToJson;
 using ::sagat::internal::JoinField;
+using ::sagat::internal::JsonReader;
 using ::sagat::internal::ReadFieldsJson;
+
+// How far a stored distribution's bins may sum from 1: the rounding of normalising a few
+// hundred bins, far below any edit.
+constexpr double kDistributionSumTolerance = 1e-9;
 
 // ---- writing ----------------------------------------------------------------------------------
 
@@ -189,10 +194,27 @@ ConfidenceThreshold ReadThreshold(const Reader& in, const json& j, const std::st
   if (!j.contains("num_fitted")) t.num_fitted = t.num_success + t.num_failure;
   if (!(t.log_c_scale > 0)) in.Fail(JoinField(f, "log_c_scale"), "must be positive");
   if (!(t.delta >= 0)) in.Fail(JoinField(f, "delta"), "must be ≥ 0");
+  // an AUC and its interval's ends are in [0, 1] and in order (a percentile bootstrap interval
+  // need not hold the estimate); J = TPR − FPR in [−1, 1]
+  const auto require = [&](bool ok, const char* name, double value, const char* what) {
+    if (!ok) in.Fail(JoinField(f, name), std::string(what) + ", got " + JsonReader::Short(value));
+  };
+  require(t.auc >= 0 && t.auc <= 1, "auc", t.auc, "must lie in [0, 1]");
+  require(t.auc_low >= 0 && t.auc_low <= 1, "auc_low", t.auc_low, "must lie in [0, 1]");
+  require(t.auc_high >= t.auc_low && t.auc_high <= 1, "auc_high", t.auc_high,
+          "must lie in [auc_low, 1]");
+  require(t.youden_j >= -1 && t.youden_j <= 1, "youden_j", t.youden_j, "must lie in [-1, 1]");
+  require(t.l2 >= 0, "l2", t.l2, "must be ≥ 0");
+  require(t.num_success >= 0, "num_success", t.num_success, "must be ≥ 0");
+  require(t.num_failure >= 0, "num_failure", t.num_failure, "must be ≥ 0");
+  require(t.iterations >= 0, "iterations", t.iterations, "must be ≥ 0");
+  require(t.num_fitted >= 0, "num_fitted", t.num_fitted, "must be ≥ 0");
   return t;
 }
 
 rendering::Camera ReadCamera(const Reader& in, const json& j, const std::string& f) {
+  in.RejectUnknown(
+      j, f, {"width", "height", "fx", "fy", "cx", "cy", "near", "far", "position", "rotation"});
   rendering::Camera c;
   c.width = in.Integer(j, f, "width");
   c.height = in.Integer(j, f, "height");
@@ -210,6 +232,10 @@ rendering::Camera ReadCamera(const Reader& in, const json& j, const std::string&
 
 TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
                         const std::string& key) {
+  in.RejectUnknown(
+      j, f,
+      {"task", "policy", "outcome", "confidence", "successes", "ranked_grasps", "training_region",
+       "threshold", "camera", "training_object", "replays", "provenance"});
   TaskAffordance e;
   e.task = in.String(j, f, "task");
   if (e.task != key)
@@ -229,6 +255,7 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
   for (size_t i = 0; i < successes.size(); ++i) {
     const std::string g = JoinField(f, "successes") + "[" + std::to_string(i) + "]";
     const json& s = successes[i];
+    in.RejectUnknown(s, g, {"grasp_id", "seed", "distribution", "state_dimension", "states"});
     StoredOutcome stored;
     stored.grasp_id = in.String(s, g, "grasp_id");
     stored.seed = in.Unsigned(s, g, "seed");
@@ -236,6 +263,12 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
     for (Eigen::Index k = 0; k < stored.outcome.distribution.size(); ++k) {
       if (!(stored.outcome.distribution[k] > 0))
         in.Fail(JoinField(g, "distribution"), "entry " + std::to_string(k) + " is not positive");
+    }
+    // α is a distribution: its bins sum to 1 (to rounding)
+    const double total = stored.outcome.distribution.sum();
+    if (!(std::abs(total - 1) <= kDistributionSumTolerance)) {
+      in.Fail(JoinField(g, "distribution"),
+              "sums to " + JsonReader::Short(total) + ", not 1 (a distribution)");
     }
     const int d = in.Integer(s, g, "state_dimension");
     if (d != StateDimension(e.outcome_params))
@@ -253,16 +286,20 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
   const json& ranked = in.Array(j, f, "ranked_grasps");
   for (size_t i = 0; i < ranked.size(); ++i) {
     const std::string g = JoinField(f, "ranked_grasps") + "[" + std::to_string(i) + "]";
+    in.RejectUnknown(ranked[i], g, {"id", "position", "rotation", "confidence", "success"});
     ExperiencedGrasp r;
     r.id = in.String(ranked[i], g, "id");
     r.X_RG = in.ReadPose(ranked[i], g);
     r.confidence = in.Number(ranked[i], g, "confidence");
+    if (!(r.confidence >= 0))
+      in.Fail(JoinField(g, "confidence"), "must be ≥ 0, got " + JsonReader::Short(r.confidence));
     r.success = in.Bool(ranked[i], g, "success");
     e.ranked_grasps.push_back(std::move(r));
   }
   // G*, δ, camera, object, replays, provenance
   const std::string rf = JoinField(f, "training_region");
   const json& region = in.Object(j, f, "training_region");
+  in.RejectUnknown(region, rf, {"position", "rotation", "half_size"});
   e.training_region.X_OB = in.ReadPose(region, rf);
   e.training_region.half_size = in.Vector(region, rf, "half_size", 3);
   std::string error;
@@ -270,16 +307,20 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
   e.threshold = ReadThreshold(in, in.Object(j, f, "threshold"), JoinField(f, "threshold"));
   e.camera = ReadCamera(in, in.Object(j, f, "camera"), JoinField(f, "camera"));
   const json& object = in.Object(j, f, "training_object");
+  in.RejectUnknown(object, JoinField(f, "training_object"), {"name", "file"});
   e.training_object.name = in.String(object, JoinField(f, "training_object"), "name");
   e.training_object.file = in.String(object, JoinField(f, "training_object"), "file");
   const json& replays = in.Array(j, f, "replays");
   for (size_t i = 0; i < replays.size(); ++i) {
     const std::string g = JoinField(f, "replays") + "[" + std::to_string(i) + "]";
+    in.RejectUnknown(replays[i], g, {"grasp_id", "seed", "success", "confidence", "status"});
     ReplaySummary r;
     r.grasp_id = in.String(replays[i], g, "grasp_id");
     r.seed = in.Unsigned(replays[i], g, "seed");
     r.success = in.Bool(replays[i], g, "success");
     r.confidence = in.Number(replays[i], g, "confidence");
+    if (!(r.confidence >= 0))
+      in.Fail(JoinField(g, "confidence"), "must be ≥ 0, got " + JsonReader::Short(r.confidence));
     const std::string status = in.String(replays[i], g, "status");
     if (!scenarios::ParseStatus(status, &r.status)) {
       in.Fail(JoinField(g, "status"), "'" + status + "' is not a rollout status");
@@ -288,6 +329,7 @@ TaskAffordance ReadTask(const Reader& in, const json& j, const std::string& f,
   }
   const std::string pf = JoinField(f, "provenance");
   const json& provenance = in.Object(j, f, "provenance");
+  in.RejectUnknown(provenance, pf, {"demo_file", "demo_checksum", "seeds", "generator", "notes"});
   e.provenance.demo_file = in.String(provenance, pf, "demo_file");
   e.provenance.demo_checksum = in.String(provenance, pf, "demo_checksum");
   const json& seeds = in.Array(provenance, pf, "seeds");
@@ -380,6 +422,7 @@ Library LibraryFromJson(const std::string& text, const std::string& file) {
   const Reader in(file);
   const json root = ::sagat::internal::ParseJson(text, file);
   if (!root.is_object()) in.Fail("", "expected a JSON object");
+  in.RejectUnknown(root, "", {"format", "checksum", "content"});
   // the format first, so that other files get a clear message
   const std::string format = in.String(root, "", "format");
   if (format != kLibraryFormat) {
@@ -395,6 +438,7 @@ Library LibraryFromJson(const std::string& text, const std::string& file) {
   }
   Library library;
   library.file = file;
+  in.RejectUnknown(content, "content", {"tasks"});
   const json& tasks = in.Object(content, "content", "tasks");
   for (const auto& [key, value] : tasks.items()) {
     const std::string field = "content.tasks." + key;

@@ -42,15 +42,18 @@ CandidateEvaluation CandidateScorer::Evaluate(const scenarios::GraspCandidate& g
   options.camera = entry_ ? entry_->camera : task_.camera;
   options.camera_outputs = outputs;
   options.fault = limits.fault;
+  const auto deadline_from_now = [&] {
+    if (!(limits.timeout_s > 0)) return std::chrono::steady_clock::time_point::max();
+    return std::chrono::steady_clock::now() +
+           std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+               std::chrono::duration<double>(limits.timeout_s));
+  };
   try {
     std::shared_ptr<const scenarios::SettledScene> scene;
-    if (scenes_) scene = scenes_->Get(scene_key_, object_, task_, seed);
+    // a shared settle gets the timeout of the candidate that settles it
+    if (scenes_) scene = scenes_->Get(scene_key_, object_, task_, seed, deadline_from_now());
     // the candidate's own time: from here, whoever settled the shared scene
-    if (limits.timeout_s > 0) {
-      options.deadline = std::chrono::steady_clock::now() +
-                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                             std::chrono::duration<double>(limits.timeout_s));
-    }
+    options.deadline = deadline_from_now();
     e.run = scene ? scenarios::RunTask(*scene, object_, task_, policy_, grasp, options)
                   : scenarios::RunTask(object_, task_, policy_, grasp, seed, options);
   } catch (const InputError& error) {

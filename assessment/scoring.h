@@ -42,7 +42,8 @@ struct CandidateEvaluation {
 /// Limits on one candidate's rollout.
 struct EvaluationLimits {
   /// Wall-clock seconds of the candidate's own rollout (after the scene's settle, which is
-  /// shared) before it stops as timed_out; 0: none.
+  /// shared) before it stops as timed_out; 0: none. A shared settle gets the same budget from
+  /// the candidate that settles it, and a settle past it times out every candidate of the scene.
   double timeout_s = 0;
   scenarios::InjectedFault fault = scenarios::InjectedFault::kNone;  ///< for tests only
 };

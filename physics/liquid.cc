@@ -115,8 +115,11 @@ bool DeepInside(const BoxPiece& box, const Eigen::Vector3d& p_O, double depth) {
 // Inside the table's slab or the target's solid, where no particle can be.
 bool InsideStaticSolid(const Eigen::Vector3d& p, const FateRegions& regions) {
   const double depth = regions.tunnel_depth;
-  if (regions.table_thickness > 0 && p.z() < regions.table_top_z - depth &&
-      p.z() > regions.table_top_z - regions.table_thickness + depth) {
+  // the slab, and under it down to the floor: below the top, in from the table's edge
+  const double bottom = std::isfinite(regions.floor_z)
+                            ? regions.floor_z + regions.resting_height
+                            : regions.table_top_z - regions.table_thickness + depth;
+  if (regions.table_thickness > 0 && p.z() < regions.table_top_z - depth && p.z() > bottom) {
     Eigen::AlignedBox2d inner = regions.table_xy;
     inner.min().array() += depth;
     inner.max().array() -= depth;

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -37,7 +38,7 @@ enum class ParticleFate : uint8_t {
   kInSource = 0,      ///< in the held container's cavity
   kInTarget = 1,      ///< in the target receptacle's cavity
   kSpilledTable = 2,  ///< on the table (resting low, outside both)
-  kSpilledFloor = 3,  ///< fell below the table top
+  kSpilledFloor = 3,  ///< below the table top beside the table (falling to the floor) or on it
   kInFlight = 4,      ///< anywhere else: falling, or resting on the gripper or a rim
 };
 inline constexpr int kNumParticleFates = 5;
@@ -71,6 +72,9 @@ struct FateRegions {
   double rim_tolerance = 0.004;   ///< a particle up to this far above a rim is still inside (m)
   /// The table's slab: from table_top_z down by this (m); 0: no slab to check.
   double table_thickness = 0;
+  /// World z of the floor (m); −∞: no floor to check. Under the table's top and above the
+  /// floor (by resting_height) no particle can be: it passed through the table.
+  double floor_z = -std::numeric_limits<double>::infinity();
   /// Nullable: the target's solid pieces (walls, base) in its frame.
   const std::vector<BoxPiece>* target_solid = nullptr;
   /// How deep a particle's centre must be inside the table's slab or a piece of the target's
@@ -82,9 +86,10 @@ struct FateRegions {
 
 /// Classifies each particle by where it is; @param[out] fates resized to p_W.size(). Returns
 /// the counts, which always sum to the number of particles. @param[out] tunnelled Nullable:
-/// the particles whose centre is more than tunnel_depth inside the table's slab or the
-/// target's solid, where no particle can be (a step or a solver too coarse for the liquid);
-/// their fate is still the one their place gives (below the table top: kSpilledFloor).
+/// the particles where no particle can be (a step or a solver too coarse for the liquid): their
+/// centre more than tunnel_depth inside the table's slab or the target's solid, or under the
+/// table's top (that far in from its edge) and above the floor by more than resting_height.
+/// Their fate is still the one their place gives (below the table top: kSpilledFloor).
 FateCounts ClassifyParticles(const std::vector<Eigen::Vector3d>& p_W, const FateRegions& regions,
                              std::vector<ParticleFate>* fates, int* tunnelled = nullptr);
 

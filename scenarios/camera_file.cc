@@ -14,7 +14,9 @@ rendering::Camera ParseCameraYaml(const std::string& text, const std::string& so
   if (root.node().IsMap() && root.node().size() == 1 && root.node()["camera"]) {
     root = YamlFields(root.node()["camera"], source, root.FieldPath("camera"));
   }
-  if (root.node().IsNull()) return rendering::Camera{};
+  // a camera is complete: an empty or truncated file must not pass as the default camera
+  if (root.node().IsNull())
+    root.Fail("", "no camera: give width, height and a pose (pose or look_at)");
   root.RejectUnknown({"width", "height", "fx", "fy", "cx", "cy", "near", "far", "pose", "look_at"});
 
   // size first: the Kinect defaults of the intrinsics scale with it
@@ -66,6 +68,12 @@ rendering::Camera ParseCameraYaml(const std::string& text, const std::string& so
     throw InputError(source + ": " + (root.path().empty() ? "" : "in '" + root.path() + "': ") +
                      error);
   }
+  // the size and the pose are required (the intrinsics and planes have defaults)
+  for (const char* key : {"width", "height"}) {
+    if (!root.Has(key)) root.Fail(key, "missing: a camera needs its image size");
+  }
+  if (!root.Has("pose") && !root.Has("look_at"))
+    root.Fail("pose", "missing: give the camera's pose or look_at");
   return camera;
 }
 

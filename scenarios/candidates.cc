@@ -915,7 +915,8 @@ class ContactGraspNetArrays {
                           std::to_string(segments_.size()));
     }
     NumpyArray all;
-    for (const auto& [name, rows] : segments_) {
+    for (const auto& [segment_name, rows] : segments_) {
+      const std::string& name = segment_name;  // a lambda cannot capture a binding (C++17)
       const auto found = std::find_if(dict.begin(), dict.end(),
                                       [&](const NamedArray& a) { return a.name == name; });
       if (found == dict.end()) {

@@ -21,56 +21,59 @@ namespace internal {
 physics::CupParams ReadCupParams(const YamlFields& shape) {
   shape.RejectUnknown({"type", "bottom_radius", "top_radius", "radius", "height", "wall", "base",
                        "handle", "stem", "bar", "neck", "spout"});
+  // every dimension is required, so that a truncated file cannot pass as a default cup
   physics::CupParams p;
-  const double radius = shape.Positive("radius", p.bottom_radius);
-  p.bottom_radius = shape.Positive("bottom_radius", radius);
-  p.top_radius = shape.Positive("top_radius", radius);
-  p.height = shape.Positive("height", p.height);
-  p.wall = shape.Positive("wall", p.wall);
-  p.base = shape.Positive("base", p.base);
+  if (!shape.Has("radius") && !(shape.Has("bottom_radius") && shape.Has("top_radius")))
+    shape.Fail("radius", "missing: give radius, or bottom_radius and top_radius");
+  const double radius = shape.Has("radius") ? shape.Positive("radius") : 0;
+  p.bottom_radius = shape.Has("bottom_radius") ? shape.Positive("bottom_radius") : radius;
+  p.top_radius = shape.Has("top_radius") ? shape.Positive("top_radius") : radius;
+  p.height = shape.Positive("height");
+  p.wall = shape.Positive("wall");
+  p.base = shape.Positive("base");
   if (shape.Has("handle")) {
     const YamlFields h = shape.Child("handle");
     h.RejectUnknown({"reach", "z_low", "z_high", "thickness", "width"});
     p.has_handle = true;
-    p.handle.reach = h.Positive("reach", p.handle.reach);
-    p.handle.z_low = h.Positive("z_low", p.handle.z_low);
-    p.handle.z_high = h.Positive("z_high", p.handle.z_high);
-    p.handle.thickness = h.Positive("thickness", p.handle.thickness);
-    p.handle.width = h.Positive("width", p.handle.width);
+    p.handle.reach = h.Positive("reach");
+    p.handle.z_low = h.Positive("z_low");
+    p.handle.z_high = h.Positive("z_high");
+    p.handle.thickness = h.Positive("thickness");
+    p.handle.width = h.Positive("width");
   }
   if (shape.Has("stem")) {
     const YamlFields s = shape.Child("stem");
     s.RejectUnknown({"height", "radius", "foot_radius", "foot_thickness"});
     p.has_stem = true;
-    p.stem.height = s.Positive("height", p.stem.height);
-    p.stem.radius = s.Positive("radius", p.stem.radius);
-    p.stem.foot_radius = s.Positive("foot_radius", p.stem.foot_radius);
-    p.stem.foot_thickness = s.Positive("foot_thickness", p.stem.foot_thickness);
+    p.stem.height = s.Positive("height");
+    p.stem.radius = s.Positive("radius");
+    p.stem.foot_radius = s.Positive("foot_radius");
+    p.stem.foot_thickness = s.Positive("foot_thickness");
   }
   if (shape.Has("bar")) {
     const YamlFields b = shape.Child("bar");
     b.RejectUnknown({"length", "width", "thickness"});
     p.has_bar = true;
-    p.bar_length = b.Positive("length", p.bar_length);
-    p.bar_width = b.Positive("width", p.bar_width);
-    p.bar_thickness = b.Positive("thickness", p.bar_thickness);
+    p.bar_length = b.Positive("length");
+    p.bar_width = b.Positive("width");
+    p.bar_thickness = b.Positive("thickness");
   }
   if (shape.Has("neck")) {
     const YamlFields n = shape.Child("neck");
     n.RejectUnknown({"shoulder", "radius", "height"});
     p.has_neck = true;
-    p.neck.shoulder = n.Positive("shoulder", p.neck.shoulder);
-    p.neck.radius = n.Positive("radius", p.neck.radius);
-    p.neck.height = n.Positive("height", p.neck.height);
+    p.neck.shoulder = n.Positive("shoulder");
+    p.neck.radius = n.Positive("radius");
+    p.neck.height = n.Positive("height");
   }
   if (shape.Has("spout")) {
     const YamlFields s = shape.Child("spout");
     s.RejectUnknown({"length", "width", "thickness", "wall_height"});
     p.has_spout = true;
-    p.spout.length = s.Positive("length", p.spout.length);
-    p.spout.width = s.Positive("width", p.spout.width);
-    p.spout.thickness = s.Positive("thickness", p.spout.thickness);
-    p.spout.wall_height = s.Positive("wall_height", p.spout.wall_height);
+    p.spout.length = s.Positive("length");
+    p.spout.width = s.Positive("width");
+    p.spout.thickness = s.Positive("thickness");
+    p.spout.wall_height = s.Positive("wall_height");
   }
   std::string error;
   if (!p.IsValid(&error)) shape.Fail("", error);

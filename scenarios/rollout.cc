@@ -211,6 +211,7 @@ class LiquidTracker {
     regions_.table_xy = Eigen::AlignedBox2d(task.table.center - task.table.half_size,
                                             task.table.center + task.table.half_size);
     regions_.table_thickness = task.table.thickness;
+    regions_.floor_z = -task.table.height;
     regions_.target_solid = task.has_target ? &target.collision : nullptr;
     regions_.tunnel_depth = task.liquid.radius;
     freeze_ = task.has_target && task.physics.freeze_speed > 0;
@@ -252,7 +253,8 @@ class LiquidTracker {
   std::string TunnelledReason(double t) const {
     if (tunnelled_ == 0) return "";
     return std::to_string(tunnelled_) +
-           " particles inside the table or the target's solid at t = " + std::to_string(t) +
+           " particles inside the table or the target's solid, or under the table, at t = " +
+           std::to_string(t) +
            " s (they passed through it: a time step or solver iterations too coarse for the "
            "liquid)";
   }
@@ -534,7 +536,7 @@ std::string CalcSceneFingerprint(const ObjectModel& object, const TaskSpec& task
 }
 
 std::shared_ptr<const SettledScene> SettleScene(const ObjectModel& object, const TaskSpec& task,
-                                                uint64_t seed) {
+                                                uint64_t seed, Clock::time_point deadline) {
   const auto start = Clock::now();
   auto scene = std::make_shared<SettledScene>();
   scene->seed = seed;
@@ -585,6 +587,12 @@ std::shared_ptr<const SettledScene> SettleScene(const ObjectModel& object, const
       scene->message = tunnel;
       break;
     }
+    if (Clock::now() >= deadline) {
+      scene->status = RolloutStatus::kTimedOut;
+      scene->message = "the settle passed its deadline at t = " + std::to_string(world.time()) +
+                       " s of " + std::to_string(task.settle_time) + " s";
+      break;
+    }
   }
   scene->X_WO = world.object_pose();
   scene->state = world.CaptureState();
@@ -624,7 +632,7 @@ RolloutRecord RunRolloutFrom(const SettledScene* shared_scene, const ObjectModel
   // the settled scene: shared, or settled here
   std::shared_ptr<const SettledScene> own_scene;
   if (shared_scene == nullptr) {
-    own_scene = SettleScene(object, task, seed);
+    own_scene = SettleScene(object, task, seed, options.deadline);
     record.timing.settle = own_scene->build_seconds + own_scene->settle_seconds;
   } else {
     record.timing.settle_shared = true;
@@ -638,7 +646,8 @@ RolloutRecord RunRolloutFrom(const SettledScene* shared_scene, const ObjectModel
   }
   record.num_particles = scene.num_particles;
   if (scene.status != RolloutStatus::kOk) {
-    // the settle went unstable: its frames are the record (no world from a broken state)
+    // the settle went unstable or ran out of time: its frames are the record (no world from a
+    // broken or unfinished state)
     record.status = scene.status;
     record.message = scene.message;
     record.frames = scene.frames;

@@ -141,10 +141,12 @@ std::string CalcSceneFingerprint(const ObjectModel& object, const TaskSpec& task
 
 /// Builds the scene (floor, table, target, the object at rest, particles spawned in its cavity
 /// from the seed's own stream) and lets the liquid settle for the task's settle time. A settle
-/// that goes unstable is a scene with that status: its rollouts stop there.
+/// that goes unstable, or passes `deadline` (checked once per recorded frame), is a scene with
+/// that status (kSimUnstable, kTimedOut): its rollouts stop there.
 /// @throws InputError as RunRollout for a scene that cannot be simulated at all.
-std::shared_ptr<const SettledScene> SettleScene(const ObjectModel& object, const TaskSpec& task,
-                                                uint64_t seed);
+std::shared_ptr<const SettledScene> SettleScene(
+    const ObjectModel& object, const TaskSpec& task, uint64_t seed,
+    std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max());
 
 struct RolloutOptions {
   bool record_particles = false;  ///< keep every particle's position at every frame
@@ -155,7 +157,8 @@ struct RolloutOptions {
   rendering::Camera camera;      ///< the robot's head camera
   CameraOutputs camera_outputs;  ///< pictures and video, on request
   /// The rollout stops as kTimedOut at the first frame after this time (checked once per
-  /// recorded frame). The default never expires.
+  /// recorded frame), in the settle too when the rollout settles its own scene. The default
+  /// never expires.
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   InjectedFault fault = InjectedFault::kNone;  ///< for fault-isolation tests only
 };

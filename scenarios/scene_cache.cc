@@ -10,8 +10,9 @@ namespace sagat::scenarios {
 
 SceneCache::SceneCache(size_t capacity) : capacity_(std::max<size_t>(capacity, 1)) {}
 
-std::shared_ptr<const SettledScene> SceneCache::Get(uint64_t key, const ObjectModel& object,
-                                                    const TaskSpec& task, uint64_t seed) {
+std::shared_ptr<const SettledScene> SceneCache::Get(
+    uint64_t key, const ObjectModel& object, const TaskSpec& task, uint64_t seed,
+    std::chrono::steady_clock::time_point deadline) {
   const std::pair<uint64_t, uint64_t> id{key, seed};
   std::promise<std::shared_ptr<const SettledScene>> promise;
   Scene scene;
@@ -33,7 +34,7 @@ std::shared_ptr<const SettledScene> SceneCache::Get(uint64_t key, const ObjectMo
   }
   if (settle_here) {
     try {
-      promise.set_value(SettleScene(object, task, seed));
+      promise.set_value(SettleScene(object, task, seed, deadline));
     } catch (...) {
       promise.set_exception(std::current_exception());
     }

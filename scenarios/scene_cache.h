@@ -4,6 +4,7 @@
 /// object, the task and the seed only, so it is computed once and every candidate's rollout
 /// starts from it (RolloutOptions::scene).
 
+#include <chrono>
 #include <cstdint>
 #include <future>
 #include <list>
@@ -30,10 +31,14 @@ class SceneCache {
 
   /// The scene of (object, task, seed) under `key`. One key must always come with the same
   /// object and task (checked on CalcSceneFingerprint(); std::logic_error otherwise).
+  /// The caller that settles the scene gives it `deadline` (SettleScene()); a settle that passed
+  /// it is a kTimedOut scene, cached like any other.
   /// @throws as SettleScene(), to every caller of that key and seed (a failed settle stays
   ///   cached like a scene).
   std::shared_ptr<const SettledScene> Get(uint64_t key, const ObjectModel& object,
-                                          const TaskSpec& task, uint64_t seed);
+                                          const TaskSpec& task, uint64_t seed,
+                                          std::chrono::steady_clock::time_point deadline =
+                                              std::chrono::steady_clock::time_point::max());
 
   /// Scenes settled so far (a cost diagnostic).
   int num_settled() const;

@@ -290,6 +290,23 @@ TaskSpec LoadTaskSpec(const std::string& path) {
     task.frame_rate = t.Positive("frame_rate", task.frame_rate);
     if (task.settle_time < 0 || task.hold_time < 0 || task.blend_time < 0)
       t.Fail("", "times must be ≥ 0");
+    const struct {
+      const char* key;
+      double seconds;
+    } stages[] = {{"settle", task.settle_time},
+                  {"close", task.close_time},
+                  {"hold", task.hold_time},
+                  {"blend", task.blend_time}};
+    for (const auto& stage : stages) {
+      if (stage.seconds > kMaxStageSeconds) {
+        t.Fail(stage.key, std::to_string(stage.seconds) + " s is more than the limit of " +
+                              std::to_string(kMaxStageSeconds) + " s");
+      }
+    }
+    if (task.frame_rate > kMaxFrameRate) {
+      t.Fail("frame_rate", std::to_string(task.frame_rate) + " Hz is more than the limit of " +
+                               std::to_string(kMaxFrameRate) + " Hz");
+    }
   }
   if (f.Has("success")) ReadSuccess(f.Child("success"), &task);
   if (f.Has("camera")) {

@@ -132,6 +132,12 @@ struct TaskPolicySpec {
   double training_opening_radius = 0;
 };
 
+/// The longest a stage of a task may last (settle, close, hold, blend), in simulated seconds: a
+/// bound on the work one file can ask for (at the smallest time step, 600 000 steps).
+inline constexpr double kMaxStageSeconds = 60.0;
+/// The highest frame rate (Hz): every recorded frame is rendered.
+inline constexpr double kMaxFrameRate = 1000.0;
+
 /// A task set-up. Value type; immutable once loaded.
 struct TaskSpec {
   std::string name = "pour";

@@ -22,6 +22,19 @@
 
 namespace sagat::test {
 
+// Whether a sanitizer replaces malloc (tools/run_sanitizers.sh): its allocator ignores mallopt.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr bool kSanitizerAllocator = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+inline constexpr bool kSanitizerAllocator = true;
+#else
+inline constexpr bool kSanitizerAllocator = false;
+#endif
+#else
+inline constexpr bool kSanitizerAllocator = false;
+#endif
+
 // Writes `text` to a file in the test's temporary folder and returns its path.
 inline std::string Write(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + name;

@@ -4,6 +4,7 @@
 # everything is already there. Used by tools/run_default.sh and tools/run_tests.sh.
 #   SAGAT_BUILD_DIR   build folder (default: build)
 #   SAGAT_BUILD_TYPE  CMake build type (default: Release)
+#   SAGAT_EXTRA_PACKAGES  more Debian packages to install the same way (tools/run_sanitizers.sh)
 set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -18,6 +19,8 @@ packages=(
   libmujoco-samples fonts-dejavu-core liborocos-kdl-dev clang-format
   libzip-dev libassimp-dev python3-dev pybind11-dev python3-numpy python3-pytest
 )
+# shellcheck disable=SC2206  # a list of package names, split on spaces
+packages+=(${SAGAT_EXTRA_PACKAGES:-})
 
 missing=()
 for package in "${packages[@]}"; do

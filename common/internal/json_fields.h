@@ -70,13 +70,16 @@ json FieldValueToJson(const std::vector<T>& values, const std::string& field) {
 }
 
 // Reads the listed fields of `out` from the object `j` (the field path `field`). Every field
-// must be present, except those named in `optional`, which keep their value when absent.
-// Unknown keys are ignored (newer writers may add fields).
+// must be present, except those named in `optional`, which keep their value when absent. An
+// unknown key is refused, naming it (a misspelt or foreign field would be lost silently).
 template <typename T>
 void ReadFieldsJson(const JsonReader& in, const json& j, const std::string& field, T* out,
                     const std::vector<std::string>& optional = {}) {
   static_assert(HasFieldList<T>::value, "T has no field list");
   if (!j.is_object()) in.Fail(field, "expected an object");
+  std::vector<std::string> known;
+  T::VisitFields(*out, [&](const char* name, auto&) { known.emplace_back(name); });
+  in.RejectUnknown(j, field, known);
   T::VisitFields(*out, [&](const char* name, auto& v) {
     const auto it = j.find(name);
     if (it == j.end()) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -144,6 +145,53 @@ TEST(Library, AMissingFieldIsNamedEvenWithAValidChecksum) {
   const std::string policy_error = ErrorOf(Resigned(root));
   EXPECT_NE(policy_error.find("content.tasks.pour.policy"), std::string::npos) << policy_error;
   EXPECT_NE(policy_error.find("weights"), std::string::npos) << policy_error;
+}
+
+// A library signed again after an edit is still checked: unknown fields, numbers out of their
+// range and a success distribution that does not sum to 1 are refused, naming the field.
+TEST(Library, AResignedLibraryIsCheckedFieldByField) {
+  const auto error_after = [](const std::function<void(json&)>& edit) {
+    json root = json::parse(LibraryToJson(TwoTaskLibrary()));
+    edit(root["content"]["tasks"]["pour"]);
+    return ErrorOf(Resigned(root));
+  };
+  EXPECT_NE(error_after([](json& t) {
+              t["thershold"] = 1;
+            }).find("field 'content.tasks.pour.thershold': unknown field"),
+            std::string::npos);
+  EXPECT_NE(error_after([](json& t) {
+              t["threshold"]["sigma"] = 1;
+            }).find("field 'content.tasks.pour.threshold.sigma': unknown field"),
+            std::string::npos);
+  EXPECT_NE(error_after([](json& t) {
+              t["successes"][0]["weight"] = 2;
+            }).find("field 'content.tasks.pour.successes[0].weight': unknown field"),
+            std::string::npos);
+  EXPECT_NE(error_after([](json& t) {
+              t["threshold"]["auc"] = 7;
+            }).find("field 'content.tasks.pour.threshold.auc': must lie in [0, 1], got 7"),
+            std::string::npos);
+  EXPECT_NE(error_after([](json& t) {
+              t["threshold"]["num_success"] = -3;
+            }).find("field 'content.tasks.pour.threshold.num_success': must be ≥ 0"),
+            std::string::npos);
+  EXPECT_NE(error_after([](json& t) {
+              t["ranked_grasps"][0]["confidence"] = -1;
+            }).find("field 'content.tasks.pour.ranked_grasps[0].confidence': must be ≥ 0"),
+            std::string::npos);
+  const std::string sum = error_after([](json& t) {
+    for (json& bin : t["successes"][0]["distribution"]) bin = 5 * bin.get<double>();
+  });
+  EXPECT_NE(sum.find("field 'content.tasks.pour.successes[0].distribution': sums to 5"),
+            std::string::npos)
+      << sum;
+  EXPECT_NE(ErrorOf([] {
+              json root = json::parse(LibraryToJson(TwoTaskLibrary()));
+              root["comment"] = "edited";
+              return root.dump();
+            }())
+                .find("field 'comment': unknown field"),
+            std::string::npos);
 }
 
 TEST(Library, AReplayStatusIsARolloutStatus) {

@@ -322,11 +322,17 @@ TEST(Liquid, ParticlesInsideTheTableOrTheTargetAreCountedAsTunnelled) {
       {0.8, 0.0, -0.3},     // past the table's edge, falling
       {0.3, 0.0, 0.01},     // inside the target's base
       {0.3, 0.0, 0.018},    // sunk into the base less than its radius
+      {0.2, 0.1, -0.4},     // under the table, above the floor: through the table
+      {0.2, 0.1, -0.745},   // on the floor under the table
   };
   std::vector<ParticleFate> fates;
   int tunnelled = -1;
   const FateCounts c = ClassifyParticles(p, regions, &fates, &tunnelled);
-  EXPECT_EQ(tunnelled, 2);
+  EXPECT_EQ(tunnelled, 2);  // no floor given: only the slab and the target
+  regions.floor_z = -0.75;
+  ClassifyParticles(p, regions, &fates, &tunnelled);
+  EXPECT_EQ(tunnelled, 3);  // the slab, the target, under the table
+  EXPECT_EQ(fates[7], ParticleFate::kSpilledFloor);
   EXPECT_EQ(fates[0], ParticleFate::kSpilledTable);
   EXPECT_EQ(fates[1], ParticleFate::kSpilledFloor);
   EXPECT_EQ(fates[3], ParticleFate::kSpilledFloor);

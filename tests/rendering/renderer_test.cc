@@ -15,6 +15,7 @@
 #include "sagat/rendering/segmentation.h"
 #include "sagat/rendering/shapes.h"
 #include "tests/rendering/test_scene.h"
+#include "tests/test_util.h"
 
 namespace sagat::rendering {
 namespace {
@@ -39,8 +40,10 @@ TEST(Renderer, ProcessSettingsInEffect) {
   (void)renderer;
   const RenderProcessSettings settings = GetRenderProcessSettings();
   EXPECT_TRUE(settings.applied_before_first_context);
-  EXPECT_TRUE(settings.malloc_trim_threshold_set);
-  EXPECT_TRUE(settings.malloc_mmap_threshold_set);
+  if (!::sagat::test::kSanitizerAllocator) {  // a sanitizer's malloc has no such settings
+    EXPECT_TRUE(settings.malloc_trim_threshold_set);
+    EXPECT_TRUE(settings.malloc_mmap_threshold_set);
+  }
   EXPECT_EQ(settings.opencv_threads, 1);
   // LP_NUM_THREADS: 0 unless the user set it, and then the user's value
   const char* env = std::getenv("LP_NUM_THREADS");

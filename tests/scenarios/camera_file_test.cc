@@ -48,25 +48,46 @@ TEST(CameraFile, ShippedFileIsTheDefaultCamera) {
 }
 
 TEST(CameraFile, DefaultsScaleTheKinectIntrinsics) {
-  const rendering::Camera camera = ParseCameraYaml("width: 640\nheight: 480\n", "cam.yaml");
+  const rendering::Camera camera = ParseCameraYaml(
+      "width: 640\nheight: 480\nlook_at: {eye: [-0.55, 0, 0.7], target: [0.12, 0, 0]}\n",
+      "cam.yaml");
   EXPECT_DOUBLE_EQ(camera.fx, 525);
   EXPECT_DOUBLE_EQ(camera.cx, 319.5);
-  const rendering::Camera empty = ParseCameraYaml("", "cam.yaml");
-  EXPECT_DOUBLE_EQ(empty.fx, 262.5);
-  EXPECT_TRUE(empty.X_WC.isApprox(rendering::DefaultCameraPose()));
+  EXPECT_TRUE(camera.X_WC.isApprox(rendering::DefaultCameraPose(), 1e-12));
+}
+
+// An empty or truncated camera file is refused, never read as the default camera.
+TEST(CameraFile, TheSizeAndThePoseAreRequired) {
+  EXPECT_EQ(ErrorOf(""), "cam.yaml: no camera: give width, height and a pose (pose or look_at)");
+  EXPECT_EQ(ErrorOf("camera:\n"),
+            "cam.yaml: field 'camera': no camera: give width, height and a pose (pose or look_at)");
+  EXPECT_EQ(ErrorOf("width: 320\nheight: 240\n"),
+            "cam.yaml: field 'pose': missing: give the camera's pose or look_at");
+  EXPECT_EQ(ErrorOf("width: 320\nlook_at: {eye: [0, 0, 1], target: [1, 0, 0]}\n"),
+            "cam.yaml: field 'height': missing: a camera needs its image size");
+  const std::string empty = WriteTemp("empty_camera.yaml", "");
+  try {
+    ReadCameraFile(empty);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(empty), std::string::npos) << e.what();
+  }
 }
 
 TEST(CameraFile, PoseInOpticalOrOpenGlFrame) {
   const rendering::Camera optical = ParseCameraYaml(
-      "pose: {position: [-0.5, 0, 0.7], orientation: [0.5, -0.5, 0.5, -0.5]}", "cam.yaml");
+      "width: 320\nheight: 240\n"
+      "pose: {position: [-0.5, 0, 0.7], orientation: [0.5, -0.5, 0.5, -0.5]}",
+      "cam.yaml");
   EXPECT_TRUE(optical.X_WC.translation().isApprox(Eigen::Vector3d(-0.5, 0, 0.7)));
   // the same camera written as an OpenGL pose
   const Pose X_WG = rendering::CalcGlCameraPose(optical.X_WC);
   const Vector7d v = PoseToXyzQxyzw(X_WG);
   std::ostringstream yaml;
   yaml.precision(17);
-  yaml << "pose: {frame: opengl, position: [" << v[0] << ", " << v[1] << ", " << v[2]
-       << "], orientation: [" << v[3] << ", " << v[4] << ", " << v[5] << ", " << v[6] << "]}";
+  yaml << "width: 320\nheight: 240\npose: {frame: opengl, position: [" << v[0] << ", " << v[1]
+       << ", " << v[2] << "], orientation: [" << v[3] << ", " << v[4] << ", " << v[5] << ", "
+       << v[6] << "]}";
   const rendering::Camera gl = ParseCameraYaml(yaml.str(), "cam.yaml");
   EXPECT_TRUE(gl.X_WC.isApprox(optical.X_WC, 1e-12));
 }

@@ -132,7 +132,8 @@ TEST_P(EveryObject, HoldsItsLiquidAtRestFor10Seconds) {
 INSTANTIATE_TEST_SUITE_P(Shipped, EveryObject, ::testing::ValuesIn(CatalogueNames()),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
-const char* kCup = "name: c\nshape: {type: cup, radius: 0.04, height: 0.09}\n";
+const char* kCup =
+    "name: c\nshape: {type: cup, radius: 0.04, height: 0.09, wall: 0.004, base: 0.006}\n";
 
 TEST(Catalogue, ObjectFilesWithBadPartsOrRegionsAreRejected) {
   struct Case {
@@ -170,7 +171,8 @@ TEST(Catalogue, ObjectFilesWithBadPartsOrRegionsAreRejected) {
                            "orientation: [0, 0, 0, 5]}}\n",
        {"gquat.yaml", "grasp_region.pour.orientation"}},
       {"neck.yaml",
-       "name: b\nshape: {type: cup, radius: 0.03, height: 0.1, neck: {radius: 0.05}}\n",
+       "name: b\nshape: {type: cup, radius: 0.03, height: 0.1, wall: 0.003, base: 0.004, neck: "
+       "{shoulder: 0.02, radius: 0.05, height: 0.02}}\n",
        {"neck.yaml", "neck", "top_radius"}},
   };
   for (const Case& c : cases) {

@@ -1,5 +1,6 @@
 #include "sagat/scenarios/rollout.h"
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -130,7 +131,8 @@ TEST(Rollout, StandardPourLeavesNoParticleBelowTheTableOrInAWall) {
     for (const Eigen::Vector3f& p : r.particle_positions[i]) {
       const Eigen::Vector3d q = p.cast<double>();
       if (q.z() > -0.5) {
-        EXPECT_GT(q.z(), 0.0) << "below the table top at t = " << r.frames[i].t;
+        EXPECT_GT(q.z(), 0.0) << "below the table top at t = " << r.frames[i].t << ", at (" << q.x()
+                              << ", " << q.y() << ", " << q.z() << ")";
       }
       EXPECT_FALSE(s.mug->geometry.solid.Contains(X_OW * q))
           << "inside a wall at t = " << r.frames[i].t;
@@ -147,8 +149,27 @@ TEST(Rollout, ParticlesThatPassIntoTheTableMakeTheRunUnstable) {
   coarse.physics.time_step = 0.02;
   const RolloutRecord r = RunRollout(*s.mug, coarse, s.handle, s.pour, TrajectoryFrame::kWorld, 1);
   EXPECT_EQ(r.status, RolloutStatus::kSimUnstable) << r.message;
-  EXPECT_NE(r.message.find("particles inside the table or the target's solid"), std::string::npos)
+  EXPECT_NE(r.message.find("particles inside the table or the target's solid, or under the table"),
+            std::string::npos)
       << r.message;
+}
+
+// The settle keeps to the rollout's deadline (--timeout): a deadline already passed stops it
+// at its first recorded frame, and the rollout is timed out there.
+TEST(Rollout, TheSettleStopsAtTheDeadline) {
+  const Fixture& s = Shared();
+  const auto scene = SettleScene(*s.mug, s.task, 1, std::chrono::steady_clock::now());
+  EXPECT_EQ(scene->status, RolloutStatus::kTimedOut);
+  EXPECT_NE(scene->message.find("the settle passed its deadline"), std::string::npos)
+      << scene->message;
+  EXPECT_EQ(scene->frames.size(), 2u);  // the start and the first frame stepped
+  RolloutOptions options;
+  options.deadline = std::chrono::steady_clock::now();
+  const RolloutRecord r =
+      RunRollout(*s.mug, s.task, s.handle, s.pour, TrajectoryFrame::kWorld, 1, options);
+  EXPECT_EQ(r.status, RolloutStatus::kTimedOut);
+  EXPECT_NE(r.message.find("the settle passed its deadline"), std::string::npos) << r.message;
+  EXPECT_EQ(r.frames.size(), 2u);
 }
 
 // Liquid at rest in the target is frozen where it lies (PhysicsSettings::freeze_speed); the pour

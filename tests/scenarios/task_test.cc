@@ -117,6 +117,25 @@ TEST(Task, LiquidFreezingIsReadAndCheckedFromThePhysicsSection) {
   EXPECT_NE(e.find("-1"), std::string::npos) << e;
 }
 
+// The stages' durations and the frame rate are bounded (scenarios/task.h), and a target's cup
+// gives every dimension (a truncated shape must not become the default cup).
+TEST(Task, StageDurationsFrameRateAndTargetShapeAreChecked) {
+  const std::string settle =
+      ErrorOf([&] { LoadTaskSpec(Write("long.yaml", "task: pour\ntiming: {settle: 1e6}\n")); });
+  EXPECT_NE(settle.find("long.yaml: field 'timing.settle': 1000000.000000 s is more than the "
+                        "limit of 60.000000 s"),
+            std::string::npos)
+      << settle;
+  const std::string rate =
+      ErrorOf([&] { LoadTaskSpec(Write("rate.yaml", "task: pour\ntiming: {frame_rate: 1e8}\n")); });
+  EXPECT_NE(rate.find("field 'timing.frame_rate'"), std::string::npos) << rate;
+  const std::string shape = ErrorOf([&] {
+    LoadTaskSpec(Write("cut.yaml",
+                       "task: pour\ntarget:\n  shape: {type: cup, radius: 0.07, height: 0.06}\n"));
+  });
+  EXPECT_NE(shape.find("cut.yaml: field 'target.shape.wall': missing"), std::string::npos) << shape;
+}
+
 TEST(Task, ThresholdOfAnotherTaskIsAnUnknownField) {
   const std::string path =
       Write("pour_shake.yaml", "task: pour\nsuccess: {demo_amplitude: 0.05}\n");

@@ -87,7 +87,9 @@ TEST(Cli, BadGraspPoseIsExitCode2) {
 }
 
 TEST(Cli, NegativeMassIsExitCode2) {
-  const std::string object = Write("neg_mass.yaml", "name: m\nshape: {type: cup}\nmass: -0.2\n");
+  const std::string object = Write("neg_mass.yaml",
+                                   "name: m\nshape: {type: cup, radius: 0.04, height: 0.09, wall: "
+                                   "0.004, base: 0.006}\nmass: -0.2\n");
   const Result r =
       RunSagat("rollout --object " + object + " --grasp-pose \"0 0 0 0 0 0 1\" --trajectory " +
                kScenarios + "demos/pour.csv --out /tmp/x.json");
@@ -413,8 +415,9 @@ TEST(Cli, ObjectsListsEveryFileAndTheReasonForEachBadOne) {
                              std::filesystem::copy_options::overwrite_existing);
   std::ofstream(dir + "a_mesh_that_is_missing_from_disk.yaml")
       << "name: a_mesh_that_is_missing_from_disk\nmesh: {file: nowhere.obj}\n";
-  std::ofstream(dir + "typo.yaml") << "name: typo\nshape: {type: cup, radius: 0.04, height: 0.09}\n"
-                                      "densty: 100\n";
+  std::ofstream(dir + "typo.yaml")
+      << "name: typo\nshape: {type: cup, radius: 0.04, height: 0.09, wall: 0.004, base: 0.006}\n"
+         "densty: 100\n";
   const Result r = RunSagat("objects --dir " + dir + " --no-regions");
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_NE(r.output.find("cup "), std::string::npos) << r.output;
@@ -473,8 +476,9 @@ TEST(Cli, BoundsAreCheckedBeforeWorkStarts) {
                       ::testing::TempDir() + "too_many.json");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("give 1 to 100000"), std::string::npos) << r.output;
-  const std::string huge =
-      Write("huge_cup.yaml", "name: huge\nshape: {type: cup, radius: 1.5, height: 0.09}\n");
+  const std::string huge = Write(
+      "huge_cup.yaml",
+      "name: huge\nshape: {type: cup, radius: 1.5, height: 0.09, wall: 0.004, base: 0.006}\n");
   r = RunSagat("objects --dir " + ::testing::TempDir() + " --no-regions");
   EXPECT_NE(r.output.find("over the limit of 1 m"), std::string::npos) << r.output;
   std::string pour;
