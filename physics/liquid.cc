@@ -115,7 +115,8 @@ bool DeepInside(const BoxPiece& box, const Eigen::Vector3d& p_O, double depth) {
 // Inside the table's slab or the target's solid, where no particle can be.
 bool InsideStaticSolid(const Eigen::Vector3d& p, const FateRegions& regions) {
   const double depth = regions.tunnel_depth;
-  // the slab, and under it down to the floor: below the top, in from the table's edge
+  // the slab, and under it down to the floor: below the top by more than a radius (a loaded
+  // contact, a mug fallen on a particle, sinks it a few mm), in from the table's edge
   const double bottom = std::isfinite(regions.floor_z)
                             ? regions.floor_z + regions.resting_height
                             : regions.table_top_z - regions.table_thickness + depth;

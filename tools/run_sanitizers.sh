@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The sanitizer and fuzzing jobs (the README's "Hardening" section). Each builds in a folder of
 # its own with Debian's clang, beside the Release build, and only what it runs:
-#   asan   build-asan: the whole default test suite under AddressSanitizer + UBSan
+#   asan   build-asan: the default test suite under AddressSanitizer + UBSan, but for the tests
+#          labelled sanitizer_long (SAGAT_SANITIZE_LONG=1 runs those too)
 #   fuzz   build-asan: every libFuzzer target of fuzz/ for SAGAT_FUZZ_SECONDS (default 20)
 #          each, from its seed files, under ASan + UBSan; a table of executions and crashes
 #          goes to build-asan/fuzz/summary.md
@@ -44,8 +45,12 @@ export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:supp
 run_asan() {
   configure "$root/build-asan" address,undefined ON
   cmake --build "$root/build-asan" -j "$jobs" >&2
-  # the format check and the install test compile nothing sanitized: the Release run has them
-  (cd "$root/build-asan" && ctest --output-on-failure -j "$jobs" -LE 'soak|format|install')
+  # the format check and the install test compile nothing sanitized: the Release run has them.
+  # Tests labelled sanitizer_long (over a minute each under ASan; 40 min together on 2 cores)
+  # run with SAGAT_SANITIZE_LONG=1; scoring and batch among them run under TSan every time.
+  local exclude='soak|format|install|sanitizer_long'
+  [ "${SAGAT_SANITIZE_LONG:-0}" = 1 ] && exclude='soak|format|install'
+  (cd "$root/build-asan" && ctest --output-on-failure -j "$jobs" -LE "$exclude")
 }
 
 run_fuzz() {
@@ -76,7 +81,7 @@ run_fuzz() {
       rc=$(cat "$fuzz/logs/$name.rc")
       crashes=0
       [ "$rc" = 0 ] || { crashes=1; failed=1; }
-      echo "| ${name%_*} ${name##*_} | ${name}_fuzzer | $seconds | ${runs:-?} |" \
+      echo "| ${name/_/ } | ${name}_fuzzer | $seconds | ${runs:-?} |" \
         "$(find "$fuzz/corpus/$name" -type f | wc -l) | $crashes |"
     done
   } >"$summary"

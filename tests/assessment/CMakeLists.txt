@@ -8,6 +8,6 @@ sagat_add_test(assessment/library LIBS ${assessment_test_libs} nlohmann_json::nl
 sagat_add_test(assessment/learning LIBS ${assessment_test_libs})
 sagat_add_test(assessment/transfer LIBS ${assessment_test_libs})
 sagat_add_test(assessment/rollout_assessment LIBS ${assessment_test_libs} sagat::rendering)
-sagat_add_test(assessment/scoring LIBS ${assessment_test_libs} sagat::rendering nlohmann_json::nlohmann_json TIMEOUT 900)
+sagat_add_test(assessment/scoring LIBS ${assessment_test_libs} sagat::rendering nlohmann_json::nlohmann_json TIMEOUT 900 LABELS sanitizer_long)
 sagat_add_test(assessment/batch_jobs LIBS ${assessment_test_libs})
 sagat_add_test(assessment/field_list LIBS ${assessment_test_libs} sagat::rendering nlohmann_json::nlohmann_json)

@@ -319,6 +319,7 @@ TEST(Liquid, ParticlesInsideTheTableOrTheTargetAreCountedAsTunnelled) {
       {-0.2, 0.0, 0.004},   // resting on the table
       {-0.2, 0.0, -0.02},   // inside the table's slab
       {0.69, 0.0, -0.003},  // sunk into the table less than its radius
+      {0.1, 0.2, -0.006},   // sunk more than its radius
       {0.8, 0.0, -0.3},     // past the table's edge, falling
       {0.3, 0.0, 0.01},     // inside the target's base
       {0.3, 0.0, 0.018},    // sunk into the base less than its radius
@@ -328,11 +329,11 @@ TEST(Liquid, ParticlesInsideTheTableOrTheTargetAreCountedAsTunnelled) {
   std::vector<ParticleFate> fates;
   int tunnelled = -1;
   const FateCounts c = ClassifyParticles(p, regions, &fates, &tunnelled);
-  EXPECT_EQ(tunnelled, 2);  // no floor given: only the slab and the target
+  EXPECT_EQ(tunnelled, 3);  // no floor given: the slab (twice) and the target
   regions.floor_z = -0.75;
   ClassifyParticles(p, regions, &fates, &tunnelled);
-  EXPECT_EQ(tunnelled, 3);  // the slab, the target, under the table
-  EXPECT_EQ(fates[7], ParticleFate::kSpilledFloor);
+  EXPECT_EQ(tunnelled, 4);  // and under the table
+  EXPECT_EQ(fates[8], ParticleFate::kSpilledFloor);
   EXPECT_EQ(fates[0], ParticleFate::kSpilledTable);
   EXPECT_EQ(fates[1], ParticleFate::kSpilledFloor);
   EXPECT_EQ(fates[3], ParticleFate::kSpilledFloor);
