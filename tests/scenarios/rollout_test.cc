@@ -132,7 +132,8 @@ TEST(Rollout, StandardPourLeavesNoParticleBelowTheTableOrInAWall) {
       const Eigen::Vector3d q = p.cast<double>();
       if (q.z() > -0.5) {
         EXPECT_GT(q.z(), 0.0) << "below the table top at t = " << r.frames[i].t << ", at (" << q.x()
-                              << ", " << q.y() << ", " << q.z() << ")";
+                              << ", " << q.y() << ", " << q.z() << "); status "
+                              << StatusName(r.status) << ": " << r.message;
       }
       EXPECT_FALSE(s.mug->geometry.solid.Contains(X_OW * q))
           << "inside a wall at t = " << r.frames[i].t;
