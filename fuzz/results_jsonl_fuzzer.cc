@@ -7,7 +7,6 @@
 #include <string>
 
 #include "sagat/batch/results_file.h"
-#include "sagat/common/checksum.h"
 
 #include "fuzz/fuzz_input.h"
 
@@ -17,9 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (int n = 0; std::getline(in, line); ++n) {
     const size_t signed_at = line.rfind(",\"checksum\":\"");
     if (n > 0 && signed_at != std::string::npos) line = line.substr(0, signed_at) + "}";
-    if (n > 0 && line.size() > 1 && line.back() == '}') {
-      line = line.substr(0, line.size() - 1) + ",\"checksum\":\"" + sagat::Fnv1a64Hex(line) + "\"}";
-    }
+    if (n > 0 && line.size() > 1 && line.back() == '}') line = sagat::batch::AddChecksum(line);
     text += line + (in.eof() ? "" : "\n");
   }
   sagat::fuzz::ReadFileOrRefuse(reinterpret_cast<const uint8_t*>(text.data()), text.size(),

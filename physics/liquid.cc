@@ -112,7 +112,8 @@ bool DeepInside(const BoxPiece& box, const Eigen::Vector3d& p_O, double depth) {
   return (p_B.cwiseAbs().array() < box.half_extents.array() - depth).all();
 }
 
-// Inside the table's slab or the target's solid, where no particle can be.
+// Inside the table's slab or the target's solid, or under the table above the floor: where no
+// particle can be.
 bool InsideStaticSolid(const Eigen::Vector3d& p, const FateRegions& regions) {
   const double depth = regions.tunnel_depth;
   // the slab, and under it down to the floor: below the top by more than a radius (a loaded

@@ -38,7 +38,7 @@ enum class ParticleFate : uint8_t {
   kInSource = 0,      ///< in the held container's cavity
   kInTarget = 1,      ///< in the target receptacle's cavity
   kSpilledTable = 2,  ///< on the table (resting low, outside both)
-  kSpilledFloor = 3,  ///< below the table top beside the table (falling to the floor) or on it
+  kSpilledFloor = 3,  ///< below the table top: falling beside it, on the floor (or tunnelled)
   kInFlight = 4,      ///< anywhere else: falling, or resting on the gripper or a rim
 };
 inline constexpr int kNumParticleFates = 5;

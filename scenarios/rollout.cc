@@ -247,8 +247,6 @@ class LiquidTracker {
 
   std::vector<Eigen::Vector3d>& positions() { return positions_; }
   const std::vector<physics::ParticleFate>& fates() const { return fates_; }
-  /// Particles inside the table's slab or the target's solid in the last update.
-  int tunnelled() const { return tunnelled_; }
   /// Why the last update makes the run unstable ("" when it does not).
   std::string TunnelledReason(double t) const {
     if (tunnelled_ == 0) return "";

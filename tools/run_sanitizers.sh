@@ -66,11 +66,14 @@ run_fuzz() {
       [ -n "$seed" ] && cp -n "$seed" "$fuzz/corpus/$name/"
     done <"$fuzz/$name.seeds"
   done
-  # two at a time on two cores; each writes its log, summarised below
-  printf '%s\n' "${names[@]}" | xargs -P "$jobs" -I{} sh -c \
+  # two at a time on two cores; each writes its log, summarised below, and its inputs in a
+  # folder of its own under inputs/ (fuzz/fuzz_input.h), removed afterwards
+  mkdir -p "$fuzz/inputs"
+  printf '%s\n' "${names[@]}" | TMPDIR="$fuzz/inputs" xargs -P "$jobs" -I{} sh -c \
     '"$0/{}_fuzzer" -seed=1 -max_total_time="$1" -timeout=30 -rss_limit_mb=4096 \
        -artifact_prefix="$0/crashes/{}-" -print_final_stats=1 "$0/corpus/{}" \
        >"$0/logs/{}.log" 2>&1; echo $? >"$0/logs/{}.rc"' "$fuzz" "$seconds"
+  rm -rf "$fuzz/inputs"
   local failed=0 summary="$fuzz/summary.md"
   {
     echo "| reader | fuzz target | seconds | executions | corpus | crashes |"
