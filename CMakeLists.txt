@@ -24,6 +24,10 @@ if(SAGAT_SANITIZE)
   add_compile_options(-fsanitize=${SAGAT_SANITIZE} -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${SAGAT_SANITIZE})
+  # Under g++'s ASan, Eigen would pad its own aligned blocks, while orocos-kdl (built without a
+  # sanitizer) hands over plain malloc blocks: an Eigen vector allocated in one and freed in the
+  # other is a bad free. glibc's malloc is 16-byte aligned already, as Eigen assumes elsewhere.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 if(SAGAT_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

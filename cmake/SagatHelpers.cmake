@@ -55,6 +55,9 @@ function(sagat_add_test path)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 600)
   endif()
+  if(SAGAT_SANITIZE)  # instrumented code runs 2-5 times slower
+    math(EXPR ARG_TIMEOUT "${ARG_TIMEOUT} * 3")
+  endif()
   set(labels ${dir} ${ARG_LABELS})
   # a temporary folder of its own (::testing::TempDir()), so that test programs, and suites of
   # two checkouts run at once, never share a file

@@ -2,6 +2,7 @@
 
 #include <zip.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdint>
 #include <cstdio>
@@ -398,6 +399,7 @@ NpzFile::NpzFile(const std::string& path) : path_(path) {
     ThrowInputError(path, "", "not a readable .npz (zip) archive: " + ZipErrorText(code));
   }
   const zip_int64_t entries = zip_get_num_entries(archive.get(), 0);
+  size_t total_bytes = 0;
   for (zip_int64_t i = 0; i < entries; ++i) {
     zip_stat_t stat;
     if (zip_stat_index(archive.get(), i, 0, &stat) != 0 || !(stat.valid & ZIP_STAT_NAME) ||
@@ -415,18 +417,29 @@ NpzFile::NpzFile(const std::string& path) : path_(path) {
       ThrowInputError(path, name,
                       std::string("cannot open the member: ") + zip_strerror(archive.get()));
     }
-    std::string bytes(static_cast<size_t>(stat.size), '\0');
-    zip_int64_t read = 0;
-    while (read < static_cast<zip_int64_t>(stat.size)) {
-      const zip_int64_t got =
-          zip_fread(member.get(), bytes.data() + read, stat.size - static_cast<zip_uint64_t>(read));
+    // the size is the archive's claim: bounded first, and the buffer grows with what the
+    // member really holds
+    if (stat.size > kMaxInputFileBytes - total_bytes) {
+      ThrowInputError(path, name,
+                      "the member claims " + std::to_string(stat.size) +
+                          " bytes uncompressed; the archive's members may hold " +
+                          std::to_string(kMaxInputFileBytes) + " bytes together at most");
+    }
+    total_bytes += static_cast<size_t>(stat.size);
+    std::string bytes;
+    constexpr size_t kChunkBytes = size_t{1} << 20;
+    while (bytes.size() < stat.size) {
+      const size_t read = bytes.size();
+      const size_t want = std::min<size_t>(kChunkBytes, static_cast<size_t>(stat.size) - read);
+      bytes.resize(read + want);
+      const zip_int64_t got = zip_fread(member.get(), bytes.data() + read, want);
       if (got <= 0) {
         ThrowInputError(path, name,
                         "truncated or corrupt member: read " + std::to_string(read) + " of " +
                             std::to_string(stat.size) + " bytes (" +
                             zip_file_strerror(member.get()) + ")");
       }
-      read += got;
+      bytes.resize(read + static_cast<size_t>(got));
     }
     // the CRC is checked when the last byte has been read
     char extra;

@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -12,6 +13,17 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define SAGAT_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define SAGAT_TEST_SANITIZED 1
+#endif
+#endif
+#ifdef SAGAT_TEST_SANITIZED
+#include <sanitizer/common_interface_defs.h>
+#endif
 
 namespace {
 
@@ -69,6 +81,10 @@ int main(int argc, char** argv) {
   std::fflush(stderr);
   const int original = dup(2);
   dup2(capture, 2);
+#ifdef SAGAT_TEST_SANITIZED
+  // a sanitizer's report ends the process: it goes to the real stderr, not the lost capture
+  __sanitizer_set_report_fd(reinterpret_cast<void*>(static_cast<intptr_t>(original)));
+#endif
   auto* watch = new StderrWatch(capture);
   ::testing::UnitTest::GetInstance()->listeners().Append(watch);  // GoogleTest owns it
   int code = RUN_ALL_TESTS();

@@ -1,16 +1,18 @@
 #!/usr/bin/env bash
-# The sanitizer and fuzzing jobs (the README's "Hardening" section). Each builds in a folder of
-# its own with Debian's clang, beside the Release build, and only what it runs:
-#   asan   build-asan: the default test suite under AddressSanitizer + UBSan, but for the tests
-#          labelled sanitizer_long (SAGAT_SANITIZE_LONG=1 runs those too)
-#   fuzz   build-asan: every libFuzzer target of fuzz/ for SAGAT_FUZZ_SECONDS (default 20)
-#          each, from its seed files, under ASan + UBSan; a table of executions and crashes
-#          goes to build-asan/fuzz/summary.md
-#   tsan   build-tsan: the scoring and batch tests under ThreadSanitizer, on 2 threads
-#   all    asan, fuzz and tsan (what .ci/run runs after tools/run_tests.sh)
+# The sanitizer and fuzzing jobs (the README's "Hardening" section; .ci/run runs them all after
+# the default suite). Each builds in a folder of its own, beside the Release build, and only
+# what it runs:
+#   asan   build-asan (g++, the Release build's compiler, so that the physics follows the same
+#          arithmetic): the default test suite under AddressSanitizer + UBSan (with
+#          SAGAT_SANITIZE_QUICK=1, not the 8 tests labelled sanitizer_long: 14 min of the 16)
+#   fuzz   build-fuzz (Debian's clang, for libFuzzer): every target of fuzz/ for
+#          SAGAT_FUZZ_SECONDS (default 20) each, from its seed files, under ASan + UBSan; a table
+#          of executions and crashes goes to build-fuzz/fuzz/summary.md
+#   tsan   build-tsan (clang): the scoring and batch tests under ThreadSanitizer, on 2 threads
+#   all    asan, fuzz and tsan
 # Longer fuzzing: SAGAT_FUZZ_SECONDS=600 tools/run_sanitizers.sh fuzz (the corpus grows in
-# build-asan/fuzz/corpus/ and is kept between runs). A crash leaves its input in
-# build-asan/fuzz/crashes/; replay it with build-asan/fuzz/<name>_fuzzer <file>.
+# build-fuzz/fuzz/corpus/ and is kept between runs). A crash leaves its input in
+# build-fuzz/fuzz/crashes/; replay it with build-fuzz/fuzz/<name>_fuzzer <file>.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 job=${1:-all}
@@ -24,14 +26,22 @@ esac
 SAGAT_EXTRA_PACKAGES="clang libclang-rt-14-dev" "$root/tools/setup.sh"
 
 jobs=$(nproc)
-# -O1 with line tables: fast enough to run the suite, and reports name the line
-configure() {  # configure DIR SANITIZERS FUZZERS
-  [ -f "$1/CMakeCache.txt" ] && return
-  cmake -S "$root" -B "$1" -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+# -O1 with line tables: fast enough to run the suite, and reports name the line. A folder
+# configured with another compiler (an older layout) is configured again from scratch.
+configure() {  # configure DIR COMPILER SANITIZERS FUZZERS
+  local dir=$1 cc=$2 cxx=${2/%gcc/g++}
+  [ "$cc" = clang ] && cxx=clang++
+  if [ -f "$dir/CMakeCache.txt" ]; then
+    grep -q "^CMAKE_CXX_COMPILER:[A-Z]*=.*/$cxx\$" "$dir/CMakeCache.txt" &&
+      grep -q "^SAGAT_SANITIZE:STRING=$3\$" "$dir/CMakeCache.txt" && return
+    rm -rf "$dir"
+  fi
+  local debug=-gline-tables-only
+  [ "$cc" = gcc ] && debug=-g1
+  cmake -S "$root" -B "$dir" -G Ninja -DCMAKE_C_COMPILER="$cc" -DCMAKE_CXX_COMPILER="$cxx" \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" \
-    "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" \
-    -DSAGAT_SANITIZE="$2" -DSAGAT_BUILD_FUZZERS="$3" -DSAGAT_WERROR=OFF \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 $debug" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 $debug" \
+    -DSAGAT_SANITIZE="$3" -DSAGAT_BUILD_FUZZERS="$4" -DSAGAT_WERROR=OFF \
     -DSAGAT_BUILD_BENCHMARKS=OFF -DSAGAT_BUILD_PYTHON=OFF >&2
 }
 
@@ -43,21 +53,19 @@ export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/tools/sanitizer_suppressi
 export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$root/tools/sanitizer_suppressions/tsan.txt}
 
 run_asan() {
-  configure "$root/build-asan" address,undefined ON
+  configure "$root/build-asan" gcc address,undefined OFF
   cmake --build "$root/build-asan" -j "$jobs" >&2
-  # the format check and the install test compile nothing sanitized: the Release run has them.
-  # Tests labelled sanitizer_long (over a minute each under ASan; 40 min together on 2 cores)
-  # run with SAGAT_SANITIZE_LONG=1; scoring and batch among them run under TSan every time.
-  local exclude='soak|format|install|sanitizer_long'
-  [ "${SAGAT_SANITIZE_LONG:-0}" = 1 ] && exclude='soak|format|install'
+  # the format check and the install test compile nothing sanitized: the Release run has them
+  local exclude='soak|format|install'
+  [ "${SAGAT_SANITIZE_QUICK:-0}" = 1 ] && exclude='soak|format|install|sanitizer_long'
   (cd "$root/build-asan" && ctest --output-on-failure -j "$jobs" -LE "$exclude")
 }
 
 run_fuzz() {
-  configure "$root/build-asan" address,undefined ON
-  local fuzz="$root/build-asan/fuzz" seconds=${SAGAT_FUZZ_SECONDS:-20}
+  configure "$root/build-fuzz" clang address,undefined ON
+  local fuzz="$root/build-fuzz/fuzz" seconds=${SAGAT_FUZZ_SECONDS:-20}
   mapfile -t names <"$fuzz/fuzzers.txt"
-  cmake --build "$root/build-asan" -j "$jobs" --target "${names[@]/%/_fuzzer}" >&2
+  cmake --build "$root/build-fuzz" -j "$jobs" --target "${names[@]/%/_fuzzer}" >&2
   mkdir -p "$fuzz/corpus" "$fuzz/crashes" "$fuzz/logs"
   local name
   for name in "${names[@]}"; do
@@ -99,7 +107,7 @@ run_fuzz() {
 }
 
 run_tsan() {
-  configure "$root/build-tsan" thread OFF
+  configure "$root/build-tsan" clang thread OFF
   local tests=(assessment_scoring_test batch_pool_test batch_results_file_test tools_batch_cli_test)
   cmake --build "$root/build-tsan" -j "$jobs" --target "${tests[@]}" sagat >&2
   (cd "$root/build-tsan" && ctest --output-on-failure -j 1 \

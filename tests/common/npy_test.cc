@@ -120,6 +120,23 @@ TEST(Npz, RefusesTruncatedArchivesNamingTheFile) {
   EXPECT_NE(ErrorOf([&] { NpzFile npz(not_zip); }).find("not a readable .npz"), std::string::npos);
 }
 
+// A member whose headers claim 4 GiB (a fuzzer's find: the claim was allocated before a byte
+// was read) is refused by its claim, before any buffer that size exists.
+TEST(Npz, RefusesAMemberThatClaimsMoreThanTheInputLimit) {
+  Numpy("npz_claims",
+        "import io, struct, zipfile\n"
+        "out = io.BytesIO()\n"
+        "with zipfile.ZipFile(out, 'w', zipfile.ZIP_STORED) as z:\n"
+        "    z.writestr('poses.npy', b'x' * 100)\n"
+        "b = bytearray(out.getvalue())\n"
+        "for sig, at in ((b'PK\\x03\\x04', 22), (b'PK\\x01\\x02', 24)):\n"
+        "    struct.pack_into('<I', b, b.find(sig) + at, 0xFFFFFFF0)\n"
+        "open(tmp + 'claims.npz', 'wb').write(b)\n");
+  const std::string message = ErrorOf([] { NpzFile npz(kTmp + "claims.npz"); });
+  EXPECT_NE(message.find("claims.npz: field 'poses'"), std::string::npos) << message;
+  EXPECT_NE(message.find("claims 4294967280 bytes uncompressed"), std::string::npos) << message;
+}
+
 TEST(NpyDict, ReadsAPickledDictOfArraysInItsOrder) {
   Numpy("dict_ok",
         "d = {np.float64(2.0): np.arange(6, dtype='<f4').reshape(2, 3), 5: np.ones(2),\n"
