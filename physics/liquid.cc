@@ -106,31 +106,29 @@ bool InCavity(const Cavity& cavity, const Pose& X_WC, const Eigen::Vector3d& p_W
   return false;
 }
 
-// Deeper than `depth` inside the box.
-bool DeepInside(const BoxPiece& box, const Eigen::Vector3d& p_O, double depth) {
+// Whether p_O is inside the box.
+bool Inside(const BoxPiece& box, const Eigen::Vector3d& p_O) {
   const Eigen::Vector3d p_B = box.X_OB.inverse() * p_O;
-  return (p_B.cwiseAbs().array() < box.half_extents.array() - depth).all();
+  return (p_B.cwiseAbs().array() < box.half_extents.array()).all();
 }
 
 // Inside the table's slab or the target's solid, or under the table above the floor: where no
-// particle can be.
+// particle's centre can be.
 bool InsideStaticSolid(const Eigen::Vector3d& p, const FateRegions& regions) {
-  const double depth = regions.tunnel_depth;
-  // the slab, and under it down to the floor: below the top by more than a radius (a loaded
-  // contact, a mug fallen on a particle, sinks it a few mm), in from the table's edge
+  // the slab, and under it down to the floor (or the slab's bottom when no floor is given)
   const double bottom = std::isfinite(regions.floor_z)
                             ? regions.floor_z + regions.resting_height
-                            : regions.table_top_z - regions.table_thickness + depth;
-  if (regions.table_thickness > 0 && p.z() < regions.table_top_z - depth && p.z() > bottom) {
+                            : regions.table_top_z - regions.table_thickness;
+  if (regions.table_thickness > 0 && p.z() < regions.table_top_z && p.z() > bottom) {
     Eigen::AlignedBox2d inner = regions.table_xy;
-    inner.min().array() += depth;
-    inner.max().array() -= depth;
+    inner.min().array() += regions.particle_radius;
+    inner.max().array() -= regions.particle_radius;
     if (inner.contains(p.head<2>())) return true;
   }
   if (regions.target_solid != nullptr) {
     const Eigen::Vector3d p_T = regions.X_WTarget.inverse() * p;
     for (const BoxPiece& box : *regions.target_solid) {
-      if (DeepInside(box, p_T, depth)) return true;
+      if (Inside(box, p_T)) return true;
     }
   }
   return false;
@@ -139,10 +137,10 @@ bool InsideStaticSolid(const Eigen::Vector3d& p, const FateRegions& regions) {
 }  // namespace
 
 FateCounts ClassifyParticles(const std::vector<Eigen::Vector3d>& p_W, const FateRegions& regions,
-                             std::vector<ParticleFate>* fates, int* tunnelled) {
+                             std::vector<ParticleFate>* fates, std::vector<bool>* in_solid) {
   FateCounts counts{};
   fates->resize(p_W.size());
-  if (tunnelled) *tunnelled = 0;
+  if (in_solid) in_solid->assign(p_W.size(), false);
   for (size_t i = 0; i < p_W.size(); ++i) {
     const Eigen::Vector3d& p = p_W[i];
     ParticleFate fate = ParticleFate::kInFlight;
@@ -159,7 +157,7 @@ FateCounts ClassifyParticles(const std::vector<Eigen::Vector3d>& p_W, const Fate
     }
     (*fates)[i] = fate;
     ++counts[static_cast<int>(fate)];
-    if (tunnelled && InsideStaticSolid(p, regions)) ++*tunnelled;
+    if (in_solid) (*in_solid)[i] = InsideStaticSolid(p, regions);
   }
   return counts;
 }

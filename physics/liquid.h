@@ -77,20 +77,24 @@ struct FateRegions {
   double floor_z = -std::numeric_limits<double>::infinity();
   /// Nullable: the target's solid pieces (walls, base) in its frame.
   const std::vector<BoxPiece>* target_solid = nullptr;
-  /// How deep a particle's centre must be inside the table's slab or a piece of the target's
-  /// solid to have passed into it (m): the particles' radius, so that the whole sphere is inside
-  /// (a loaded contact lets a particle sink a few mm into a wall, never all of it; a piece
-  /// thinner than a particle cannot hold one).
-  double tunnel_depth = 0.004;
+  /// The particles' radius (m). A centre inside a solid (the table's slab, under the table's
+  /// top; a piece of the target) has the whole contact depth of a radius or more behind it,
+  /// which no loaded contact reaches (those sink a particle a few mm): it passed into the solid.
+  /// The table's footprint is taken this far in from its edge, so that a particle falling past
+  /// the edge is not counted.
+  double particle_radius = 0.004;
 };
 
 /// Classifies each particle by where it is; @param[out] fates resized to p_W.size(). Returns
-/// the counts, which always sum to the number of particles. @param[out] tunnelled Nullable:
-/// the particles where no particle can be (a step or a solver too coarse for the liquid): their
-/// centre more than tunnel_depth inside the table's slab or the target's solid, or under the
-/// table's top (that far in from its edge) and above the floor by more than resting_height.
-/// Their fate is still the one their place gives (below the table top: kSpilledFloor).
+/// the counts, which always sum to the number of particles. @param[out] in_solid Nullable,
+/// resized to p_W.size(): whether each particle's centre is where no particle can stay, inside
+/// the target's solid, or under the table's top (particle_radius in from its edge) and above the
+/// floor by more than resting_height. A falling particle's impact can put its centre there for a
+/// step or two; one that stays there has passed through (a step or a solver too coarse for the
+/// liquid, a target's base thinner than a particle). A fate is still the one its place gives
+/// (below the table top: kSpilledFloor).
 FateCounts ClassifyParticles(const std::vector<Eigen::Vector3d>& p_W, const FateRegions& regions,
-                             std::vector<ParticleFate>* fates, int* tunnelled = nullptr);
+                             std::vector<ParticleFate>* fates,
+                             std::vector<bool>* in_solid = nullptr);
 
 }  // namespace sagat::physics

@@ -213,10 +213,12 @@ class LiquidTracker {
     regions_.table_thickness = task.table.thickness;
     regions_.floor_z = -task.table.height;
     regions_.target_solid = task.has_target ? &target.collision : nullptr;
-    regions_.tunnel_depth = task.liquid.radius;
+    regions_.particle_radius = task.liquid.radius;
     freeze_ = task.has_target && task.physics.freeze_speed > 0;
     freeze_frames_ =
         std::max(1, static_cast<int>(std::lround(task.physics.freeze_time * task.frame_rate)));
+    stuck_frames_ =
+        std::max(2, static_cast<int>(std::ceil(kStuckInSolidSeconds * task.frame_rate)));
   }
 
   // Updates the world and fills positions and fates for a frame with the object at X_WO.
@@ -251,7 +253,8 @@ class LiquidTracker {
   std::string TunnelledReason(double t) const {
     if (tunnelled_ == 0) return "";
     return std::to_string(tunnelled_) +
-           " particles inside the table or the target's solid, or under the table, at t = " +
+           " particles inside the table or the target's solid, or under the table, for 0.1 s "
+           "at t = " +
            std::to_string(t) +
            " s (they passed through it: a time step or solver iterations too coarse for the "
            "liquid)";
@@ -261,14 +264,29 @@ class LiquidTracker {
  private:
   physics::FateCounts Classify(const Pose& X_WO) {
     regions_.X_WSource = X_WO;
-    return physics::ClassifyParticles(positions_, regions_, &fates_, &tunnelled_);
+    const physics::FateCounts counts =
+        physics::ClassifyParticles(positions_, regions_, &fates_, &in_solid_);
+    if (solid_frames_.size() != positions_.size()) solid_frames_.assign(positions_.size(), 0);
+    tunnelled_ = 0;
+    for (size_t i = 0; i < positions_.size(); ++i) {
+      solid_frames_[i] = in_solid_[i] ? solid_frames_[i] + 1 : 0;
+      if (solid_frames_[i] >= stuck_frames_) ++tunnelled_;
+    }
+    return counts;
   }
+
+  // An impact can put a particle's centre inside a solid for a step or two; one still there
+  // after this long has passed through it.
+  static constexpr double kStuckInSolidSeconds = 0.1;
 
   const TaskSpec& task_;
   physics::FateRegions regions_;
   bool freeze_ = false;
   int freeze_frames_ = 1;
   std::vector<int> resting_frames_;
+  int stuck_frames_ = 2;
+  std::vector<int> solid_frames_;  // consecutive frames each particle's centre was in a solid
+  std::vector<bool> in_solid_;
   int tunnelled_ = 0;
   std::vector<Eigen::Vector3d> positions_, velocities_;
   std::vector<physics::ParticleFate> fates_;

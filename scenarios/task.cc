@@ -213,7 +213,7 @@ TaskSpec DefaultPourTask() {
   task.target_shape.top_radius = 0.08;
   task.target_shape.height = 0.06;
   task.target_shape.wall = 0.004;
-  task.target_shape.base = 0.006;
+  task.target_shape.base = 0.008;  // at least a particle: see ReadTask
   task.X_WT = MakePose(Eigen::Vector3d(0.0, 0.26, 0), Eigen::Quaterniond::Identity());
   task.policy.goal_frame = GoalFrame::kTarget;
   task.policy.goal = DefaultPourGoal();
@@ -317,6 +317,15 @@ TaskSpec LoadTaskSpec(const std::string& path) {
   if (f.Has("arm")) {
     const std::string arm = f.String("arm");
     task.arm_file = arm == "none" ? "" : Resolve(path, arm);
+  }
+  // The static target stands on the static table: a base thinner than a particle lets the
+  // pile push one through, where it stays wedged under the base.
+  if (task.has_target && task.particles > 0 &&
+      task.target_shape.base < 2 * task.liquid.radius - 1e-12) {
+    f.Child("target").Child("shape").Fail(
+        "base", std::to_string(task.target_shape.base) +
+                    " m is thinner than a particle (2 × liquid.radius = " +
+                    std::to_string(2 * task.liquid.radius) + " m)");
   }
   return task;
 }

@@ -10,7 +10,7 @@ table: {center: [0.1, 0.0, 0.0], half_size: [0.6, 0.45, 0.0], thickness: 0.04, h
 target:                      # no receptacle in this task
   enabled: false
   pose: {position: [0.0, 0.26, 0.0]}
-  shape: {type: cup, bottom_radius: 0.065, top_radius: 0.08, height: 0.06, wall: 0.004, base: 0.006}
+  shape: {type: cup, bottom_radius: 0.065, top_radius: 0.08, height: 0.06, wall: 0.004, base: 0.008}
   color: [0.85, 0.85, 0.8]
 liquid:                      # proxy particles with the density of water
   particles: 100            # a partial fill

@@ -298,9 +298,9 @@ TEST(Liquid, FatesSumToTheParticleCount) {
   EXPECT_EQ(std::accumulate(c.begin(), c.end(), 0), static_cast<int>(p.size()));
 }
 
-// A particle's fate comes from its place: wholly inside the table's slab or the target's base
-// it has passed through a solid, which the tunnelled count reports (the rollout then is
-// sim_unstable).
+// A particle's fate comes from its place: with its centre under the table's top or inside the
+// target's base it has passed into a solid (a contact that deep is never a loaded one), which
+// in_solid reports (a rollout where it stays there is sim_unstable).
 TEST(Liquid, ParticlesInsideTheTableOrTheTargetAreCountedAsTunnelled) {
   ObjectGeometry mug;
   Mug(&mug);
@@ -314,26 +314,31 @@ TEST(Liquid, ParticlesInsideTheTableOrTheTargetAreCountedAsTunnelled) {
   regions.target_solid = &target_solid;
   regions.table_xy = Eigen::AlignedBox2d(Eigen::Vector2d(-0.5, -0.45), Eigen::Vector2d(0.7, 0.45));
   regions.table_thickness = 0.04;
-  regions.tunnel_depth = 0.004;
+  regions.particle_radius = 0.004;
   const std::vector<Eigen::Vector3d> p = {
-      {-0.2, 0.0, 0.004},   // resting on the table
-      {-0.2, 0.0, -0.02},   // inside the table's slab
-      {0.69, 0.0, -0.003},  // sunk into the table less than its radius
-      {0.1, 0.2, -0.006},   // sunk more than its radius
-      {0.8, 0.0, -0.3},     // past the table's edge, falling
-      {0.3, 0.0, 0.01},     // inside the target's base
-      {0.3, 0.0, 0.018},    // sunk into the base less than its radius
-      {0.2, 0.1, -0.4},     // under the table, above the floor: through the table
-      {0.2, 0.1, -0.745},   // on the floor under the table
+      {-0.2, 0.0, 0.004},    // resting on the table
+      {-0.2, 0.0, -0.02},    // inside the table's slab
+      {0.69, 0.0, 0.001},    // pressed into the table, less than its radius
+      {0.1, 0.2, -0.002},    // its centre under the table's top: wedged under a thin base
+      {0.8, 0.0, -0.3},      // past the table's edge, falling
+      {0.698, 0.0, -0.002},  // sliding down the table's side
+      {0.3, 0.0, 0.01},      // inside the target's base
+      {0.3, 0.0, 0.022},     // pressed into the base, less than its radius
+      {0.2, 0.1, -0.4},      // under the table, above the floor: through the table
+      {0.2, 0.1, -0.745},    // on the floor under the table
   };
   std::vector<ParticleFate> fates;
-  int tunnelled = -1;
-  const FateCounts c = ClassifyParticles(p, regions, &fates, &tunnelled);
-  EXPECT_EQ(tunnelled, 3);  // no floor given: the slab (twice) and the target
+  std::vector<bool> in_solid;
+  const FateCounts c = ClassifyParticles(p, regions, &fates, &in_solid);
+  ASSERT_EQ(in_solid.size(), p.size());
+  // no floor given: the slab (twice) and the target
+  EXPECT_EQ(in_solid,
+            (std::vector<bool>{false, true, false, true, false, false, true, false, false, false}));
   regions.floor_z = -0.75;
-  ClassifyParticles(p, regions, &fates, &tunnelled);
-  EXPECT_EQ(tunnelled, 4);  // and under the table
-  EXPECT_EQ(fates[8], ParticleFate::kSpilledFloor);
+  ClassifyParticles(p, regions, &fates, &in_solid);
+  EXPECT_EQ(in_solid, (std::vector<bool>{false, true, false, true, false, false, true, false, true,
+                                         false}));  // and under the table
+  EXPECT_EQ(fates[9], ParticleFate::kSpilledFloor);
   EXPECT_EQ(fates[0], ParticleFate::kSpilledTable);
   EXPECT_EQ(fates[1], ParticleFate::kSpilledFloor);
   EXPECT_EQ(fates[3], ParticleFate::kSpilledFloor);
@@ -341,8 +346,8 @@ TEST(Liquid, ParticlesInsideTheTableOrTheTargetAreCountedAsTunnelled) {
   // without a slab or a target solid nothing is checked
   regions.table_thickness = 0;
   regions.target_solid = nullptr;
-  ClassifyParticles(p, regions, &fates, &tunnelled);
-  EXPECT_EQ(tunnelled, 0);
+  ClassifyParticles(p, regions, &fates, &in_solid);
+  EXPECT_EQ(std::count(in_solid.begin(), in_solid.end(), true), 0);
 }
 
 TEST(Liquid, OverfillIsRejected) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "sagat/common/error.h"
+#include "sagat/common/fields.h"
 #include "sagat/scenarios/grasp.h"
 #include "sagat/scenarios/task.h"
 #include "tests/test_util.h"
@@ -92,7 +93,7 @@ TEST(Task, ShippedPourFileEqualsTheBuiltInDefaults) {
   EXPECT_EQ(file.particles, builtin.particles);
   EXPECT_DOUBLE_EQ(file.gripper.grip_force, builtin.gripper.grip_force);
   EXPECT_DOUBLE_EQ(file.physics.time_step, builtin.physics.time_step);
-  EXPECT_DOUBLE_EQ(file.target_shape.top_radius, builtin.target_shape.top_radius);
+  EXPECT_TRUE(FieldsEqual(file.target_shape, builtin.target_shape));  // the base among them
   EXPECT_DOUBLE_EQ(file.liquid.linear_damping, builtin.liquid.linear_damping);
 }
 

@@ -155,6 +155,29 @@ TEST(Rollout, ParticlesThatPassIntoTheTableMakeTheRunUnstable) {
       << r.message;
 }
 
+// A target's base thinner than a particle (task files refuse it; set here in code) lets the
+// pile push one through in some pours, where it stays wedged between the base and the table
+// (seed 7 of 12 with this build). The run says so: sim_unstable, never a floor spill. The same
+// pour with the 8 mm base of the shipped tasks keeps it.
+TEST(Rollout, ParticleWedgedUnderAThinTargetBaseMakesTheRunUnstable) {
+  const Fixture& s = Shared();
+  TaskSpec thin = s.task;
+  thin.target_shape.base = 0.006;
+  int wedged_seed = 0;
+  RolloutRecord r;
+  for (int seed = 1; seed <= 12 && wedged_seed == 0; ++seed) {
+    r = RunRollout(*s.mug, thin, s.handle, s.pour, TrajectoryFrame::kWorld, seed);
+    if (r.status != RolloutStatus::kOk) wedged_seed = seed;
+  }
+  ASSERT_NE(wedged_seed, 0) << "no pour of 12 wedged a particle under the 6 mm base";
+  EXPECT_EQ(r.status, RolloutStatus::kSimUnstable) << r.message;
+  EXPECT_NE(r.message.find("or under the table, for 0.1 s"), std::string::npos) << r.message;
+  const RolloutRecord thick =
+      RunRollout(*s.mug, s.task, s.handle, s.pour, TrajectoryFrame::kWorld, wedged_seed);
+  EXPECT_EQ(s.task.target_shape.base, 0.008);
+  EXPECT_EQ(thick.status, RolloutStatus::kOk) << "seed " << wedged_seed << ": " << thick.message;
+}
+
 // The settle keeps to the rollout's deadline (--timeout): a deadline already passed stops it
 // at its first recorded frame, and the rollout is timed out there.
 TEST(Rollout, TheSettleStopsAtTheDeadline) {

@@ -136,6 +136,23 @@ TEST(Task, StageDurationsFrameRateAndTargetShapeAreChecked) {
   EXPECT_NE(shape.find("cut.yaml: field 'target.shape.wall': missing"), std::string::npos) << shape;
 }
 
+// The static target stands on the static table, so a base thinner than a particle would let
+// the pile wedge one under it (scenarios/rollout_test.cc): refused before any rollout.
+TEST(Task, TargetBaseThinnerThanAParticleIsRefused) {
+  const std::string cup =
+      "task: pour\ntarget:\n  shape: {type: cup, bottom_radius: 0.065, top_radius: 0.08, "
+      "height: 0.06, wall: 0.004, base: ";
+  const std::string thin = ErrorOf([&] { LoadTaskSpec(Write("thin.yaml", cup + "0.006}\n")); });
+  EXPECT_NE(thin.find("thin.yaml: field 'target.shape.base': 0.006000 m is thinner than a "
+                      "particle (2 × liquid.radius = 0.008000 m)"),
+            std::string::npos)
+      << thin;
+  EXPECT_EQ(LoadTaskSpec(Write("thick.yaml", cup + "0.008}\n")).target_shape.base, 0.008);
+  // smaller particles fit a thinner base; no target or no liquid, no check
+  EXPECT_NO_THROW(LoadTaskSpec(Write("small.yaml", cup + "0.006}\nliquid: {radius: 0.003}\n")));
+  EXPECT_NO_THROW(LoadTaskSpec(Write("off.yaml", cup + "0.002}\n  enabled: false\n")));
+}
+
 TEST(Task, ThresholdOfAnotherTaskIsAnUnknownField) {
   const std::string path =
       Write("pour_shake.yaml", "task: pour\nsuccess: {demo_amplitude: 0.05}\n");
