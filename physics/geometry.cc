@@ -287,6 +287,11 @@ ObjectGeometry BuildRevolvedObject(const std::vector<WallSegment>& walls,
     // the widest radius the ring reaches sets the tangential half-width of its boxes
     const double r_max = std::max(w.a.x(), w.b.x()) + 0.5 * w.thickness * std::abs(nrm.x());
     const double half_width = r_max * std::tan(kPi / n) + kRingOverlap;
+    // A flat disc's wedges reach past the axis: ending on it, every wedge's nearest face at the
+    // axis would be its end, so a particle pressed there was pushed sideways by all of them at
+    // once and sank through the disc.
+    const bool flat_disc = disc && std::abs(d.y()) < 1e-9;
+    const double past_axis = flat_disc ? half_width : 0.0;
     for (int k = 0; k < n; ++k) {
       const double phi = 2 * kPi * (k + 0.5) / n;
       const Eigen::Vector3d e_r(std::cos(phi), std::sin(phi), 0);
@@ -297,8 +302,8 @@ ObjectGeometry BuildRevolvedObject(const std::vector<WallSegment>& walls,
       box.X_OB.linear().col(1) = -e_t;
       box.X_OB.linear().col(2) = d.x() * e_r + d.y() * e_z;
       if (box.X_OB.linear().determinant() < 0) box.X_OB.linear().col(1) = e_t;
-      box.X_OB.translation() = mid.x() * e_r + mid.y() * e_z;
-      box.half_extents = Eigen::Vector3d(0.5 * w.thickness, half_width, 0.5 * length);
+      box.X_OB.translation() = (mid.x() - 0.5 * past_axis) * e_r + mid.y() * e_z;
+      box.half_extents = Eigen::Vector3d(0.5 * w.thickness, half_width, 0.5 * (length + past_axis));
       g.collision.push_back(box);
     }
     const std::vector<Eigen::Vector2d> rectangle = {

@@ -45,8 +45,17 @@ cmake --build "$build_dir" -j "$(nproc)" >&2
 # without installing their packages (tools/fetch_meshes.sh; a few seconds, once)
 "$root/tools/fetch_meshes.sh" >&2
 
-# the shipped library is learnt, not tracked (6.8 MB): once, when it is missing
-if [ ! -f "$root/scenarios/libraries/blue_mug.json" ]; then
+# the shipped library is learnt, not tracked (6.8 MB): when it is missing, or when a file its
+# learning reads (the tasks, their cameras, arm, demonstrations and grasps, the training mug)
+# has changed since, as the stamp beside it records
+library="$root/scenarios/libraries/blue_mug.json"
+stamp="$root/scenarios/libraries/.blue_mug.inputs"
+inputs=$(cd "$root" && find scenarios/tasks scenarios/cameras scenarios/robots scenarios/demos \
+  scenarios/grasps scenarios/objects/blue_mug.yaml -type f | LC_ALL=C sort | xargs sha256sum |
+  sha256sum | cut -d' ' -f1)
+if [ ! -f "$library" ] || [ "$(cat "$stamp" 2>/dev/null)" != "$inputs" ]; then
   echo "sagat setup: learning scenarios/libraries/blue_mug.json (tools/learn_library.sh, ~90 s)" >&2
+  rm -f "$stamp"
   "$root/tools/learn_library.sh" "$build_dir" >&2
+  echo "$inputs" >"$stamp"
 fi
