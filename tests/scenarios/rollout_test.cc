@@ -157,8 +157,8 @@ TEST(Rollout, ParticlesThatPassIntoTheTableMakeTheRunUnstable) {
 
 // A target's base thinner than a particle (task files refuse it; set here in code) lets the
 // pile push one through in some pours, where it stays wedged between the base and the table
-// (seed 7 of 12 with this build). The run says so: sim_unstable, never a floor spill. The same
-// pour with the 8 mm base of the shipped tasks keeps it.
+// (seeds 5, 9 and 10 of 12 with this build). The run says so: sim_unstable, never a floor spill.
+// The same pour with the 8 mm base of the shipped tasks keeps it.
 TEST(Rollout, ParticleWedgedUnderAThinTargetBaseMakesTheRunUnstable) {
   const Fixture& s = Shared();
   TaskSpec thin = s.task;
