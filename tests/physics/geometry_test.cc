@@ -48,6 +48,25 @@ TEST(Geometry, WallBoxesCoverTheWallWithoutGaps) {
   }
 }
 
+// The base's wedges reach past the axis. When they ended on it, the axis lay on every wedge's
+// end face: a particle pressed into the base there was pushed sideways by all of them at once,
+// never up, and sank through (a library pour's particle, 1 mm from the target's axis, stayed
+// 4.4 mm deep in its base for 0.13 s). Now every point of the base near the axis is inside
+// every wedge, well in from its end.
+TEST(Geometry, BaseWedgesReachPastTheAxis) {
+  CupParams cup;
+  const ObjectGeometry g = BuildCup(cup);
+  int wedges = 0;
+  for (const BoxPiece& b : g.collision) {
+    const Eigen::Vector3d axis_B = b.X_OB.inverse() * Eigen::Vector3d(0, 0, 0.5 * cup.base);
+    if (!b.Contains(Eigen::Vector3d(0, 0, 0.5 * cup.base))) continue;
+    ++wedges;
+    // the axis is a quarter of the wedge's tangential half width or more in from its end face
+    EXPECT_LT(std::abs(axis_B.z()), b.half_extents.z() - 0.25 * b.half_extents.y());
+  }
+  EXPECT_EQ(wedges, 8);  // RevolveOptions::disc_segments
+}
+
 TEST(Geometry, VisualComponentsAreClosed) {
   CupParams cup;
   cup.has_handle = true;
