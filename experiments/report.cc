@@ -505,6 +505,28 @@ std::string FormatTableOne(const ExperimentResult& r) {
   return out;
 }
 
+std::string FormatSkippedCells(const ExperimentResult& result) {
+  struct Group {
+    const SkippedCell* first;
+    std::string seeds;
+  };
+  std::vector<Group> groups;
+  for (const SkippedCell& skip : result.skipped) {
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) {
+      return g.first->task == skip.task && g.first->object == skip.object;
+    });
+    if (it == groups.end()) it = groups.insert(groups.end(), {&skip, ""});
+    it->seeds += (it->seeds.empty() ? "" : ", ") + std::to_string(skip.seed);
+  }
+  std::string out;
+  for (const Group& g : groups) {
+    out += g.first->task + " on " + g.first->object + " (" + g.first->reason + ")";
+    if (result.config.seeds.size() > 1) out += " in seeds " + g.seeds;
+    out += "\n";
+  }
+  return out;
+}
+
 std::string FormatAucSummary(const ExperimentResult& r) {
   std::string out;
   for (const std::string& task : TaskNames(r)) {
@@ -716,9 +738,9 @@ void WriteTableOne(std::ostringstream& md, const ReportContext& x) {
           "of any arm succeeded, so no grasp we tried can do the task there): "
        << infeasible << ".\n\n";
   }
-  for (const SkippedCell& skip : r.skipped) {
-    md << "Not evaluated: " << skip.task << " on " << skip.object << " (" << skip.reason
-       << ").\n\n";
+  if (const std::string skipped = FormatSkippedCells(r); !skipped.empty()) {
+    std::istringstream lines(skipped);
+    for (std::string line; std::getline(lines, line);) md << "Not evaluated: " << line << ".\n\n";
   }
   md << "The paper (real and simulated PR2, three detectors) reports 79.2 % → 85.4 % mean success "
         "and +11.7 points on "
@@ -976,8 +998,12 @@ void WriteRocSection(std::ostringstream& md, const ReportContext& x) {
        << (roc.auc < 0 ? std::string("– (one class)") : Format("%.3f", roc.auc)) << " | "
        << Format("%.3f", roc.delta_tpr) << " | " << Format("%.3f", roc.delta_fpr) << " |\n";
   }
-  md << "\nWithin each object (the selection rollouts of one object and task; – where they are "
-        "all one class), and the pooled AUC's stratified bootstrap 95 % interval:\n\n";
+  const bool several_seeds = r.config.seeds.size() > 1;
+  md << "\nWithin each object (the selection rollouts of one object and task"
+     << (several_seeds ? ", pooled over the seeds" : "")
+     << "; – where they are all one class), the pooled AUC's stratified bootstrap 95 % interval, "
+        "and the smallest AUC of one "
+     << (several_seeds ? "object and seed" : "object") << ":\n\n";
   md << "| task | pooled AUC [95 %] |";
   for (const std::string& o : x.objects) md << " " << o << " |";
   md << " min within | objects with both classes |\n|---|---|";
@@ -993,21 +1019,30 @@ void WriteRocSection(std::ostringstream& md, const ReportContext& x) {
       assessment::CalcAucInterval(roc.confidence, roc.success, 2000, 0.95, 1, &low, &high);
       md << Format("%.3f [%.3f, %.3f]", roc.auc, low, high) << " |";
     }
-    double min_within = 2;
+    double min_within = 2;  // over cells: an object in one seed
+    for (const CellResult& c : r.cells)
+      if (c.task == task && c.auc >= 0) min_within = std::min(min_within, c.auc);
     int both = 0;
     for (const std::string& o : x.objects) {
-      const CellResult* cell = nullptr;
-      for (const CellResult& c : r.cells)
-        if (c.task == task && c.object == o) cell = &c;
-      if (cell == nullptr || cell->auc < 0) {
+      std::vector<double> confidence;
+      std::vector<bool> success;
+      for (const CellResult& c : r.cells) {
+        if (c.task != task || c.object != o) continue;
+        for (const auto& e : c.candidates) {
+          confidence.push_back(e.confidence.confidence);
+          success.push_back(e.run.success.success);
+        }
+      }
+      const auto positives = std::count(success.begin(), success.end(), true);
+      if (positives == 0 || positives == static_cast<long>(success.size())) {
         md << " – |";
         continue;
       }
-      md << " " << Format("%.2f", cell->auc) << " |";
-      min_within = std::min(min_within, cell->auc);
+      md << " " << Format("%.2f", assessment::CalcRocAuc(confidence, success)) << " |";
       ++both;
     }
-    md << " " << (both ? Format("%.2f", min_within) : std::string("–")) << " | " << both << " |\n";
+    md << " " << (min_within <= 1 ? Format("%.2f", min_within) : std::string("–")) << " | " << both
+       << " |\n";
   }
   md << "\n";
   for (const std::string& task : x.tasks) md << "![ROC " << task << "](roc_" << task << ".png) ";

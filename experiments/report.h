@@ -76,6 +76,11 @@ std::string FormatHeadline(const ExperimentResult& result);
 /// Table I as text for the terminal: per task and the mean, the three arms.
 std::string FormatTableOne(const ExperimentResult& result);
 
+/// The cells not evaluated, a line each per object and task (the first seed's reason), with
+/// the seeds it was skipped in when the configuration has several: "handover on ashtray (the
+/// object has no grasp region for the task) in seeds 1, 2". Each line ends with '\n'.
+std::string FormatSkippedCells(const ExperimentResult& result);
+
 /// Per task, the ROC AUC of C against the selection rollouts' ground truth: pooled over the
 /// objects (with its stratified bootstrap 95 % interval, 2000 resamples, seed 1) and within each
 /// object that has both classes (the minimum and the mean), as terminal lines.

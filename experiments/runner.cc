@@ -223,9 +223,8 @@ void SampleCells(const ExperimentConfig& config, const ExperimentInputs& in,
                        std::min(4, fill.particles), cell.capacity);
         if (in.objects[o]->spec.grasp_region.count(task.name) ==
             0) {  // the object does not afford it
-          if (r == 0)
-            result.skipped.push_back(
-                {cell.object, cell.task, "the object has no grasp region for the task", cell.seed});
+          result.skipped.push_back(
+              {cell.object, cell.task, "the object has no grasp region for the task", cell.seed});
           continue;
         }
         const scenarios::OrientedBox& box = in.objects[o]->spec.GraspRegion(task.name);

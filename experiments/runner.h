@@ -183,7 +183,8 @@ struct ExperimentTiming {
 struct ExperimentResult {
   ExperimentConfig config;
   std::vector<CellResult> cells;     ///< seeds × objects × tasks, in the config's order
-  std::vector<SkippedCell> skipped;  ///< cells without a candidate in G* (not in `cells`)
+  std::vector<SkippedCell> skipped;  ///< per seed, the cells without a grasp region or a candidate
+                                     ///< in G* (not in `cells`)
   std::vector<DemoSpatial> demo_spatial;
   ExperimentTiming timing;
 };

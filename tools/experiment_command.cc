@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -56,19 +57,10 @@ void Run(const ExperimentArgs& a) {
   const auto files = experiments::WriteExperimentReport(result, a.out);
   std::printf("Table I: success over perturbed trials (Wilson 95 %%)\n%s",
               experiments::FormatTableOne(result).c_str());
-  // each object and task once, with the seeds it was not evaluated in
-  std::vector<std::pair<const experiments::SkippedCell*, std::string>> skipped;
-  for (const auto& skip : result.skipped) {
-    auto it = std::find_if(skipped.begin(), skipped.end(), [&](const auto& e) {
-      return e.first->task == skip.task && e.first->object == skip.object;
-    });
-    if (it == skipped.end()) it = skipped.insert(skipped.end(), {&skip, ""});
-    it->second += (it->second.empty() ? "" : ", ") + std::to_string(skip.seed);
-  }
-  for (const auto& [skip, seeds] : skipped) {
-    std::printf("  not evaluated: %s on %s (%s)%s\n", skip->task.c_str(), skip->object.c_str(),
-                skip->reason.c_str(),
-                config.seeds.size() > 1 ? (" in seeds " + seeds).c_str() : "");
+  {
+    std::istringstream lines(experiments::FormatSkippedCells(result));
+    for (std::string line; std::getline(lines, line);)
+      std::printf("  not evaluated: %s\n", line.c_str());
   }
   std::printf("%s", experiments::FormatAucSummary(result).c_str());
   std::printf("  %s\n", experiments::FormatHeadline(result).c_str());

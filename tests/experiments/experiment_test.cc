@@ -1,5 +1,6 @@
 // `sagat experiment` end to end on the quick configuration (real rollouts), the report against
 // its raw records, the perturbed trials' seeds and parameters, reproducibility, and config errors.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include "sagat/assessment/threshold.h"
 #include "sagat/common/error.h"
 #include "sagat/experiments/config.h"
 #include "sagat/experiments/report.h"
@@ -304,6 +306,25 @@ TEST(Experiment, SameConfigurationGivesTheSameReportOnAnyThreadCount) {
   EXPECT_FALSE(reports[0].empty());
   EXPECT_NE(reports[0].find("\"seed\":4"), std::string::npos) << "the second replicate's cells";
   EXPECT_EQ(reports[0], reports[1]);
+  // the report's per-object AUC pools the object's selection rollouts of both seeds
+  const std::string out = ::testing::TempDir() + "experiment_tiny_1";
+  std::vector<double> confidence;
+  std::vector<bool> success;
+  for (const json& e : ReadLines(out + "/selection.jsonl")) {
+    confidence.push_back(e["confidence"].get<double>());
+    success.push_back(e["success"]["ok"].get<bool>());
+  }
+  ASSERT_EQ(confidence.size(), 6u);
+  const auto positives = std::count(success.begin(), success.end(), true);
+  const bool both = positives > 0 && positives < 6;
+  const std::string report = Read(out + "/report.md");
+  const size_t row = report.find("| handover | ", report.find("Within each object"));
+  ASSERT_NE(row, std::string::npos) << report;
+  const std::string line = report.substr(row, report.find('\n', row) - row);
+  char auc[16];
+  std::snprintf(auc, sizeof auc, " %.2f |", both ? assessment::CalcRocAuc(confidence, success) : 0);
+  EXPECT_NE(line.find(both ? std::string(auc) : std::string(" – |")), std::string::npos) << line;
+  EXPECT_NE(line.find(both ? " | 1 |" : " | 0 |"), std::string::npos) << line;
 }
 
 // an object no grasp can serve counts against neither arm: Table I leaves it out and names it
@@ -342,6 +363,24 @@ TEST(ExperimentReport, InfeasibleCellsAreListedAndLeftOutOfTheRates) {
   // with every cell of the task infeasible, the task has no rate and the mean has no term
   result.cells = {infeasible};
   EXPECT_NE(FormatTableOne(result).find("0/0 = 0.0 %"), std::string::npos);
+}
+
+// a cell not evaluated in every seed is said once, with every seed it was skipped in
+TEST(ExperimentReport, SkippedCellsNameEverySeed) {
+  ExperimentResult result;
+  result.config.seeds = {1, 2, 3};
+  const std::string no_region = "the object has no grasp region for the task";
+  result.skipped = {{"ashtray", "handover", no_region, 1},
+                    {"spoon", "handover", "no candidate in G* among the 8 the sampler found", 1},
+                    {"ashtray", "handover", no_region, 2},
+                    {"ashtray", "handover", no_region, 3}};
+  EXPECT_EQ(
+      FormatSkippedCells(result),
+      "handover on ashtray (" + no_region + ") in seeds 1, 2, 3\n" +
+          "handover on spoon (no candidate in G* among the 8 the sampler found) in seeds 1\n");
+  result.config.seeds = {1};
+  result.skipped.resize(2);
+  EXPECT_EQ(FormatSkippedCells(result).find("in seeds"), std::string::npos);
 }
 
 // hand-computed cases of the exact sign test and the paired bootstrap
