@@ -127,7 +127,9 @@ TaskAffordance BuildTaskAffordance(const LearningInputs& inputs,
     if (!e.provenance.notes.empty()) e.provenance.notes += "; ";
     e.provenance.notes += "delta fitted with the failures without an outcome (" +
                           std::to_string(failures) + " of " + std::to_string(all_failures) +
-                          " failures have one): it rejects only candidates without task frames";
+                          " failures have one, fewer than " + std::to_string(inputs.min_per_class) +
+                          ")" +
+                          (failures == 0 ? ": it rejects only candidates without task frames" : "");
   }
   if (inputs.min_per_class > 1 && !only_empty_failures &&
       (successes < inputs.min_per_class || failures < inputs.min_per_class)) {
