@@ -54,7 +54,7 @@ inputs=$(cd "$root" && find scenarios/tasks scenarios/cameras scenarios/robots s
   scenarios/grasps scenarios/objects/blue_mug.yaml -type f | LC_ALL=C sort | xargs sha256sum |
   sha256sum | cut -d' ' -f1)
 if [ ! -f "$library" ] || [ "$(cat "$stamp" 2>/dev/null)" != "$inputs" ]; then
-  echo "sagat setup: learning scenarios/libraries/blue_mug.json (tools/learn_library.sh, ~90 s)" >&2
+  echo "sagat setup: learning scenarios/libraries/blue_mug.json (tools/learn_library.sh, ~2 min)" >&2
   rm -f "$stamp"
   "$root/tools/learn_library.sh" "$build_dir" >&2
   echo "$inputs" >"$stamp"
