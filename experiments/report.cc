@@ -338,16 +338,24 @@ struct RocData {
   int positives = 0, negatives = 0;
 };
 
-RocData CalcRoc(const ExperimentResult& r, const std::string& task) {
-  RocData roc;
+// The selection rollouts' C and ground truth of a task, of every object or of one.
+void CollectSelectionScores(const ExperimentResult& r, const std::string& task,
+                            const std::string* object, std::vector<double>* confidence,
+                            std::vector<bool>* success) {
   for (const CellResult& c : r.cells) {
-    if (c.task != task) continue;
-    roc.delta = c.delta;
+    if (c.task != task || (object != nullptr && c.object != *object)) continue;
     for (const auto& e : c.candidates) {
-      roc.confidence.push_back(e.confidence.confidence);
-      roc.success.push_back(e.run.success.success);
+      confidence->push_back(e.confidence.confidence);
+      success->push_back(e.run.success.success);
     }
   }
+}
+
+RocData CalcRoc(const ExperimentResult& r, const std::string& task) {
+  RocData roc;
+  for (const CellResult& c : r.cells)
+    if (c.task == task) roc.delta = c.delta;
+  CollectSelectionScores(r, task, nullptr, &roc.confidence, &roc.success);
   for (const bool s : roc.success) (s ? roc.positives : roc.negatives)++;
   if (roc.positives > 0 && roc.negatives > 0)
     roc.auc = assessment::CalcRocAuc(roc.confidence, roc.success);
@@ -505,7 +513,7 @@ std::string FormatTableOne(const ExperimentResult& r) {
   return out;
 }
 
-std::string FormatSkippedCells(const ExperimentResult& result) {
+std::vector<std::string> FormatSkippedCells(const ExperimentResult& result) {
   struct Group {
     const SkippedCell* first;
     std::string seeds;
@@ -518,13 +526,12 @@ std::string FormatSkippedCells(const ExperimentResult& result) {
     if (it == groups.end()) it = groups.insert(groups.end(), {&skip, ""});
     it->seeds += (it->seeds.empty() ? "" : ", ") + std::to_string(skip.seed);
   }
-  std::string out;
+  std::vector<std::string> lines;
   for (const Group& g : groups) {
-    out += g.first->task + " on " + g.first->object + " (" + g.first->reason + ")";
-    if (result.config.seeds.size() > 1) out += " in seeds " + g.seeds;
-    out += "\n";
+    lines.push_back(g.first->task + " on " + g.first->object + " (" + g.first->reason + ")" +
+                    (result.config.seeds.size() > 1 ? " in seeds " + g.seeds : ""));
   }
-  return out;
+  return lines;
 }
 
 std::string FormatAucSummary(const ExperimentResult& r) {
@@ -738,10 +745,7 @@ void WriteTableOne(std::ostringstream& md, const ReportContext& x) {
           "of any arm succeeded, so no grasp we tried can do the task there): "
        << infeasible << ".\n\n";
   }
-  if (const std::string skipped = FormatSkippedCells(r); !skipped.empty()) {
-    std::istringstream lines(skipped);
-    for (std::string line; std::getline(lines, line);) md << "Not evaluated: " << line << ".\n\n";
-  }
+  for (const std::string& line : FormatSkippedCells(r)) md << "Not evaluated: " << line << ".\n\n";
   md << "The paper (real and simulated PR2, three detectors) reports 79.2 % → 85.4 % mean success "
         "and +11.7 points on "
         "pour. The numbers above are this simulation's, measured as described; they are not tuned "
@@ -1026,13 +1030,7 @@ void WriteRocSection(std::ostringstream& md, const ReportContext& x) {
     for (const std::string& o : x.objects) {
       std::vector<double> confidence;
       std::vector<bool> success;
-      for (const CellResult& c : r.cells) {
-        if (c.task != task || c.object != o) continue;
-        for (const auto& e : c.candidates) {
-          confidence.push_back(e.confidence.confidence);
-          success.push_back(e.run.success.success);
-        }
-      }
+      CollectSelectionScores(r, task, &o, &confidence, &success);
       const auto positives = std::count(success.begin(), success.end(), true);
       if (positives == 0 || positives == static_cast<long>(success.size())) {
         md << " – |";

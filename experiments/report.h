@@ -78,8 +78,8 @@ std::string FormatTableOne(const ExperimentResult& result);
 
 /// The cells not evaluated, a line each per object and task (the first seed's reason), with
 /// the seeds it was skipped in when the configuration has several: "handover on ashtray (the
-/// object has no grasp region for the task) in seeds 1, 2". Each line ends with '\n'.
-std::string FormatSkippedCells(const ExperimentResult& result);
+/// object has no grasp region for the task) in seeds 1, 2".
+std::vector<std::string> FormatSkippedCells(const ExperimentResult& result);
 
 /// Per task, the ROC AUC of C against the selection rollouts' ground truth: pooled over the
 /// objects (with its stratified bootstrap 95 % interval, 2000 resamples, seed 1) and within each

@@ -1,10 +1,8 @@
 // `sagat experiment`: the paper's evaluation in simulation (Table I, rejection rates, d_h,
 // one-shot efficiency, ROC), written as a report with CSV tables and the raw records.
-#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -57,11 +55,8 @@ void Run(const ExperimentArgs& a) {
   const auto files = experiments::WriteExperimentReport(result, a.out);
   std::printf("Table I: success over perturbed trials (Wilson 95 %%)\n%s",
               experiments::FormatTableOne(result).c_str());
-  {
-    std::istringstream lines(experiments::FormatSkippedCells(result));
-    for (std::string line; std::getline(lines, line);)
-      std::printf("  not evaluated: %s\n", line.c_str());
-  }
+  for (const std::string& line : experiments::FormatSkippedCells(result))
+    std::printf("  not evaluated: %s\n", line.c_str());
   std::printf("%s", experiments::FormatAucSummary(result).c_str());
   std::printf("  %s\n", experiments::FormatHeadline(result).c_str());
   int fallbacks = 0;

@@ -2,7 +2,8 @@
 # Learns the shipped task-affordance library, scenarios/libraries/blue_mug.json (pour, shake and
 # handover on the training mug, seed 1), and its δ plots blue_mug_<task>.png, with `sagat learn`.
 # Deterministic: the same build gives the same library bit for bit (about 2 min on two cores).
-# tools/setup.sh runs it when the library is missing; delete the library to learn it again.
+# tools/setup.sh runs it when the library is missing or a file its learning reads has changed
+# (the stamp scenarios/libraries/.blue_mug.inputs); delete the library to learn it again.
 #   learn_library.sh [BUILD_DIR]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

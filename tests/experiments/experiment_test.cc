@@ -376,11 +376,14 @@ TEST(ExperimentReport, SkippedCellsNameEverySeed) {
                     {"ashtray", "handover", no_region, 3}};
   EXPECT_EQ(
       FormatSkippedCells(result),
-      "handover on ashtray (" + no_region + ") in seeds 1, 2, 3\n" +
-          "handover on spoon (no candidate in G* among the 8 the sampler found) in seeds 1\n");
+      (std::vector<std::string>{
+          "handover on ashtray (" + no_region + ") in seeds 1, 2, 3",
+          "handover on spoon (no candidate in G* among the 8 the sampler found) in seeds 1"}));
   result.config.seeds = {1};
   result.skipped.resize(2);
-  EXPECT_EQ(FormatSkippedCells(result).find("in seeds"), std::string::npos);
+  const std::vector<std::string> single = FormatSkippedCells(result);
+  ASSERT_EQ(single.size(), 2u);
+  for (const std::string& line : single) EXPECT_EQ(line.find("in seeds"), std::string::npos);
 }
 
 // hand-computed cases of the exact sign test and the paired bootstrap
