@@ -171,8 +171,8 @@ OutcomeParams ReadOutcomeParams(const Reader& in, const json& j, const std::stri
   // the task features' fields are absent from libraries written before them: the defaults
   ReadFieldsJson(
       in, j, f, &p,
-      {"position_unit", "position_bandwidth", "position_range", "hand_bandwidth", "hand_range",
-       "area_bandwidth", "area_range", "orientation_bandwidth", "liquid_bandwidth"});
+      {"reference", "position_unit", "position_bandwidth", "position_range", "hand_bandwidth",
+       "hand_range", "area_bandwidth", "area_range", "orientation_bandwidth", "liquid_bandwidth"});
   std::string error;
   if (!p.IsValid(&error)) in.Fail(f, error);
   return p;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "sagat/common/error.h"
 #include "sagat/common/fields.h"
@@ -148,15 +149,26 @@ Eigen::MatrixXd TaskFeatures(const ActionRegionTrack& track, const OutcomeParams
     if (IsVisible(track.states[f]) && track.states[f].area_px > 0) first = f;
   }
   if (first < 0) return x;
-  const rendering::ActionRegionState& s0 = track.states[first];
+  // x₃, x₄ start at the first visible task frame; the others at the reference state
+  Eigen::Vector2d c1 = track.states[first].centroid_px;
+  const bool rest = p.reference == FeatureReference::kRest && track.has_rest &&
+                    IsVisible(track.rest) && track.rest.area_px > 0;
+  const rendering::ActionRegionState& s0 = rest ? track.rest : track.states[first];
   const Eigen::Vector2d c0 = s0.centroid_px;
   const double unit =
       p.position_unit == PositionUnit::kImage ? track.focal_px : std::sqrt(s0.area_px);
   const bool hand = !track.gripper_px.empty();
-  // the gripper's reference: at the first frame from `first` on where it is in view
+  // the gripper's reference: at the first frame from `first` on where it is in view; with the
+  // rest reference, the hand arrived at the grasp before it closed, when that was seen
   Eigen::Vector2d g0(nan, nan);
   for (Eigen::Index f = first; hand && f < n && !HasPoint(g0); ++f) {
     if (HasPoint(track.gripper_px[f])) g0 = track.gripper_px[f];
+  }
+  if (p.reference == FeatureReference::kRest && hand && track.has_grasp_start &&
+      IsVisible(track.grasp_start) && track.grasp_start.area_px > 0 &&
+      HasPoint(track.grasp_start_gripper_px)) {
+    c1 = track.grasp_start.centroid_px;
+    g0 = track.grasp_start_gripper_px;
   }
   for (Eigen::Index f = first; f < n; ++f) {
     const rendering::ActionRegionState& s = track.states[f];
@@ -165,7 +177,7 @@ Eigen::MatrixXd TaskFeatures(const ActionRegionTrack& track, const OutcomeParams
     x(f, 0) = d.x();
     x(f, 1) = d.y();
     if (hand && HasPoint(g0) && HasPoint(track.gripper_px[f])) {
-      const Eigen::Vector2d h = ((s.centroid_px - track.gripper_px[f]) - (c0 - g0)) / unit;
+      const Eigen::Vector2d h = ((s.centroid_px - track.gripper_px[f]) - (c1 - g0)) / unit;
       x(f, 2) = h.x();
       x(f, 3) = h.y();
     }
@@ -245,35 +257,56 @@ Eigen::MatrixXd TaskFeatureStates(const ActionRegionTrack& track, const OutcomeP
 
 }  // namespace
 
-const char* OutcomeKindName(OutcomeKind kind) {
-  switch (kind) {
-    case OutcomeKind::kOccupancy:
-      return "occupancy";
-    case OutcomeKind::kStateHistogram:
-      return "state_histogram";
-    case OutcomeKind::kTaskFeatures:
-      return "task_features";
+namespace {
+
+// Each enum's names, in the order the messages list them.
+constexpr std::pair<const char*, OutcomeKind> kOutcomeKindNames[] = {
+    {"occupancy", OutcomeKind::kOccupancy},
+    {"state_histogram", OutcomeKind::kStateHistogram},
+    {"task_features", OutcomeKind::kTaskFeatures}};
+constexpr std::pair<const char*, FeatureReference> kReferenceNames[] = {
+    {"task_start", FeatureReference::kTaskStart}, {"rest", FeatureReference::kRest}};
+constexpr std::pair<const char*, PositionUnit> kUnitNames[] = {{"image", PositionUnit::kImage},
+                                                               {"region", PositionUnit::kRegion}};
+
+template <typename Enum, size_t N>
+const char* NameOf(Enum value, const std::pair<const char*, Enum> (&names)[N]) {
+  for (const auto& [name, v] : names) {
+    if (v == value) return name;
   }
   return "?";
 }
 
-const char* PositionUnitName(PositionUnit unit) {
-  return unit == PositionUnit::kImage ? "image" : "region";
+// The value called `name`, else an InputError naming `what`: "unknown NOUN 'x' (expected a or b)".
+template <typename Enum, size_t N>
+Enum ValueOf(const std::string& name, const std::string& what, const char* noun,
+             const std::pair<const char*, Enum> (&names)[N]) {
+  std::string expected;
+  for (size_t i = 0; i < N; ++i) {
+    if (name == names[i].first) return names[i].second;
+    expected += (i == 0 ? "" : i + 1 == N ? " or " : ", ") + std::string(names[i].first);
+  }
+  ThrowInputError("", what,
+                  "unknown " + std::string(noun) + " '" + name + "' (expected " + expected + ")");
 }
 
-PositionUnit ParsePositionUnit(const std::string& name, const std::string& what) {
-  if (name == "image") return PositionUnit::kImage;
-  if (name == "region") return PositionUnit::kRegion;
-  ThrowInputError("", what, "unknown position unit '" + name + "' (expected image or region)");
-}
+}  // namespace
 
+const char* OutcomeKindName(OutcomeKind kind) { return NameOf(kind, kOutcomeKindNames); }
 OutcomeKind ParseOutcomeKind(const std::string& name, const std::string& what) {
-  if (name == "occupancy") return OutcomeKind::kOccupancy;
-  if (name == "state_histogram") return OutcomeKind::kStateHistogram;
-  if (name == "task_features") return OutcomeKind::kTaskFeatures;
-  ThrowInputError(
-      "", what,
-      "unknown outcome kind '" + name + "' (expected occupancy, state_histogram or task_features)");
+  return ValueOf(name, what, "outcome kind", kOutcomeKindNames);
+}
+
+const char* FeatureReferenceName(FeatureReference reference) {
+  return NameOf(reference, kReferenceNames);
+}
+FeatureReference ParseFeatureReference(const std::string& name, const std::string& what) {
+  return ValueOf(name, what, "reference", kReferenceNames);
+}
+
+const char* PositionUnitName(PositionUnit unit) { return NameOf(unit, kUnitNames); }
+PositionUnit ParsePositionUnit(const std::string& name, const std::string& what) {
+  return ValueOf(name, what, "position unit", kUnitNames);
 }
 
 bool OutcomeParams::IsValid(std::string* error) const {
@@ -285,6 +318,8 @@ bool OutcomeParams::IsValid(std::string* error) const {
   if (kind != OutcomeKind::kOccupancy && kind != OutcomeKind::kStateHistogram &&
       kind != OutcomeKind::kTaskFeatures)
     return fail("kind", "unknown kind");
+  if (reference != FeatureReference::kTaskStart && reference != FeatureReference::kRest)
+    return fail("reference", "unknown reference");
   if (position_unit != PositionUnit::kImage && position_unit != PositionUnit::kRegion)
     return fail("position_unit", "unknown unit");
   // every bandwidth positive and finite, every range at least its bandwidth (at most 1000 bins)
@@ -402,9 +437,18 @@ ActionRegionTrack ExtractTrack(const scenarios::RolloutRecord& record) {
   track.image_width = record.camera.width;
   track.image_height = record.camera.height;
   track.focal_px = record.camera.fx;
-  // keep the task and hold frames, with τ over the planned task
+  // keep the task and hold frames, with τ over the planned task, and the last settle frame
   for (size_t f = 0; f < record.frames.size(); ++f) {
     const scenarios::Phase phase = record.frames[f].phase;
+    if (phase == scenarios::Phase::kSettle) {
+      track.has_rest = true;
+      track.rest = record.action_region[f];
+    }
+    if (phase == scenarios::Phase::kClose && !track.has_grasp_start) {
+      track.has_grasp_start = true;
+      track.grasp_start = record.action_region[f];
+      track.grasp_start_gripper_px = record.camera.Project(record.frames[f].X_WE.translation());
+    }
     if (phase != scenarios::Phase::kTask && phase != scenarios::Phase::kHold) continue;
     const double tau = (record.frames[f].t - record.task_start_time) / span;
     track.tau.push_back(std::clamp(tau, 0.0, 1.0));

@@ -24,18 +24,24 @@
 ///
 ///  - **task features** (the default of `sagat learn`): what the tasks' ground truths judge,
 ///    seen by the camera and normalised so that it does not depend on the object's looks. Per
-///    task frame, with (u₀, v₀, a₀, θ₀, g₀) the region's centroid, area, orientation and the
-///    gripper's image point g = Project(p_WE) at the first visible task frame, and ℓ the
-///    position unit (`position_unit`: image → ℓ = f_x, so a displacement is Δpx / f_x, about
-///    metres per metre of depth, the same for every object the object-centric policy moves;
-///    region → ℓ = √a₀ px, the region's own size):
-///      x₁, x₂ = (u − u₀, v − v₀) / ℓ                      the region relative to its start
-///      x₃, x₄ = ((u − g_u) − (u₀ − g_u₀), (v − g_v) − (v₀ − g_v₀)) / ℓ
+///    task frame, with (u₀, v₀, a₀, θ₀) the region's centroid, area and orientation in the
+///    reference state (`reference`: task_start → the first visible task frame; rest → the
+///    object at rest before the grasp, unoccluded, when that was seen, else the first visible
+///    task frame), (u₁, v₁, g₁) the centroid and the gripper's image point g = Project(p_WE)
+///    at the first visible task frame (rest: when the hand had arrived at the grasp, before it
+///    closed, when that was seen), and ℓ the position unit (`position_unit`: image →
+///    ℓ = f_x, so a displacement is Δpx / f_x, about metres per metre of depth, the same for
+///    every object the object-centric policy moves; region → ℓ = √a₀ px, the region's own
+///    size):
+///      x₁, x₂ = (u − u₀, v − v₀) / ℓ                      the region relative to its reference
+///      x₃, x₄ = ((u − g_u) − (u₁ − g_u₁), (v − g_v) − (v₁ − g_v₁)) / ℓ
 ///                                                         the region relative to the gripper
 ///                                                         (in-hand motion, slip)
-///      x₅ = log(a / a₀)                                   the area as a ratio to its start
-///      x₆ = wrap(θ − θ₀) ∈ [−π/2, π/2)                    the orientation relative to its start
+///      x₅ = log(a / a₀)                                   the area as a ratio to the reference
+///      x₆ = wrap(θ − θ₀) ∈ [−π/2, π/2)                    the orientation relative to it
 ///      x₇ = the fraction of the liquid out of the held object (liquid_out in the track)
+///    With the rest reference, what the closing grasp did to the object (turned or moved it in
+///    the hand, covered part of the region) is seen from the first task frame on.
 ///    Each feature f has a bandwidth w_f (its tolerance: `*_bandwidth`) and a range R_f; its
 ///    bins are centred on k·w_f, k = −K…K, K = ⌈R_f / w_f⌉ (x₇: k = 0…⌈1 / w₇⌉), so the
 ///    demonstrated start state (0) is a bin centre, never an edge, plus one "not visible" bin.
@@ -83,6 +89,17 @@ const char* OutcomeKindName(OutcomeKind kind);
 /// @throws InputError for any other name (naming `what`).
 OutcomeKind ParseOutcomeKind(const std::string& name, const std::string& what = "kind");
 
+/// The state the task features' x₁, x₂, x₅ and x₆ are relative to (see the file comment).
+enum class FeatureReference {
+  kTaskStart,  ///< the first visible task frame (after the grasp closed)
+  kRest,       ///< the object at rest before the grasp (the last settle frame), if seen
+};
+/// "task_start" or "rest".
+const char* FeatureReferenceName(FeatureReference reference);
+/// @throws InputError for any other name (naming `what`).
+FeatureReference ParseFeatureReference(const std::string& name,
+                                       const std::string& what = "reference");
+
 /// The unit of the task features' positions (see the file comment).
 enum class PositionUnit {
   kImage,   ///< Δpx / f_x
@@ -97,6 +114,10 @@ PositionUnit ParsePositionUnit(const std::string& name, const std::string& what 
 inline const char* EnumName(OutcomeKind kind) { return OutcomeKindName(kind); }
 inline void ParseEnum(const std::string& name, OutcomeKind* kind) {
   *kind = ParseOutcomeKind(name, "");
+}
+inline const char* EnumName(FeatureReference reference) { return FeatureReferenceName(reference); }
+inline void ParseEnum(const std::string& name, FeatureReference* reference) {
+  *reference = ParseFeatureReference(name, "");
 }
 inline const char* EnumName(PositionUnit unit) { return PositionUnitName(unit); }
 inline void ParseEnum(const std::string& name, PositionUnit* unit) {
@@ -119,6 +140,7 @@ struct OutcomeParams {
   double max_area_fraction = 0.1;  ///< in (0, 1]; larger areas go in the last bin
   double epsilon = 1e-3;           ///< additive smoothing ε, > 0 and finite
   // task features (kTaskFeatures); bandwidths > 0, ranges ≥ bandwidth
+  FeatureReference reference = FeatureReference::kTaskStart;
   PositionUnit position_unit = PositionUnit::kImage;
   double position_bandwidth = 0.02;  ///< x₁, x₂ (unit ℓ; 0.02 ≈ 16 mm at the 0.8 m camera)
   double position_range = 0.3;       ///< x₁, x₂
@@ -156,6 +178,7 @@ struct OutcomeParams {
     visit("area_bins", self.area_bins);
     visit("max_area_fraction", self.max_area_fraction);
     visit("epsilon", self.epsilon);
+    visit("reference", self.reference);
     visit("position_unit", self.position_unit);
     visit("position_bandwidth", self.position_bandwidth);
     visit("position_range", self.position_range);
@@ -208,9 +231,20 @@ struct ActionRegionTrack {
   /// (no liquid: x₇ = 0).
   std::vector<double> liquid_out;
   double focal_px = 262.5;  ///< f_x of the camera (the image position unit), > 0
+  /// The action region with the object at rest before the grasp (the last settle frame, no
+  /// gripper in the scene); used by FeatureReference::kRest when `has_rest` and visible.
+  bool has_rest = false;
+  rendering::ActionRegionState rest;
+  /// The region and the gripper's image point when the hand had arrived at the grasp, before it
+  /// closed (the first close frame); FeatureReference::kRest measures x₃, x₄ from there.
+  bool has_grasp_start = false;
+  rendering::ActionRegionState grasp_start;
+  Eigen::Vector2d grasp_start_gripper_px{std::numeric_limits<double>::quiet_NaN(),
+                                         std::numeric_limits<double>::quiet_NaN()};
 };
 
-/// The task frames of a rollout (phase task or hold) with τ as in the file comment. The
+/// The task frames of a rollout (phase task or hold) with τ as in the file comment, and the
+/// last settle frame's region as the rest state (when the record has a settle frame). The
 /// gripper's image point is the record's X_WE origin projected with the record's camera; the
 /// liquid out of the object is 1 − (particles in the source) / (particles), from the record's
 /// per-frame fate counts (a stand-in for the liquid's label pixels that leave the region).

@@ -1086,9 +1086,13 @@ void WriteRecords(std::ostringstream& md, const ReportContext& x) {
         "Particles per object (the training fill carried over by cavity capacity";
   if (cf.particle_scale != 1) md << Format(", × %.2f", cf.particle_scale);
   md << "): ";
-  for (size_t i = 0; i < r.cells.size(); ++i) {
-    md << (i ? ", " : "") << r.cells[i].object << "/" << r.cells[i].task << " "
-       << r.cells[i].particles;
+  // once per object and task (every seed fills alike)
+  std::vector<std::string> listed;
+  for (const CellResult& c : r.cells) {
+    const std::string name = c.object + "/" + c.task;
+    if (std::find(listed.begin(), listed.end(), name) != listed.end()) continue;
+    md << (listed.empty() ? "" : ", ") << name << " " << c.particles;
+    listed.push_back(name);
   }
   md << ". Run times are in `timing.json`.\n";
 }

@@ -34,6 +34,7 @@ struct LearnArgs {
   std::string outcome = "task_features";
   std::string divergence = "discrete";
   std::string position_unit = "image";
+  std::string reference = "task_start";
   std::vector<double> friction_levels;  ///< pad μ per level (empty: the task's)
   bool quiet = false;
 };
@@ -155,6 +156,13 @@ void Run(const LearnArgs& a) {
   if (a.max_replays < 2 * a.min_per_class)
     ThrowInputError("", "--max-replays",
                     "must be at least twice --min-per-class, got " + std::to_string(a.max_replays));
+  // the outcome's and the confidence's names, before any replay runs
+  assessment::OutcomeParams params;
+  params.kind = assessment::ParseOutcomeKind(a.outcome, "--outcome");
+  params.position_unit = assessment::ParsePositionUnit(a.position_unit, "--position-unit");
+  params.reference = assessment::ParseFeatureReference(a.reference, "--reference");
+  const assessment::DivergenceKind divergence =
+      assessment::ParseDivergenceKind(a.divergence, "--divergence");
   CreateOutputFolders({a.out, a.plot});
   // π from the demonstration
   const dmp::DmpPolicy policy = scenarios::FitTaskPolicy(task);
@@ -244,16 +252,19 @@ void Run(const LearnArgs& a) {
       evaluations.insert(evaluations.end(), more.begin(), more.end());
       run += static_cast<int>(n);
     }
-    friction_note += (friction_note.empty() ? "" : "; ") + std::to_string(run) +
-                     " replays of reachable grasps at pad friction " +
-                     FormatNumber(a.friction_levels[level]) + " (ids @mu" +
-                     FormatNumber(a.friction_levels[level]) + ") after the " +
-                     std::to_string(nominal) + " at " + FormatNumber(first_task.gripper.friction);
+    // e.g. "60 replays at pad friction 0.8; 39 of their reachable grasps again at 0.3 (ids
+    // @mu0.3); 12 again at 0.2 (ids @mu0.2)"
+    const std::string mu = FormatNumber(a.friction_levels[level]);
+    if (friction_note.empty()) {
+      friction_note = std::to_string(nominal) + " replays at pad friction " +
+                      FormatNumber(first_task.gripper.friction) + "; " + std::to_string(run) +
+                      " of their reachable grasps again at ";
+    } else {
+      friction_note += "; " + std::to_string(run) + " again at ";
+    }
+    friction_note += mu + " (ids @mu" + mu + ")";
   }
   count();
-  assessment::OutcomeParams params;
-  params.kind = assessment::ParseOutcomeKind(a.outcome, "--outcome");
-  params.position_unit = assessment::ParsePositionUnit(a.position_unit, "--position-unit");
   // the time resolution: samples_per_period per period of the demonstrated motion, seen in the
   // demonstrated grasp's replay
   double period = 0;
@@ -279,8 +290,7 @@ void Run(const LearnArgs& a) {
   }
   assessment::LearningInputs inputs(task.name, policy);
   inputs.outcome_params = params;
-  inputs.confidence_options.divergence =
-      assessment::ParseDivergenceKind(a.divergence, "--divergence");
+  inputs.confidence_options.divergence = divergence;
   inputs.normalise_confidence = true;
   inputs.min_per_class = a.min_per_class;
   inputs.max_outcomes = a.max_outcomes;
@@ -375,6 +385,10 @@ void AddLearnCommand(CLI::App* app) {
       ->capture_default_str();
   cmd->add_option("--position-unit", args->position_unit,
                   "task features' position unit: image (px / fx) or region (px / sqrt(area))")
+      ->capture_default_str();
+  cmd->add_option("--reference", args->reference,
+                  "task features' reference state: task_start (the first task frame) or rest "
+                  "(the object before the grasp, so what the closing grasp did is seen)")
       ->capture_default_str();
   cmd->add_option("--plot", args->plot,
                   "PNG of confidence against success with delta (default: the library's path with "

@@ -13,10 +13,12 @@ libraries="$root/scenarios/libraries"
 mkdir -p "$libraries"  # a fresh clone has no such folder
 work=$(mktemp -d "$libraries/.learning.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-"$sagat" learn --quiet --task pour --object blue_mug --max-replays 60 --friction-levels 0.8,0.3 \
+"$sagat" learn --quiet --task pour --object blue_mug --max-replays 60 --friction-levels 0.8,0.3,0.2 \
   --out "$work/blue_mug.json"
 "$sagat" learn --quiet --task shake --object blue_mug --out "$work/blue_mug.json"
-"$sagat" learn --quiet --task handover --object blue_mug --out "$work/blue_mug.json"
+# handover's features start from the object at rest before the grasp: its ground truth judges
+# the end state (tilt, clearance), which the closing grasp already moves
+"$sagat" learn --quiet --task handover --object blue_mug --reference rest --out "$work/blue_mug.json"
 # the plots first, the library last: a library in place means a finished learning
 mv "$work"/blue_mug_*.png "$libraries/"
 mv "$work/blue_mug.json" "$libraries/blue_mug.json"

@@ -46,12 +46,12 @@ cmake --build "$build_dir" -j "$(nproc)" >&2
 "$root/tools/fetch_meshes.sh" >&2
 
 # the shipped library is learnt, not tracked (6.8 MB): when it is missing, or when a file its
-# learning reads (the tasks, their cameras, arm, demonstrations and grasps, the training mug)
-# has changed since, as the stamp beside it records
+# learning reads (the tasks, their cameras, arm, demonstrations and grasps, the training mug,
+# the learning script with its options) has changed since, as the stamp beside it records
 library="$root/scenarios/libraries/blue_mug.json"
 stamp="$root/scenarios/libraries/.blue_mug.inputs"
 inputs=$(cd "$root" && find scenarios/tasks scenarios/cameras scenarios/robots scenarios/demos \
-  scenarios/grasps scenarios/objects/blue_mug.yaml -type f | LC_ALL=C sort | xargs sha256sum |
+  scenarios/grasps scenarios/objects/blue_mug.yaml tools/learn_library.sh -type f | LC_ALL=C sort | xargs sha256sum |
   sha256sum | cut -d' ' -f1)
 if [ ! -f "$library" ] || [ "$(cat "$stamp" 2>/dev/null)" != "$inputs" ]; then
   echo "sagat setup: learning scenarios/libraries/blue_mug.json (tools/learn_library.sh, ~2 min)" >&2

@@ -147,6 +147,22 @@ TEST(Library, AMissingFieldIsNamedEvenWithAValidChecksum) {
   EXPECT_NE(policy_error.find("weights"), std::string::npos) << policy_error;
 }
 
+TEST(Library, AnEntryWithoutTheFeatureReferenceReadsAsTaskStart) {
+  // libraries written before the reference existed: their features were task-start relative
+  Library library = TwoTaskLibrary();
+  library.tasks.at("pour").outcome_params.reference = FeatureReference::kRest;
+  json root = json::parse(LibraryToJson(library));
+  EXPECT_EQ(root["content"]["tasks"]["pour"]["outcome"]["reference"], "rest");
+  EXPECT_EQ(LibraryFromJson(root.dump(), "lib.json").tasks.at("pour").outcome_params.reference,
+            FeatureReference::kRest);
+  root["content"]["tasks"]["pour"]["outcome"].erase("reference");
+  EXPECT_EQ(LibraryFromJson(Resigned(root), "lib.json").tasks.at("pour").outcome_params.reference,
+            FeatureReference::kTaskStart);
+  root["content"]["tasks"]["pour"]["outcome"]["reference"] = "closing";
+  EXPECT_NE(ErrorOf(Resigned(root)).find("content.tasks.pour.outcome.reference"),
+            std::string::npos);
+}
+
 // A library signed again after an edit is still checked: unknown fields, numbers out of their
 // range and a success distribution that does not sum to 1 are refused, naming the field.
 TEST(Library, AResignedLibraryIsCheckedFieldByField) {

@@ -138,6 +138,51 @@ TEST(TaskFeatures, ASlippingShakeScoresBelowACleanOneOnTheSameObject) {
   EXPECT_LT(slipping, 0.5 * clean);
 }
 
+TEST(TaskFeatures, TheRestReferenceSeesWhatTheClosingGraspDid) {
+  // two handovers that carry the region the same way from their first task frame; in one the
+  // closing grasp had already turned the object by 20°, covered a third of the region and
+  // pushed it 5.25 px down against the fingers
+  const auto carried = [](double turned, double covered, double pushed_px) {
+    ActionRegionTrack track = ShakeTrack(0, 2, 1 - covered, kNoSlip, kDry);
+    for (auto& s : track.states) s.orientation_rad += turned;
+    track.has_rest = true;
+    track.rest = State(160, 120, 0.1, 0.004);  // upright and whole, before the grasp
+    track.has_grasp_start = true;              // the open hand arrived, 30 px to the left
+    track.grasp_start = State(160, 120 - pushed_px, 0.1, 0.004 * (1 - covered));
+    track.grasp_start_gripper_px = {130, 120};
+    return track;
+  };
+  const ActionRegionTrack clean = carried(0, 0, 0), turned = carried(20 * kPi / 180, 1.0 / 3, 5.25);
+  OutcomeParams p = FeatureParams();
+  // relative to the first task frame the two are the same
+  EXPECT_EQ(CalcOutcome(clean, p), CalcOutcome(turned, p));
+  // relative to the rest state the turn and the cover are seen
+  p.reference = FeatureReference::kRest;
+  const Outcome a = CalcOutcome(clean, p);
+  const auto kl_to_clean = [&](const ActionRegionTrack& t) {
+    return CalcKlDivergence(a.distribution, CalcOutcome(t, p).distribution);
+  };
+  const double all_three = kl_to_clean(turned);
+  for (const ActionRegionTrack& one :
+       {carried(20 * kPi / 180, 0, 0), carried(0, 1.0 / 3, 0), carried(0, 0, 5.25)}) {
+    EXPECT_GT(kl_to_clean(one), 0.01);  // each alone is seen
+    EXPECT_LT(kl_to_clean(one), all_three);
+  }
+  // and a clean grasp still matches its rest state: every x₆ at 0
+  EXPECT_NEAR(a.states(0, 6), 0.0, 1e-12);
+  EXPECT_NEAR(CalcOutcome(turned, p).states(0, 6), 2.0, 1e-9);  // 20° in 10° bandwidths
+  // 5.25 px / f_x = 0.02: two in-hand bandwidths, from before the hand closed
+  EXPECT_NEAR(CalcOutcome(turned, p).states(0, 4), 2.0, 1e-9);
+  EXPECT_NEAR(a.states(0, 4), 0.0, 1e-12);
+  // a rest state that was not seen falls back to the first task frame
+  ActionRegionTrack hidden = turned;
+  hidden.rest.visible = false;
+  hidden.has_grasp_start = false;
+  p.reference = FeatureReference::kRest;
+  OutcomeParams task_start = FeatureParams();
+  EXPECT_EQ(CalcOutcome(hidden, p), CalcOutcome(turned, task_start));
+}
+
 TEST(TaskFeatures, TheTimeResolutionFollowsTheDemonstratedPeriod) {
   // a record whose object shakes at 2 Hz along y after a lift
   scenarios::RolloutRecord record;

@@ -318,6 +318,10 @@ TEST(Experiment, SameConfigurationGivesTheSameReportOnAnyThreadCount) {
   const auto positives = std::count(success.begin(), success.end(), true);
   const bool both = positives > 0 && positives < 6;
   const std::string report = Read(out + "/report.md");
+  // the particles are listed once per object and task, not once per seed
+  const size_t particles = report.find("travel_mug/handover ");
+  ASSERT_NE(particles, std::string::npos) << report;
+  EXPECT_EQ(report.find("travel_mug/handover ", particles + 1), std::string::npos) << report;
   const size_t row = report.find("| handover | ", report.find("Within each object"));
   ASSERT_NE(row, std::string::npos) << report;
   const std::string line = report.substr(row, report.find('\n', row) - row);

@@ -173,7 +173,9 @@ TEST(Cli, LearnReplaysAtTheNextFrictionLevelWhileAClassIsShort) {
       out);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("handle_pinch@mu0.3"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("at pad friction 0.3 (ids @mu0.3) after the 3 at 0.8"), std::string::npos)
+  EXPECT_NE(r.output.find("note: 3 replays at pad friction 0.8; "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" of their reachable grasps again at 0.3 (ids @mu0.3)"),
+            std::string::npos)
       << r.output;
   // the slipped handle grasp is a failure with an outcome (status ok, not unreachable)
   std::istringstream lines(r.output);
@@ -186,6 +188,13 @@ TEST(Cli, LearnReplaysAtTheNextFrictionLevelWhileAClassIsShort) {
   const Result bad = RunSagat("learn --task pour --friction-levels 0.8,-1 --out " + out);
   EXPECT_EQ(bad.code, 2) << bad.output;
   EXPECT_NE(bad.output.find("--friction-levels"), std::string::npos) << bad.output;
+  // a misspelt name is refused before any replay runs
+  const Result misspelt = RunSagat("learn --task pour --reference closing --out " + out);
+  EXPECT_EQ(misspelt.code, 2) << misspelt.output;
+  EXPECT_NE(misspelt.output.find("field '--reference': unknown reference 'closing'"),
+            std::string::npos)
+      << misspelt.output;
+  EXPECT_EQ(misspelt.output.find("sagat learn:"), std::string::npos) << misspelt.output;
 }
 
 TEST(Cli, RenderDrawsARecordAtAChosenTime) {
