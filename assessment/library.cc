@@ -169,10 +169,10 @@ class Reader : public ::sagat::internal::JsonReader {
 OutcomeParams ReadOutcomeParams(const Reader& in, const json& j, const std::string& f) {
   OutcomeParams p;
   // the task features' fields are absent from libraries written before them: the defaults
-  ReadFieldsJson(
-      in, j, f, &p,
-      {"reference", "position_unit", "position_bandwidth", "position_range", "hand_bandwidth",
-       "hand_range", "area_bandwidth", "area_range", "orientation_bandwidth", "liquid_bandwidth"});
+  ReadFieldsJson(in, j, f, &p,
+                 {"reference", "position_unit", "orientation_measure", "position_bandwidth",
+                  "position_range", "hand_bandwidth", "hand_range", "area_bandwidth", "area_range",
+                  "orientation_bandwidth", "liquid_bandwidth"});
   std::string error;
   if (!p.IsValid(&error)) in.Fail(f, error);
   return p;

@@ -132,6 +132,13 @@ double WrapHalfTurn(double d) {
   return d - kPi / 2;
 }
 
+// The elongation (M² − m²) / (M² + m²) ∈ [0, 1] of a region's equivalent ellipse.
+double Elongation(const rendering::ActionRegionState& s) {
+  const double major2 = s.major_axis_px * s.major_axis_px;
+  const double minor2 = s.minor_axis_px * s.minor_axis_px;
+  return major2 + minor2 > 0 ? std::clamp((major2 - minor2) / (major2 + minor2), 0.0, 1.0) : 0.0;
+}
+
 bool HasPoint(const Eigen::Vector2d& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
 
 // The task features of every frame (rows; NaN where not visible), kNumTaskFeatures columns.
@@ -161,28 +168,50 @@ Eigen::MatrixXd TaskFeatures(const ActionRegionTrack& track, const OutcomeParams
   // the gripper's reference: at the first frame from `first` on where it is in view; with the
   // rest reference, the hand arrived at the grasp before it closed, when that was seen
   Eigen::Vector2d g0(nan, nan);
+  Eigen::Index g0_frame = -1;
   for (Eigen::Index f = first; hand && f < n && !HasPoint(g0); ++f) {
-    if (HasPoint(track.gripper_px[f])) g0 = track.gripper_px[f];
+    if (HasPoint(track.gripper_px[f])) g0 = track.gripper_px[f], g0_frame = f;
   }
-  if (p.reference == FeatureReference::kRest && hand && track.has_grasp_start &&
-      IsVisible(track.grasp_start) && track.grasp_start.area_px > 0 &&
-      HasPoint(track.grasp_start_gripper_px)) {
+  const bool grasp_start = p.reference == FeatureReference::kRest && hand &&
+                           track.has_grasp_start && IsVisible(track.grasp_start) &&
+                           track.grasp_start.area_px > 0 && HasPoint(track.grasp_start_gripper_px);
+  if (grasp_start) {
     c1 = track.grasp_start.centroid_px;
     g0 = track.grasp_start_gripper_px;
   }
+  // metric: an image point p of frame f is (p − c) z_f / f_x metres, z_f the gripper's depth;
+  // the rest state and the grasp start at the depth of the hand arrived at the grasp
+  const bool metric = p.position_unit == PositionUnit::kMetric;
+  const auto depth_at = [&](Eigen::Index f) { return metric ? track.gripper_depth_m[f] : nan; };
+  const double start_depth = std::isfinite(track.grasp_start_gripper_depth_m)
+                                 ? track.grasp_start_gripper_depth_m
+                                 : depth_at(first);
+  const double z0 = rest ? start_depth : depth_at(first);
+  const double z1 = grasp_start ? start_depth : g0_frame >= 0 ? depth_at(g0_frame) : nan;
+  const auto metres = [&](const Eigen::Vector2d& px, double z) -> Eigen::Vector2d {
+    return (px - track.principal_px) * (z / track.focal_px);
+  };
   for (Eigen::Index f = first; f < n; ++f) {
     const rendering::ActionRegionState& s = track.states[f];
     if (!IsVisible(s) || !(s.area_px > 0)) continue;
-    const Eigen::Vector2d d = (s.centroid_px - c0) / unit;
+    const Eigen::Vector2d d =
+        metric ? Eigen::Vector2d(metres(s.centroid_px, depth_at(f)) - metres(c0, z0))
+               : Eigen::Vector2d((s.centroid_px - c0) / unit);
     x(f, 0) = d.x();
     x(f, 1) = d.y();
     if (hand && HasPoint(g0) && HasPoint(track.gripper_px[f])) {
-      const Eigen::Vector2d h = ((s.centroid_px - track.gripper_px[f]) - (c1 - g0)) / unit;
+      const Eigen::Vector2d h =
+          metric ? Eigen::Vector2d((s.centroid_px - track.gripper_px[f]) * depth_at(f) -
+                                   (c1 - g0) * z1) /
+                       track.focal_px
+                 : Eigen::Vector2d(((s.centroid_px - track.gripper_px[f]) - (c1 - g0)) / unit);
       x(f, 2) = h.x();
       x(f, 3) = h.y();
     }
     x(f, 4) = std::log(s.area_px / s0.area_px);
     x(f, 5) = WrapHalfTurn(s.orientation_rad - s0.orientation_rad);
+    if (p.orientation_measure == OrientationMeasure::kElongationWeighted)
+      x(f, 5) *= std::min(Elongation(s), Elongation(s0));
   }
   return x;
 }
@@ -266,8 +295,12 @@ constexpr std::pair<const char*, OutcomeKind> kOutcomeKindNames[] = {
     {"task_features", OutcomeKind::kTaskFeatures}};
 constexpr std::pair<const char*, FeatureReference> kReferenceNames[] = {
     {"task_start", FeatureReference::kTaskStart}, {"rest", FeatureReference::kRest}};
+constexpr std::pair<const char*, OrientationMeasure> kOrientationNames[] = {
+    {"angle", OrientationMeasure::kAngle},
+    {"elongation_weighted", OrientationMeasure::kElongationWeighted}};
 constexpr std::pair<const char*, PositionUnit> kUnitNames[] = {{"image", PositionUnit::kImage},
-                                                               {"region", PositionUnit::kRegion}};
+                                                               {"region", PositionUnit::kRegion},
+                                                               {"metric", PositionUnit::kMetric}};
 
 template <typename Enum, size_t N>
 const char* NameOf(Enum value, const std::pair<const char*, Enum> (&names)[N]) {
@@ -304,6 +337,13 @@ FeatureReference ParseFeatureReference(const std::string& name, const std::strin
   return ValueOf(name, what, "reference", kReferenceNames);
 }
 
+const char* OrientationMeasureName(OrientationMeasure measure) {
+  return NameOf(measure, kOrientationNames);
+}
+OrientationMeasure ParseOrientationMeasure(const std::string& name, const std::string& what) {
+  return ValueOf(name, what, "orientation measure", kOrientationNames);
+}
+
 const char* PositionUnitName(PositionUnit unit) { return NameOf(unit, kUnitNames); }
 PositionUnit ParsePositionUnit(const std::string& name, const std::string& what) {
   return ValueOf(name, what, "position unit", kUnitNames);
@@ -320,8 +360,12 @@ bool OutcomeParams::IsValid(std::string* error) const {
     return fail("kind", "unknown kind");
   if (reference != FeatureReference::kTaskStart && reference != FeatureReference::kRest)
     return fail("reference", "unknown reference");
-  if (position_unit != PositionUnit::kImage && position_unit != PositionUnit::kRegion)
+  if (position_unit != PositionUnit::kImage && position_unit != PositionUnit::kRegion &&
+      position_unit != PositionUnit::kMetric)
     return fail("position_unit", "unknown unit");
+  if (orientation_measure != OrientationMeasure::kAngle &&
+      orientation_measure != OrientationMeasure::kElongationWeighted)
+    return fail("orientation_measure", "unknown measure");
   // every bandwidth positive and finite, every range at least its bandwidth (at most 1000 bins)
   const struct {
     const char* name;
@@ -437,6 +481,7 @@ ActionRegionTrack ExtractTrack(const scenarios::RolloutRecord& record) {
   track.image_width = record.camera.width;
   track.image_height = record.camera.height;
   track.focal_px = record.camera.fx;
+  track.principal_px = {record.camera.cx, record.camera.cy};
   // keep the task and hold frames, with τ over the planned task, and the last settle frame
   for (size_t f = 0; f < record.frames.size(); ++f) {
     const scenarios::Phase phase = record.frames[f].phase;
@@ -448,6 +493,8 @@ ActionRegionTrack ExtractTrack(const scenarios::RolloutRecord& record) {
       track.has_grasp_start = true;
       track.grasp_start = record.action_region[f];
       track.grasp_start_gripper_px = record.camera.Project(record.frames[f].X_WE.translation());
+      track.grasp_start_gripper_depth_m =
+          record.camera.CalcDepth(record.frames[f].X_WE.translation());
     }
     if (phase != scenarios::Phase::kTask && phase != scenarios::Phase::kHold) continue;
     const double tau = (record.frames[f].t - record.task_start_time) / span;
@@ -457,6 +504,7 @@ ActionRegionTrack ExtractTrack(const scenarios::RolloutRecord& record) {
       track.occupancy.push_back(record.action_region_occupancy[f]);
     // the gripper's image point and the liquid out of the object
     track.gripper_px.push_back(record.camera.Project(record.frames[f].X_WE.translation()));
+    track.gripper_depth_m.push_back(record.camera.CalcDepth(record.frames[f].X_WE.translation()));
     const auto& fates = record.frames[f].fates;
     const int in_source = physics::AtFate(fates, physics::ParticleFate::kInSource);
     track.liquid_out.push_back(record.num_particles > 0
@@ -478,6 +526,13 @@ Outcome CalcOutcome(const ActionRegionTrack& track, const OutcomeParams& params)
                        track.gripper_px.size());
     SAGAT_THROW_UNLESS(track.liquid_out.empty() || track.liquid_out.size() == track.tau.size(),
                        track.liquid_out.size());
+    if (params.position_unit == PositionUnit::kMetric &&
+        track.gripper_depth_m.size() != track.tau.size()) {
+      ThrowInputError("", "position_unit",
+                      "metric positions need the gripper's depth at every task frame (" +
+                          std::to_string(track.gripper_depth_m.size()) + " for " +
+                          std::to_string(track.tau.size()) + " frames)");
+    }
   }
   Outcome outcome;
   outcome.states = features ? TaskFeatureStates(track, params) : StateVectors(track);

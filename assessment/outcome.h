@@ -32,13 +32,19 @@
 ///    closed, when that was seen), and ℓ the position unit (`position_unit`: image →
 ///    ℓ = f_x, so a displacement is Δpx / f_x, about metres per metre of depth, the same for
 ///    every object the object-centric policy moves; region → ℓ = √a₀ px, the region's own
-///    size):
+///    size; metric → each image point p of frame f becomes (p − c) z_f / f_x metres, c the
+///    principal point and z_f the gripper's depth (the hand is the robot's own, so its depth
+///    is known), and the differences below are taken between those: a region that moves
+///    towards the camera no longer seems to move in the image or in the hand):
 ///      x₁, x₂ = (u − u₀, v − v₀) / ℓ                      the region relative to its reference
 ///      x₃, x₄ = ((u − g_u) − (u₁ − g_u₁), (v − g_v) − (v₁ − g_v₁)) / ℓ
 ///                                                         the region relative to the gripper
 ///                                                         (in-hand motion, slip)
 ///      x₅ = log(a / a₀)                                   the area as a ratio to the reference
 ///      x₆ = wrap(θ − θ₀) ∈ [−π/2, π/2)                    the orientation relative to it
+///           (`orientation_measure` elongation_weighted: min(e, e₀) · wrap(θ − θ₀), with
+///           e = (M² − m²) / (M² + m²) ∈ [0, 1] of the equivalent ellipse's axes M ≥ m, so a
+///           near-round region, whose axis is noise, adds a rotation near 0)
 ///      x₇ = the fraction of the liquid out of the held object (liquid_out in the track)
 ///    With the rest reference, what the closing grasp did to the object (turned or moved it in
 ///    the hand, covered part of the region) is seen from the first task frame on.
@@ -100,12 +106,24 @@ const char* FeatureReferenceName(FeatureReference reference);
 FeatureReference ParseFeatureReference(const std::string& name,
                                        const std::string& what = "reference");
 
+/// How x₆ measures the region's rotation (see the file comment).
+enum class OrientationMeasure {
+  kAngle,               ///< wrap(θ − θ₀)
+  kElongationWeighted,  ///< min(e, e₀) · wrap(θ − θ₀), e the region's elongation
+};
+/// "angle" or "elongation_weighted".
+const char* OrientationMeasureName(OrientationMeasure measure);
+/// @throws InputError for any other name (naming `what`).
+OrientationMeasure ParseOrientationMeasure(const std::string& name,
+                                           const std::string& what = "orientation_measure");
+
 /// The unit of the task features' positions (see the file comment).
 enum class PositionUnit {
   kImage,   ///< Δpx / f_x
   kRegion,  ///< Δpx / √(first-frame area in px)
+  kMetric,  ///< metres: each frame's pixels back-projected at the gripper's depth
 };
-/// "image" or "region".
+/// "image", "region" or "metric".
 const char* PositionUnitName(PositionUnit unit);
 /// @throws InputError for any other name (naming `what`).
 PositionUnit ParsePositionUnit(const std::string& name, const std::string& what = "position_unit");
@@ -118,6 +136,10 @@ inline void ParseEnum(const std::string& name, OutcomeKind* kind) {
 inline const char* EnumName(FeatureReference reference) { return FeatureReferenceName(reference); }
 inline void ParseEnum(const std::string& name, FeatureReference* reference) {
   *reference = ParseFeatureReference(name, "");
+}
+inline const char* EnumName(OrientationMeasure measure) { return OrientationMeasureName(measure); }
+inline void ParseEnum(const std::string& name, OrientationMeasure* measure) {
+  *measure = ParseOrientationMeasure(name, "");
 }
 inline const char* EnumName(PositionUnit unit) { return PositionUnitName(unit); }
 inline void ParseEnum(const std::string& name, PositionUnit* unit) {
@@ -142,6 +164,7 @@ struct OutcomeParams {
   // task features (kTaskFeatures); bandwidths > 0, ranges ≥ bandwidth
   FeatureReference reference = FeatureReference::kTaskStart;
   PositionUnit position_unit = PositionUnit::kImage;
+  OrientationMeasure orientation_measure = OrientationMeasure::kAngle;
   double position_bandwidth = 0.02;  ///< x₁, x₂ (unit ℓ; 0.02 ≈ 16 mm at the 0.8 m camera)
   double position_range = 0.3;       ///< x₁, x₂
   double hand_bandwidth = 0.01;  ///< x₃, x₄ (unit ℓ; ≈ 8 mm, the shake's 10 mm slip limit)
@@ -180,6 +203,7 @@ struct OutcomeParams {
     visit("epsilon", self.epsilon);
     visit("reference", self.reference);
     visit("position_unit", self.position_unit);
+    visit("orientation_measure", self.orientation_measure);
     visit("position_bandwidth", self.position_bandwidth);
     visit("position_range", self.position_range);
     visit("hand_bandwidth", self.hand_bandwidth);
@@ -241,6 +265,11 @@ struct ActionRegionTrack {
   rendering::ActionRegionState grasp_start;
   Eigen::Vector2d grasp_start_gripper_px{std::numeric_limits<double>::quiet_NaN(),
                                          std::numeric_limits<double>::quiet_NaN()};
+  /// For PositionUnit::kMetric: the camera's principal point (pixels), the gripper's depth z_C
+  /// per frame (m) and at the grasp start (NaN when not known).
+  Eigen::Vector2d principal_px{159.5, 119.5};
+  std::vector<double> gripper_depth_m;
+  double grasp_start_gripper_depth_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The task frames of a rollout (phase task or hold) with τ as in the file comment, and the

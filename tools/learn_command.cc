@@ -35,6 +35,7 @@ struct LearnArgs {
   std::string divergence = "discrete";
   std::string position_unit = "image";
   std::string reference = "task_start";
+  std::string orientation = "angle";
   std::vector<double> friction_levels;  ///< pad μ per level (empty: the task's)
   bool quiet = false;
 };
@@ -161,6 +162,7 @@ void Run(const LearnArgs& a) {
   params.kind = assessment::ParseOutcomeKind(a.outcome, "--outcome");
   params.position_unit = assessment::ParsePositionUnit(a.position_unit, "--position-unit");
   params.reference = assessment::ParseFeatureReference(a.reference, "--reference");
+  params.orientation_measure = assessment::ParseOrientationMeasure(a.orientation, "--orientation");
   const assessment::DivergenceKind divergence =
       assessment::ParseDivergenceKind(a.divergence, "--divergence");
   CreateOutputFolders({a.out, a.plot});
@@ -384,11 +386,16 @@ void AddLearnCommand(CLI::App* app) {
       ->check(kNonNegative)
       ->capture_default_str();
   cmd->add_option("--position-unit", args->position_unit,
-                  "task features' position unit: image (px / fx) or region (px / sqrt(area))")
+                  "task features' position unit: image (px / fx), region (px / sqrt(area)) or "
+                  "metric (m: px back-projected at the gripper's depth)")
       ->capture_default_str();
   cmd->add_option("--reference", args->reference,
                   "task features' reference state: task_start (the first task frame) or rest "
                   "(the object before the grasp, so what the closing grasp did is seen)")
+      ->capture_default_str();
+  cmd->add_option("--orientation", args->orientation,
+                  "task features' rotation x6: angle, or elongation_weighted (the angle times the "
+                  "region's elongation, so a near-round region's noisy axis counts little)")
       ->capture_default_str();
   cmd->add_option("--plot", args->plot,
                   "PNG of confidence against success with delta (default: the library's path with "

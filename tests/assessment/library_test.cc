@@ -163,6 +163,25 @@ TEST(Library, AnEntryWithoutTheFeatureReferenceReadsAsTaskStart) {
             std::string::npos);
 }
 
+TEST(Library, AnEntryWithoutTheOrientationMeasureReadsAsTheAngle) {
+  Library library = TwoTaskLibrary();
+  library.tasks.at("pour").outcome_params.orientation_measure =
+      OrientationMeasure::kElongationWeighted;
+  json root = json::parse(LibraryToJson(library));
+  auto& outcome = root["content"]["tasks"]["pour"]["outcome"];
+  EXPECT_EQ(outcome["orientation_measure"], "elongation_weighted");
+  EXPECT_EQ(LibraryFromJson(root.dump(), "lib.json").tasks.at("pour").outcome_params,
+            library.tasks.at("pour").outcome_params);
+  outcome.erase("orientation_measure");
+  EXPECT_EQ(LibraryFromJson(Resigned(root), "lib.json")
+                .tasks.at("pour")
+                .outcome_params.orientation_measure,
+            OrientationMeasure::kAngle);
+  outcome["orientation_measure"] = "round";
+  EXPECT_NE(ErrorOf(Resigned(root)).find("content.tasks.pour.outcome.orientation_measure"),
+            std::string::npos);
+}
+
 // A library signed again after an edit is still checked: unknown fields, numbers out of their
 // range and a success distribution that does not sum to 1 are refused, naming the field.
 TEST(Library, AResignedLibraryIsCheckedFieldByField) {

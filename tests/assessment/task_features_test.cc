@@ -183,6 +183,90 @@ TEST(TaskFeatures, TheRestReferenceSeesWhatTheClosingGraspDid) {
   EXPECT_EQ(CalcOutcome(hidden, p), CalcOutcome(turned, task_start));
 }
 
+TEST(TaskFeatures, MetricPositionsDoNotSeeARegionCarriedTowardsTheCamera) {
+  // the hand carries the object from 0.9 m to 0.45 m in front of the camera along its optical
+  // axis; the region sits 4 cm right of the gripper and does not move in the hand, so its
+  // image offset from the gripper and from the centre doubles
+  const double f = 262.5;
+  const Eigen::Vector2d c(159.5, 119.5);
+  ActionRegionTrack track;
+  track.focal_px = f;
+  track.principal_px = c;
+  const int n = 61;
+  for (int i = 0; i < n; ++i) {
+    const double tau = static_cast<double>(i) / (n - 1);
+    const double z = 0.9 - 0.45 * tau;
+    const Eigen::Vector2d gripper = c + Eigen::Vector2d(0.0, 0.02) * (f / z);
+    const Eigen::Vector2d region = c + Eigen::Vector2d(0.04, 0.02) * (f / z);
+    track.tau.push_back(tau);
+    track.states.push_back(State(region.x(), region.y(), 0.1, 0.004 * 0.81 / (z * z)));
+    track.gripper_px.push_back(gripper);
+    track.gripper_depth_m.push_back(z);
+  }
+  OutcomeParams p = FeatureParams();
+  // in image units the region seems to move right and to slip 4 bandwidths in the hand
+  const Eigen::MatrixXd image = CalcOutcome(track, p).states;
+  EXPECT_NEAR(image(n - 1, 1) * p.position_bandwidth, 0.04 / 0.45 - 0.04 / 0.9, 1e-9);
+  EXPECT_NEAR(image(n - 1, 3) * p.hand_bandwidth, 0.04 / 0.45 - 0.04 / 0.9, 1e-9);
+  // in metres it moved along the axis only, and not at all in the hand
+  p.position_unit = PositionUnit::kMetric;
+  const Eigen::MatrixXd metric = CalcOutcome(track, p).states;
+  for (int i = 0; i < n; ++i) {
+    for (int col : {1, 2, 3, 4}) EXPECT_NEAR(metric(i, col), 0.0, 1e-9) << i << " " << col;
+  }
+  // a real slip of 1 cm down the hand at the end is one hand bandwidth in metres
+  track.states.back().centroid_px.y() += 0.01 * f / 0.45;
+  EXPECT_NEAR(CalcOutcome(track, p).states(n - 1, 4), 1.0, 1e-9);
+  EXPECT_NEAR(CalcOutcome(track, p).states(n - 1, 2), 0.01 / p.position_bandwidth, 1e-9);
+  // without the gripper's depth the metric unit is refused
+  track.gripper_depth_m.clear();
+  EXPECT_THROW(CalcOutcome(track, p), InputError);
+}
+
+TEST(TaskFeatures, TheElongationWeightedRotationIgnoresTheAxisOfARoundRegion) {
+  // the region's axis turns by 20° over the task: on an elongated region (axes 3:1) that is a
+  // rotation; on a near-round one (axes 1.05:1) the same angle is the noise of an ill-defined
+  // axis
+  const auto turning = [](double major_px, double minor_px) {
+    ActionRegionTrack track = ShakeTrack(0, 2, 1, kNoSlip, kDry);
+    for (size_t i = 0; i < track.states.size(); ++i) {
+      track.states[i].orientation_rad = 0.1 + 20 * kPi / 180 * track.tau[i];
+      track.states[i].major_axis_px = major_px;
+      track.states[i].minor_axis_px = minor_px;
+    }
+    return track;
+  };
+  OutcomeParams p = FeatureParams();
+  ASSERT_EQ(p.orientation_measure, OrientationMeasure::kAngle);
+  const double end = 20 * kPi / 180 / p.orientation_bandwidth;  // 2 bandwidths
+  // the angle alone: both regions turn 20°
+  EXPECT_NEAR(CalcOutcome(turning(30, 10), p).states.bottomRows(1)(0, 6), end, 1e-9);
+  EXPECT_NEAR(CalcOutcome(turning(21, 20), p).states.bottomRows(1)(0, 6), end, 1e-9);
+  // weighted: e = (M² − m²) / (M² + m²) = 0.8 for 3:1, 0.049 for 1.05:1
+  p.orientation_measure = OrientationMeasure::kElongationWeighted;
+  EXPECT_NEAR(CalcOutcome(turning(30, 10), p).states.bottomRows(1)(0, 6), 0.8 * end, 1e-9);
+  EXPECT_NEAR(CalcOutcome(turning(21, 20), p).states.bottomRows(1)(0, 6), 41.0 / 841 * end, 1e-9);
+  // so the round region's outcome stays next to one that did not turn
+  const Outcome still = CalcOutcome(turning(21, 20), FeatureParams());
+  ActionRegionTrack not_turning = turning(21, 20);
+  for (auto& s : not_turning.states) s.orientation_rad = 0.1;
+  EXPECT_LT(CalcKlDivergence(CalcOutcome(not_turning, p).distribution,
+                             CalcOutcome(turning(21, 20), p).distribution),
+            0.1 * CalcKlDivergence(CalcOutcome(not_turning, FeatureParams()).distribution,
+                                   still.distribution));
+  // the name round-trips and a misspelt one is refused with the accepted names
+  EXPECT_EQ(ParseOrientationMeasure(OrientationMeasureName(p.orientation_measure)),
+            OrientationMeasure::kElongationWeighted);
+  try {
+    ParseOrientationMeasure("elongated", "--orientation");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'elongated' (expected angle or elongation_weighted)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(TaskFeatures, TheTimeResolutionFollowsTheDemonstratedPeriod) {
   // a record whose object shakes at 2 Hz along y after a lift
   scenarios::RolloutRecord record;
