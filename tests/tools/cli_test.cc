@@ -195,6 +195,18 @@ TEST(Cli, LearnReplaysAtTheNextFrictionLevelWhileAClassIsShort) {
             std::string::npos)
       << misspelt.output;
   EXPECT_EQ(misspelt.output.find("sagat learn:"), std::string::npos) << misspelt.output;
+  for (const auto& [option, message] :
+       {std::pair<std::string, std::string>{"--orientation round",
+                                            "unknown orientation measure 'round' (expected angle "
+                                            "or elongation_weighted)"},
+        {"--position-unit metres",
+         "unknown position unit 'metres' (expected image, region or "
+         "metric)"}}) {
+    const Result named = RunSagat("learn --task pour " + option + " --out " + out);
+    EXPECT_EQ(named.code, 2) << named.output;
+    EXPECT_NE(named.output.find(message), std::string::npos) << named.output;
+    EXPECT_EQ(named.output.find("sagat learn:"), std::string::npos) << named.output;
+  }
 }
 
 TEST(Cli, RenderDrawsARecordAtAChosenTime) {
