@@ -165,12 +165,14 @@ struct OutcomeParams {
   FeatureReference reference = FeatureReference::kTaskStart;
   PositionUnit position_unit = PositionUnit::kImage;
   OrientationMeasure orientation_measure = OrientationMeasure::kAngle;
-  double position_bandwidth = 0.02;  ///< x₁, x₂ (unit ℓ; 0.02 ≈ 16 mm at the 0.8 m camera)
-  double position_range = 0.3;       ///< x₁, x₂
-  double hand_bandwidth = 0.01;  ///< x₃, x₄ (unit ℓ; ≈ 8 mm, the shake's 10 mm slip limit)
-  double hand_range = 0.06;      ///< x₃, x₄
-  double area_bandwidth = 0.1;   ///< x₅ (log ratio)
-  double area_range = 1.0;       ///< x₅
+  /// x₁, x₂ (unit ℓ; 0.02 ≈ 16 mm at the 0.8 m camera; metric: 20 mm)
+  double position_bandwidth = 0.02;
+  double position_range = 0.3;  ///< x₁, x₂
+  /// x₃, x₄ (unit ℓ; ≈ 8 mm, the shake's 10 mm slip limit; metric: 10 mm)
+  double hand_bandwidth = 0.01;
+  double hand_range = 0.06;                            ///< x₃, x₄
+  double area_bandwidth = 0.1;                         ///< x₅ (log ratio)
+  double area_range = 1.0;                             ///< x₅
   double orientation_bandwidth = 0.17453292519943295;  ///< x₆, rad (10°)
   double liquid_bandwidth = 0.05;                      ///< x₇ (fraction of the particles)
 

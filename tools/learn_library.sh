@@ -18,8 +18,8 @@ trap 'rm -rf "$work"' EXIT
 "$sagat" learn --quiet --task shake --object blue_mug --out "$work/blue_mug.json"
 # handover's features start from the object at rest before the grasp: its ground truth judges
 # the end state (tilt, clearance), which the closing grasp already moves; its positions are in
-# metres at the gripper's depth (the object comes towards the camera, from about 0.85 m to
-# 0.5 m), and its rotation counts as much as the region's axis is defined (a round region's
+# metres at the gripper's depth (the hand comes towards the camera, from 0.83 m to 0.47 m),
+# and its rotation counts as much as the region's axis is defined (a round region's
 # axis is noise)
 "$sagat" learn --quiet --task handover --object blue_mug --reference rest --position-unit metric \
   --orientation elongation_weighted --out "$work/blue_mug.json"
