@@ -170,9 +170,10 @@ OutcomeParams ReadOutcomeParams(const Reader& in, const json& j, const std::stri
   OutcomeParams p;
   // the task features' fields are absent from libraries written before them: the defaults
   ReadFieldsJson(in, j, f, &p,
-                 {"reference", "position_unit", "orientation_measure", "position_bandwidth",
-                  "position_range", "hand_bandwidth", "hand_range", "area_bandwidth", "area_range",
-                  "orientation_bandwidth", "liquid_bandwidth"});
+                 {"region", "reference", "position_unit", "orientation_measure",
+                  "position_bandwidth", "position_range", "hand_bandwidth", "hand_range",
+                  "area_bandwidth", "area_range", "orientation_bandwidth", "liquid_bandwidth",
+                  "clearance", "clearance_bandwidth", "clearance_range"});
   std::string error;
   if (!p.IsValid(&error)) in.Fail(f, error);
   return p;

@@ -145,7 +145,7 @@ bool HasPoint(const Eigen::Vector2d& p) { return std::isfinite(p.x()) && std::is
 Eigen::MatrixXd TaskFeatures(const ActionRegionTrack& track, const OutcomeParams& p) {
   const Eigen::Index n = static_cast<Eigen::Index>(track.tau.size());
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  Eigen::MatrixXd x = Eigen::MatrixXd::Constant(n, kNumTaskFeatures, nan);
+  Eigen::MatrixXd x = Eigen::MatrixXd::Constant(n, p.num_task_features(), nan);
   // the liquid is known whether or not the region is seen
   for (Eigen::Index f = 0; f < n; ++f) {
     x(f, 6) = track.liquid_out.empty() ? 0.0 : std::clamp(track.liquid_out[f], 0.0, 1.0);
@@ -212,6 +212,11 @@ Eigen::MatrixXd TaskFeatures(const ActionRegionTrack& track, const OutcomeParams
     x(f, 5) = WrapHalfTurn(s.orientation_rad - s0.orientation_rad);
     if (p.orientation_measure == OrientationMeasure::kElongationWeighted)
       x(f, 5) *= std::min(Elongation(s), Elongation(s0));
+    // the gap to the gripper in the position unit (NaN: not measured, not visible)
+    if (p.clearance && std::isfinite(s.gripper_gap_px)) {
+      const double scale = metric ? depth_at(f) / track.focal_px : 1.0 / unit;
+      x(f, kClearanceFeature) = std::min(s.gripper_gap_px * scale, p.clearance_range);
+    }
   }
   return x;
 }
@@ -240,9 +245,10 @@ void AddKernel(double x, int f, const OutcomeParams& p, double* m) {
 }
 
 Eigen::VectorXd TaskFeatureMass(const ActionRegionTrack& track, const OutcomeParams& p) {
-  std::vector<int> offset(kNumTaskFeatures + 1, 0);
-  for (int f = 0; f < kNumTaskFeatures; ++f) offset[f + 1] = offset[f] + p.feature_bins(f);
-  const int per_bin = offset[kNumTaskFeatures];
+  const int features = p.num_task_features();
+  std::vector<int> offset(features + 1, 0);
+  for (int f = 0; f < features; ++f) offset[f + 1] = offset[f] + p.feature_bins(f);
+  const int per_bin = offset[features];
   Eigen::VectorXd raw = Eigen::VectorXd::Zero(p.time_bins * per_bin);
   std::vector<int> frames_in_bin(p.time_bins, 0);
   const Eigen::MatrixXd x = TaskFeatures(track, p);
@@ -250,13 +256,13 @@ Eigen::VectorXd TaskFeatureMass(const ActionRegionTrack& track, const OutcomePar
   for (Eigen::Index fr = 0; fr < x.rows(); ++fr) {
     const int b = TimeBinOf(track.tau[fr], p.time_bins);
     ++frames_in_bin[b];
-    for (int f = 0; f < kNumTaskFeatures; ++f)
+    for (int f = 0; f < features; ++f)
       AddKernel(x(fr, f), f, p, raw.data() + b * per_bin + offset[f]);
   }
   // every (time bin, feature) block weighs 1 / (time_bins · features); empty: not visible
-  const double block_weight = 1.0 / (static_cast<double>(p.time_bins) * kNumTaskFeatures);
+  const double block_weight = 1.0 / (static_cast<double>(p.time_bins) * features);
   for (int b = 0; b < p.time_bins; ++b) {
-    for (int f = 0; f < kNumTaskFeatures; ++f) {
+    for (int f = 0; f < features; ++f) {
       auto block = raw.segment(b * per_bin + offset[f], p.feature_bins(f));
       if (frames_in_bin[b] > 0) {
         block *= block_weight / frames_in_bin[b];
@@ -272,10 +278,10 @@ Eigen::VectorXd TaskFeatureMass(const ActionRegionTrack& track, const OutcomePar
 // x_f / w_f); a feature that is not visible sits at (R_f / w_f + 10), away from every state.
 Eigen::MatrixXd TaskFeatureStates(const ActionRegionTrack& track, const OutcomeParams& p) {
   const Eigen::MatrixXd x = TaskFeatures(track, p);
-  Eigen::MatrixXd states(x.rows(), kNumTaskFeatures + 1);
+  Eigen::MatrixXd states(x.rows(), x.cols() + 1);
   for (Eigen::Index r = 0; r < x.rows(); ++r) {
     states(r, 0) = track.tau[r] * p.time_bins;
-    for (int f = 0; f < kNumTaskFeatures; ++f) {
+    for (int f = 0; f < x.cols(); ++f) {
       const double w = p.feature_bandwidth(f);
       const double far = p.feature_centre(f, p.feature_bins(f) - 2) / w + 10;
       states(r, f + 1) = std::isnan(x(r, f)) ? far : x(r, f) / w;
@@ -358,6 +364,8 @@ bool OutcomeParams::IsValid(std::string* error) const {
   if (kind != OutcomeKind::kOccupancy && kind != OutcomeKind::kStateHistogram &&
       kind != OutcomeKind::kTaskFeatures)
     return fail("kind", "unknown kind");
+  if (region != scenarios::CameraRegion::kOpening && region != scenarios::CameraRegion::kTaskPart)
+    return fail("region", "unknown camera region");
   if (reference != FeatureReference::kTaskStart && reference != FeatureReference::kRest)
     return fail("reference", "unknown reference");
   if (position_unit != PositionUnit::kImage && position_unit != PositionUnit::kRegion &&
@@ -374,7 +382,8 @@ bool OutcomeParams::IsValid(std::string* error) const {
                   {"hand", hand_bandwidth, hand_range},
                   {"area", area_bandwidth, area_range},
                   {"orientation", orientation_bandwidth, kPi / 2},
-                  {"liquid", liquid_bandwidth, 1.0}};
+                  {"liquid", liquid_bandwidth, 1.0},
+                  {"clearance", clearance_bandwidth, clearance_range}};
   for (const auto& f : features) {
     if (!(f.bandwidth > 0 && std::isfinite(f.bandwidth) && f.range >= f.bandwidth &&
           std::isfinite(f.range) && f.range / f.bandwidth <= 500)) {
@@ -418,7 +427,7 @@ int OutcomeParams::num_bins() const {
   if (kind == OutcomeKind::kOccupancy) return time_bins * occupancy_rows * occupancy_columns;
   if (kind == OutcomeKind::kTaskFeatures) {
     int per_bin = 0;
-    for (int f = 0; f < kNumTaskFeatures; ++f) per_bin += feature_bins(f);
+    for (int f = 0; f < num_task_features(); ++f) per_bin += feature_bins(f);
     return time_bins * per_bin;
   }
   return time_bins * (u_bins + v_bins + orientation_bins + area_bins + 1);
@@ -436,6 +445,8 @@ double OutcomeParams::feature_bandwidth(int f) const {
       return area_bandwidth;
     case 5:
       return orientation_bandwidth;
+    case kClearanceFeature:
+      return clearance_bandwidth;
     default:
       return liquid_bandwidth;
   }
@@ -444,13 +455,14 @@ double OutcomeParams::feature_bandwidth(int f) const {
 int OutcomeParams::feature_bins(int f) const {
   const double w = feature_bandwidth(f);
   if (f == 6) return static_cast<int>(std::ceil(1.0 / w - 1e-9)) + 2;  // k = 0…K, not visible
+  if (f == kClearanceFeature) return static_cast<int>(std::ceil(clearance_range / w - 1e-9)) + 2;
   const double range = f < 2 ? position_range : f < 4 ? hand_range : f == 4 ? area_range : kPi / 2;
   return 2 * static_cast<int>(std::ceil(range / w - 1e-9)) + 2;  // k = −K…K, not visible
 }
 
 double OutcomeParams::feature_centre(int f, int k) const {
   const double w = feature_bandwidth(f);
-  if (f == 6) return k * w;
+  if (f == 6 || f == kClearanceFeature) return k * w;
   const int centres = feature_bins(f) - 1;
   return (k - (centres - 1) / 2) * w;
 }

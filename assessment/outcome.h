@@ -46,6 +46,10 @@
 ///           e = (M² − m²) / (M² + m²) ∈ [0, 1] of the equivalent ellipse's axes M ≥ m, so a
 ///           near-round region, whose axis is noise, adds a rotation near 0)
 ///      x₇ = the fraction of the liquid out of the held object (liquid_out in the track)
+///      x₈ = min(gap, R₈) / ℓ (only with `clearance`): the image gap between the region and
+///           the gripper (ActionRegionState::gripper_gap_px, the nearest pixels of the two;
+///           metric: gap · z_f / f_x), what the handover's clearance criterion judges as the
+///           camera sees it (a lower bound of the 3-D gap); bins k·w₈, k = 0…⌈R₈ / w₈⌉
 ///    With the rest reference, what the closing grasp did to the object (turned or moved it in
 ///    the hand, covered part of the region) is seen from the first task frame on.
 ///    Each feature f has a bandwidth w_f (its tolerance: `*_bandwidth`) and a range R_f; its
@@ -55,7 +59,8 @@
 ///    bins within 4 w_f (x clamped to the range first), normalised to 1 (a density estimate,
 ///    not a hard count: a state between two bin centres shares its mass); a hidden frame (or
 ///    one without a gripper point) adds 1 to the not-visible bin of the visual features.
-///    Each (time bin, feature) block is normalised to weigh 1 / (time_bins · 7); a time bin
+///    Each (time bin, feature) block is normalised to weigh 1 / (time_bins · F), F the number
+///    of features (7, or 8 with `clearance`); a time bin
 ///    without frames (a rollout that stopped early) is all not visible. The discrete KL of
 ///    two such outcomes is the mean over blocks of the blocks' KL, and two kernels whose
 ///    centres differ by Δ give about Δ² / (2 w_f²): a deviation is counted in tolerances.
@@ -146,12 +151,17 @@ inline void ParseEnum(const std::string& name, PositionUnit* unit) {
   *unit = ParsePositionUnit(name, "");
 }
 
-/// The number of task features (x₁ … x₇).
+/// The number of task features always computed (x₁ … x₇); OutcomeParams::clearance adds x₈.
 inline constexpr int kNumTaskFeatures = 7;
+/// The index of the optional clearance feature x₈.
+inline constexpr int kClearanceFeature = 7;
 
 /// How a rollout becomes a distribution. Value type, stored in the library.
 struct OutcomeParams {
   OutcomeKind kind = OutcomeKind::kStateHistogram;
+  /// What the camera segments as the action region (scenarios::CameraRegion): the rollouts
+  /// scored against this entry are rendered with it.
+  scenarios::CameraRegion region = scenarios::CameraRegion::kOpening;
   int time_bins = 8;               ///< > 0
   int occupancy_rows = 6;          ///< pooled grid; divides kOccupancyRows (12)
   int occupancy_columns = 8;       ///< pooled grid; divides kOccupancyColumns (16)
@@ -175,6 +185,10 @@ struct OutcomeParams {
   double area_range = 1.0;                             ///< x₅
   double orientation_bandwidth = 0.17453292519943295;  ///< x₆, rad (10°)
   double liquid_bandwidth = 0.05;                      ///< x₇ (fraction of the particles)
+  /// x₈, the image gap between the region and the gripper (file comment): off by default.
+  bool clearance = false;
+  double clearance_bandwidth = 0.005;  ///< x₈ (unit ℓ; metric: 5 mm, half the handover's 10 mm)
+  double clearance_range = 0.03;       ///< x₈: larger gaps count as this
 
   /// True when every field is usable; else false and a message naming the first bad field.
   /// Nullable: error.
@@ -183,7 +197,9 @@ struct OutcomeParams {
   void Validate(const std::string& what = "outcome parameters") const;
   /// The number of bins n of a distribution made with these parameters.
   int num_bins() const;
-  /// Task features: the bins of feature f ∈ [0, kNumTaskFeatures) including its not-visible
+  /// Task features: how many (kNumTaskFeatures, plus x₈ with `clearance`).
+  int num_task_features() const { return clearance ? kNumTaskFeatures + 1 : kNumTaskFeatures; }
+  /// Task features: the bins of feature f ∈ [0, num_task_features()) including its not-visible
   /// bin, and the bin centre of index k (k < bins − 1).
   int feature_bins(int f) const;
   double feature_centre(int f, int k) const;
@@ -194,6 +210,7 @@ struct OutcomeParams {
   template <typename Self, typename Visitor>
   static void VisitFields(Self& self, Visitor&& visit) {
     visit("kind", self.kind);
+    visit("region", self.region);
     visit("time_bins", self.time_bins);
     visit("occupancy_rows", self.occupancy_rows);
     visit("occupancy_columns", self.occupancy_columns);
@@ -214,6 +231,9 @@ struct OutcomeParams {
     visit("area_range", self.area_range);
     visit("orientation_bandwidth", self.orientation_bandwidth);
     visit("liquid_bandwidth", self.liquid_bandwidth);
+    visit("clearance", self.clearance);
+    visit("clearance_bandwidth", self.clearance_bandwidth);
+    visit("clearance_range", self.clearance_range);
   }
 };
 
@@ -222,9 +242,10 @@ bool operator==(const OutcomeParams& a, const OutcomeParams& b);
 /// The dimension of a per-frame state vector (τ, u, v, θ, √a).
 inline constexpr int kStateDimension = 5;
 /// The dimension of the per-frame states of outcomes made with `params`: kStateDimension, or
-/// 1 + kNumTaskFeatures for task features.
+/// 1 + params.num_task_features() for task features.
 inline int StateDimension(const OutcomeParams& params) {
-  return params.kind == OutcomeKind::kTaskFeatures ? 1 + kNumTaskFeatures : kStateDimension;
+  return params.kind == OutcomeKind::kTaskFeatures ? 1 + params.num_task_features()
+                                                   : kStateDimension;
 }
 
 /// One outcome α. Value type.

@@ -41,6 +41,7 @@ CandidateEvaluation CandidateScorer::Evaluate(const scenarios::GraspCandidate& g
   options.camera_view = view_;
   options.camera = entry_ ? entry_->camera : task_.camera;
   options.camera_outputs = outputs;
+  options.camera_region = params_.region;
   options.fault = limits.fault;
   const auto deadline_from_now = [&] {
     if (!(limits.timeout_s > 0)) return std::chrono::steady_clock::time_point::max();

@@ -15,6 +15,8 @@ const ActionRegionState& CameraView::Observe(const Camera& camera, const SceneSn
   renderer_.Render(camera, snapshot, &frame_, all_images ? RenderTargets{} : segmenter_->targets());
   segmenter_->Segment(frame_, &mask_);
   state_ = CalcActionRegionState(mask_, min_area_px_);
+  state_.gripper_gap_px =
+      CalcGapToLabel(mask_, state_, frame_.labels, ToLabel(PartLabel::kGripper), &gap_scratch_);
   return state_;
 }
 

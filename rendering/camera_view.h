@@ -36,7 +36,8 @@ class CameraView {
   Renderer& renderer() { return renderer_; }
   Segmenter& segmenter() { return *segmenter_; }
 
-  /// Renders the snapshot, segments it and returns the action-region state. Reuses its
+  /// Renders the snapshot, segments it and returns the action-region state, with its image gap
+  /// to the gripper (PartLabel::kGripper in the label image). Reuses its
   /// buffers (no image allocation after the first frame of a size). With `all_images` false
   /// only the images the segmenter reads are rendered (frame() has the others empty).
   /// @throws InputError as Renderer::Render().
@@ -54,6 +55,7 @@ class CameraView {
   RenderedFrame frame_;
   MaskImage mask_;
   ActionRegionState state_;
+  GapScratch gap_scratch_;
 };
 
 }  // namespace sagat::rendering

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -146,6 +147,58 @@ ActionRegionState CalcActionRegionState(const MaskImage& mask, double min_area_p
   const cv::Rect box = cv::boundingRect(m);
   state.bounding_box = PixelBox{box.x, box.y, box.width, box.height};
   return state;
+}
+
+double CalcGapToLabel(const MaskImage& mask, const ActionRegionState& state,
+                      const LabelImage& labels, Label label, GapScratch* scratch) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (mask.width != labels.width || mask.height != labels.height) {
+    ThrowInputError("", "labels",
+                    "the mask is " + std::to_string(mask.width) + "x" +
+                        std::to_string(mask.height) + " but the label image " +
+                        std::to_string(labels.width) + "x" + std::to_string(labels.height));
+  }
+  if (!state.visible || mask.empty()) return nan;
+  // the window: the region's box grown by kGapWindowPx; a label pixel outside it is farther
+  const PixelBox& b = state.bounding_box;
+  const int x0 = std::max(0, b.x - kGapWindowPx), y0 = std::max(0, b.y - kGapWindowPx);
+  const int x1 = std::min(mask.width, b.x + b.width + kGapWindowPx);
+  const int y1 = std::min(mask.height, b.y + b.height + kGapWindowPx);
+  const int w = x1 - x0, h = y1 - y0;
+  if (w <= 0 || h <= 0) return nan;
+  GapScratch local;
+  GapScratch& s = scratch ? *scratch : local;
+  s.free.resize(static_cast<size_t>(w) * h);
+  s.distance.resize(static_cast<size_t>(w) * h);
+  bool near = false;
+  for (int v = 0; v < h; ++v) {
+    const std::uint32_t* line = labels.data.data() + static_cast<size_t>(v + y0) * labels.width;
+    std::uint8_t* out = s.free.data() + static_cast<size_t>(v) * w;
+    for (int u = 0; u < w; ++u) {
+      const bool hit = line[u + x0] == label;
+      out[u] = hit ? 0 : 255;
+      near = near || hit;
+    }
+  }
+  if (!near) {
+    // farther than the window, or not in view at all
+    const bool anywhere =
+        std::find(labels.data.begin(), labels.data.end(), label) != labels.data.end();
+    return anywhere ? kGapWindowPx : nan;
+  }
+  const cv::Mat free(h, w, CV_8UC1, s.free.data());
+  cv::Mat distance(h, w, CV_32FC1, s.distance.data());
+  cv::distanceTransform(free, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  SAGAT_DEMAND(distance.data == reinterpret_cast<std::uint8_t*>(s.distance.data()));
+  float gap = static_cast<float>(kGapWindowPx);
+  for (int v = b.y; v < b.y + b.height; ++v) {
+    const std::uint8_t* line = mask.data.data() + static_cast<size_t>(v) * mask.width;
+    const float* d = s.distance.data() + static_cast<size_t>(v - y0) * w;
+    for (int u = b.x; u < b.x + b.width; ++u) {
+      if (line[u]) gap = std::min(gap, d[u - x0]);
+    }
+  }
+  return gap;
 }
 
 double CalcMaskIou(const MaskImage& a, const MaskImage& b) {

@@ -124,6 +124,21 @@ struct ActionRegionState {
   double major_axis_px = 0;    ///< full major-axis length of the equivalent ellipse (px)
   double minor_axis_px = 0;    ///< full minor-axis length (px)
   PixelBox bounding_box;       ///< of the mask pixels; empty when not visible
+  /// The image gap between the region and the gripper: the smallest distance (px) between the
+  /// centres of a region pixel and a gripper pixel (1 for touching pixels), at most
+  /// kGapWindowPx (farther reads as kGapWindowPx). NaN when the region or the gripper is not
+  /// in view, or when it was not measured (CalcActionRegionState() leaves it; CameraView sets
+  /// it).
+  double gripper_gap_px = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// How far CalcGapToLabel() looks beyond the region's bounding box (px).
+inline constexpr int kGapWindowPx = 64;
+
+/// Scratch images of CalcGapToLabel(), reused from call to call.
+struct GapScratch {
+  std::vector<std::uint8_t> free;
+  std::vector<float> distance;
 };
 
 /// Computes the state of the region in `mask` (OpenCV moments and bounding rectangle).
@@ -131,6 +146,14 @@ struct ActionRegionState {
 /// @param[in] mask non-zero inside the region.
 /// @param[in] min_area_px the smallest area (pixels) reported as visible (default 1).
 ActionRegionState CalcActionRegionState(const MaskImage& mask, double min_area_px = 1);
+
+/// The gap between the region of `mask` (whose state is `state`) and the pixels of `label` in
+/// `labels`: as ActionRegionState::gripper_gap_px. An exact Euclidean distance transform
+/// (OpenCV) over the region's bounding box grown by kGapWindowPx; about 0.1 ms for a small
+/// region at 320 × 240.
+/// @throws InputError if the mask and the label image differ in size.
+double CalcGapToLabel(const MaskImage& mask, const ActionRegionState& state,
+                      const LabelImage& labels, Label label, GapScratch* scratch = nullptr);
 
 /// Intersection over union of two masks of one size (1 when both are empty).
 /// @throws InputError if the sizes differ.

@@ -171,8 +171,9 @@ nlohmann::json CameraJson(const RolloutRecord& r) {
       {"cy", c.cy},       {"pose", PoseJson(c.X_WC)}};
   std::vector<int> visible;
   std::vector<double> area, fraction, orientation;
-  json centroid = json::array(), box = json::array();
+  json centroid = json::array(), box = json::array(), gap = json::array();
   for (const rendering::ActionRegionState& a : r.action_region) {
+    gap.push_back(std::isfinite(a.gripper_gap_px) ? json(a.gripper_gap_px) : json(nullptr));
     visible.push_back(a.visible ? 1 : 0);
     area.push_back(a.area_px);
     fraction.push_back(a.area_fraction);
@@ -190,7 +191,8 @@ nlohmann::json CameraJson(const RolloutRecord& r) {
                           {"area_fraction", fraction},
                           {"centroid_px", centroid},
                           {"orientation_rad", orientation},
-                          {"bounding_box", box}};
+                          {"bounding_box", box},
+                          {"gripper_gap_px", gap}};
   return out;
 }
 

@@ -154,8 +154,9 @@ struct RolloutOptions {
   /// The worker thread's camera view; when set, every recorded frame is rendered and its
   /// action-region state recorded. Nullable (no camera).
   rendering::CameraView* camera_view = nullptr;
-  rendering::Camera camera;      ///< the robot's head camera
-  CameraOutputs camera_outputs;  ///< pictures and video, on request
+  rendering::Camera camera;                             ///< the robot's head camera
+  CameraOutputs camera_outputs;                         ///< pictures and video, on request
+  CameraRegion camera_region = CameraRegion::kOpening;  ///< what the camera segments
   /// The rollout stops as kTimedOut at the first frame after this time (checked once per
   /// recorded frame), in the settle too when the rollout settles its own scene. The default
   /// never expires.

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <utility>
 
 #include "sagat/common/atomic_file.h"
 #include "sagat/common/error.h"
 #include "sagat/rendering/media.h"
 #include "sagat/rendering/shapes.h"
 #include "sagat/scenarios/rollout.h"
+#include "sagat/scenarios/success.h"
 
 namespace sagat::scenarios {
 namespace {
@@ -20,11 +22,37 @@ using rendering::ToLabel;
 // the mask within IoU 0.99 at the default camera; see rendering/shapes.h).
 constexpr size_t kSimplifyAbove = 10000;
 
+constexpr std::pair<const char*, CameraRegion> kRegionNames[] = {
+    {"opening", CameraRegion::kOpening}, {"task_part", CameraRegion::kTaskPart}};
+
 }  // namespace
+
+const char* CameraRegionName(CameraRegion region) {
+  for (const auto& [name, value] : kRegionNames) {
+    if (value == region) return name;
+  }
+  return "?";
+}
+
+CameraRegion ParseCameraRegion(const std::string& name, const std::string& what) {
+  for (const auto& [n, value] : kRegionNames) {
+    if (name == n) return value;
+  }
+  ThrowInputError("", what, "unknown camera region '" + name + "' (expected opening or task_part)");
+}
+
+std::optional<ObjectPart> CalcCameraRegionPart(const ObjectModel& object, const std::string& task) {
+  if (task == "handover") return CalcReceiverPart(object);
+  const auto it = object.spec.action_region.find(task);
+  if (it == object.spec.action_region.end() || it->second == "opening") return std::nullopt;
+  const ObjectPart* part = object.spec.FindPart(it->second);
+  if (part == nullptr) return std::nullopt;
+  return *part;
+}
 
 RolloutCamera::RolloutCamera(rendering::CameraView* view, const rendering::Camera& camera,
                              const ObjectModel& object, const TaskSpec& task,
-                             const CameraOutputs& outputs)
+                             const CameraOutputs& outputs, CameraRegion region)
     : view_(view), camera_(camera), outputs_(outputs), liquid_radius_(task.liquid.radius) {
   SAGAT_DEMAND(view != nullptr);
   camera_.Validate("camera");
@@ -59,8 +87,22 @@ RolloutCamera::RolloutCamera(rendering::CameraView* view, const rendering::Camer
     instance.color = object.spec.color.cast<float>();
     object_parts_.push_back(instance);
   }
+  const std::optional<ObjectPart> part =
+      region == CameraRegion::kTaskPart ? CalcCameraRegionPart(object, task.name) : std::nullopt;
   const physics::Cavity& cavity = object.geometry.cavity;
-  if (!cavity.empty()) {
+  if (part) {
+    // the part's own shape, a little larger, over the object's pixels inside it
+    const Eigen::Vector3d size =
+        2 * part->half_size + Eigen::Vector3d::Constant(2 * kRegionMarginM);
+    rendering::MeshInstance marker;
+    marker.mesh = renderer.AddMesh(part->kind == ObjectPart::Kind::kCylinder
+                                       ? rendering::MakeCylinderMesh(0.5 * size.x(), size.z())
+                                       : rendering::MakeBoxMesh(size));
+    marker.X_WM = part->X_OP;
+    marker.label = ToLabel(PartLabel::kActionRegion);
+    marker.in_color = false;
+    object_parts_.push_back(marker);
+  } else if (!cavity.empty()) {
     const Eigen::AlignedBox3d& b = cavity.bounds();
     const double radius = 0.25 * (b.sizes().x() + b.sizes().y());
     rendering::MeshInstance cap;

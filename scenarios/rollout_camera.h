@@ -5,6 +5,7 @@
 /// contact sheet.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,31 @@ struct SceneState;
 /// region covers (row-major, top row first) is an occupancy outcome's raw material.
 inline constexpr int kOccupancyColumns = 16;
 inline constexpr int kOccupancyRows = 12;
+
+/// What the label image marks as the action region (rendering::PartLabel::kActionRegion):
+///  - kOpening: the cap of the object's opening (its cavity's rim), for every task;
+///  - kTaskPart: the task's own part, as the paper's segmenter would detect it: for handover
+///    the part the receiver takes (CalcReceiverPart(): the handle, or the body below G*), for
+///    the other tasks the object's action_region part (pour: the opening, drawn as the cap).
+///    The part's box or cylinder, grown by kRegionMarginM, is drawn into the label image only,
+///    so it labels the object's pixels inside it that the camera sees.
+/// Without such a part (or a cavity for the cap), nothing is marked.
+enum class CameraRegion { kOpening, kTaskPart };
+/// "opening" or "task_part".
+const char* CameraRegionName(CameraRegion region);
+/// @throws InputError for any other name (naming `what`).
+CameraRegion ParseCameraRegion(const std::string& name, const std::string& what = "region");
+// the names for the field archives (common/internal/json_fields.h)
+inline const char* EnumName(CameraRegion region) { return CameraRegionName(region); }
+inline void ParseEnum(const std::string& name, CameraRegion* region) {
+  *region = ParseCameraRegion(name, "");
+}
+
+/// How far the part drawn for CameraRegion::kTaskPart stands out of the part (m).
+inline constexpr double kRegionMarginM = 1e-3;
+
+/// The part CameraRegion::kTaskPart marks for `task` (empty: the opening's cap). Not null.
+std::optional<ObjectPart> CalcCameraRegionPart(const ObjectModel& object, const std::string& task);
 
 struct CameraOutputs {
   std::string frames_dir;          ///< one PNG per frame (colour with the action-region outline)
@@ -54,7 +80,8 @@ class RolloutCamera {
   /// @param[in] view the worker's CameraView; must outlive this object.
   /// @throws InputError if the camera is invalid or an output cannot be opened.
   RolloutCamera(rendering::CameraView* view, const rendering::Camera& camera,
-                const ObjectModel& object, const TaskSpec& task, const CameraOutputs& outputs);
+                const ObjectModel& object, const TaskSpec& task, const CameraOutputs& outputs,
+                CameraRegion region = CameraRegion::kOpening);
   ~RolloutCamera();
 
   /// Renders one frame and records its action-region state.

@@ -36,6 +36,8 @@ struct LearnArgs {
   std::string position_unit = "image";
   std::string reference = "task_start";
   std::string orientation = "angle";
+  bool clearance = false;
+  std::string region = "opening";
   std::vector<double> friction_levels;  ///< pad μ per level (empty: the task's)
   bool quiet = false;
 };
@@ -163,6 +165,8 @@ void Run(const LearnArgs& a) {
   params.position_unit = assessment::ParsePositionUnit(a.position_unit, "--position-unit");
   params.reference = assessment::ParseFeatureReference(a.reference, "--reference");
   params.orientation_measure = assessment::ParseOrientationMeasure(a.orientation, "--orientation");
+  params.clearance = a.clearance;
+  params.region = scenarios::ParseCameraRegion(a.region, "--region");
   const assessment::DivergenceKind divergence =
       assessment::ParseDivergenceKind(a.divergence, "--divergence");
   CreateOutputFolders({a.out, a.plot});
@@ -185,6 +189,12 @@ void Run(const LearnArgs& a) {
               task.name.c_str(), object->spec.name.c_str(), dmp::DmpKindName(policy.kind()),
               task.policy.demo.c_str(), a.min_per_class);
   std::fflush(stdout);
+  // the entry being learnt, with no outcomes yet (every replay scores C = 0): its outcome
+  // parameters tell the replays' camera what to segment
+  assessment::TaskAffordance learning;
+  learning.task = task.name;
+  learning.outcome_params = params;
+  learning.camera = task.camera;
   // run the replays with the camera (no library yet); while a class has fewer than
   // min_per_class members, replay further sampled candidates (more seeds as needed)
   std::vector<assessment::CandidateEvaluation> evaluations;
@@ -206,7 +216,7 @@ void Run(const LearnArgs& a) {
     const std::vector<scenarios::GraspCandidate> batch(grasps.begin() + evaluations.size(),
                                                        grasps.end());
     const auto more =
-        ScoreAll(*object, first_task, policy, nullptr, batch, a.seed, a.threads, a.quiet);
+        ScoreAll(*object, first_task, policy, &learning, batch, a.seed, a.threads, a.quiet);
     evaluations.insert(evaluations.end(), more.begin(), more.end());
     if (count()) break;
     if (static_cast<int>(evaluations.size()) >= a.max_replays) break;
@@ -250,7 +260,7 @@ void Run(const LearnArgs& a) {
       const std::vector<scenarios::GraspCandidate> batch(again.begin() + start,
                                                          again.begin() + start + n);
       const auto more =
-          ScoreAll(*object, level_task, policy, nullptr, batch, a.seed, a.threads, a.quiet);
+          ScoreAll(*object, level_task, policy, &learning, batch, a.seed, a.threads, a.quiet);
       evaluations.insert(evaluations.end(), more.begin(), more.end());
       run += static_cast<int>(n);
     }
@@ -397,6 +407,14 @@ void AddLearnCommand(CLI::App* app) {
                   "task features' rotation x6: angle, or elongation_weighted (the angle times the "
                   "region's elongation, so a near-round region's noisy axis counts little)")
       ->capture_default_str();
+  cmd->add_option("--region", args->region,
+                  "what the camera segments as the action region: opening (the cap of the "
+                  "object's opening) or task_part (the task's part: for handover the part the "
+                  "receiver takes)")
+      ->capture_default_str();
+  cmd->add_flag("--clearance", args->clearance,
+                "task features' x8: the image gap between the action region and the gripper "
+                "(what the handover's clearance criterion judges), up to 30 mm");
   cmd->add_option("--plot", args->plot,
                   "PNG of confidence against success with delta (default: the library's path with "
                   "_<task>.png)");

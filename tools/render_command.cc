@@ -36,7 +36,9 @@ void WritePanels(const rendering::Camera& camera, const rendering::RenderedFrame
                  const std::string& out) {
   rendering::MaskImage mask;
   rendering::LabelSegmenter().Segment(frame, &mask);
-  const rendering::ActionRegionState state = rendering::CalcActionRegionState(mask);
+  rendering::ActionRegionState state = rendering::CalcActionRegionState(mask);
+  state.gripper_gap_px = rendering::CalcGapToLabel(
+      mask, state, frame.labels, rendering::ToLabel(rendering::PartLabel::kGripper));
   const RgbImage panels = rendering::MakeRenderPanels(frame);
   rendering::WritePng(out, panels);
 
@@ -50,6 +52,9 @@ void WritePanels(const rendering::Camera& camera, const rendering::RenderedFrame
         state.orientation_rad * 180 / M_PI, state.bounding_box.x,
         state.bounding_box.x + state.bounding_box.width - 1, state.bounding_box.y,
         state.bounding_box.y + state.bounding_box.height - 1);
+    if (std::isfinite(state.gripper_gap_px))
+      std::printf("gap to the gripper: %.1f px%s\n", state.gripper_gap_px,
+                  state.gripper_gap_px >= rendering::kGapWindowPx ? " or more" : "");
   } else {
     std::printf("action region: not visible\n");
   }

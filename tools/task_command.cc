@@ -37,6 +37,7 @@ struct TaskRunArgs {
   uint64_t seed = 1;
   TaskOverrides overrides;
   bool camera = false;
+  std::string region = "opening";
   std::string policy_frame, arm;
 };
 
@@ -98,6 +99,7 @@ void Run(const TaskRunArgs& a) {
       a.policy.empty() ? scenarios::FitTaskPolicy(task) : dmp::LoadPolicy(a.policy);
   scenarios::RolloutOptions options;
   std::unique_ptr<rendering::CameraView> view;
+  options.camera_region = scenarios::ParseCameraRegion(a.region, "--region");
   if (a.camera) {
     options.camera = task.camera;
     view = std::make_unique<rendering::CameraView>();
@@ -144,6 +146,10 @@ void AddTaskCommand(CLI::App* app) {
                   "arm file (YAML) that must reach the hand path, or none; default: the task's");
   cmd->add_flag("--camera", args->camera,
                 "render the task's camera at every frame into the record");
+  cmd->add_option("--region", args->region,
+                  "with --camera, what it segments as the action region: opening or task_part "
+                  "(the task's part, as a library learnt with --region task_part sees it)")
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "write the rollout record (JSON)");
   cmd->add_option("--success", args->success_out, "write the verdict (JSON)");
   cmd->callback([args] { Run(*args); });

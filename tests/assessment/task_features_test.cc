@@ -1,6 +1,7 @@
 // The task-feature outcome: relative, appearance-normalised features with kernels centred on
 // bin centres, the explicit smoothing and the bounded confidence, on crafted tracks.
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -265,6 +266,43 @@ TEST(TaskFeatures, TheElongationWeightedRotationIgnoresTheAxisOfARoundRegion) {
               std::string::npos)
         << e.what();
   }
+}
+
+// x₈ sees what the handover's clearance criterion judges: a hand on the receiver's part (the
+// region touches the gripper in the image) differs from one clear of it, which the other
+// features, all relative to the reference, do not tell apart.
+TEST(TaskFeatures, TheClearanceSeesAHandOnTheReceiversPart) {
+  const auto with_gap = [](double gap_px) {
+    ActionRegionTrack track = ShakeTrack(0, 2, 1, kNoSlip, kDry);
+    for (auto& s : track.states) s.gripper_gap_px = gap_px;
+    track.gripper_depth_m.assign(track.tau.size(), 0.5);
+    return track;
+  };
+  OutcomeParams p = FeatureParams();
+  p.position_unit = PositionUnit::kMetric;
+  ASSERT_FALSE(p.clearance);
+  const int bins = p.num_bins();
+  const ActionRegionTrack clear = with_gap(21), touching = with_gap(1);
+  // without x₈ the two are one outcome
+  EXPECT_EQ(CalcOutcome(clear, p), CalcOutcome(touching, p));
+  p.clearance = true;
+  EXPECT_EQ(p.num_bins(), bins + p.time_bins * (6 + 2));  // k = 0…6 of 5 mm, and not visible
+  const Outcome a = CalcOutcome(clear, p);
+  EXPECT_EQ(a.states.cols(), 1 + 8);
+  // 21 px at 0.5 m is 40 mm: beyond the 30 mm range, so it counts as 30 mm (6 bandwidths)
+  EXPECT_NEAR(a.states(0, 8), 6.0, 1e-9);
+  EXPECT_NEAR(CalcOutcome(touching, p).states(0, 8), 1 * 0.5 / 262.5 / p.clearance_bandwidth, 1e-9);
+  ConfidenceOptions options;
+  options.reference_divergence = 0.01;
+  const double c_clear = CalcConfidence({a}, CalcOutcome(with_gap(30), p), options).confidence;
+  const double c_touching = CalcConfidence({a}, CalcOutcome(touching, p), options).confidence;
+  EXPECT_EQ(c_clear, 1.0);  // both beyond the range
+  EXPECT_LT(c_touching, 0.5);
+  // a gap that is not seen (no gripper in view) goes to the not-visible bin, not to 0
+  EXPECT_FALSE(CalcOutcome(with_gap(std::numeric_limits<double>::quiet_NaN()), p) ==
+               CalcOutcome(touching, p));
+  p.clearance_bandwidth = 0;
+  EXPECT_THROW(CalcOutcome(clear, p), InputError);
 }
 
 TEST(TaskFeatures, TheTimeResolutionFollowsTheDemonstratedPeriod) {

@@ -154,5 +154,37 @@ TEST(Segmenter, MaskIou) {
   EXPECT_THROW(CalcMaskIou(a, MaskImage(2, 2)), InputError);
 }
 
+// The gap between a region and the gripper's pixels: between pixel centres, 1 for touching
+// pixels, capped at the window, NaN when either is missing.
+TEST(Segmenter, GapToTheGripperIsTheDistanceBetweenTheNearestPixels) {
+  const Label gripper = ToLabel(PartLabel::kGripper);
+  MaskImage mask(200, 100);
+  LabelImage labels(200, 100);
+  for (int v = 40; v < 50; ++v) {
+    for (int u = 10; u < 20; ++u) mask.at(u, v) = 255;
+  }
+  const ActionRegionState state = CalcActionRegionState(mask);
+  // no gripper in the image
+  EXPECT_TRUE(std::isnan(CalcGapToLabel(mask, state, labels, gripper)));
+  // a gripper column at u = 30: 11 px from the region's last column (u = 19)
+  for (int v = 0; v < 100; ++v) labels.at(30, v) = gripper;
+  GapScratch scratch;
+  EXPECT_FLOAT_EQ(CalcGapToLabel(mask, state, labels, gripper, &scratch), 11);
+  // a gripper pixel diagonal to the corner (22, 52) from (19, 49): √(3² + 3²)
+  labels.at(22, 52) = gripper;
+  EXPECT_NEAR(CalcGapToLabel(mask, state, labels, gripper, &scratch), std::sqrt(18.0), 1e-4);
+  // touching
+  labels.at(20, 45) = gripper;
+  EXPECT_FLOAT_EQ(CalcGapToLabel(mask, state, labels, gripper, &scratch), 1);
+  // beyond the window: a gripper only at u = 150 reads as the window
+  LabelImage far(200, 100);
+  for (int v = 0; v < 100; ++v) far.at(150, v) = gripper;
+  EXPECT_EQ(CalcGapToLabel(mask, state, far, gripper), kGapWindowPx);
+  // no region
+  EXPECT_TRUE(std::isnan(CalcGapToLabel(
+      MaskImage(200, 100), CalcActionRegionState(MaskImage(200, 100)), labels, gripper)));
+  EXPECT_THROW(CalcGapToLabel(mask, state, LabelImage(20, 10), gripper), InputError);
+}
+
 }  // namespace
 }  // namespace sagat::rendering

@@ -14,6 +14,8 @@
 #include "sagat/scenarios/demonstration.h"
 #include "sagat/scenarios/record_file.h"
 #include "sagat/scenarios/scene_cache.h"
+#include "sagat/scenarios/success.h"
+#include "sagat/scenarios/task.h"
 
 namespace sagat::scenarios {
 namespace {
@@ -335,6 +337,45 @@ TEST(RolloutCamera, OccupancyIsEachCellsShareOfTheMask) {
       EXPECT_GT(any, 0) << "the opening is in view at " << width << " px";
     }
   }
+}
+
+// CameraRegion::kTaskPart marks the handover's receiver part (the mug's handle) instead of the
+// opening, and the gap to the gripper tells a hand clear of the handle from one on it.
+TEST(RolloutCamera, TheTaskPartMarksTheHandleAndItsGapToTheGripper) {
+  const Fixture& s = Shared();
+  const TaskSpec task = LoadTaskSpec(kScenarios + "tasks/handover.yaml");
+  const GraspCandidate body_top = LoadGraspFile(kScenarios + "grasps/blue_mug_body_top.yaml");
+  const ObjectPart handle = CalcReceiverPart(*s.mug);
+  ASSERT_EQ(handle.name, "handle");
+  const Eigen::Vector2d handle_px = task.camera.Project(task.X_WO * handle.X_OP.translation());
+  const Eigen::Vector2d opening_px =
+      task.camera.Project(task.X_WO * s.mug->spec.FindPart("opening")->X_OP.translation());
+  // the open hand at a grasp, over the mug at rest
+  const auto observe = [&](CameraRegion region, const GraspCandidate& grasp) {
+    rendering::CameraView view;
+    RolloutCamera camera(&view, task.camera, *s.mug, task, {}, region);
+    RolloutFrame frame;
+    frame.X_WO = task.X_WO;
+    frame.X_WE = task.X_WO * grasp.X_OG;
+    SceneState state;
+    state.frame = &frame;
+    state.has_gripper = true;
+    state.gripper = physics::CalcGripperGeometry(task.gripper, frame.X_WE, grasp.width);
+    const std::vector<Eigen::Vector3d> no_particles;
+    state.particles = &no_particles;
+    camera.Observe(state);
+    return camera.states().front();
+  };
+  const rendering::ActionRegionState opening = observe(CameraRegion::kOpening, body_top);
+  const rendering::ActionRegionState clear = observe(CameraRegion::kTaskPart, body_top);
+  const rendering::ActionRegionState on_handle = observe(CameraRegion::kTaskPart, s.handle);
+  ASSERT_TRUE(opening.visible && clear.visible && on_handle.visible);
+  EXPECT_LT((opening.centroid_px - opening_px).norm(), 5) << opening.centroid_px.transpose();
+  EXPECT_LT((clear.centroid_px - handle_px).norm(), 5) << clear.centroid_px.transpose();
+  // the body-top grasp keeps its pads 4 cm from the handle; the handle pinch is on it
+  EXPECT_GT(clear.gripper_gap_px, 5);
+  EXPECT_EQ(on_handle.gripper_gap_px, 1);
+  EXPECT_THROW(ParseCameraRegion("handle", "--region"), InputError);
 }
 
 // One settled scene serves several candidates, in any order and from any thread, and each
