@@ -2,6 +2,8 @@
 // label segmenter and the action-region state; the libmujoco-samples mug (24.5k triangles, or
 // 9.0k after vertex clustering),
 // table, cap, target and 300 liquid particles drawn as impostors or as 80-triangle spheres.
+#include <algorithm>
+
 #include <benchmark/benchmark.h>
 
 #include "sagat/rendering/renderer.h"
@@ -89,17 +91,44 @@ void BM_EmptyFrame(benchmark::State& state) {
   for (auto _ : state) renderer.Render(Camera{}, SceneSnapshot{}, &frame);
 }
 
-void BM_ActionRegionState(benchmark::State& state) {
+// One rendered frame of the mug scene and its action-region mask.
+struct SegmentedMug {
   Renderer renderer;
-  const test::TestScene scene = test::MakeMugScene(&renderer, 300, false);
   RenderedFrame frame;
-  renderer.Render(Camera{}, scene.snapshot, &frame);
   LabelSegmenter segmenter;
   MaskImage mask;
-  for (auto _ : state) {
+  SegmentedMug() {
+    const test::TestScene scene = test::MakeMugScene(&renderer, 300, false);
+    renderer.Render(Camera{}, scene.snapshot, &frame);
     segmenter.Segment(frame, &mask);
-    benchmark::DoNotOptimize(CalcActionRegionState(mask));
   }
+};
+
+void BM_ActionRegionState(benchmark::State& state) {
+  SegmentedMug mug;
+  for (auto _ : state) {
+    mug.segmenter.Segment(mug.frame, &mug.mask);
+    benchmark::DoNotOptimize(CalcActionRegionState(mug.mask));
+  }
+}
+
+// the image gap between the region and a gripper block 10 px right of it (CameraView's per-frame
+// addition to the state)
+void BM_GapToGripper(benchmark::State& state) {
+  SegmentedMug mug;
+  const ActionRegionState region = CalcActionRegionState(mug.mask);
+  LabelImage& labels = mug.frame.labels;
+  const PixelBox& b = region.bounding_box;
+  const Label gripper = ToLabel(PartLabel::kGripper);
+  for (int v = b.y; v < std::min(labels.height, b.y + 40); ++v) {
+    for (int u = b.x + b.width + 10; u < std::min(labels.width, b.x + b.width + 30); ++u)
+      labels.at(u, v) = gripper;
+  }
+  GapScratch scratch;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(CalcGapToLabel(mug.mask, region, labels, gripper, &scratch));
+  }
+  state.counters["gap_px"] = CalcGapToLabel(mug.mask, region, labels, gripper, &scratch);
 }
 
 BENCHMARK(BM_FrameMugImpostors)->Unit(benchmark::kMillisecond);
@@ -114,6 +143,7 @@ BENCHMARK(BM_FrameCylinderImpostorsLabelsOnlyNoTable)->Unit(benchmark::kMillisec
 BENCHMARK(BM_FrameMugImpostorsColorSegmenter)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EmptyFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ActionRegionState)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GapToGripper)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace sagat::rendering

@@ -149,8 +149,8 @@ ActionRegionState CalcActionRegionState(const MaskImage& mask, double min_area_p
 
 /// The gap between the region of `mask` (whose state is `state`) and the pixels of `label` in
 /// `labels`: as ActionRegionState::gripper_gap_px. An exact Euclidean distance transform
-/// (OpenCV) over the region's bounding box grown by kGapWindowPx; about 0.1 ms for a small
-/// region at 320 × 240.
+/// (OpenCV) over the region's bounding box grown by kGapWindowPx; 0.15 ms for the mug's
+/// opening at 320 × 240 (render_benchmark, BM_GapToGripper).
 /// @throws InputError if the mask and the label image differ in size.
 double CalcGapToLabel(const MaskImage& mask, const ActionRegionState& state,
                       const LabelImage& labels, Label label, GapScratch* scratch = nullptr);

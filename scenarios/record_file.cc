@@ -74,6 +74,14 @@ RecordedFrame ReadRecordFrame(const std::string& path, double t) {
       camera.X_WC = PoseFrom(c.at("pose"), path, "camera.pose");
       f.camera = camera;
     }
+    if (j.contains("action_region") && j["action_region"].contains("region")) {
+      try {
+        f.camera_region = ParseCameraRegion(j["action_region"]["region"].get<std::string>(),
+                                            "action_region.region");
+      } catch (const InputError& e) {
+        ThrowInputError(path, "", e.what());
+      }
+    }
   } catch (const nlohmann::json::exception& e) {
     ThrowInputError(path, "", std::string("malformed record: ") + e.what());
   }
@@ -184,7 +192,8 @@ nlohmann::json CameraJson(const RolloutRecord& r) {
   }
   json occupancy = json::array();
   for (const auto& cells : r.action_region_occupancy) occupancy.push_back(cells);
-  out["action_region"] = {{"occupancy_grid", {kOccupancyRows, kOccupancyColumns}},
+  out["action_region"] = {{"region", CameraRegionName(r.camera_region)},
+                          {"occupancy_grid", {kOccupancyRows, kOccupancyColumns}},
                           {"occupancy", occupancy},
                           {"visible", visible},
                           {"area_px", area},
@@ -279,7 +288,7 @@ rendering::Camera DrawRecordedFrame(const RecordedFrame& f,
   const rendering::Camera used = camera ? *camera : f.camera ? *f.camera : task.camera;
   CameraOutputs outputs;
   outputs.all_images = true;  // colour, labels and depth
-  RolloutCamera rollout_camera(view, used, *object, task, outputs);
+  RolloutCamera rollout_camera(view, used, *object, task, outputs, f.camera_region);
   // the recorded frame as the rollout's camera observes it
   RolloutFrame frame;
   frame.t = f.t;

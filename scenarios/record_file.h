@@ -41,6 +41,8 @@ struct RecordedFrame {
   /// (`sagat rollout --record-particles` stores them).
   std::vector<Eigen::Vector3d> particles;
   std::optional<rendering::Camera> camera;  ///< the rollout's camera, if it had one
+  /// What that camera segmented as the action region (a record without the field: the opening).
+  CameraRegion camera_region = CameraRegion::kOpening;
 };
 
 /// Reads the frame of a record nearest to time `t` (s since the world was built).
@@ -50,7 +52,8 @@ RecordedFrame ReadRecordFrame(const std::string& path, double t);
 /// Draws a recorded frame as the rollout's camera saw it: the object and the task the record
 /// names (LoadObject, LoadTaskSpec; the built-in pour for ""), the gripper at its recorded
 /// opening and the recorded particles, seen by `camera` when given, else by the record's
-/// camera, else by the task's. Colour, labels and depth are in view->frame() afterwards.
+/// camera, else by the task's, segmenting the record's region. Colour, labels and depth are in
+/// view->frame() afterwards.
 /// @param[in] view the calling thread's camera view. Not null.
 /// @return the camera drawn with.
 /// @throws InputError as LoadObject, LoadTaskSpec and the renderer.

@@ -327,6 +327,7 @@ class RolloutRun {
                                                 options.camera_outputs, options.camera_region);
       record_.has_camera = true;
       record_.camera = options.camera;
+      record_.camera_region = options.camera_region;
     }
   }
   RolloutRun(const RolloutRun&) = delete;

@@ -189,6 +189,7 @@ struct RolloutRecord {
   std::vector<std::vector<Eigen::Vector3f>> particle_positions;  ///< per frame, on request
   bool has_camera = false;
   rendering::Camera camera;
+  CameraRegion camera_region = CameraRegion::kOpening;  ///< what the camera segmented
   /// The action region's state in the camera image, one per frame (when has_camera).
   std::vector<rendering::ActionRegionState> action_region;
   /// Per frame, the action region's coverage of each cell of a kOccupancyRows ×

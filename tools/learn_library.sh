@@ -16,13 +16,15 @@ trap 'rm -rf "$work"' EXIT
 "$sagat" learn --quiet --task pour --object blue_mug --max-replays 60 --friction-levels 0.8,0.3,0.2 \
   --out "$work/blue_mug.json"
 "$sagat" learn --quiet --task shake --object blue_mug --out "$work/blue_mug.json"
-# handover's features start from the object at rest before the grasp: its ground truth judges
-# the end state (tilt, clearance), which the closing grasp already moves; its positions are in
-# metres at the gripper's depth (the hand comes towards the camera, from 0.83 m to 0.47 m),
-# and its rotation counts as much as the region's axis is defined (a round region's
-# axis is noise)
-"$sagat" learn --quiet --task handover --object blue_mug --reference rest --position-unit metric \
-  --orientation elongation_weighted --out "$work/blue_mug.json"
+# handover's camera segments the part the receiver takes (the handle, or the body below G*),
+# and its gap to the gripper (x8) is what the clearance criterion judges; its features start
+# from the object at rest before the grasp: its ground truth judges the end state (tilt,
+# clearance), which the closing grasp already moves; its positions are in metres at the
+# gripper's depth (the hand comes towards the camera, from 0.83 m to 0.47 m), and its rotation
+# counts as much as the region's axis is defined (a round region's axis is noise)
+"$sagat" learn --quiet --task handover --object blue_mug --region task_part --clearance \
+  --reference rest --position-unit metric --orientation elongation_weighted \
+  --out "$work/blue_mug.json"
 # the plots first, the library last: a library in place means a finished learning
 mv "$work"/blue_mug_*.png "$libraries/"
 mv "$work/blue_mug.json" "$libraries/blue_mug.json"
