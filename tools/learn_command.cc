@@ -37,6 +37,7 @@ struct LearnArgs {
   std::string reference = "task_start";
   std::string orientation = "angle";
   bool clearance = false;
+  double clearance_range = 0.03;
   std::string region = "opening";
   std::vector<double> friction_levels;  ///< pad μ per level (empty: the task's)
   bool quiet = false;
@@ -166,6 +167,7 @@ void Run(const LearnArgs& a) {
   params.reference = assessment::ParseFeatureReference(a.reference, "--reference");
   params.orientation_measure = assessment::ParseOrientationMeasure(a.orientation, "--orientation");
   params.clearance = a.clearance;
+  params.clearance_range = a.clearance_range;
   params.region = scenarios::ParseCameraRegion(a.region, "--region");
   const assessment::DivergenceKind divergence =
       assessment::ParseDivergenceKind(a.divergence, "--divergence");
@@ -414,7 +416,12 @@ void AddLearnCommand(CLI::App* app) {
       ->capture_default_str();
   cmd->add_flag("--clearance", args->clearance,
                 "task features' x8: the image gap between the action region and the gripper "
-                "(what the handover's clearance criterion judges), up to 30 mm");
+                "(what the handover's clearance criterion judges)");
+  cmd->add_option("--clearance-range", args->clearance_range,
+                  "with --clearance: the gap (m, in the position unit) past which every gap is "
+                  "one state")
+      ->check(kPositive)
+      ->capture_default_str();
   cmd->add_option("--plot", args->plot,
                   "PNG of confidence against success with delta (default: the library's path with "
                   "_<task>.png)");
