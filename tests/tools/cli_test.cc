@@ -201,7 +201,8 @@ TEST(Cli, LearnReplaysAtTheNextFrictionLevelWhileAClassIsShort) {
                                             "or elongation_weighted)"},
         {"--position-unit metres",
          "unknown position unit 'metres' (expected image, region or "
-         "metric)"}}) {
+         "metric)"},
+        {"--region handle", "unknown camera region 'handle' (expected opening or task_part)"}}) {
     const Result named = RunSagat("learn --task pour " + option + " --out " + out);
     EXPECT_EQ(named.code, 2) << named.output;
     EXPECT_NE(named.output.find(message), std::string::npos) << named.output;
