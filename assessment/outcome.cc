@@ -8,6 +8,7 @@
 
 #include "sagat/common/error.h"
 #include "sagat/common/fields.h"
+#include "sagat/common/internal/enum_names.h"
 #include "sagat/physics/liquid.h"
 #include "sagat/scenarios/rollout_camera.h"
 
@@ -308,26 +309,8 @@ constexpr std::pair<const char*, PositionUnit> kUnitNames[] = {{"image", Positio
                                                                {"region", PositionUnit::kRegion},
                                                                {"metric", PositionUnit::kMetric}};
 
-template <typename Enum, size_t N>
-const char* NameOf(Enum value, const std::pair<const char*, Enum> (&names)[N]) {
-  for (const auto& [name, v] : names) {
-    if (v == value) return name;
-  }
-  return "?";
-}
-
-// The value called `name`, else an InputError naming `what`: "unknown NOUN 'x' (expected a or b)".
-template <typename Enum, size_t N>
-Enum ValueOf(const std::string& name, const std::string& what, const char* noun,
-             const std::pair<const char*, Enum> (&names)[N]) {
-  std::string expected;
-  for (size_t i = 0; i < N; ++i) {
-    if (name == names[i].first) return names[i].second;
-    expected += (i == 0 ? "" : i + 1 == N ? " or " : ", ") + std::string(names[i].first);
-  }
-  ThrowInputError("", what,
-                  "unknown " + std::string(noun) + " '" + name + "' (expected " + expected + ")");
-}
+using ::sagat::internal::NameOf;
+using ::sagat::internal::ValueOf;
 
 }  // namespace
 

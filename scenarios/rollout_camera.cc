@@ -7,6 +7,7 @@
 
 #include "sagat/common/atomic_file.h"
 #include "sagat/common/error.h"
+#include "sagat/common/internal/enum_names.h"
 #include "sagat/rendering/media.h"
 #include "sagat/rendering/shapes.h"
 #include "sagat/scenarios/rollout.h"
@@ -28,26 +29,18 @@ constexpr std::pair<const char*, CameraRegion> kRegionNames[] = {
 }  // namespace
 
 const char* CameraRegionName(CameraRegion region) {
-  for (const auto& [name, value] : kRegionNames) {
-    if (value == region) return name;
-  }
-  return "?";
+  return ::sagat::internal::NameOf(region, kRegionNames);
 }
 
 CameraRegion ParseCameraRegion(const std::string& name, const std::string& what) {
-  for (const auto& [n, value] : kRegionNames) {
-    if (name == n) return value;
-  }
-  ThrowInputError("", what, "unknown camera region '" + name + "' (expected opening or task_part)");
+  return ::sagat::internal::ValueOf(name, what, "camera region", kRegionNames);
 }
 
 std::optional<ObjectPart> CalcCameraRegionPart(const ObjectModel& object, const std::string& task) {
   if (task == "handover") return CalcReceiverPart(object);
   const auto it = object.spec.action_region.find(task);
   if (it == object.spec.action_region.end() || it->second == "opening") return std::nullopt;
-  const ObjectPart* part = object.spec.FindPart(it->second);
-  if (part == nullptr) return std::nullopt;
-  return *part;
+  return object.spec.ActionRegionPart(task);
 }
 
 RolloutCamera::RolloutCamera(rendering::CameraView* view, const rendering::Camera& camera,
@@ -91,7 +84,7 @@ RolloutCamera::RolloutCamera(rendering::CameraView* view, const rendering::Camer
       region == CameraRegion::kTaskPart ? CalcCameraRegionPart(object, task.name) : std::nullopt;
   const physics::Cavity& cavity = object.geometry.cavity;
   if (part) {
-    // the part's own shape, a little larger, over the object's pixels inside it
+    // the part's own shape, a little larger: its silhouette where nothing nearer hides it
     const Eigen::Vector3d size =
         2 * part->half_size + Eigen::Vector3d::Constant(2 * kRegionMarginM);
     rendering::MeshInstance marker;

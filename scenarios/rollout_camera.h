@@ -34,8 +34,9 @@ inline constexpr int kOccupancyRows = 12;
 ///  - kTaskPart: the task's own part, as the paper's segmenter would detect it: for handover
 ///    the part the receiver takes (CalcReceiverPart(): the handle, or the body below G*), for
 ///    the other tasks the object's action_region part (pour: the opening, drawn as the cap).
-///    The part's box or cylinder, grown by kRegionMarginM, is drawn into the label image only,
-///    so it labels the object's pixels inside it that the camera sees.
+///    The part's box or cylinder, grown by kRegionMarginM, is drawn into the label image only:
+///    its silhouette where nothing nearer the camera hides it (a box around a handle's bars
+///    includes the gap between them).
 /// Without such a part (or a cavity for the cap), nothing is marked.
 enum class CameraRegion { kOpening, kTaskPart };
 /// "opening" or "task_part".
@@ -51,7 +52,8 @@ inline void ParseEnum(const std::string& name, CameraRegion* region) {
 /// How far the part drawn for CameraRegion::kTaskPart stands out of the part (m).
 inline constexpr double kRegionMarginM = 1e-3;
 
-/// The part CameraRegion::kTaskPart marks for `task` (empty: the opening's cap). Not null.
+/// The part CameraRegion::kTaskPart marks for `task` (empty: the opening's cap, for a task
+/// whose part is the opening or that has none).
 std::optional<ObjectPart> CalcCameraRegionPart(const ObjectModel& object, const std::string& task);
 
 struct CameraOutputs {
