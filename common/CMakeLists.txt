@@ -4,8 +4,9 @@
 # (common/version.h, generated from the project's VERSION), field lists (fields.h: equality and
 # fingerprints over a struct's one list of fields), images as values (image.h), NumPy .npy/.npz
 # arrays (npy.h, libzip privately) and pickled dicts of them (internal/pickle.h, a data-only
-# pickle reader); in internal/, the enums' name tables (enum_names.h), the JSON and YAML field readers that name the file, the field and
-# the value (their users link nlohmann_json or yaml-cpp) and the JSON archive of field lists.
+# pickle reader); in internal/, the enums' name tables (enum_names.h), the JSON and YAML field
+# readers that name the file, the field and the value (their users link nlohmann_json or
+# yaml-cpp) and the JSON archive of field lists.
 # May include: no other module (Eigen; yaml-cpp, libzip and assimp privately).
 configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/sagat/common/version.h @ONLY)
 sagat_add_module(common
