@@ -216,7 +216,25 @@ Eigen::MatrixXd TaskFeatures(const ActionRegionTrack& track, const OutcomeParams
     // the gap to the gripper in the position unit (NaN: not measured, not visible)
     if (p.clearance && std::isfinite(s.gripper_gap_px)) {
       const double scale = metric ? depth_at(f) / track.focal_px : 1.0 / unit;
-      x(f, kClearanceFeature) = std::min(s.gripper_gap_px * scale, p.clearance_range);
+      x(f, p.clearance_feature()) = std::min(s.gripper_gap_px * scale, p.clearance_range);
+    }
+  }
+  // the in-hand offset now minus `hand_rate_lag` earlier (the earliest frame that has one
+  // until the lag has passed)
+  if (p.hand_rate && track.span_s > 0) {
+    const int r = p.hand_rate_feature();
+    const double lag = p.hand_rate_lag / track.span_s;
+    Eigen::Index earlier = -1;
+    for (Eigen::Index f = first; f < n; ++f) {
+      if (std::isnan(x(f, 2))) continue;
+      if (earlier < 0) earlier = f;
+      // the last frame with an offset at least `lag` before f
+      for (Eigen::Index g = earlier + 1; g < f; ++g) {
+        if (track.tau[g] > track.tau[f] - lag) break;
+        if (!std::isnan(x(g, 2))) earlier = g;
+      }
+      x(f, r) = x(f, 2) - x(earlier, 2);
+      x(f, r + 1) = x(f, 3) - x(earlier, 3);
     }
   }
   return x;
@@ -366,7 +384,8 @@ bool OutcomeParams::IsValid(std::string* error) const {
                   {"area", area_bandwidth, area_range},
                   {"orientation", orientation_bandwidth, kPi / 2},
                   {"liquid", liquid_bandwidth, 1.0},
-                  {"clearance", clearance_bandwidth, clearance_range}};
+                  {"clearance", clearance_bandwidth, clearance_range},
+                  {"hand_rate", hand_rate_bandwidth, hand_rate_range}};
   for (const auto& f : features) {
     if (!(f.bandwidth > 0 && std::isfinite(f.bandwidth) && f.range >= f.bandwidth &&
           std::isfinite(f.range) && f.range / f.bandwidth <= 500)) {
@@ -375,6 +394,11 @@ bool OutcomeParams::IsValid(std::string* error) const {
         << ": need 0 < bandwidth ≤ range ≤ 500 bandwidths";
       return fail(f.name, s.str());
     }
+  }
+  if (!(hand_rate_lag > 0 && std::isfinite(hand_rate_lag))) {
+    std::ostringstream s;
+    s << "must be positive and finite (s), got " << hand_rate_lag;
+    return fail("hand_rate_lag", s.str());
   }
   if (!positive(time_bins))
     return fail("time_bins", "must be in [1, 10000], got " + std::to_string(time_bins));
@@ -417,6 +441,9 @@ int OutcomeParams::num_bins() const {
 }
 
 double OutcomeParams::feature_bandwidth(int f) const {
+  if (f == clearance_feature()) return clearance_bandwidth;
+  if (hand_rate && (f == hand_rate_feature() || f == hand_rate_feature() + 1))
+    return hand_rate_bandwidth;
   switch (f) {
     case 0:
     case 1:
@@ -428,8 +455,6 @@ double OutcomeParams::feature_bandwidth(int f) const {
       return area_bandwidth;
     case 5:
       return orientation_bandwidth;
-    case kClearanceFeature:
-      return clearance_bandwidth;
     default:
       return liquid_bandwidth;
   }
@@ -437,20 +462,58 @@ double OutcomeParams::feature_bandwidth(int f) const {
 
 int OutcomeParams::feature_bins(int f) const {
   const double w = feature_bandwidth(f);
-  if (f == 6) return static_cast<int>(std::ceil(1.0 / w - 1e-9)) + 2;  // k = 0…K, not visible
-  if (f == kClearanceFeature) return static_cast<int>(std::ceil(clearance_range / w - 1e-9)) + 2;
-  const double range = f < 2 ? position_range : f < 4 ? hand_range : f == 4 ? area_range : kPi / 2;
+  // one-sided (k = 0…K) for the liquid and the gap, plus the not-visible bin
+  if (f == 6) return static_cast<int>(std::ceil(1.0 / w - 1e-9)) + 2;
+  if (f == clearance_feature()) return static_cast<int>(std::ceil(clearance_range / w - 1e-9)) + 2;
+  const double range = f < 2    ? position_range
+                       : f < 4  ? hand_range
+                       : f == 4 ? area_range
+                       : f == 5 ? kPi / 2
+                                : hand_rate_range;
   return 2 * static_cast<int>(std::ceil(range / w - 1e-9)) + 2;  // k = −K…K, not visible
 }
 
 double OutcomeParams::feature_centre(int f, int k) const {
   const double w = feature_bandwidth(f);
-  if (f == 6 || f == kClearanceFeature) return k * w;
+  if (f == 6 || f == clearance_feature()) return k * w;
   const int centres = feature_bins(f) - 1;
   return (k - (centres - 1) / 2) * w;
 }
 
 bool operator==(const OutcomeParams& a, const OutcomeParams& b) { return FieldsEqual(a, b); }
+
+std::string TaskFeatureName(const OutcomeParams& params, int f) {
+  static const char* const kNames[] = {"position_u", "position_v",  "hand_u", "hand_v",
+                                       "area",       "orientation", "liquid"};
+  SAGAT_THROW_UNLESS(f >= 0 && f < params.num_task_features(), f);
+  if (f == params.clearance_feature()) return "clearance";
+  if (f == params.hand_rate_feature()) return "hand_rate_u";
+  if (params.hand_rate && f == params.hand_rate_feature() + 1) return "hand_rate_v";
+  return kNames[f];
+}
+
+std::vector<double> CalcDivergenceByFeature(const OutcomeParams& params, const Outcome& alpha,
+                                            const Outcome& alpha_bar) {
+  const Eigen::Index n = params.num_bins();
+  if (params.kind != OutcomeKind::kTaskFeatures || alpha.distribution.size() != n ||
+      alpha_bar.distribution.size() != n) {
+    ThrowInputError("", "outcome",
+                    "a divergence by feature needs two task-feature outcomes of " +
+                        std::to_string(n) + " bins");
+  }
+  const int features = params.num_task_features();
+  std::vector<double> by_feature(features, 0.0);
+  Eigen::Index i = 0;
+  for (int b = 0; b < params.time_bins; ++b) {
+    for (int f = 0; f < features; ++f) {
+      for (int k = 0; k < params.feature_bins(f); ++k, ++i) {
+        const double a = alpha.distribution[i], q = alpha_bar.distribution[i];
+        if (a > 0) by_feature[f] += a * std::log(a / q);
+      }
+    }
+  }
+  return by_feature;
+}
 
 bool operator==(const Outcome& a, const Outcome& b) {
   return a.distribution.size() == b.distribution.size() &&
@@ -477,6 +540,7 @@ ActionRegionTrack ExtractTrack(const scenarios::RolloutRecord& record) {
   track.image_height = record.camera.height;
   track.focal_px = record.camera.fx;
   track.principal_px = {record.camera.cx, record.camera.cy};
+  track.span_s = span;
   // keep the task and hold frames, with τ over the planned task, and the last settle frame
   for (size_t f = 0; f < record.frames.size(); ++f) {
     const scenarios::Phase phase = record.frames[f].phase;

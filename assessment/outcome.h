@@ -50,6 +50,10 @@
 ///           the gripper (ActionRegionState::gripper_gap_px, the nearest pixels of the two;
 ///           metric: gap · z_f / f_x), what the handover's clearance criterion judges as the
 ///           camera sees it (a lower bound of the 3-D gap); bins k·w₈, k = 0…⌈R₈ / w₈⌉
+///      x₉, x₁₀ = the in-hand offset (x₃, x₄) now minus L seconds earlier (only with
+///           `hand_rate`; L = hand_rate_lag, the earliest task frame until L has passed): the
+///           in-hand motion over the last L seconds, what the handover's still window judges
+///           (2 mm in 0.5 s), seen apart from the offset the closing grasp left
 ///    With the rest reference, what the closing grasp did to the object (turned or moved it in
 ///    the hand, covered part of the region) is seen from the first task frame on.
 ///    Each feature f has a bandwidth w_f (its tolerance: `*_bandwidth`) and a range R_f; its
@@ -60,7 +64,7 @@
 ///    not a hard count: a state between two bin centres shares its mass); a hidden frame (or
 ///    one without a gripper point) adds 1 to the not-visible bin of the visual features.
 ///    Each (time bin, feature) block is normalised to weigh 1 / (time_bins · F), F the number
-///    of features (7, or 8 with `clearance`); a time bin
+///    of features (7, plus 1 with `clearance`, plus 2 with `hand_rate`); a time bin
 ///    without frames (a rollout that stopped early) is all not visible. The discrete KL of
 ///    two such outcomes is the mean over blocks of the blocks' KL, and two kernels whose
 ///    centres differ by Δ give about Δ² / (2 w_f²): a deviation is counted in tolerances.
@@ -151,10 +155,9 @@ inline void ParseEnum(const std::string& name, PositionUnit* unit) {
   *unit = ParsePositionUnit(name, "");
 }
 
-/// The number of task features always computed (x₁ … x₇); OutcomeParams::clearance adds x₈.
+/// The number of task features always computed (x₁ … x₇); OutcomeParams::clearance adds x₈,
+/// OutcomeParams::hand_rate the pair x₉, x₁₀ (after x₈ when both are on).
 inline constexpr int kNumTaskFeatures = 7;
-/// The index of the optional clearance feature x₈.
-inline constexpr int kClearanceFeature = 7;
 
 /// How a rollout becomes a distribution. Value type, stored in the library.
 struct OutcomeParams {
@@ -189,6 +192,12 @@ struct OutcomeParams {
   bool clearance = false;
   double clearance_bandwidth = 0.005;  ///< x₈ (unit ℓ; metric: 5 mm, half the handover's 10 mm)
   double clearance_range = 0.03;       ///< x₈: larger gaps count as this
+  /// x₉, x₁₀, the in-hand motion over the last `hand_rate_lag` seconds (file comment): off by
+  /// default.
+  bool hand_rate = false;
+  double hand_rate_lag = 0.5;          ///< s (the handover's still window)
+  double hand_rate_bandwidth = 0.002;  ///< x₉, x₁₀ (unit ℓ; metric: 2 mm, the handover's limit)
+  double hand_rate_range = 0.02;       ///< x₉, x₁₀
 
   /// True when every field is usable; else false and a message naming the first bad field.
   /// Nullable: error.
@@ -197,8 +206,14 @@ struct OutcomeParams {
   void Validate(const std::string& what = "outcome parameters") const;
   /// The number of bins n of a distribution made with these parameters.
   int num_bins() const;
-  /// Task features: how many (kNumTaskFeatures, plus x₈ with `clearance`).
-  int num_task_features() const { return clearance ? kNumTaskFeatures + 1 : kNumTaskFeatures; }
+  /// Task features: how many (kNumTaskFeatures, plus x₈ with `clearance`, plus x₉, x₁₀ with
+  /// `hand_rate`).
+  int num_task_features() const {
+    return kNumTaskFeatures + (clearance ? 1 : 0) + (hand_rate ? 2 : 0);
+  }
+  /// Task features: the column of x₈ and of x₉ (x₁₀ is the next), −1 when off.
+  int clearance_feature() const { return clearance ? kNumTaskFeatures : -1; }
+  int hand_rate_feature() const { return hand_rate ? kNumTaskFeatures + (clearance ? 1 : 0) : -1; }
   /// Task features: the bins of feature f ∈ [0, num_task_features()) including its not-visible
   /// bin, and the bin centre of index k (k < bins − 1).
   int feature_bins(int f) const;
@@ -234,10 +249,19 @@ struct OutcomeParams {
     visit("clearance", self.clearance);
     visit("clearance_bandwidth", self.clearance_bandwidth);
     visit("clearance_range", self.clearance_range);
+    visit("hand_rate", self.hand_rate);
+    visit("hand_rate_lag", self.hand_rate_lag);
+    visit("hand_rate_bandwidth", self.hand_rate_bandwidth);
+    visit("hand_rate_range", self.hand_rate_range);
   }
 };
 
 bool operator==(const OutcomeParams& a, const OutcomeParams& b);
+
+/// Task features: the name of feature f ∈ [0, params.num_task_features()): position_u,
+/// position_v, hand_u, hand_v, area, orientation, liquid, then clearance and hand_rate_u,
+/// hand_rate_v when on.
+std::string TaskFeatureName(const OutcomeParams& params, int f);
 
 /// The dimension of a per-frame state vector (τ, u, v, θ, √a).
 inline constexpr int kStateDimension = 5;
@@ -260,6 +284,13 @@ struct Outcome {
 };
 
 bool operator==(const Outcome& a, const Outcome& b);
+
+/// Task features: the discrete D(α‖ᾱ) split by feature, the sum over the time bins of each
+/// feature's block terms α(i) log(α(i) / ᾱ(i)); the entries sum to D. Says which feature makes
+/// a candidate far from a remembered success.
+/// @throws InputError unless both outcomes are task features of `params` (params.num_bins()).
+std::vector<double> CalcDivergenceByFeature(const OutcomeParams& params, const Outcome& alpha,
+                                            const Outcome& alpha_bar);
 
 /// The action region over one task, as recorded by the camera: the raw material of an outcome,
 /// independent of the rollout (tests and other sources of frames fill it directly). Value type.
@@ -293,6 +324,9 @@ struct ActionRegionTrack {
   Eigen::Vector2d principal_px{159.5, 119.5};
   std::vector<double> gripper_depth_m;
   double grasp_start_gripper_depth_m = std::numeric_limits<double>::quiet_NaN();
+  /// The seconds τ spans (the planned task and its hold), for OutcomeParams::hand_rate's lag;
+  /// 0 when not known (x₉, x₁₀ are then not visible).
+  double span_s = 0;
 };
 
 /// The task frames of a rollout (phase task or hold) with τ as in the file comment, and the

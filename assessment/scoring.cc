@@ -70,6 +70,14 @@ CandidateEvaluation CandidateScorer::Evaluate(const scenarios::GraspCandidate& g
   if (entry_) {
     e.confidence = ScoreOutcome(*entry_, e.outcome);
     e.accepted = e.confidence.confidence > entry_->threshold.delta;
+    if (params_.kind == OutcomeKind::kTaskFeatures &&
+        entry_->confidence_options.divergence == DivergenceKind::kDiscrete &&
+        e.confidence.best >= 0 && !e.outcome.empty()) {
+      const std::vector<double> d =
+          CalcDivergenceByFeature(params_, entry_->successes[e.confidence.best].outcome, e.outcome);
+      for (size_t f = 0; f < d.size(); ++f)
+        e.divergence_by_feature.emplace_back(TaskFeatureName(params_, static_cast<int>(f)), d[f]);
+    }
   }
   return e;
 }
@@ -186,6 +194,12 @@ std::string EvaluationToJson(const CandidateEvaluation& e, bool include_timing) 
   json kl = json::array();
   for (const double d : e.confidence.kl) kl.push_back(std::isfinite(d) ? json(d) : json(nullptr));
   j["kl"] = kl;
+  if (!e.divergence_by_feature.empty()) {
+    // the nearest α's D split by feature
+    json by_feature;
+    for (const auto& [name, d] : e.divergence_by_feature) by_feature[name] = d;
+    j["divergence_by_feature"] = by_feature;
+  }
   j["accepted"] = e.accepted;
   const scenarios::RolloutRecord& r = e.run.record;
   j["status"] = scenarios::StatusName(r.status);

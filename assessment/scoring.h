@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sagat/assessment/library.h"
@@ -34,7 +35,10 @@ struct CandidateEvaluation {
   scenarios::TaskRun run;  ///< the rollout record and its ground truth
   Outcome outcome;         ///< ᾱ (empty if the policy or the camera gave nothing)
   Confidence confidence;   ///< C and D against every stored α (zero without a library)
-  bool accepted = false;   ///< C > δ
+  /// Task features with the discrete divergence: D against the nearest α split by feature
+  /// (CalcDivergenceByFeature), as (TaskFeatureName, D_f) in feature order; empty otherwise.
+  std::vector<std::pair<std::string, double>> divergence_by_feature;
+  bool accepted = false;  ///< C > δ
 
   scenarios::RolloutStatus status() const { return run.record.status; }
 };

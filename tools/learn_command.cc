@@ -38,6 +38,8 @@ struct LearnArgs {
   std::string orientation = "angle";
   bool clearance = false;
   double clearance_range = 0.03;
+  bool hand_rate = false;
+  double hand_rate_lag = 0.5;
   std::string region = "opening";
   std::vector<double> friction_levels;  ///< pad μ per level (empty: the task's)
   bool quiet = false;
@@ -168,6 +170,8 @@ void Run(const LearnArgs& a) {
   params.orientation_measure = assessment::ParseOrientationMeasure(a.orientation, "--orientation");
   params.clearance = a.clearance;
   params.clearance_range = a.clearance_range;
+  params.hand_rate = a.hand_rate;
+  params.hand_rate_lag = a.hand_rate_lag;
   params.region = scenarios::ParseCameraRegion(a.region, "--region");
   const assessment::DivergenceKind divergence =
       assessment::ParseDivergenceKind(a.divergence, "--divergence");
@@ -420,6 +424,13 @@ void AddLearnCommand(CLI::App* app) {
   cmd->add_option("--clearance-range", args->clearance_range,
                   "with --clearance: the gap (m, in the position unit) past which every gap is "
                   "one state")
+      ->check(kPositive)
+      ->capture_default_str();
+  cmd->add_flag("--hand-rate", args->hand_rate,
+                "task features' x9, x10: the in-hand motion over the last --hand-rate-lag seconds "
+                "(what the handover's still window judges)");
+  cmd->add_option("--hand-rate-lag", args->hand_rate_lag,
+                  "with --hand-rate: the lag (s) over which the in-hand motion is taken")
       ->check(kPositive)
       ->capture_default_str();
   cmd->add_option("--plot", args->plot,

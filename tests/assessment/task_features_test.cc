@@ -305,6 +305,78 @@ TEST(TaskFeatures, TheClearanceSeesAHandOnTheReceiversPart) {
   EXPECT_THROW(CalcOutcome(clear, p), InputError);
 }
 
+// x₉, x₁₀ see what the handover's still window judges: the object creeping 3 mm in the hand
+// over the last 0.5 s, a third of x₃'s bandwidth, is 1.5 bandwidths of x₁₀.
+TEST(TaskFeatures, TheHandRateSeesTheObjectCreepInTheHandAtTheEnd) {
+  constexpr double kDuration = 4.75, kDepth = 0.5, kFocal = 262.5;
+  const double creep_px = 0.003 * kFocal / kDepth;  // 3 mm at the gripper's depth
+  const double creep_start = 1 - 0.5 / kDuration;
+  const auto track_of = [&](double creep) {
+    ActionRegionTrack track = ShakeTrack(
+        15, 2, 1,
+        [&](double tau) {
+          return tau > creep_start ? creep * (tau - creep_start) / (1 - creep_start) : 0.0;
+        },
+        kDry, 143, kDuration);
+    track.gripper_depth_m.assign(track.tau.size(), kDepth);
+    track.span_s = kDuration;
+    return track;
+  };
+  OutcomeParams p = FeatureParams();
+  p.position_unit = PositionUnit::kMetric;
+  const ActionRegionTrack still = track_of(0), creeping = track_of(creep_px);
+  ConfidenceOptions options;
+  options.reference_divergence = 0.001;
+  const double without =
+      CalcConfidence({CalcOutcome(still, p)}, CalcOutcome(creeping, p), options).confidence;
+  p.hand_rate = true;
+  EXPECT_EQ(p.num_task_features(), 9);
+  EXPECT_EQ(p.hand_rate_feature(), 7);
+  const Outcome o = CalcOutcome(creeping, p);
+  ASSERT_EQ(o.states.cols(), 1 + 9);
+  const Eigen::Index last = o.states.rows() - 1;
+  EXPECT_NEAR(o.states(last, 1 + 8), 1.5, 1e-6);  // x₁₀ (down the image) at the end
+  EXPECT_NEAR(o.states(last, 1 + 3), 0.3, 1e-6);  // x₄: the same 3 mm, in 10 mm bandwidths
+  EXPECT_NEAR(o.states(70, 1 + 8), 0.0, 1e-12);   // before the creep: no in-hand motion
+  const double with = CalcConfidence({CalcOutcome(still, p)}, o, options).confidence;
+  EXPECT_LT(with, without);
+  // the creep costs a third of the confidence with x₉, x₁₀ (0.65), a twentieth without (0.95)
+  EXPECT_LT(with, 0.7);
+  EXPECT_GT(without, 0.9);
+  // the same outcome after x₈ is switched on, x₉ moved one column on
+  p.clearance = true;
+  EXPECT_EQ(p.hand_rate_feature(), 8);
+  // a track whose time span is not known has x₉, x₁₀ not visible
+  ActionRegionTrack unknown = creeping;
+  unknown.span_s = 0;
+  p.clearance = false;
+  EXPECT_GT(CalcOutcome(unknown, p).states(last, 1 + 8), 10);
+  p.hand_rate_lag = 0;
+  EXPECT_THROW(p.Validate(), InputError);
+}
+
+// The divergence split by feature sums to D and puts a creep in the hand on x₉, x₁₀.
+TEST(TaskFeatures, TheDivergenceByFeatureSaysWhichFeatureIsFar) {
+  OutcomeParams p = FeatureParams();
+  p.hand_rate = true;
+  const auto creep = [](double tau) { return tau > 0.8 ? 20 * (tau - 0.8) : 0.0; };
+  ActionRegionTrack still = ShakeTrack(15, 2, 1, kNoSlip, kDry);
+  ActionRegionTrack creeping = ShakeTrack(15, 2, 1, creep, kDry);
+  still.span_s = creeping.span_s = 4.75;
+  const Outcome a = CalcOutcome(still, p), b = CalcOutcome(creeping, p);
+  const std::vector<double> d = CalcDivergenceByFeature(p, a, b);
+  ASSERT_EQ(d.size(), 9u);
+  double total = 0;
+  for (const double x : d) total += x;
+  EXPECT_NEAR(total, CalcKlDivergence(a.distribution, b.distribution), 1e-12);
+  // the region moves down the image relative to the gripper: hand_v and hand_rate_v carry it
+  EXPECT_EQ(TaskFeatureName(p, 3), "hand_v");
+  EXPECT_EQ(TaskFeatureName(p, 8), "hand_rate_v");
+  EXPECT_GT(d[3] + d[8], 0.5 * total);
+  EXPECT_NEAR(d[0], 0.0, 1e-12);  // the region relative to its start: the oscillation only
+  EXPECT_THROW(CalcDivergenceByFeature(FeatureParams(), a, b), InputError);
+}
+
 TEST(TaskFeatures, TheTimeResolutionFollowsTheDemonstratedPeriod) {
   // a record whose object shakes at 2 Hz along y after a lift
   scenarios::RolloutRecord record;

@@ -159,7 +159,7 @@ TEST(BatchCli, ResultsAreThoseOfSagatScore) {
   }
   std::istringstream in(Read(scores));
   std::string line;
-  int compared = 0;
+  int compared = 0, with_divergence_by_feature = 0;
   while (std::getline(in, line)) {
     const auto s = nlohmann::json::parse(line);
     ASSERT_TRUE(batch.count(s["id"])) << line;
@@ -172,9 +172,18 @@ TEST(BatchCli, ResultsAreThoseOfSagatScore) {
          {"confidence", "kl", "accepted", "status", "success", "liquid", "seed"}) {
       EXPECT_EQ(s[field], b[field]) << field << " of " << s["id"];
     }
+    // the nearest α's divergence by feature, for the candidates that had an outcome
+    const char* by_feature = "divergence_by_feature";
+    ASSERT_EQ(s.contains(by_feature), b.contains(by_feature)) << s["id"];
+    if (s.contains(by_feature)) {
+      EXPECT_EQ(s[by_feature], b[by_feature]) << s["id"];
+      EXPECT_EQ(s[by_feature].size(), 7u) << s["id"];
+      ++with_divergence_by_feature;
+    }
     ++compared;
   }
   EXPECT_EQ(compared, 4);
+  EXPECT_GT(with_divergence_by_feature, 0);
 }
 
 TEST(BatchCli, ThreadCountsAndMpiRanksGiveIdenticalFiles) {
