@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "sagat/common/error.h"
@@ -40,6 +41,54 @@ double CalcReferenceDivergence(const std::vector<LabelledReplay>& replays,
   const size_t m = d.size() / 2;
   const double median = d.size() % 2 ? d[m] : 0.5 * (d[m - 1] + d[m]);
   return median > 0 ? median : 1.0;
+}
+
+std::vector<double> CalcSpreadWeights(const OutcomeParams& params,
+                                      const std::vector<LabelledReplay>& replays) {
+  if (params.kind != OutcomeKind::kTaskFeatures || !params.feature_weights.empty())
+    ThrowInputError("", "outcome", "spread weights need task features made with equal weights");
+  std::vector<const Outcome*> successes;
+  for (const LabelledReplay& r : replays) {
+    if (!r.success) continue;
+    if (r.outcome.distribution.size() != params.num_bins())
+      ThrowInputError("", "replays",
+                      "the success '" + r.grasp.id + "' has no outcome of these parameters");
+    successes.push_back(&r.outcome);
+  }
+  if (successes.size() < 2) return {};
+  // each success's divergence from its nearest other success, by feature
+  const int features = params.num_task_features();
+  std::vector<std::vector<double>> parts(features);
+  for (size_t i = 0; i < successes.size(); ++i) {
+    size_t nearest = i;
+    double smallest = std::numeric_limits<double>::infinity();
+    for (size_t j = 0; j < successes.size(); ++j) {
+      if (j == i) continue;
+      const double d = CalcKlDivergence(successes[j]->distribution, successes[i]->distribution);
+      if (d < smallest) smallest = d, nearest = j;
+    }
+    const std::vector<double> d =
+        CalcDivergenceByFeature(params, *successes[nearest], *successes[i]);
+    for (int f = 0; f < features; ++f) parts[f].push_back(std::max(d[f], 0.0));
+  }
+  std::vector<double> spread(features);
+  double mean_spread = 0;
+  for (int f = 0; f < features; ++f) {
+    std::vector<double>& v = parts[f];
+    std::sort(v.begin(), v.end());
+    const size_t m = v.size() / 2;
+    spread[f] = v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+    mean_spread += spread[f] / features;
+  }
+  if (!(mean_spread > 0)) return {};
+  std::vector<double> weights(features);
+  double mean_weight = 0;
+  for (int f = 0; f < features; ++f) {
+    weights[f] = 1.0 / (spread[f] + mean_spread);
+    mean_weight += weights[f] / features;
+  }
+  for (double& w : weights) w /= mean_weight;
+  return weights;
 }
 
 TaskAffordance BuildTaskAffordance(const LearningInputs& inputs,

@@ -67,6 +67,18 @@ struct LearningInputs {
   int max_outcomes = 0;               ///< the most outcomes A keeps (0: all)
 };
 
+/// Task-feature weights from the training successes' spread (OutcomeParams::feature_weights):
+/// for each success, D against its nearest other success (discrete, equal weights) split by
+/// feature (CalcDivergenceByFeature); s_f the median of feature f's part over the successes,
+/// s̄ the mean of the s_f; w_f = 1 / (s_f + s̄), scaled to a mean of 1. A feature the successes
+/// agree on weighs more than one they spread in, by at most (s_max + s̄) / s̄ ≤ F + 1 (no
+/// weight is unbounded where the successes are identical). Empty (equal weights) with fewer
+/// than two successes or when the successes do not spread at all.
+/// @throws InputError unless `params` are task features and every success has an outcome of
+///   `params` made with equal weights.
+std::vector<double> CalcSpreadWeights(const OutcomeParams& params,
+                                      const std::vector<LabelledReplay>& replays);
+
 /// D_ref of the file comment: the median over the successes of their leave-one-out smallest D
 /// against A (finite ones), or 1 when fewer than two successes have one.
 /// @param[in] in_a Nullable: which replays are in A (default: every success).

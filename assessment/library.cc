@@ -174,7 +174,7 @@ OutcomeParams ReadOutcomeParams(const Reader& in, const json& j, const std::stri
       {"region", "reference", "position_unit", "orientation_measure", "position_bandwidth",
        "position_range", "hand_bandwidth", "hand_range", "area_bandwidth", "area_range",
        "orientation_bandwidth", "liquid_bandwidth", "clearance", "clearance_bandwidth",
-       "clearance_range", "hand_rate", "hand_rate_lag", "hand_rate_bandwidth", "hand_rate_range"});
+       "clearance_range", "hand_rate", "hand_rate_lag", "hand_rate_bandwidth", "hand_rate_range", "feature_weights"});
   std::string error;
   if (!p.IsValid(&error)) in.Fail(f, error);
   return p;

@@ -278,10 +278,17 @@ Eigen::VectorXd TaskFeatureMass(const ActionRegionTrack& track, const OutcomePar
     for (int f = 0; f < features; ++f)
       AddKernel(x(fr, f), f, p, raw.data() + b * per_bin + offset[f]);
   }
-  // every (time bin, feature) block weighs 1 / (time_bins · features); empty: not visible
-  const double block_weight = 1.0 / (static_cast<double>(p.time_bins) * features);
+  // every (time bin, feature) block weighs w_f / (time_bins · Σ w) (w_f = 1 when not given);
+  // empty: not visible
+  double weight_sum = features;
+  if (!p.feature_weights.empty()) {
+    weight_sum = 0;
+    for (const double w : p.feature_weights) weight_sum += w;
+  }
   for (int b = 0; b < p.time_bins; ++b) {
     for (int f = 0; f < features; ++f) {
+      const double w = p.feature_weights.empty() ? 1.0 : p.feature_weights[f];
+      const double block_weight = w / (static_cast<double>(p.time_bins) * weight_sum);
       auto block = raw.segment(b * per_bin + offset[f], p.feature_bins(f));
       if (frames_in_bin[b] > 0) {
         block *= block_weight / frames_in_bin[b];
@@ -393,6 +400,20 @@ bool OutcomeParams::IsValid(std::string* error) const {
       s << "bandwidth " << f.bandwidth << " and range " << f.range
         << ": need 0 < bandwidth ≤ range ≤ 500 bandwidths";
       return fail(f.name, s.str());
+    }
+  }
+  if (!feature_weights.empty()) {
+    if (static_cast<int>(feature_weights.size()) != num_task_features()) {
+      return fail("feature_weights", "has " + std::to_string(feature_weights.size()) +
+                                         " entries for " + std::to_string(num_task_features()) +
+                                         " task features");
+    }
+    for (const double w : feature_weights) {
+      if (!(w > 0 && std::isfinite(w))) {
+        std::ostringstream s;
+        s << "every weight must be positive and finite, got " << w;
+        return fail("feature_weights", s.str());
+      }
     }
   }
   if (!(hand_rate_lag > 0 && std::isfinite(hand_rate_lag))) {

@@ -64,7 +64,8 @@
 ///    not a hard count: a state between two bin centres shares its mass); a hidden frame (or
 ///    one without a gripper point) adds 1 to the not-visible bin of the visual features.
 ///    Each (time bin, feature) block is normalised to weigh 1 / (time_bins · F), F the number
-///    of features (7, plus 1 with `clearance`, plus 2 with `hand_rate`); a time bin
+///    of features (7, plus 1 with `clearance`, plus 2 with `hand_rate`), or with
+///    `feature_weights` w_f / (time_bins · Σ w); a time bin
 ///    without frames (a rollout that stopped early) is all not visible. The discrete KL of
 ///    two such outcomes is the mean over blocks of the blocks' KL, and two kernels whose
 ///    centres differ by Δ give about Δ² / (2 w_f²): a deviation is counted in tolerances.
@@ -198,6 +199,11 @@ struct OutcomeParams {
   double hand_rate_lag = 0.5;          ///< s (the handover's still window)
   double hand_rate_bandwidth = 0.002;  ///< x₉, x₁₀ (unit ℓ; metric: 2 mm, the handover's limit)
   double hand_rate_range = 0.02;       ///< x₉, x₁₀
+  /// Task features: the weight of each feature's blocks (num_task_features() entries, each > 0;
+  /// empty: 1 each). A (time bin, feature) block weighs w_f / (time_bins · Σ w), so feature f's
+  /// share of D scales with w_f. `sagat learn --feature-weights spread` sets them from the
+  /// training successes' spread (CalcSpreadWeights, learning.h).
+  std::vector<double> feature_weights;
 
   /// True when every field is usable; else false and a message naming the first bad field.
   /// Nullable: error.
@@ -253,6 +259,7 @@ struct OutcomeParams {
     visit("hand_rate_lag", self.hand_rate_lag);
     visit("hand_rate_bandwidth", self.hand_rate_bandwidth);
     visit("hand_rate_range", self.hand_rate_range);
+    visit("feature_weights", self.feature_weights);
   }
 };
 

@@ -40,6 +40,7 @@ struct LearnArgs {
   double clearance_range = 0.03;
   bool hand_rate = false;
   double hand_rate_lag = 0.5;
+  std::string feature_weights = "equal";
   std::string region = "opening";
   std::vector<double> friction_levels;  ///< pad μ per level (empty: the task's)
   bool quiet = false;
@@ -306,6 +307,26 @@ void Run(const LearnArgs& a) {
     r.status = e.status();
     replays.push_back(r);
   }
+  // the features weighted by how little the successes spread in them, then the outcomes again
+  if (a.feature_weights == "spread") {
+    if (params.kind != assessment::OutcomeKind::kTaskFeatures)
+      ThrowInputError("", "--feature-weights", "spread weights need --outcome task_features");
+    params.feature_weights = assessment::CalcSpreadWeights(params, replays);
+    for (size_t i = 0; i < replays.size(); ++i) {
+      if (!replays[i].outcome.empty())
+        replays[i].outcome = assessment::CalcOutcome(evaluations[i].run.record, params);
+    }
+    std::string line;
+    for (size_t f = 0; f < params.feature_weights.size(); ++f) {
+      char item[64];
+      std::snprintf(item, sizeof(item), "%s%s %.3g", f ? ", " : "",
+                    assessment::TaskFeatureName(params, static_cast<int>(f)).c_str(),
+                    params.feature_weights[f]);
+      line += item;
+    }
+    std::printf("  feature weights from the successes' spread: %s\n",
+                line.empty() ? "equal (the successes do not spread)" : line.c_str());
+  }
   assessment::LearningInputs inputs(task.name, policy);
   inputs.outcome_params = params;
   inputs.confidence_options.divergence = divergence;
@@ -432,6 +453,11 @@ void AddLearnCommand(CLI::App* app) {
   cmd->add_option("--hand-rate-lag", args->hand_rate_lag,
                   "with --hand-rate: the lag (s) over which the in-hand motion is taken")
       ->check(kPositive)
+      ->capture_default_str();
+  cmd->add_option("--feature-weights", args->feature_weights,
+                  "task features' weights: equal, or spread (each feature weighs 1 / (s_f + "
+                  "mean s), s_f the training successes' spread in it)")
+      ->check(CLI::IsMember({"equal", "spread"}))
       ->capture_default_str();
   cmd->add_option("--plot", args->plot,
                   "PNG of confidence against success with delta (default: the library's path with "

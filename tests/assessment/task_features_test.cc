@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "sagat/assessment/divergence.h"
+#include "sagat/assessment/learning.h"
 #include "sagat/assessment/outcome.h"
 #include "sagat/assessment/threshold.h"
 #include "sagat/common/error.h"
@@ -375,6 +376,60 @@ TEST(TaskFeatures, TheDivergenceByFeatureSaysWhichFeatureIsFar) {
   EXPECT_GT(d[3] + d[8], 0.5 * total);
   EXPECT_NEAR(d[0], 0.0, 1e-12);  // the region relative to its start: the oscillation only
   EXPECT_THROW(CalcDivergenceByFeature(FeatureParams(), a, b), InputError);
+}
+
+// A feature's weight scales its share of D; the weights learnt from the successes' spread
+// favour what they agree on.
+TEST(TaskFeatures, FeatureWeightsScaleAFeaturesShareOfTheDivergence) {
+  OutcomeParams p = FeatureParams();
+  const auto slip = [](double tau) { return 6 * tau; };
+  const ActionRegionTrack still = ShakeTrack(15, 2, 1, kNoSlip, kDry);
+  const ActionRegionTrack slipping = ShakeTrack(15, 2, 1, slip, kDry);
+  const std::vector<double> equal =
+      CalcDivergenceByFeature(p, CalcOutcome(still, p), CalcOutcome(slipping, p));
+  // twice the weight on hand_v (feature 3), the others 1
+  p.feature_weights = {1, 1, 1, 2, 1, 1, 1};
+  const Outcome a = CalcOutcome(still, p), b = CalcOutcome(slipping, p);
+  EXPECT_NEAR(a.distribution.sum(), 1.0, 1e-12);
+  const std::vector<double> weighted = CalcDivergenceByFeature(p, a, b);
+  // the block masses are w_f / Σw: hand_v's share against position_v's at least doubles (a bit
+  // more, 2.6, where the kernels' tails meet the smoothing floor ε, which does not scale)
+  const double gain = (weighted[3] / weighted[1]) / (equal[3] / equal[1]);
+  EXPECT_GE(gain, 2.0);
+  EXPECT_LT(gain, 3.0);
+  p.feature_weights = {1, 1, 1, 2, 1, 1};  // one short
+  EXPECT_THROW(p.Validate(), InputError);
+  p.feature_weights = {1, 1, 1, 0, 1, 1, 1};
+  EXPECT_THROW(p.Validate(), InputError);
+
+  // successes of one motion that spread in their area only (the region's size varies)
+  OutcomeParams q = FeatureParams();
+  std::vector<LabelledReplay> replays;
+  for (int i = 0; i < 5; ++i) {
+    LabelledReplay r;
+    r.grasp.id = "g" + std::to_string(i);
+    r.success = true;
+    ActionRegionTrack t = ShakeTrack(15, 2, 1, kNoSlip, kDry);
+    for (size_t k = 0; k < t.states.size(); ++k)
+      t.states[k].area_fraction *= 1 + 0.15 * i * t.tau[k],
+          t.states[k].area_px *= 1 + 0.15 * i * t.tau[k];
+    r.outcome = CalcOutcome(t, q);
+    replays.push_back(r);
+  }
+  const std::vector<double> w = CalcSpreadWeights(q, replays);
+  ASSERT_EQ(w.size(), 7u);
+  double mean = 0;
+  for (const double x : w) mean += x / 7;
+  EXPECT_NEAR(mean, 1.0, 1e-12);
+  for (int f = 0; f < 7; ++f) {
+    if (f != 4) {
+      EXPECT_GT(w[f], 2 * w[4]) << f;  // the area weighs least
+    }
+    EXPECT_LE(w[f] / w[4], 8.0 + 1e-9) << f;  // at most F + 1 times another
+  }
+  // identical successes do not spread: equal weights
+  for (LabelledReplay& r : replays) r.outcome = replays[0].outcome;
+  EXPECT_TRUE(CalcSpreadWeights(q, replays).empty());
 }
 
 TEST(TaskFeatures, TheTimeResolutionFollowsTheDemonstratedPeriod) {

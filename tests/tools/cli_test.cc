@@ -202,7 +202,8 @@ TEST(Cli, LearnReplaysAtTheNextFrictionLevelWhileAClassIsShort) {
         {"--position-unit metres",
          "unknown position unit 'metres' (expected image, region or "
          "metric)"},
-        {"--region handle", "unknown camera region 'handle' (expected opening or task_part)"}}) {
+        {"--region handle", "unknown camera region 'handle' (expected opening or task_part)"},
+        {"--feature-weights inverse", "--feature-weights: inverse not in {equal,spread}"}}) {
     const Result named = RunSagat("learn --task pour " + option + " --out " + out);
     EXPECT_EQ(named.code, 2) << named.output;
     EXPECT_NE(named.output.find(message), std::string::npos) << named.output;
