@@ -4,6 +4,7 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -47,6 +48,8 @@ void Perturb(V* v) {
     *v = !*v;
   } else if constexpr (std::is_same_v<V, std::string>) {
     *v += "x";
+  } else if constexpr (std::is_same_v<V, std::vector<double>>) {
+    v->push_back(1.0);
   } else if constexpr (std::is_enum_v<V>) {
     *v = static_cast<V>(static_cast<int>(*v) ^ 1);
   } else if constexpr (std::is_same_v<V, Pose>) {
