@@ -169,12 +169,27 @@ class Reader : public ::sagat::internal::JsonReader {
 OutcomeParams ReadOutcomeParams(const Reader& in, const json& j, const std::string& f) {
   OutcomeParams p;
   // the task features' fields are absent from libraries written before them: the defaults
-  ReadFieldsJson(
-      in, j, f, &p,
-      {"region", "reference", "position_unit", "orientation_measure", "position_bandwidth",
-       "position_range", "hand_bandwidth", "hand_range", "area_bandwidth", "area_range",
-       "orientation_bandwidth", "liquid_bandwidth", "clearance", "clearance_bandwidth",
-       "clearance_range", "hand_rate", "hand_rate_lag", "hand_rate_bandwidth", "hand_rate_range", "feature_weights"});
+  ReadFieldsJson(in, j, f, &p,
+                 {"region",
+                  "reference",
+                  "position_unit",
+                  "orientation_measure",
+                  "position_bandwidth",
+                  "position_range",
+                  "hand_bandwidth",
+                  "hand_range",
+                  "area_bandwidth",
+                  "area_range",
+                  "orientation_bandwidth",
+                  "liquid_bandwidth",
+                  "clearance",
+                  "clearance_bandwidth",
+                  "clearance_range",
+                  "hand_rate",
+                  "hand_rate_lag",
+                  "hand_rate_bandwidth",
+                  "hand_rate_range",
+                  "feature_weights"});
   std::string error;
   if (!p.IsValid(&error)) in.Fail(f, error);
   return p;
