@@ -201,8 +201,9 @@ struct OutcomeParams {
   double hand_rate_range = 0.02;       ///< x₉, x₁₀
   /// Task features: the weight of each feature's blocks (num_task_features() entries, each > 0;
   /// empty: 1 each). A (time bin, feature) block weighs w_f / (time_bins · Σ w), so feature f's
-  /// share of D scales with w_f. `sagat learn --feature-weights spread` sets them from the
-  /// training successes' spread (CalcSpreadWeights, learning.h).
+  /// share of D scales with w_f (the discrete divergence; the k-NN states are not weighted).
+  /// `sagat learn --feature-weights spread` sets them from the training successes' spread
+  /// (CalcSpreadWeights, learning.h).
   std::vector<double> feature_weights;
 
   /// True when every field is usable; else false and a message naming the first bad field.
