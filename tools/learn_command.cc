@@ -174,6 +174,8 @@ void Run(const LearnArgs& a) {
   params.hand_rate = a.hand_rate;
   params.hand_rate_lag = a.hand_rate_lag;
   params.region = scenarios::ParseCameraRegion(a.region, "--region");
+  if (a.feature_weights == "spread" && params.kind != assessment::OutcomeKind::kTaskFeatures)
+    ThrowInputError("", "--feature-weights", "spread weights need --outcome task_features");
   const assessment::DivergenceKind divergence =
       assessment::ParseDivergenceKind(a.divergence, "--divergence");
   CreateOutputFolders({a.out, a.plot});
@@ -309,8 +311,6 @@ void Run(const LearnArgs& a) {
   }
   // the features weighted by how little the successes spread in them, then the outcomes again
   if (a.feature_weights == "spread") {
-    if (params.kind != assessment::OutcomeKind::kTaskFeatures)
-      ThrowInputError("", "--feature-weights", "spread weights need --outcome task_features");
     params.feature_weights = assessment::CalcSpreadWeights(params, replays);
     for (size_t i = 0; i < replays.size(); ++i) {
       if (!replays[i].outcome.empty())

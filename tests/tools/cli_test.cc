@@ -203,7 +203,9 @@ TEST(Cli, LearnReplaysAtTheNextFrictionLevelWhileAClassIsShort) {
          "unknown position unit 'metres' (expected image, region or "
          "metric)"},
         {"--region handle", "unknown camera region 'handle' (expected opening or task_part)"},
-        {"--feature-weights inverse", "--feature-weights: inverse not in {equal,spread}"}}) {
+        {"--feature-weights inverse", "--feature-weights: inverse not in {equal,spread}"},
+        {"--outcome occupancy --feature-weights spread",
+         "field '--feature-weights': spread weights need --outcome task_features"}}) {
     const Result named = RunSagat("learn --task pour " + option + " --out " + out);
     EXPECT_EQ(named.code, 2) << named.output;
     EXPECT_NE(named.output.find(message), std::string::npos) << named.output;
