@@ -4,10 +4,21 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <utility>
 
 #include "sagat/common/error.h"
 
 namespace sagat::assessment {
+namespace {
+
+// The median of a non-empty list.
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+}  // namespace
 
 std::vector<Confidence> CalcLeaveOneOutConfidences(const std::vector<LabelledReplay>& replays,
                                                    const ConfidenceOptions& options,
@@ -37,9 +48,7 @@ double CalcReferenceDivergence(const std::vector<LabelledReplay>& replays,
     if (std::isfinite(best)) d.push_back(std::max(best, 0.0));
   }
   if (d.size() < 2) return 1.0;
-  std::sort(d.begin(), d.end());
-  const size_t m = d.size() / 2;
-  const double median = d.size() % 2 ? d[m] : 0.5 * (d[m - 1] + d[m]);
+  const double median = Median(std::move(d));
   return median > 0 ? median : 1.0;
 }
 
@@ -74,10 +83,7 @@ std::vector<double> CalcSpreadWeights(const OutcomeParams& params,
   std::vector<double> spread(features);
   double mean_spread = 0;
   for (int f = 0; f < features; ++f) {
-    std::vector<double>& v = parts[f];
-    std::sort(v.begin(), v.end());
-    const size_t m = v.size() / 2;
-    spread[f] = v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+    spread[f] = Median(std::move(parts[f]));
     mean_spread += spread[f] / features;
   }
   if (!(mean_spread > 0)) return {};

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <sstream>
 #include <utility>
 
@@ -280,11 +281,10 @@ Eigen::VectorXd TaskFeatureMass(const ActionRegionTrack& track, const OutcomePar
   }
   // every (time bin, feature) block weighs w_f / (time_bins · Σ w) (w_f = 1 when not given);
   // empty: not visible
-  double weight_sum = features;
-  if (!p.feature_weights.empty()) {
-    weight_sum = 0;
-    for (const double w : p.feature_weights) weight_sum += w;
-  }
+  const double weight_sum =
+      p.feature_weights.empty()
+          ? features
+          : std::accumulate(p.feature_weights.begin(), p.feature_weights.end(), 0.0);
   for (int b = 0; b < p.time_bins; ++b) {
     for (int f = 0; f < features; ++f) {
       const double w = p.feature_weights.empty() ? 1.0 : p.feature_weights[f];
@@ -369,6 +369,12 @@ bool OutcomeParams::IsValid(std::string* error) const {
     return false;
   };
   auto positive = [](int n) { return n > 0 && n <= 10000; };
+  // "must be positive and finite[ (unit)], got x"
+  auto not_positive_finite = [](double x, const char* unit = "") {
+    std::ostringstream s;
+    s << "must be positive and finite" << unit << ", got " << x;
+    return s.str();
+  };
   if (kind != OutcomeKind::kOccupancy && kind != OutcomeKind::kStateHistogram &&
       kind != OutcomeKind::kTaskFeatures)
     return fail("kind", "unknown kind");
@@ -409,18 +415,12 @@ bool OutcomeParams::IsValid(std::string* error) const {
                                          " task features");
     }
     for (const double w : feature_weights) {
-      if (!(w > 0 && std::isfinite(w))) {
-        std::ostringstream s;
-        s << "every weight must be positive and finite, got " << w;
-        return fail("feature_weights", s.str());
-      }
+      if (!(w > 0 && std::isfinite(w)))
+        return fail("feature_weights", "every weight " + not_positive_finite(w));
     }
   }
-  if (!(hand_rate_lag > 0 && std::isfinite(hand_rate_lag))) {
-    std::ostringstream s;
-    s << "must be positive and finite (s), got " << hand_rate_lag;
-    return fail("hand_rate_lag", s.str());
-  }
+  if (!(hand_rate_lag > 0 && std::isfinite(hand_rate_lag)))
+    return fail("hand_rate_lag", not_positive_finite(hand_rate_lag, " (s)"));
   if (!positive(time_bins))
     return fail("time_bins", "must be in [1, 10000], got " + std::to_string(time_bins));
   if (occupancy_rows <= 0 || scenarios::kOccupancyRows % occupancy_rows != 0)
@@ -438,11 +438,8 @@ bool OutcomeParams::IsValid(std::string* error) const {
     s << "must be in (0, 1], got " << max_area_fraction;
     return fail("max_area_fraction", s.str());
   }
-  if (!(epsilon > 0 && std::isfinite(epsilon))) {
-    std::ostringstream s;
-    s << "must be positive and finite, got " << epsilon;
-    return fail("epsilon", s.str());
-  }
+  if (!(epsilon > 0 && std::isfinite(epsilon)))
+    return fail("epsilon", not_positive_finite(epsilon));
   return true;
 }
 
