@@ -15,7 +15,11 @@ work=$(mktemp -d "$libraries/.learning.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 "$sagat" learn --quiet --task pour --object blue_mug --max-replays 60 --friction-levels 0.8,0.3,0.2 \
   --out "$work/blue_mug.json"
-"$sagat" learn --quiet --task shake --object blue_mug --out "$work/blue_mug.json"
+# shake's camera segments the body the shake moves (a larger region than the opening's cap,
+# whose outline the hand rarely covers), with each feature weighed by how little the
+# training successes spread in it
+"$sagat" learn --quiet --task shake --object blue_mug --region task_part \
+  --feature-weights spread --out "$work/blue_mug.json"
 # handover's camera segments the part the receiver takes (the handle, or the body below G*),
 # and its gap to the gripper (x8) is what the clearance criterion judges; its features start
 # from the object at rest before the grasp: its ground truth judges the end state (tilt,

@@ -70,6 +70,33 @@ TEST(Scoring, TaughtAndFlippedHandlePinchesBothPourAndAreAccepted) {
   }
 }
 
+// The shipped shake entry sees a slip in the physics: the taught handle pinch shakes the mug
+// cleanly at the task's pad friction (0.8) and slips in the hand at 0.3 (about 19 mm against
+// the 10 mm limit), the same grasp and scene; the camera's view of the slip costs confidence.
+TEST(Scoring, AShakeThatSlipsInTheHandScoresBelowTheSameGraspHeldFirmly) {
+  const scenarios::TaskSpec task = scenarios::ResolveTask("shake", kScenarios + "tasks");
+  const TaskAffordance& entry = Get().library.task("shake");
+  const std::vector<scenarios::GraspCandidate> grasp = {
+      scenarios::LoadGraspFile(kScenarios + "grasps/blue_mug_handle.yaml")};
+  scenarios::TaskSpec slippery = task;
+  slippery.gripper.friction = 0.3;
+  const auto firm = ScoreCandidates(*Get().mug, task, *entry.policy, &entry, grasp, 3, 1);
+  const auto slipping = ScoreCandidates(*Get().mug, slippery, *entry.policy, &entry, grasp, 3, 1);
+  ASSERT_EQ(firm[0].status(), scenarios::RolloutStatus::kOk) << firm[0].run.record.message;
+  ASSERT_EQ(slipping[0].status(), scenarios::RolloutStatus::kOk);
+  EXPECT_TRUE(firm[0].run.success.success);
+  ASSERT_FALSE(slipping[0].run.success.success);
+  EXPECT_NE(slipping[0].run.success.reasons.at(0).find("moved in the hand"), std::string::npos)
+      << slipping[0].run.success.reasons.at(0);
+  const double c_firm = firm[0].confidence.confidence;
+  const double c_slip = slipping[0].confidence.confidence;
+  RecordProperty("shake_firm_confidence", std::to_string(c_firm));
+  RecordProperty("shake_slip_confidence", std::to_string(c_slip));
+  EXPECT_TRUE(firm[0].accepted) << "C = " << c_firm << ", delta = " << entry.threshold.delta;
+  EXPECT_FALSE(slipping[0].accepted) << "C = " << c_slip << ", delta = " << entry.threshold.delta;
+  EXPECT_LT(c_slip, 0.5 * c_firm);
+}
+
 TEST(Scoring, ResultsDoNotDependOnTheThreadCount) {
   scenarios::TaskSpec task = scenarios::ResolveTask("pour", kScenarios + "tasks");
   task.particles = 60;
