@@ -7,18 +7,9 @@
 #include <utility>
 
 #include "sagat/common/error.h"
+#include "sagat/common/statistics.h"
 
 namespace sagat::assessment {
-namespace {
-
-// The median of a non-empty list.
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
-}  // namespace
 
 std::vector<Confidence> CalcLeaveOneOutConfidences(const std::vector<LabelledReplay>& replays,
                                                    const ConfidenceOptions& options,

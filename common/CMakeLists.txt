@@ -1,7 +1,7 @@
 # Floor 1, used by every module: poses and trajectories, meshes (mesh.h, read through assimp;
 # mesh_repair.h: welding, shells, boundary loops and consistent winding), whole files read in one
-# piece and written atomically, checksums, error tiers, seeded RNG streams, the version
-# (common/version.h, generated from the project's VERSION), field lists (fields.h: equality and
+# piece and written atomically, checksums, error tiers, seeded RNG streams, the median
+# (statistics.h), the version (common/version.h, generated from the project's VERSION), field lists (fields.h: equality and
 # fingerprints over a struct's one list of fields), images as values (image.h), NumPy .npy/.npz
 # arrays (npy.h, libzip privately) and pickled dicts of them (internal/pickle.h, a data-only
 # pickle reader); in internal/, the enums' name tables (enum_names.h), the JSON and YAML field

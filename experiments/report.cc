@@ -19,6 +19,7 @@
 #include "sagat/common/error.h"
 #include "sagat/common/pose.h"
 #include "sagat/common/rng.h"
+#include "sagat/common/statistics.h"
 #include "sagat/experiments/plots.h"
 
 namespace sagat::experiments {
@@ -151,13 +152,6 @@ std::string InfeasibleList(const ExperimentResult& r) {
 
 double Mean(const std::vector<int>& v) {
   return v.empty() ? 0 : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
-}
-
-double Median(std::vector<int> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 // failed criteria of an arm's trials: name → count, and one example text each

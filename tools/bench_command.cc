@@ -15,6 +15,7 @@
 #include "sagat/assessment/library.h"
 #include "sagat/assessment/scoring.h"
 #include "sagat/common/atomic_file.h"
+#include "sagat/common/statistics.h"
 #include "sagat/dmp/generate.h"
 #include "sagat/rendering/camera_view.h"
 #include "sagat/scenarios/policy_rollout.h"
@@ -32,13 +33,6 @@ struct BenchArgs {
   int particles = 300;
   std::string out;
 };
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 void Run(const BenchArgs& a) {
   using Clock = std::chrono::steady_clock;
