@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 
 #include <nlohmann/json.hpp>
@@ -22,6 +23,21 @@ namespace {
 
 constexpr const char* kChecksumKey = ",\"checksum\":\"";
 constexpr size_t kChecksumSuffix = 13 + 16 + 2;  // ,"checksum":" + 16 hex + "}
+
+// A whole number of the header in [min, max]: a float (1e26) or a count beyond an int is
+// refused, never cast.
+long long HeaderInteger(const nlohmann::json& value, long long min, long long max,
+                        const std::string& path, const std::string& field) {
+  if (!value.is_number_integer() ||
+      (value.is_number_unsigned() &&
+       value.get<unsigned long long>() > static_cast<unsigned long long>(max)) ||
+      value.get<long long>() < min || value.get<long long>() > max) {
+    ThrowInputError(path, field,
+                    "expected a whole number in [" + std::to_string(min) + ", " +
+                        std::to_string(max) + "], got " + value.dump());
+  }
+  return value.get<long long>();
+}
 
 void WriteAll(int fd, const std::string& bytes, const std::string& path) {
   size_t written = 0;
@@ -97,8 +113,11 @@ ResultsContent ReadResults(const std::string& path) {
     content.input_hash = header.value("input_hash", "");
     content.header = line;
     if (header.contains("shard")) {
-      content.shard_index = header["shard"].at("index").get<int>();
-      content.shard_count = header["shard"].at("count").get<int>();
+      constexpr long long kIntMax = std::numeric_limits<int>::max();
+      content.shard_index = static_cast<int>(
+          HeaderInteger(header["shard"].at("index"), 0, kIntMax, path, "shard.index"));
+      content.shard_count = static_cast<int>(
+          HeaderInteger(header["shard"].at("count"), 1, kIntMax, path, "shard.count"));
       if (content.shard_count < 1 || content.shard_index < 0 ||
           content.shard_index >= content.shard_count) {
         ThrowInputError(path, "shard",
@@ -106,7 +125,11 @@ ResultsContent ReadResults(const std::string& path) {
                             std::to_string(content.shard_count) + " is no shard");
       }
     }
-    content.expected = header.value("expected", -1LL);
+    if (header.contains("expected")) {
+      // bounded so that a merge's sum over shards cannot overflow
+      content.expected =
+          HeaderInteger(header["expected"], -1, std::numeric_limits<int>::max(), path, "expected");
+    }
   } catch (const nlohmann::json::exception&) {
     ThrowInputError(path, "", "the header line is not JSON (not a sagat results file?)");
   }

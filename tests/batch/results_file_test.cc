@@ -4,6 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -78,6 +81,27 @@ TEST(ResultsFile, ForeignFileIsRefused) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("foreign.jsonl"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("other/1"), std::string::npos);
+  }
+}
+
+// Found by the fuzzer: a float or an out-of-range count in the header was cast to int (UB).
+TEST(ResultsFile, AHeaderCountThatIsNoWholeNumberIsRefusedByName) {
+  const std::string path = Fresh("bad_counts.jsonl");
+  const std::vector<std::pair<std::string, std::string>> headers = {
+      {R"("shard":{"index":0,"count":1e26})", "shard.count"},
+      {R"("shard":{"index":-1,"count":2})", "shard.index"},
+      {R"("shard":{"index":0,"count":18446744073709551615})", "shard.count"},
+      {R"("expected":1.5)", "expected"},
+      {R"("expected":-2)", "expected"},
+  };
+  for (const auto& [fields, field] : headers) {
+    std::ofstream(path) << R"({"format":"sagat.results/1","input_hash":"abc",)" << fields << "}\n";
+    try {
+      ReadResults(path);
+      ADD_FAILURE() << fields;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
   }
 }
 
