@@ -183,6 +183,7 @@ OutcomeParams ReadOutcomeParams(const Reader& in, const json& j, const std::stri
                   "orientation_bandwidth",
                   "liquid_bandwidth",
                   "clearance",
+                  "clearance_measure",
                   "clearance_bandwidth",
                   "clearance_range",
                   "hand_rate",

@@ -214,8 +214,12 @@ Eigen::MatrixXd TaskFeatures(const ActionRegionTrack& track, const OutcomeParams
     x(f, 5) = WrapHalfTurn(s.orientation_rad - s0.orientation_rad);
     if (p.orientation_measure == OrientationMeasure::kElongationWeighted)
       x(f, 5) *= std::min(Elongation(s), Elongation(s0));
-    // the gap to the gripper in the position unit (NaN: not measured, not visible)
-    if (p.clearance && std::isfinite(s.gripper_gap_px)) {
+    // the gap to the gripper: the depth camera's in metres, or the image's in the position
+    // unit (NaN: not measured, not visible)
+    if (p.clearance && p.clearance_measure == ClearanceMeasure::kDepth) {
+      if (std::isfinite(s.gripper_gap_m))
+        x(f, p.clearance_feature()) = std::min(s.gripper_gap_m, p.clearance_range);
+    } else if (p.clearance && std::isfinite(s.gripper_gap_px)) {
       const double scale = metric ? depth_at(f) / track.focal_px : 1.0 / unit;
       x(f, p.clearance_feature()) = std::min(s.gripper_gap_px * scale, p.clearance_range);
     }
@@ -330,6 +334,8 @@ constexpr std::pair<const char*, FeatureReference> kReferenceNames[] = {
 constexpr std::pair<const char*, OrientationMeasure> kOrientationNames[] = {
     {"angle", OrientationMeasure::kAngle},
     {"elongation_weighted", OrientationMeasure::kElongationWeighted}};
+constexpr std::pair<const char*, ClearanceMeasure> kClearanceNames[] = {
+    {"image", ClearanceMeasure::kImage}, {"depth", ClearanceMeasure::kDepth}};
 constexpr std::pair<const char*, PositionUnit> kUnitNames[] = {{"image", PositionUnit::kImage},
                                                                {"region", PositionUnit::kRegion},
                                                                {"metric", PositionUnit::kMetric}};
@@ -356,6 +362,13 @@ const char* OrientationMeasureName(OrientationMeasure measure) {
 }
 OrientationMeasure ParseOrientationMeasure(const std::string& name, const std::string& what) {
   return ValueOf(name, what, "orientation measure", kOrientationNames);
+}
+
+const char* ClearanceMeasureName(ClearanceMeasure measure) {
+  return NameOf(measure, kClearanceNames);
+}
+ClearanceMeasure ParseClearanceMeasure(const std::string& name, const std::string& what) {
+  return ValueOf(name, what, "clearance measure", kClearanceNames);
 }
 
 const char* PositionUnitName(PositionUnit unit) { return NameOf(unit, kUnitNames); }

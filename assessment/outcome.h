@@ -127,6 +127,17 @@ const char* OrientationMeasureName(OrientationMeasure measure);
 OrientationMeasure ParseOrientationMeasure(const std::string& name,
                                            const std::string& what = "orientation_measure");
 
+/// How x₈ measures the gap between the region and the gripper (see the file comment).
+enum class ClearanceMeasure {
+  kImage,  ///< the image gap (ActionRegionState::gripper_gap_px), in the position unit
+  kDepth,  ///< the 3-D gap of the depth camera's points (ActionRegionState::gripper_gap_m), m
+};
+/// "image" or "depth".
+const char* ClearanceMeasureName(ClearanceMeasure measure);
+/// @throws InputError for any other name (naming `what`).
+ClearanceMeasure ParseClearanceMeasure(const std::string& name,
+                                       const std::string& what = "clearance_measure");
+
 /// The unit of the task features' positions (see the file comment).
 enum class PositionUnit {
   kImage,   ///< Δpx / f_x
@@ -150,6 +161,10 @@ inline void ParseEnum(const std::string& name, FeatureReference* reference) {
 inline const char* EnumName(OrientationMeasure measure) { return OrientationMeasureName(measure); }
 inline void ParseEnum(const std::string& name, OrientationMeasure* measure) {
   *measure = ParseOrientationMeasure(name, "");
+}
+inline const char* EnumName(ClearanceMeasure measure) { return ClearanceMeasureName(measure); }
+inline void ParseEnum(const std::string& name, ClearanceMeasure* measure) {
+  *measure = ParseClearanceMeasure(name, "");
 }
 inline const char* EnumName(PositionUnit unit) { return PositionUnitName(unit); }
 inline void ParseEnum(const std::string& name, PositionUnit* unit) {
@@ -191,6 +206,9 @@ struct OutcomeParams {
   double liquid_bandwidth = 0.05;                      ///< x₇ (fraction of the particles)
   /// x₈, the image gap between the region and the gripper (file comment): off by default.
   bool clearance = false;
+  /// x₈'s gap: the image's (a lower bound of the 3-D gap) or the depth camera's (the rollouts
+  /// scored against this entry then render depth).
+  ClearanceMeasure clearance_measure = ClearanceMeasure::kImage;
   double clearance_bandwidth = 0.005;  ///< x₈ (unit ℓ; metric: 5 mm, half the handover's 10 mm)
   double clearance_range = 0.03;       ///< x₈: larger gaps count as this
   /// x₉, x₁₀, the in-hand motion over the last `hand_rate_lag` seconds (file comment): off by
@@ -254,6 +272,7 @@ struct OutcomeParams {
     visit("orientation_bandwidth", self.orientation_bandwidth);
     visit("liquid_bandwidth", self.liquid_bandwidth);
     visit("clearance", self.clearance);
+    visit("clearance_measure", self.clearance_measure);
     visit("clearance_bandwidth", self.clearance_bandwidth);
     visit("clearance_range", self.clearance_range);
     visit("hand_rate", self.hand_rate);

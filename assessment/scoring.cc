@@ -42,6 +42,8 @@ CandidateEvaluation CandidateScorer::Evaluate(const scenarios::GraspCandidate& g
   options.camera = entry_ ? entry_->camera : task_.camera;
   options.camera_outputs = outputs;
   options.camera_region = params_.region;
+  options.camera_depth_gap =
+      params_.clearance && params_.clearance_measure == ClearanceMeasure::kDepth;
   options.fault = limits.fault;
   const auto deadline_from_now = [&] {
     if (!(limits.timeout_s > 0)) return std::chrono::steady_clock::time_point::max();

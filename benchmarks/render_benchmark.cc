@@ -17,7 +17,7 @@ namespace {
 // `without_table`: drop the table (the first mesh), to see what the static background costs
 void RunFrames(benchmark::State& state, ParticleMode mode, int num_particles, bool with_mug,
                bool color_segmenter, double mug_cell = 0, bool labels_only = false,
-               bool without_table = false) {
+               bool without_table = false, bool with_depth = false) {
   RendererOptions options;
   options.particle_mode = mode;
   Renderer renderer(options);
@@ -42,8 +42,9 @@ void RunFrames(benchmark::State& state, ParticleMode mode, int num_particles, bo
       for (auto& p : *positions) p.z() += (k % 2 ? 1e-3 : -1e-3);
     }
     ++k;
-    renderer.Render(camera, scene.snapshot, &frame,
-                    labels_only ? segmenter->targets() : RenderTargets{});
+    RenderTargets targets = labels_only ? segmenter->targets() : RenderTargets{};
+    targets.depth = targets.depth || with_depth;
+    renderer.Render(camera, scene.snapshot, &frame, targets);
     segmenter->Segment(frame, &mask);
     const ActionRegionState region = CalcActionRegionState(mask);
     visible += region.visible;
@@ -74,6 +75,10 @@ void BM_FrameCylinderImpostors(benchmark::State& state) {
 // what a rollout without pictures renders: the labels only
 void BM_FrameMug9kImpostorsLabelsOnly(benchmark::State& state) {
   RunFrames(state, ParticleMode::kImpostor, 300, true, false, 0.003, true);
+}
+// what a rollout scored with the depth camera's gap renders: the labels and the depth
+void BM_FrameMug9kImpostorsLabelsAndDepth(benchmark::State& state) {
+  RunFrames(state, ParticleMode::kImpostor, 300, true, false, 0.003, true, false, true);
 }
 void BM_FrameCylinderImpostorsLabelsOnly(benchmark::State& state) {
   RunFrames(state, ParticleMode::kImpostor, 300, false, false, 0, true);
@@ -131,6 +136,33 @@ void BM_GapToGripper(benchmark::State& state) {
   state.counters["gap_px"] = CalcGapToLabel(mug.mask, region, labels, gripper, &scratch);
 }
 
+// the 3-D gap between the region and that block, 2 cm nearer the camera than the region
+void BM_DepthGapToGripper(benchmark::State& state) {
+  SegmentedMug mug;
+  const ActionRegionState region = CalcActionRegionState(mug.mask);
+  LabelImage& labels = mug.frame.labels;
+  DepthImage& depth = mug.frame.depth;
+  const PixelBox& b = region.bounding_box;
+  const Label gripper = ToLabel(PartLabel::kGripper);
+  const float z =
+      depth.at(static_cast<int>(region.centroid_px.x()), static_cast<int>(region.centroid_px.y())) -
+      0.02f;
+  for (int v = b.y; v < std::min(labels.height, b.y + 40); ++v) {
+    for (int u = b.x + b.width + 10; u < std::min(labels.width, b.x + b.width + 30); ++u) {
+      labels.at(u, v) = gripper;
+      depth.at(u, v) = z;
+    }
+  }
+  const Camera camera;
+  DepthGapScratch scratch;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        CalcDepthGapToLabel(camera, mug.mask, region, labels, depth, gripper, &scratch));
+  }
+  state.counters["gap_mm"] =
+      1e3 * CalcDepthGapToLabel(camera, mug.mask, region, labels, depth, gripper, &scratch);
+}
+
 BENCHMARK(BM_FrameMugImpostors)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameMugSpheres)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameMug9kImpostors)->Unit(benchmark::kMillisecond);
@@ -138,12 +170,14 @@ BENCHMARK(BM_FrameMug9kSpheres)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameMugNoParticles)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameCylinderImpostors)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameMug9kImpostorsLabelsOnly)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameMug9kImpostorsLabelsAndDepth)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameCylinderImpostorsLabelsOnly)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameCylinderImpostorsLabelsOnlyNoTable)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameMugImpostorsColorSegmenter)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EmptyFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ActionRegionState)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GapToGripper)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DepthGapToGripper)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace sagat::rendering

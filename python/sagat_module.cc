@@ -353,6 +353,7 @@ py::dict FrameToDict(const rendering::RenderedFrame& frame, const rendering::Cam
     region["centroid_px"] = std::vector<double>{state->centroid_px.x(), state->centroid_px.y()};
     region["orientation_rad"] = state->orientation_rad;
     region["gripper_gap_px"] = state->gripper_gap_px;
+    region["gripper_gap_m"] = state->gripper_gap_m;
     d["action_region"] = region;
   }
   return d;

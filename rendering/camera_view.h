@@ -37,12 +37,13 @@ class CameraView {
   Segmenter& segmenter() { return *segmenter_; }
 
   /// Renders the snapshot, segments it and returns the action-region state, with its image gap
-  /// to the gripper (PartLabel::kGripper in the label image). Reuses its
-  /// buffers (no image allocation after the first frame of a size). With `all_images` false
-  /// only the images the segmenter reads are rendered (frame() has the others empty).
+  /// to the gripper (PartLabel::kGripper in the label image) and, with `depth_gap`, its 3-D gap
+  /// (the depth is then rendered; ActionRegionState::gripper_gap_m). Reuses its buffers (no
+  /// image allocation after the first frame of a size). With `all_images` false only the
+  /// images the segmenter (and the depth gap) read are rendered (frame() has the others empty).
   /// @throws InputError as Renderer::Render().
   const ActionRegionState& Observe(const Camera& camera, const SceneSnapshot& snapshot,
-                                   bool all_images = true);
+                                   bool all_images = true, bool depth_gap = false);
 
   const RenderedFrame& frame() const { return frame_; }  ///< of the last Observe()
   const MaskImage& mask() const { return mask_; }        ///< of the last Observe()
@@ -56,6 +57,7 @@ class CameraView {
   MaskImage mask_;
   ActionRegionState state_;
   GapScratch gap_scratch_;
+  DepthGapScratch depth_gap_scratch_;
 };
 
 }  // namespace sagat::rendering

@@ -201,6 +201,91 @@ double CalcGapToLabel(const MaskImage& mask, const ActionRegionState& state,
   return gap;
 }
 
+namespace {
+
+using DepthPoint = DepthGapScratch::Point;
+
+// The smallest squared distance between a[::stride_a] and b[::stride_b], and that pair.
+float NearestPair(const std::vector<DepthPoint>& a, const std::vector<DepthPoint>& b,
+                  size_t stride_a, size_t stride_b, size_t* ia, size_t* ib) {
+  float best = std::numeric_limits<float>::infinity();
+  for (size_t i = 0; i < a.size(); i += stride_a) {
+    for (size_t j = 0; j < b.size(); j += stride_b) {
+      const float d = (a[i].p_W - b[j].p_W).squaredNorm();
+      if (d < best) {
+        best = d;
+        *ia = i;
+        *ib = j;
+      }
+    }
+  }
+  return best;
+}
+
+// The points of `from` within `radius` px (in u and in v) of `centre`.
+void PointsNear(const std::vector<DepthPoint>& from, const DepthPoint& centre, int radius,
+                std::vector<DepthPoint>* out) {
+  out->clear();
+  for (const DepthPoint& q : from) {
+    if (std::abs(q.u - centre.u) <= radius && std::abs(q.v - centre.v) <= radius) out->push_back(q);
+  }
+}
+
+}  // namespace
+
+double CalcDepthGapToLabel(const Camera& camera, const MaskImage& mask,
+                           const ActionRegionState& state, const LabelImage& labels,
+                           const DepthImage& depth, Label label, DepthGapScratch* scratch) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (mask.width != labels.width || mask.height != labels.height || mask.width != depth.width ||
+      mask.height != depth.height) {
+    ThrowInputError("", "depth",
+                    "the mask is " + std::to_string(mask.width) + "x" +
+                        std::to_string(mask.height) + ", the label image " +
+                        std::to_string(labels.width) + "x" + std::to_string(labels.height) +
+                        " and the depth image " + std::to_string(depth.width) + "x" +
+                        std::to_string(depth.height));
+  }
+  if (!state.visible || mask.empty()) return nan;
+  const PixelBox& b = state.bounding_box;
+  const int x0 = std::max(0, b.x - kGapWindowPx), y0 = std::max(0, b.y - kGapWindowPx);
+  const int x1 = std::min(mask.width, b.x + b.width + kGapWindowPx);
+  const int y1 = std::min(mask.height, b.y + b.height + kGapWindowPx);
+  DepthGapScratch local;
+  DepthGapScratch& s = scratch ? *scratch : local;
+  s.region.clear();
+  s.label.clear();
+  for (int v = y0; v < y1; ++v) {
+    for (int u = x0; u < x1; ++u) {
+      const size_t i = static_cast<size_t>(v) * mask.width + u;
+      const bool in_region = mask.data[i] != 0, in_label = labels.data[i] == label;
+      const float z = depth.data[i];
+      if ((!in_region && !in_label) || !std::isfinite(z)) continue;
+      const DepthPoint q{camera.Unproject(Eigen::Vector2d(u, v), z).cast<float>(), u, v};
+      if (in_region) s.region.push_back(q);
+      if (in_label) s.label.push_back(q);
+    }
+  }
+  if (s.region.empty()) return nan;
+  if (s.label.empty()) {
+    const bool anywhere =
+        std::find(labels.data.begin(), labels.data.end(), label) != labels.data.end();
+    return anywhere ? kDepthGapFarM : nan;
+  }
+  // a raster subsample of about 400 points each, then full resolution near its nearest pair
+  const int stride_region = std::max(1, static_cast<int>(std::sqrt(s.region.size() / 400.0)));
+  const int stride_label = std::max(1, static_cast<int>(std::sqrt(s.label.size() / 400.0)));
+  size_t ir = 0, il = 0;
+  float best = NearestPair(s.region, s.label, static_cast<size_t>(stride_region) * stride_region,
+                           static_cast<size_t>(stride_label) * stride_label, &ir, &il);
+  const int radius = 4 * std::max(stride_region, stride_label) + 2;
+  PointsNear(s.region, s.region[ir], radius, &s.region_near);
+  PointsNear(s.label, s.label[il], radius, &s.label_near);
+  size_t jr = 0, jl = 0;
+  best = std::min(best, NearestPair(s.region_near, s.label_near, 1, 1, &jr, &jl));
+  return std::sqrt(best);
+}
+
 double CalcMaskIou(const MaskImage& a, const MaskImage& b) {
   if (a.width != b.width || a.height != b.height) {
     ThrowInputError("", "mask",

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "sagat/rendering/camera.h"
 #include "sagat/rendering/image.h"
 #include "sagat/rendering/labels.h"
 
@@ -130,6 +131,10 @@ struct ActionRegionState {
   /// in view, or when it was not measured (CalcActionRegionState() leaves it; CameraView sets
   /// it).
   double gripper_gap_px = std::numeric_limits<double>::quiet_NaN();
+  /// The same gap as a depth camera sees it (m): the smallest 3-D distance between a region
+  /// pixel and a gripper pixel, each back-projected at its depth (CalcDepthGapToLabel()). NaN
+  /// as gripper_gap_px, and when no depth was rendered (CameraView measures it on request).
+  double gripper_gap_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// How far CalcGapToLabel() looks beyond the region's bounding box (px).
@@ -154,6 +159,33 @@ ActionRegionState CalcActionRegionState(const MaskImage& mask, double min_area_p
 /// @throws InputError if the mask and the label image differ in size.
 double CalcGapToLabel(const MaskImage& mask, const ActionRegionState& state,
                       const LabelImage& labels, Label label, GapScratch* scratch = nullptr);
+
+/// What CalcDepthGapToLabel() returns for a gripper in view but outside the window (m).
+inline constexpr double kDepthGapFarM = 0.1;
+
+/// Points of CalcDepthGapToLabel(), reused from call to call.
+struct DepthGapScratch {
+  struct Point {
+    Eigen::Vector3f p_W;
+    int u, v;
+  };
+  std::vector<Point> region, label, region_near, label_near;
+};
+
+/// The gap between the region of `mask` and the pixels of `label`, in 3-D: every pixel of
+/// either with a finite depth is back-projected through `camera` (Camera::Unproject), and the
+/// gap is the smallest distance between a region point and a label point (m), at most the
+/// exact smallest distance plus the subsample's spacing: first over a raster subsample of
+/// each (about 400 points), then at full resolution within 4 strides + 2 px of that nearest
+/// pair. Where the image gap (CalcGapToLabel) is a lower bound of the 3-D gap (a hand in front
+/// of the region touches it in the image), this sees how far in front it is. Same window as
+/// CalcGapToLabel; a label in view but outside it gives kDepthGapFarM; NaN when the region is
+/// not visible or has no depth, or the label is not in view.
+/// @throws InputError if the mask, the label and the depth image differ in size.
+double CalcDepthGapToLabel(const Camera& camera, const MaskImage& mask,
+                           const ActionRegionState& state, const LabelImage& labels,
+                           const DepthImage& depth, Label label,
+                           DepthGapScratch* scratch = nullptr);
 
 /// Intersection over union of two masks of one size (1 when both are empty).
 /// @throws InputError if the sizes differ.

@@ -179,9 +179,10 @@ nlohmann::json CameraJson(const RolloutRecord& r) {
       {"cy", c.cy},       {"pose", PoseJson(c.X_WC)}};
   std::vector<int> visible;
   std::vector<double> area, fraction, orientation;
-  json centroid = json::array(), box = json::array(), gap = json::array();
+  json centroid = json::array(), box = json::array(), gap = json::array(), gap_m = json::array();
   for (const rendering::ActionRegionState& a : r.action_region) {
     gap.push_back(std::isfinite(a.gripper_gap_px) ? json(a.gripper_gap_px) : json(nullptr));
+    gap_m.push_back(std::isfinite(a.gripper_gap_m) ? json(a.gripper_gap_m) : json(nullptr));
     visible.push_back(a.visible ? 1 : 0);
     area.push_back(a.area_px);
     fraction.push_back(a.area_fraction);
@@ -201,7 +202,8 @@ nlohmann::json CameraJson(const RolloutRecord& r) {
                           {"centroid_px", centroid},
                           {"orientation_rad", orientation},
                           {"bounding_box", box},
-                          {"gripper_gap_px", gap}};
+                          {"gripper_gap_px", gap},
+                          {"gripper_gap_m", gap_m}};
   return out;
 }
 

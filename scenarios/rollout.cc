@@ -324,7 +324,8 @@ class RolloutRun {
     record_.timing.build = Seconds(build_start_);
     if (options.camera_view) {
       camera_ = std::make_unique<RolloutCamera>(options.camera_view, options.camera, object, task,
-                                                options.camera_outputs, options.camera_region);
+                                                options.camera_outputs, options.camera_region,
+                                                options.camera_depth_gap);
       record_.has_camera = true;
       record_.camera = options.camera;
       record_.camera_region = options.camera_region;

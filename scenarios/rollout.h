@@ -157,6 +157,7 @@ struct RolloutOptions {
   rendering::Camera camera;                             ///< the robot's head camera
   CameraOutputs camera_outputs;                         ///< pictures and video, on request
   CameraRegion camera_region = CameraRegion::kOpening;  ///< what the camera segments
+  bool camera_depth_gap = false;  ///< measure the 3-D gap to the gripper too (gripper_gap_m)
   /// The rollout stops as kTimedOut at the first frame after this time (checked once per
   /// recorded frame), in the settle too when the rollout settles its own scene. The default
   /// never expires.

@@ -45,8 +45,12 @@ std::optional<ObjectPart> CalcCameraRegionPart(const ObjectModel& object, const 
 
 RolloutCamera::RolloutCamera(rendering::CameraView* view, const rendering::Camera& camera,
                              const ObjectModel& object, const TaskSpec& task,
-                             const CameraOutputs& outputs, CameraRegion region)
-    : view_(view), camera_(camera), outputs_(outputs), liquid_radius_(task.liquid.radius) {
+                             const CameraOutputs& outputs, CameraRegion region, bool depth_gap)
+    : view_(view),
+      camera_(camera),
+      outputs_(outputs),
+      liquid_radius_(task.liquid.radius),
+      depth_gap_(depth_gap) {
   SAGAT_DEMAND(view != nullptr);
   camera_.Validate("camera");
   rendering::Renderer& renderer = view_->renderer();
@@ -204,7 +208,7 @@ void RolloutCamera::Observe(const SceneState& state) {
   const bool wants_pictures =
       !outputs_.frames_dir.empty() || video_ || !outputs_.contact_sheet_path.empty();
   const rendering::ActionRegionState& region =
-      view_->Observe(camera_, snapshot, wants_pictures || outputs_.all_images);
+      view_->Observe(camera_, snapshot, wants_pictures || outputs_.all_images, depth_gap_);
   states_.push_back(region);
   times_.push_back(state.frame->t);
   occupancy_.push_back(CalcOccupancy(view_->mask()));

@@ -80,10 +80,12 @@ struct CameraOutputs {
 class RolloutCamera {
  public:
   /// @param[in] view the worker's CameraView; must outlive this object.
+  /// @param[in] depth_gap also measure every frame's 3-D gap between the region and the gripper
+  ///   (ActionRegionState::gripper_gap_m; the depth is rendered for it).
   /// @throws InputError if the camera is invalid or an output cannot be opened.
   RolloutCamera(rendering::CameraView* view, const rendering::Camera& camera,
                 const ObjectModel& object, const TaskSpec& task, const CameraOutputs& outputs,
-                CameraRegion region = CameraRegion::kOpening);
+                CameraRegion region = CameraRegion::kOpening, bool depth_gap = false);
   ~RolloutCamera();
 
   /// Renders one frame and records its action-region state.
@@ -116,6 +118,7 @@ class RolloutCamera {
   int cell_width_ = 0, cell_height_ = 0;
   Eigen::Vector3f liquid_color_{0.25f, 0.55f, 0.95f};
   double liquid_radius_;
+  bool depth_gap_;
 };
 
 }  // namespace sagat::scenarios

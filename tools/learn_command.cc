@@ -37,6 +37,7 @@ struct LearnArgs {
   std::string reference = "task_start";
   std::string orientation = "angle";
   bool clearance = false;
+  std::string clearance_measure = "image";
   double clearance_range = 0.03;
   bool hand_rate = false;
   double hand_rate_lag = 0.5;
@@ -170,6 +171,8 @@ void Run(const LearnArgs& a) {
   params.reference = assessment::ParseFeatureReference(a.reference, "--reference");
   params.orientation_measure = assessment::ParseOrientationMeasure(a.orientation, "--orientation");
   params.clearance = a.clearance;
+  params.clearance_measure =
+      assessment::ParseClearanceMeasure(a.clearance_measure, "--clearance-measure");
   params.clearance_range = a.clearance_range;
   params.hand_rate = a.hand_rate;
   params.hand_rate_lag = a.hand_rate_lag;
@@ -442,6 +445,12 @@ void AddLearnCommand(CLI::App* app) {
   cmd->add_flag("--clearance", args->clearance,
                 "task features' x8: the image gap between the action region and the gripper "
                 "(what the handover's clearance criterion judges)");
+  cmd->add_option("--clearance-measure", args->clearance_measure,
+                  "with --clearance: image (the image gap, a lower bound of the 3-D gap) or "
+                  "depth (the 3-D gap between the region's and the gripper's points as a depth "
+                  "camera sees them; the depth is rendered for it)")
+      ->check(CLI::IsMember({"image", "depth"}))
+      ->capture_default_str();
   cmd->add_option("--clearance-range", args->clearance_range,
                   "with --clearance: the gap (m, in the position unit) past which every gap is "
                   "one state")

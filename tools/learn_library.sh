@@ -26,9 +26,11 @@ trap 'rm -rf "$work"' EXIT
 # clearance), which the closing grasp already moves; its positions are in metres at the
 # gripper's depth (the hand comes towards the camera, from 0.83 m to 0.47 m), and its rotation
 # counts as much as the region's axis is defined (a round region's axis is noise); each feature
-# weighs by how little the training successes spread in it (the gap to a handle spreads most)
+# weighs by how little the training successes spread in it (the gap to a handle spreads most);
+# the gap is the depth camera's 3-D gap (the image's is only a lower bound: a hand in front of
+# the part touches it in the image)
 "$sagat" learn --quiet --task handover --object blue_mug --region task_part --clearance \
-  --reference rest --position-unit metric --orientation elongation_weighted \
+  --clearance-measure depth --reference rest --position-unit metric --orientation elongation_weighted \
   --feature-weights spread --out "$work/blue_mug.json"
 # the plots first, the library last: a library in place means a finished learning
 mv "$work"/blue_mug_*.png "$libraries/"

@@ -39,6 +39,9 @@ void WritePanels(const rendering::Camera& camera, const rendering::RenderedFrame
   rendering::ActionRegionState state = rendering::CalcActionRegionState(mask);
   state.gripper_gap_px = rendering::CalcGapToLabel(
       mask, state, frame.labels, rendering::ToLabel(rendering::PartLabel::kGripper));
+  state.gripper_gap_m =
+      rendering::CalcDepthGapToLabel(camera, mask, state, frame.labels, frame.depth,
+                                     rendering::ToLabel(rendering::PartLabel::kGripper));
   const RgbImage panels = rendering::MakeRenderPanels(frame);
   rendering::WritePng(out, panels);
 
@@ -55,6 +58,9 @@ void WritePanels(const rendering::Camera& camera, const rendering::RenderedFrame
     if (std::isfinite(state.gripper_gap_px))
       std::printf("gap to the gripper: %.1f px%s\n", state.gripper_gap_px,
                   state.gripper_gap_px >= rendering::kGapWindowPx ? " or more" : "");
+    if (std::isfinite(state.gripper_gap_m))
+      std::printf("3-D gap to the gripper (depth): %.1f mm%s\n", 1e3 * state.gripper_gap_m,
+                  state.gripper_gap_m >= rendering::kDepthGapFarM ? " or more" : "");
   } else {
     std::printf("action region: not visible\n");
   }

@@ -38,6 +38,7 @@ struct TaskRunArgs {
   TaskOverrides overrides;
   bool camera = false;
   std::string region = "opening";
+  bool depth_gap = false;
   std::string policy_frame, arm;
 };
 
@@ -100,6 +101,7 @@ void Run(const TaskRunArgs& a) {
   scenarios::RolloutOptions options;
   std::unique_ptr<rendering::CameraView> view;
   options.camera_region = scenarios::ParseCameraRegion(a.region, "--region");
+  options.camera_depth_gap = a.depth_gap;
   if (a.camera) {
     options.camera = task.camera;
     view = std::make_unique<rendering::CameraView>();
@@ -150,6 +152,10 @@ void AddTaskCommand(CLI::App* app) {
                   "with --camera, what it segments as the action region: opening or task_part "
                   "(the task's part, as a library learnt with --region task_part sees it)")
       ->capture_default_str();
+  cmd->add_flag("--depth-gap", args->depth_gap,
+                "with --camera, also render the depth and record each frame's 3-D gap between "
+                "the action region and the gripper (action_region.gripper_gap_m), as a library "
+                "learnt with --clearance-measure depth sees it");
   cmd->add_option("--out", args->out, "write the rollout record (JSON)");
   cmd->add_option("--success", args->success_out, "write the verdict (JSON)");
   cmd->callback([args] { Run(*args); });

@@ -306,6 +306,48 @@ TEST(TaskFeatures, TheClearanceSeesAHandOnTheReceiversPart) {
   EXPECT_THROW(CalcOutcome(clear, p), InputError);
 }
 
+// With the depth camera's measure x₈ is the 3-D gap in metres: a hand 2 cm in front of the
+// receiver's part touches it in the image (1 px) but is 4 bandwidths from it in depth.
+TEST(TaskFeatures, TheDepthClearanceSeesHowFarInFrontTheHandIs) {
+  const auto with_gaps = [](double gap_px, double gap_m) {
+    ActionRegionTrack track = ShakeTrack(0, 2, 1, kNoSlip, kDry);
+    for (auto& s : track.states) {
+      s.gripper_gap_px = gap_px;
+      s.gripper_gap_m = gap_m;
+    }
+    track.gripper_depth_m.assign(track.tau.size(), 0.5);
+    return track;
+  };
+  OutcomeParams p = FeatureParams();
+  p.position_unit = PositionUnit::kMetric;
+  p.clearance = true;
+  ASSERT_EQ(p.clearance_measure, ClearanceMeasure::kImage);
+  const ActionRegionTrack in_front = with_gaps(1, 0.02), on_it = with_gaps(1, 0.001);
+  // the image cannot tell them apart
+  EXPECT_EQ(CalcOutcome(in_front, p), CalcOutcome(on_it, p));
+  p.clearance_measure = ClearanceMeasure::kDepth;
+  EXPECT_NEAR(CalcOutcome(in_front, p).states(0, 8), 0.02 / p.clearance_bandwidth, 1e-9);
+  EXPECT_NEAR(CalcOutcome(on_it, p).states(0, 8), 0.001 / p.clearance_bandwidth, 1e-9);
+  // past the range: the range; not measured (no depth): the not-visible bin, not 0
+  EXPECT_NEAR(CalcOutcome(with_gaps(1, 0.1), p).states(0, 8), 6.0, 1e-9);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(CalcOutcome(with_gaps(1, nan), p) == CalcOutcome(with_gaps(1, 0), p));
+  ConfidenceOptions options;
+  options.reference_divergence = 0.01;
+  const Outcome clear = CalcOutcome(in_front, p);
+  EXPECT_LT(CalcConfidence({clear}, CalcOutcome(on_it, p), options).confidence, 0.5);
+  // the names round-trip; a misspelt one is refused with the accepted names
+  EXPECT_EQ(ParseClearanceMeasure(ClearanceMeasureName(ClearanceMeasure::kDepth)),
+            ClearanceMeasure::kDepth);
+  try {
+    ParseClearanceMeasure("rgbd", "--clearance-measure");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'rgbd' (expected image or depth)"), std::string::npos)
+        << e.what();
+  }
+}
+
 // x₉, x₁₀ see what the handover's still window judges: the object creeping 3 mm in the hand
 // over the last 0.5 s, a third of x₃'s bandwidth, is 1.5 bandwidths of x₁₀.
 TEST(TaskFeatures, TheHandRateSeesTheObjectCreepInTheHandAtTheEnd) {

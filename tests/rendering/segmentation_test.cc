@@ -1,6 +1,8 @@
 #include "sagat/rendering/segmentation.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -184,6 +186,71 @@ TEST(Segmenter, GapToTheGripperIsTheDistanceBetweenTheNearestPixels) {
   EXPECT_TRUE(std::isnan(CalcGapToLabel(
       MaskImage(200, 100), CalcActionRegionState(MaskImage(200, 100)), labels, gripper)));
   EXPECT_THROW(CalcGapToLabel(mask, state, LabelImage(20, 10), gripper), InputError);
+}
+
+// The depth camera's gap: the nearest pair of back-projected points, so a hand in front of the
+// region, which touches it in the image (1 px), is as far as it is in depth.
+TEST(Segmenter, DepthGapIsTheDistanceBetweenTheNearestBackProjectedPoints) {
+  const Label gripper = ToLabel(PartLabel::kGripper);
+  const Camera camera = MakeKinectCamera(200, 100);
+  MaskImage mask(200, 100);
+  LabelImage labels(200, 100);
+  DepthImage depth(200, 100, std::numeric_limits<float>::infinity());
+  for (int v = 40; v < 50; ++v) {
+    for (int u = 10; u < 20; ++u) {
+      mask.at(u, v) = 255;
+      depth.at(u, v) = 1.0f;
+    }
+  }
+  const ActionRegionState state = CalcActionRegionState(mask);
+  // no gripper in the image
+  EXPECT_TRUE(std::isnan(CalcDepthGapToLabel(camera, mask, state, labels, depth, gripper)));
+  // the exact nearest pair, by brute force over every pixel
+  const auto exact = [&] {
+    double best = std::numeric_limits<double>::infinity();
+    for (int v = 0; v < 100; ++v) {
+      for (int u = 0; u < 200; ++u) {
+        if (!mask.at(u, v)) continue;
+        const Eigen::Vector3d p = camera.Unproject(Eigen::Vector2d(u, v), depth.at(u, v));
+        for (int g = 0; g < 100; ++g) {
+          for (int h = 0; h < 200; ++h) {
+            if (labels.at(h, g) != gripper) continue;
+            best = std::min(best,
+                            (camera.Unproject(Eigen::Vector2d(h, g), depth.at(h, g)) - p).norm());
+          }
+        }
+      }
+    }
+    return best;
+  };
+  // a gripper block touching the region in the image, 5 cm nearer the camera
+  for (int v = 35; v < 55; ++v) {
+    for (int u = 20; u < 40; ++u) {
+      labels.at(u, v) = gripper;
+      depth.at(u, v) = 0.95f;
+    }
+  }
+  DepthGapScratch scratch;
+  EXPECT_FLOAT_EQ(CalcGapToLabel(mask, state, labels, gripper), 1);
+  const double in_front =
+      CalcDepthGapToLabel(camera, mask, state, labels, depth, gripper, &scratch);
+  EXPECT_NEAR(in_front, exact(), 1e-6);
+  EXPECT_GT(in_front, 0.049);
+  // at the region's depth instead: the lateral gap of one pixel, z / f_x
+  for (int v = 35; v < 55; ++v) {
+    for (int u = 20; u < 40; ++u) depth.at(u, v) = 1.0f;
+  }
+  EXPECT_NEAR(CalcDepthGapToLabel(camera, mask, state, labels, depth, gripper, &scratch),
+              1.0 / camera.fx, 1e-6);
+  // beyond the window, and no region
+  LabelImage far(200, 100);
+  for (int v = 0; v < 100; ++v) far.at(150, v) = gripper;
+  EXPECT_EQ(CalcDepthGapToLabel(camera, mask, state, far, depth, gripper), kDepthGapFarM);
+  EXPECT_TRUE(std::isnan(CalcDepthGapToLabel(camera, MaskImage(200, 100),
+                                             CalcActionRegionState(MaskImage(200, 100)), labels,
+                                             depth, gripper)));
+  EXPECT_THROW(CalcDepthGapToLabel(camera, mask, state, labels, DepthImage(20, 10), gripper),
+               InputError);
 }
 
 }  // namespace

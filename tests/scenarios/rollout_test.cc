@@ -353,7 +353,7 @@ TEST(RolloutCamera, TheTaskPartMarksTheHandleAndItsGapToTheGripper) {
   // the open hand at a grasp, over the mug at rest
   const auto observe = [&](CameraRegion region, const GraspCandidate& grasp) {
     rendering::CameraView view;
-    RolloutCamera camera(&view, task.camera, *s.mug, task, {}, region);
+    RolloutCamera camera(&view, task.camera, *s.mug, task, {}, region, /*depth_gap=*/true);
     RolloutFrame frame;
     frame.X_WO = task.X_WO;
     frame.X_WE = task.X_WO * grasp.X_OG;
@@ -375,6 +375,9 @@ TEST(RolloutCamera, TheTaskPartMarksTheHandleAndItsGapToTheGripper) {
   // the body-top grasp keeps its pads 4 cm from the handle; the handle pinch is on it
   EXPECT_GT(clear.gripper_gap_px, 5);
   EXPECT_EQ(on_handle.gripper_gap_px, 1);
+  // the depth camera measures it in metres
+  EXPECT_LT(on_handle.gripper_gap_m, 0.02) << on_handle.gripper_gap_m;
+  EXPECT_GT(clear.gripper_gap_m, 0.03) << clear.gripper_gap_m;
   EXPECT_THROW(ParseCameraRegion("handle", "--region"), InputError);
 }
 
