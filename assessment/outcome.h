@@ -49,7 +49,8 @@
 ///      x₈ = min(gap, R₈) / ℓ (only with `clearance`): the image gap between the region and
 ///           the gripper (ActionRegionState::gripper_gap_px, the nearest pixels of the two;
 ///           metric: gap · z_f / f_x), what the handover's clearance criterion judges as the
-///           camera sees it (a lower bound of the 3-D gap); bins k·w₈, k = 0…⌈R₈ / w₈⌉
+///           camera sees it (a lower bound of the 3-D gap); with `clearance_measure` depth the
+///           depth camera's 3-D gap in metres (gripper_gap_m); bins k·w₈, k = 0…⌈R₈ / w₈⌉
 ///      x₉, x₁₀ = the in-hand offset (x₃, x₄) now minus L seconds earlier (only with
 ///           `hand_rate`; L = hand_rate_lag, the earliest task frame until L has passed): the
 ///           in-hand motion over the last L seconds, what the handover's still window judges
