@@ -7,7 +7,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <map>
 
 #include <nlohmann/json.hpp>
@@ -16,6 +15,7 @@
 #include "sagat/common/atomic_file.h"
 #include "sagat/common/checksum.h"
 #include "sagat/common/error.h"
+#include "sagat/common/internal/json_reader.h"
 #include "sagat/common/read_file.h"
 
 namespace sagat::batch {
@@ -23,21 +23,6 @@ namespace {
 
 constexpr const char* kChecksumKey = ",\"checksum\":\"";
 constexpr size_t kChecksumSuffix = 13 + 16 + 2;  // ,"checksum":" + 16 hex + "}
-
-// A whole number of the header in [min, max]: a float (1e26) or a count beyond an int is
-// refused, never cast.
-long long HeaderInteger(const nlohmann::json& value, long long min, long long max,
-                        const std::string& path, const std::string& field) {
-  if (!value.is_number_integer() ||
-      (value.is_number_unsigned() &&
-       value.get<unsigned long long>() > static_cast<unsigned long long>(max)) ||
-      value.get<long long>() < min || value.get<long long>() > max) {
-    ThrowInputError(path, field,
-                    "expected a whole number in [" + std::to_string(min) + ", " +
-                        std::to_string(max) + "], got " + value.dump());
-  }
-  return value.get<long long>();
-}
 
 void WriteAll(int fd, const std::string& bytes, const std::string& path) {
   size_t written = 0;
@@ -112,23 +97,25 @@ ResultsContent ReadResults(const std::string& path) {
     }
     content.input_hash = header.value("input_hash", "");
     content.header = line;
+    // counts are checked integers (a float such as 1e26 is refused, never cast), at most 1e9 in
+    // size, so that a merge's sum over shards cannot overflow
+    const internal::JsonReader reader(path);
     if (header.contains("shard")) {
-      constexpr long long kIntMax = std::numeric_limits<int>::max();
-      content.shard_index = static_cast<int>(
-          HeaderInteger(header["shard"].at("index"), 0, kIntMax, path, "shard.index"));
-      content.shard_count = static_cast<int>(
-          HeaderInteger(header["shard"].at("count"), 1, kIntMax, path, "shard.count"));
-      if (content.shard_count < 1 || content.shard_index < 0 ||
-          content.shard_index >= content.shard_count) {
+      content.shard_index = reader.Integer(header["shard"], "shard", "index");
+      content.shard_count = reader.Integer(header["shard"], "shard", "count");
+      if (content.shard_index < 0)
+        reader.Fail("shard.index", "must be ≥ 0, got " + std::to_string(content.shard_index));
+      if (content.shard_count < 1 || content.shard_index >= content.shard_count) {
         ThrowInputError(path, "shard",
                         "index " + std::to_string(content.shard_index) + " of " +
                             std::to_string(content.shard_count) + " is no shard");
       }
     }
     if (header.contains("expected")) {
-      // bounded so that a merge's sum over shards cannot overflow
-      content.expected =
-          HeaderInteger(header["expected"], -1, std::numeric_limits<int>::max(), path, "expected");
+      content.expected = reader.Integer(header, "", "expected");
+      if (content.expected < -1)
+        reader.Fail("expected",
+                    "must be ≥ -1 (-1: unknown), got " + std::to_string(content.expected));
     }
   } catch (const nlohmann::json::exception&) {
     ThrowInputError(path, "", "the header line is not JSON (not a sagat results file?)");

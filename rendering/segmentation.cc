@@ -149,6 +149,24 @@ ActionRegionState CalcActionRegionState(const MaskImage& mask, double min_area_p
   return state;
 }
 
+namespace {
+
+// The window both gaps look in: the region's box grown by kGapWindowPx, clipped to the image.
+struct GapWindow {
+  int x0, y0, x1, y1;
+};
+GapWindow CalcGapWindow(const PixelBox& b, int width, int height) {
+  return {std::max(0, b.x - kGapWindowPx), std::max(0, b.y - kGapWindowPx),
+          std::min(width, b.x + b.width + kGapWindowPx),
+          std::min(height, b.y + b.height + kGapWindowPx)};
+}
+
+bool InView(const LabelImage& labels, Label label) {
+  return std::find(labels.data.begin(), labels.data.end(), label) != labels.data.end();
+}
+
+}  // namespace
+
 double CalcGapToLabel(const MaskImage& mask, const ActionRegionState& state,
                       const LabelImage& labels, Label label, GapScratch* scratch) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -159,11 +177,9 @@ double CalcGapToLabel(const MaskImage& mask, const ActionRegionState& state,
                         std::to_string(labels.width) + "x" + std::to_string(labels.height));
   }
   if (!state.visible || mask.empty()) return nan;
-  // the window: the region's box grown by kGapWindowPx; a label pixel outside it is farther
+  // a label pixel outside the window is farther
   const PixelBox& b = state.bounding_box;
-  const int x0 = std::max(0, b.x - kGapWindowPx), y0 = std::max(0, b.y - kGapWindowPx);
-  const int x1 = std::min(mask.width, b.x + b.width + kGapWindowPx);
-  const int y1 = std::min(mask.height, b.y + b.height + kGapWindowPx);
+  const auto [x0, y0, x1, y1] = CalcGapWindow(b, mask.width, mask.height);
   const int w = x1 - x0, h = y1 - y0;
   if (w <= 0 || h <= 0) return nan;
   GapScratch local;
@@ -182,9 +198,7 @@ double CalcGapToLabel(const MaskImage& mask, const ActionRegionState& state,
   }
   if (!near) {
     // farther than the window, or not in view at all
-    const bool anywhere =
-        std::find(labels.data.begin(), labels.data.end(), label) != labels.data.end();
-    return anywhere ? kGapWindowPx : nan;
+    return InView(labels, label) ? kGapWindowPx : nan;
   }
   const cv::Mat free(h, w, CV_8UC1, s.free.data());
   cv::Mat distance(h, w, CV_32FC1, s.distance.data());
@@ -247,10 +261,7 @@ double CalcDepthGapToLabel(const Camera& camera, const MaskImage& mask,
                         std::to_string(depth.height));
   }
   if (!state.visible || mask.empty()) return nan;
-  const PixelBox& b = state.bounding_box;
-  const int x0 = std::max(0, b.x - kGapWindowPx), y0 = std::max(0, b.y - kGapWindowPx);
-  const int x1 = std::min(mask.width, b.x + b.width + kGapWindowPx);
-  const int y1 = std::min(mask.height, b.y + b.height + kGapWindowPx);
+  const auto [x0, y0, x1, y1] = CalcGapWindow(state.bounding_box, mask.width, mask.height);
   DepthGapScratch local;
   DepthGapScratch& s = scratch ? *scratch : local;
   s.region.clear();
@@ -267,11 +278,7 @@ double CalcDepthGapToLabel(const Camera& camera, const MaskImage& mask,
     }
   }
   if (s.region.empty()) return nan;
-  if (s.label.empty()) {
-    const bool anywhere =
-        std::find(labels.data.begin(), labels.data.end(), label) != labels.data.end();
-    return anywhere ? kDepthGapFarM : nan;
-  }
+  if (s.label.empty()) return InView(labels, label) ? kDepthGapFarM : nan;
   // a raster subsample of about 400 points each, then full resolution near its nearest pair
   const int stride_region = std::max(1, static_cast<int>(std::sqrt(s.region.size() / 400.0)));
   const int stride_label = std::max(1, static_cast<int>(std::sqrt(s.label.size() / 400.0)));

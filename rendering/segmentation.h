@@ -174,13 +174,14 @@ struct DepthGapScratch {
 
 /// The gap between the region of `mask` and the pixels of `label`, in 3-D: every pixel of
 /// either with a finite depth is back-projected through `camera` (Camera::Unproject), and the
-/// gap is the smallest distance between a region point and a label point (m), at most the
-/// exact smallest distance plus the subsample's spacing: first over a raster subsample of
-/// each (about 400 points), then at full resolution within 4 strides + 2 px of that nearest
-/// pair. Where the image gap (CalcGapToLabel) is a lower bound of the 3-D gap (a hand in front
-/// of the region touches it in the image), this sees how far in front it is. Same window as
-/// CalcGapToLabel; a label in view but outside it gives kDepthGapFarM; NaN when the region is
-/// not visible or has no depth, or the label is not in view.
+/// gap is the smallest distance between a region point and a label point (m), searched first
+/// over a raster subsample of each (about 400 points), then at full resolution within
+/// 4 strides + 2 px of that nearest pair: never below the exact smallest distance, never above
+/// the subsample's (the exact one on the segmentation test's scenes). Where the image gap
+/// (CalcGapToLabel) is a lower bound of the 3-D gap (a hand in front of the region touches it in
+/// the image), this sees how far in front it is. Same window as CalcGapToLabel; a label in view but
+/// outside it gives kDepthGapFarM; NaN when the region is not visible or has no depth, or the label
+/// is not in view.
 /// @throws InputError if the mask, the label and the depth image differ in size.
 double CalcDepthGapToLabel(const Camera& camera, const MaskImage& mask,
                            const ActionRegionState& state, const LabelImage& labels,

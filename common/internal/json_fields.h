@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -128,7 +129,10 @@ void ReadFieldValueImpl(const JsonReader& in, const json& v, const std::string& 
   } else {
     static_assert(std::is_integral_v<T>, "no JSON spelling for this field type");
     if (!v.is_number_integer()) in.Fail(field, "expected an integer, got " + text());
-    const int64_t i = v.get<int64_t>();
+    // an unsigned value past int64's range would wrap to a negative one
+    const int64_t i = v.is_number_unsigned() && v.get<uint64_t>() > 1000000000u
+                          ? std::numeric_limits<int64_t>::max()
+                          : v.get<int64_t>();
     if (i < -1000000000 || i > 1000000000) in.Fail(field, "out of range: " + text());
     *out = static_cast<T>(i);
   }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -118,8 +119,12 @@ class JsonReader {
     const json& v = Field(parent, parent_name, key);
     if (!v.is_number_integer())
       Fail(JoinField(parent_name, key), "expected an integer, got " + Short(v));
-    const int64_t i = v.get<int64_t>();
-    if (i < -1000000000 || i > 1000000000) Fail(JoinField(parent_name, key), "out of range");
+    // an unsigned value past int64's range would wrap to a negative one
+    const int64_t i = v.is_number_unsigned() && v.get<uint64_t>() > 1000000000u
+                          ? std::numeric_limits<int64_t>::max()
+                          : v.get<int64_t>();
+    if (i < -1000000000 || i > 1000000000)
+      Fail(JoinField(parent_name, key), "out of range: " + Short(v));
     return static_cast<int>(i);
   }
 

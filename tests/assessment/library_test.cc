@@ -163,23 +163,35 @@ TEST(Library, AnEntryWithoutTheFeatureReferenceReadsAsTaskStart) {
             std::string::npos);
 }
 
-TEST(Library, AnEntryWithoutTheOrientationMeasureReadsAsTheAngle) {
+// An outcome field added after the first libraries: written, read back, absent reads as its
+// default, and a misspelt value is refused naming the field.
+template <typename Enum>
+void ExpectAnOptionalOutcomeEnum(const char* field, Enum OutcomeParams::*member, Enum set,
+                                 const char* written, Enum absent, const char* misspelt) {
   Library library = TwoTaskLibrary();
-  library.tasks.at("pour").outcome_params.orientation_measure =
-      OrientationMeasure::kElongationWeighted;
+  library.tasks.at("pour").outcome_params.*member = set;
   json root = json::parse(LibraryToJson(library));
   auto& outcome = root["content"]["tasks"]["pour"]["outcome"];
-  EXPECT_EQ(outcome["orientation_measure"], "elongation_weighted");
+  EXPECT_EQ(outcome[field], written);
   EXPECT_EQ(LibraryFromJson(root.dump(), "lib.json").tasks.at("pour").outcome_params,
             library.tasks.at("pour").outcome_params);
-  outcome.erase("orientation_measure");
-  EXPECT_EQ(LibraryFromJson(Resigned(root), "lib.json")
-                .tasks.at("pour")
-                .outcome_params.orientation_measure,
-            OrientationMeasure::kAngle);
-  outcome["orientation_measure"] = "round";
-  EXPECT_NE(ErrorOf(Resigned(root)).find("content.tasks.pour.outcome.orientation_measure"),
+  outcome.erase(field);
+  EXPECT_EQ(LibraryFromJson(Resigned(root), "lib.json").tasks.at("pour").outcome_params.*member,
+            absent);
+  outcome[field] = misspelt;
+  EXPECT_NE(ErrorOf(Resigned(root)).find(std::string("content.tasks.pour.outcome.") + field),
             std::string::npos);
+}
+
+TEST(Library, AnEntryWithoutTheOrientationMeasureReadsAsTheAngle) {
+  ExpectAnOptionalOutcomeEnum("orientation_measure", &OutcomeParams::orientation_measure,
+                              OrientationMeasure::kElongationWeighted, "elongation_weighted",
+                              OrientationMeasure::kAngle, "round");
+}
+
+TEST(Library, AnEntryWithoutTheClearanceMeasureReadsAsTheImageGap) {
+  ExpectAnOptionalOutcomeEnum("clearance_measure", &OutcomeParams::clearance_measure,
+                              ClearanceMeasure::kDepth, "depth", ClearanceMeasure::kImage, "rgbd");
 }
 
 // A library signed again after an edit is still checked: unknown fields, numbers out of their
@@ -209,6 +221,11 @@ TEST(Library, AResignedLibraryIsCheckedFieldByField) {
   EXPECT_NE(error_after([](json& t) {
               t["threshold"]["num_success"] = -3;
             }).find("field 'content.tasks.pour.threshold.num_success': must be ≥ 0"),
+            std::string::npos);
+  // an unsigned count past int64's range is refused as such, not wrapped to a negative one
+  EXPECT_NE(error_after([](json& t) {
+              t["threshold"]["num_success"] = 18446744073709551615u;
+            }).find("field 'content.tasks.pour.threshold.num_success': out of range"),
             std::string::npos);
   EXPECT_NE(error_after([](json& t) {
               t["ranked_grasps"][0]["confidence"] = -1;
